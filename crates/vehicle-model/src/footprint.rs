@@ -1,0 +1,172 @@
+//! The vehicle's footprint: the oriented rectangle of its body, exactly (corners
+//! and a parry shape), and a conservative cover of equal discs for fast checks.
+
+use crate::{Isometry2, Point2, Pose2, Real, VehicleParams, Vector2};
+use parry2d_f64::shape::Cuboid;
+
+/// The body rectangle in the vehicle frame: x forward from the rear-axle centre,
+/// y to the left.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Footprint {
+    /// From the rear axle forward to the front bumper, m.
+    front_m: Real,
+    /// From the rear axle back to the rear bumper, m.
+    rear_m: Real,
+    /// Half the body width, m.
+    half_width_m: Real,
+}
+
+/// Discs whose union contains the footprint rectangle: if every disc is clear of
+/// obstacles, so is the body. The converse does not hold (the discs bulge past
+/// the rectangle), so a disc hit calls for the exact test.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DiscCover {
+    /// Disc centres in the vehicle frame, on the longitudinal axis.
+    pub centres_in_vehicle: Vec<Point2>,
+    /// The common radius, m.
+    pub radius_m: Real,
+}
+
+impl DiscCover {
+    /// The disc centres for the vehicle at `pose`.
+    pub fn centres_at(&self, pose: &Pose2) -> impl Iterator<Item = Point2> + '_ {
+        let pose = *pose;
+        self.centres_in_vehicle.iter().map(move |c| pose.transform_point(*c))
+    }
+}
+
+impl Footprint {
+    /// The footprint of a vehicle.
+    #[must_use]
+    pub fn of(vehicle: &VehicleParams) -> Self {
+        Self {
+            front_m: vehicle.wheelbase_m() + vehicle.front_overhang_m(),
+            rear_m: vehicle.rear_overhang_m(),
+            half_width_m: 0.5 * vehicle.width_m(),
+        }
+    }
+
+    /// Length bumper to bumper, m.
+    #[must_use]
+    pub fn length_m(&self) -> Real {
+        self.front_m + self.rear_m
+    }
+
+    /// Width, m.
+    #[must_use]
+    pub fn width_m(&self) -> Real {
+        2.0 * self.half_width_m
+    }
+
+    /// Distance from the rear axle to the front bumper, m.
+    #[must_use]
+    pub fn front_m(&self) -> Real {
+        self.front_m
+    }
+
+    /// Distance from the rear axle to the rear bumper, m.
+    #[must_use]
+    pub fn rear_m(&self) -> Real {
+        self.rear_m
+    }
+
+    /// The corners in the vehicle frame, anticlockwise from the rear right.
+    #[must_use]
+    pub fn corners_in_vehicle(&self) -> [Point2; 4] {
+        let (f, r, w) = (self.front_m, self.rear_m, self.half_width_m);
+        [Point2::new(-r, -w), Point2::new(f, -w), Point2::new(f, w), Point2::new(-r, w)]
+    }
+
+    /// The corners of the body at `pose`, anticlockwise from the rear right.
+    #[must_use]
+    pub fn corners_at(&self, pose: &Pose2) -> [Point2; 4] {
+        self.corners_in_vehicle().map(|c| pose.transform_point(c))
+    }
+
+    /// The body as a parry shape, centred on its own origin; place it with
+    /// [`Footprint::world_from_body`].
+    #[must_use]
+    pub fn cuboid(&self) -> Cuboid {
+        Cuboid::new(Vector2::new(0.5 * self.length_m(), self.half_width_m))
+    }
+
+    /// Where the [`Footprint::cuboid`] sits when the rear axle is at `pose`.
+    #[must_use]
+    pub fn world_from_body(&self, pose: &Pose2) -> Isometry2 {
+        let centre_in_vehicle = Point2::new(0.5 * (self.front_m - self.rear_m), 0.0);
+        let c = pose.transform_point(centre_in_vehicle);
+        Isometry2::new(Vector2::new(c.x, c.y), pose.theta())
+    }
+
+    /// The radius of the smallest disc about the rear axle containing the body, m.
+    #[must_use]
+    pub fn bounding_radius_m(&self) -> Real {
+        self.front_m.max(self.rear_m).hypot(self.half_width_m)
+    }
+
+    /// `n` equal discs (at least one) spaced along the axis, each covering an
+    /// equal slice of the body.
+    #[must_use]
+    pub fn disc_cover(&self, n: usize) -> DiscCover {
+        let n = n.max(1);
+        let slice = self.length_m() / n as Real;
+        let centres_in_vehicle =
+            (0..n).map(|i| Point2::new(-self.rear_m + (i as Real + 0.5) * slice, 0.0)).collect();
+        DiscCover { centres_in_vehicle, radius_m: (0.5 * slice).hypot(self.half_width_m) }
+    }
+
+    /// A cover whose discs are about as long as the body is wide, so they bulge
+    /// past the sides by at most about 40 % of the half width.
+    #[must_use]
+    pub fn default_disc_cover(&self) -> DiscCover {
+        self.disc_cover((self.length_m() / self.width_m()).ceil() as usize)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use parry2d_f64::query::PointQuery;
+    use proptest::prelude::*;
+
+    fn pose() -> impl Strategy<Value = Pose2> {
+        (-50.0..50.0_f64, -50.0..50.0_f64, -4.0..4.0_f64).prop_map(|(x, y, t)| Pose2::new(x, y, t))
+    }
+
+    proptest! {
+        #[test]
+        fn corners_and_parry_shape_agree(p in pose(), u in 0.0..1.0_f64, v in 0.0..1.0_f64) {
+            let fp = Footprint::of(&VehicleParams::gaz_a65r32());
+            let iso = fp.world_from_body(&p);
+            let shape = fp.cuboid();
+            for c in fp.corners_at(&p) {
+                // Each corner lies on the parry shape's boundary.
+                let d = shape.distance_to_point(&iso, &c, true);
+                prop_assert!(d < 1e-9, "corner {c:?} is {d} m off the shape");
+            }
+            // An interior point by bilinear combination of the corners is inside.
+            let [a, b, c, _] = fp.corners_at(&p);
+            let inner = a + (b - a) * u + (c - b) * v;
+            prop_assert!(shape.contains_point(&iso, &inner) || shape.distance_to_point(&iso, &inner, true) < 1e-9);
+        }
+
+        #[test]
+        fn disc_cover_contains_the_rectangle(p in pose(), n in 1..8_usize, u in 0.0..=1.0_f64, v in 0.0..=1.0_f64) {
+            let fp = Footprint::of(&VehicleParams::tpcap());
+            let cover = fp.disc_cover(n);
+            let [a, b, c, _] = fp.corners_at(&p);
+            let q = a + (b - a) * u + (c - b) * v;
+            let inside = cover.centres_at(&p).any(|centre| (q - centre).norm() <= cover.radius_m + 1e-9);
+            prop_assert!(inside, "point {q:?} of the body is outside every disc");
+        }
+    }
+
+    #[test]
+    fn default_cover_is_tight_for_the_bus() {
+        let fp = Footprint::of(&VehicleParams::gaz_a65r32());
+        let cover = fp.default_disc_cover();
+        assert_eq!(cover.centres_in_vehicle.len(), 4);
+        assert!(cover.radius_m < 1.45 * 0.5 * fp.width_m());
+        assert!((fp.length_m() - 7.14).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,133 @@
+//! The kinematic bicycle model of the rear-axle centre: exact integration along
+//! constant-curvature arcs, and a fixed time step for simulation.
+
+use crate::{Pose2, Real, VehicleParams};
+
+/// Below this |κ·s| an arc is integrated as a straight line plus its second-order
+/// correction, which is exact to rounding there and avoids dividing by κ ≈ 0.
+const STRAIGHT_TURN_RAD: Real = 1e-9;
+
+/// Path curvature (1/m, positive to the left) of a bicycle with front-wheel angle
+/// `steer_rad`.
+#[must_use]
+pub fn curvature_from_steer(wheelbase_m: Real, steer_rad: Real) -> Real {
+    steer_rad.tan() / wheelbase_m
+}
+
+/// The front-wheel angle (rad) that drives curvature `kappa` (1/m).
+#[must_use]
+pub fn steer_from_curvature(wheelbase_m: Real, kappa: Real) -> Real {
+    (kappa * wheelbase_m).atan()
+}
+
+/// The pose after moving the rear-axle centre `distance_m` along an arc of
+/// curvature `kappa` (1/m, positive to the left when driving forward).
+/// A negative distance drives in reverse along the same circle, so
+/// `arc_pose(arc_pose(p, k, s), k, -s)` is `p` again.
+#[must_use]
+pub fn arc_pose(pose: Pose2, kappa: Real, distance_m: Real) -> Pose2 {
+    let theta0 = pose.theta();
+    let turn = kappa * distance_m;
+    let (s0, c0) = theta0.sin_cos();
+    if turn.abs() < STRAIGHT_TURN_RAD {
+        // sin(θ+δ) − sin θ ≈ δ cos θ − δ²/2 sin θ, divided by κ.
+        let half = 0.5 * turn;
+        return Pose2::new(
+            pose.x() + distance_m * (c0 - half * s0),
+            pose.y() + distance_m * (s0 + half * c0),
+            theta0 + turn,
+        );
+    }
+    let theta1 = theta0 + turn;
+    let (s1, c1) = theta1.sin_cos();
+    Pose2::new(pose.x() + (s1 - s0) / kappa, pose.y() - (c1 - c0) / kappa, theta1)
+}
+
+/// One simulation input: the commanded front-wheel angle and the signed speed
+/// (negative in reverse).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BicycleInput {
+    /// Front-wheel angle, rad, positive to the left.
+    pub steer_rad: Real,
+    /// Signed speed of the rear-axle centre, m/s (negative when reversing).
+    pub speed_mps: Real,
+}
+
+/// Advances `pose` by `dt_s` seconds at constant input. The wheel angle is held
+/// to the vehicle's mechanical stop (±`max_steer_rad`); rate limits belong to the
+/// actuator model of the caller. The step is exact for constant input.
+#[must_use]
+pub fn simulate_step(vehicle: &VehicleParams, pose: Pose2, input: BicycleInput, dt_s: Real) -> Pose2 {
+    let steer = input.steer_rad.clamp(-vehicle.max_steer_rad(), vehicle.max_steer_rad());
+    arc_pose(pose, curvature_from_steer(vehicle.wheelbase_m(), steer), input.speed_mps * dt_s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn pose() -> impl Strategy<Value = Pose2> {
+        (-100.0..100.0_f64, -100.0..100.0_f64, -3.2..3.2_f64).prop_map(|(x, y, t)| Pose2::new(x, y, t))
+    }
+
+    proptest! {
+        #[test]
+        fn forward_then_backward_returns(p in pose(), kappa in -0.5..0.5_f64, s in -30.0..30.0_f64) {
+            let q = arc_pose(arc_pose(p, kappa, s), kappa, -s);
+            prop_assert!(p.distance_to(&q) < 1e-9, "{p:?} -> {q:?}");
+            prop_assert!(p.heading_error_to(&q) < 1e-9);
+        }
+
+        #[test]
+        fn arc_keeps_distance_to_its_centre(p in pose(), kappa in 0.01..0.5_f64, s in -30.0..30.0_f64) {
+            // The centre of the turning circle lies 1/κ to the left of the heading.
+            let r = 1.0 / kappa;
+            let cx = p.x() - r * p.theta().sin();
+            let cy = p.y() + r * p.theta().cos();
+            let q = arc_pose(p, kappa, s);
+            prop_assert!(((q.x() - cx).hypot(q.y() - cy) - r).abs() < 1e-8);
+        }
+
+        #[test]
+        fn tiny_curvature_matches_straight_line(p in pose(), s in -10.0..10.0_f64) {
+            let q = arc_pose(p, 1e-13, s);
+            prop_assert!((q.x() - (p.x() + s * p.theta().cos())).abs() < 1e-9);
+            prop_assert!((q.y() - (p.y() + s * p.theta().sin())).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn full_steer_arc_has_minimum_turning_radius() {
+        for vehicle in [VehicleParams::gaz_a65r32(), VehicleParams::tpcap()] {
+            let start = Pose2::new(0.0, 0.0, 0.0);
+            let r = vehicle.min_turning_radius_m();
+            // Half a turn at full steer ends one diameter to the left, heading back.
+            let input = BicycleInput { steer_rad: vehicle.max_steer_rad(), speed_mps: 1.0 };
+            let mut pose = start;
+            let steps = 10_000;
+            let dt = std::f64::consts::PI * r / f64::from(steps);
+            for _ in 0..steps {
+                pose = simulate_step(&vehicle, pose, input, dt);
+            }
+            assert!(pose.x().abs() < 1e-6, "{pose:?}");
+            assert!((pose.y() - 2.0 * r).abs() < 1e-6, "{pose:?}");
+            assert!((pose.theta().abs() - std::f64::consts::PI).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn steering_is_held_at_the_mechanical_stop() {
+        let v = VehicleParams::tpcap();
+        let p = Pose2::new(0.0, 0.0, 0.0);
+        let over = simulate_step(&v, p, BicycleInput { steer_rad: 1.5, speed_mps: 2.0 }, 0.5);
+        let at = simulate_step(&v, p, BicycleInput { steer_rad: v.max_steer_rad(), speed_mps: 2.0 }, 0.5);
+        assert_eq!(over, at);
+    }
+
+    #[test]
+    fn steer_and_curvature_are_inverse() {
+        let k = curvature_from_steer(2.8, 0.3);
+        assert!((steer_from_curvature(2.8, k) - 0.3).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,299 @@
+//! Vehicle parameters: a plain [`VehicleSpec`] as users write it, and the
+//! validated [`VehicleParams`] the planner uses.
+
+use crate::Real;
+use std::f64::consts::FRAC_PI_2;
+
+/// Why a vehicle specification was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum VehicleError {
+    /// A field is not finite or outside its allowed range.
+    #[error("vehicle field `{field}` = {value} is invalid: {requirement}")]
+    InvalidField {
+        /// The field's name as in [`VehicleSpec`].
+        field: &'static str,
+        /// The value given.
+        value: Real,
+        /// What the field must satisfy.
+        requirement: &'static str,
+    },
+    /// A preset name that does not exist.
+    #[error("unknown vehicle preset `{0}`; known presets: gaz_a65r32, tpcap")]
+    UnknownPreset(String),
+}
+
+/// A vehicle as the user writes it: every length in metres, angles in radians,
+/// speeds in m/s, accelerations in m/s². Validated by [`VehicleParams::new`].
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct VehicleSpec {
+    /// Distance between the rear and front axles, m (> 0).
+    pub wheelbase_m: Real,
+    /// From the front axle to the front bumper, m (> 0).
+    pub front_overhang_m: Real,
+    /// From the rear axle to the rear bumper, m (> 0).
+    pub rear_overhang_m: Real,
+    /// Body width, m (> 0).
+    pub width_m: Real,
+    /// Largest front-wheel steering angle either way, rad (0 < · < π/2).
+    pub max_steer_rad: Real,
+    /// Largest steering rate, rad/s (> 0).
+    pub max_steer_rate_radps: Real,
+    /// Largest forward speed, m/s (> 0).
+    pub max_forward_speed_mps: Real,
+    /// Largest reverse speed (a magnitude), m/s (> 0).
+    pub max_reverse_speed_mps: Real,
+    /// Largest acceleration, m/s² (> 0).
+    pub max_accel_mps2: Real,
+    /// Largest deceleration (a magnitude), m/s² (> 0).
+    pub max_decel_mps2: Real,
+    /// Largest lateral acceleration in a bend, m/s² (> 0).
+    pub max_lat_accel_mps2: Real,
+}
+
+/// A validated vehicle. There is no `Default`: there is no sensible default
+/// vehicle, only the named presets and specifications the user gives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VehicleParams {
+    spec: VehicleSpec,
+    name: String,
+}
+
+fn positive(field: &'static str, value: Real) -> Result<(), VehicleError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(VehicleError::InvalidField { field, value, requirement: "must be finite and > 0" })
+    }
+}
+
+impl VehicleParams {
+    /// Validates a specification: every length and limit finite and > 0, and the
+    /// maximum steering angle strictly between 0 and π/2.
+    pub fn new(spec: VehicleSpec) -> Result<Self, VehicleError> {
+        Self::named("custom", spec)
+    }
+
+    /// Like [`VehicleParams::new`], with a name kept for reports.
+    pub fn named(name: impl Into<String>, spec: VehicleSpec) -> Result<Self, VehicleError> {
+        positive("wheelbase_m", spec.wheelbase_m)?;
+        positive("front_overhang_m", spec.front_overhang_m)?;
+        positive("rear_overhang_m", spec.rear_overhang_m)?;
+        positive("width_m", spec.width_m)?;
+        if !(spec.max_steer_rad.is_finite() && spec.max_steer_rad > 0.0 && spec.max_steer_rad < FRAC_PI_2) {
+            return Err(VehicleError::InvalidField {
+                field: "max_steer_rad",
+                value: spec.max_steer_rad,
+                requirement: "must be finite, > 0 and < pi/2",
+            });
+        }
+        positive("max_steer_rate_radps", spec.max_steer_rate_radps)?;
+        positive("max_forward_speed_mps", spec.max_forward_speed_mps)?;
+        positive("max_reverse_speed_mps", spec.max_reverse_speed_mps)?;
+        positive("max_accel_mps2", spec.max_accel_mps2)?;
+        positive("max_decel_mps2", spec.max_decel_mps2)?;
+        positive("max_lat_accel_mps2", spec.max_lat_accel_mps2)?;
+        Ok(Self { spec, name: name.into() })
+    }
+
+    /// A preset by name: `gaz_a65r32` or `tpcap`.
+    pub fn preset(name: &str) -> Result<Self, VehicleError> {
+        match name {
+            "gaz_a65r32" => Ok(Self::gaz_a65r32()),
+            "tpcap" => Ok(Self::tpcap()),
+            other => Err(VehicleError::UnknownPreset(other.to_owned())),
+        }
+    }
+
+    /// The names [`VehicleParams::preset`] accepts.
+    pub const PRESETS: [&'static str; 2] = ["gaz_a65r32", "tpcap"];
+
+    /// The paper's GAZ-A65R32 bus (GAZelle NEXT). These are approximations from
+    /// public specifications, not manufacturer data: length 7.14 m, width 2.07 m,
+    /// wheelbase 3.745 m, front overhang 1.2 m (so the rear overhang is 2.195 m),
+    /// steering 35°; lateral acceleration 0.5 m/s² as in the paper's simulation.
+    /// Speeds, accelerations and the steering rate are our choices for a city bus.
+    #[must_use]
+    pub fn gaz_a65r32() -> Self {
+        let spec = VehicleSpec {
+            wheelbase_m: 3.745,
+            front_overhang_m: 1.2,
+            rear_overhang_m: 7.14 - 3.745 - 1.2,
+            width_m: 2.07,
+            max_steer_rad: 35.0_f64.to_radians(),
+            max_steer_rate_radps: 0.6,
+            max_forward_speed_mps: 60.0 / 3.6,
+            max_reverse_speed_mps: 2.0,
+            max_accel_mps2: 1.5,
+            max_decel_mps2: 2.0,
+            max_lat_accel_mps2: 0.5,
+        };
+        Self::named("gaz_a65r32", spec).expect("the gaz_a65r32 preset is valid")
+    }
+
+    /// The TPCAP competition's vehicle: wheelbase 2.8 m, front overhang 0.96 m,
+    /// rear overhang 0.929 m, width 1.942 m, |φ| ≤ 0.7 rad, |ω| ≤ 0.5 rad/s,
+    /// |v| ≤ 2.5 m/s, |a| ≤ 1 m/s². The competition sets no lateral limit; ours is
+    /// 1 m/s².
+    #[must_use]
+    pub fn tpcap() -> Self {
+        let spec = VehicleSpec {
+            wheelbase_m: 2.8,
+            front_overhang_m: 0.96,
+            rear_overhang_m: 0.929,
+            width_m: 1.942,
+            max_steer_rad: 0.7,
+            max_steer_rate_radps: 0.5,
+            max_forward_speed_mps: 2.5,
+            max_reverse_speed_mps: 2.5,
+            max_accel_mps2: 1.0,
+            max_decel_mps2: 1.0,
+            max_lat_accel_mps2: 1.0,
+        };
+        Self::named("tpcap", spec).expect("the tpcap preset is valid")
+    }
+
+    /// The preset's name, or `custom`.
+    #[must_use]
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The validated specification.
+    #[must_use]
+    pub fn spec(&self) -> &VehicleSpec {
+        &self.spec
+    }
+
+    /// Wheelbase, m.
+    #[must_use]
+    pub fn wheelbase_m(&self) -> Real {
+        self.spec.wheelbase_m
+    }
+    /// Front overhang (front axle to bumper), m.
+    #[must_use]
+    pub fn front_overhang_m(&self) -> Real {
+        self.spec.front_overhang_m
+    }
+    /// Rear overhang (rear axle to bumper), m.
+    #[must_use]
+    pub fn rear_overhang_m(&self) -> Real {
+        self.spec.rear_overhang_m
+    }
+    /// Width, m.
+    #[must_use]
+    pub fn width_m(&self) -> Real {
+        self.spec.width_m
+    }
+    /// Maximum steering angle, rad.
+    #[must_use]
+    pub fn max_steer_rad(&self) -> Real {
+        self.spec.max_steer_rad
+    }
+    /// Maximum steering rate, rad/s.
+    #[must_use]
+    pub fn max_steer_rate_radps(&self) -> Real {
+        self.spec.max_steer_rate_radps
+    }
+    /// Maximum forward speed, m/s.
+    #[must_use]
+    pub fn max_forward_speed_mps(&self) -> Real {
+        self.spec.max_forward_speed_mps
+    }
+    /// Maximum reverse speed (magnitude), m/s.
+    #[must_use]
+    pub fn max_reverse_speed_mps(&self) -> Real {
+        self.spec.max_reverse_speed_mps
+    }
+    /// Maximum acceleration, m/s².
+    #[must_use]
+    pub fn max_accel_mps2(&self) -> Real {
+        self.spec.max_accel_mps2
+    }
+    /// Maximum deceleration (magnitude), m/s².
+    #[must_use]
+    pub fn max_decel_mps2(&self) -> Real {
+        self.spec.max_decel_mps2
+    }
+    /// Maximum lateral acceleration, m/s².
+    #[must_use]
+    pub fn max_lat_accel_mps2(&self) -> Real {
+        self.spec.max_lat_accel_mps2
+    }
+
+    /// Overall length, bumper to bumper, m.
+    #[must_use]
+    pub fn length_m(&self) -> Real {
+        self.spec.rear_overhang_m + self.spec.wheelbase_m + self.spec.front_overhang_m
+    }
+
+    /// Minimum turning radius of the rear-axle centre, m: wheelbase / tan(max steer).
+    #[must_use]
+    pub fn min_turning_radius_m(&self) -> Real {
+        self.spec.wheelbase_m / self.spec.max_steer_rad.tan()
+    }
+
+    /// Largest path curvature, 1/m: the inverse of the minimum turning radius.
+    #[must_use]
+    pub fn kappa_max(&self) -> Real {
+        self.spec.max_steer_rad.tan() / self.spec.wheelbase_m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_have_documented_geometry() {
+        let bus = VehicleParams::gaz_a65r32();
+        assert!((bus.length_m() - 7.14).abs() < 1e-12);
+        assert!((bus.min_turning_radius_m() - 3.745 / 35.0_f64.to_radians().tan()).abs() < 1e-12);
+        let car = VehicleParams::tpcap();
+        // The TPCAP README quotes 3.324 m.
+        assert!((car.min_turning_radius_m() - 3.324).abs() < 1e-3);
+        assert!((car.kappa_max() * car.min_turning_radius_m() - 1.0).abs() < 1e-12);
+        assert_eq!(VehicleParams::preset("tpcap").unwrap(), car);
+    }
+
+    #[test]
+    fn every_field_is_validated_by_name() {
+        let good = VehicleParams::tpcap().spec().clone();
+        type Setter = fn(&mut VehicleSpec, f64);
+        let cases: [(&str, Setter); 11] = [
+            ("wheelbase_m", |s, v| s.wheelbase_m = v),
+            ("front_overhang_m", |s, v| s.front_overhang_m = v),
+            ("rear_overhang_m", |s, v| s.rear_overhang_m = v),
+            ("width_m", |s, v| s.width_m = v),
+            ("max_steer_rad", |s, v| s.max_steer_rad = v),
+            ("max_steer_rate_radps", |s, v| s.max_steer_rate_radps = v),
+            ("max_forward_speed_mps", |s, v| s.max_forward_speed_mps = v),
+            ("max_reverse_speed_mps", |s, v| s.max_reverse_speed_mps = v),
+            ("max_accel_mps2", |s, v| s.max_accel_mps2 = v),
+            ("max_decel_mps2", |s, v| s.max_decel_mps2 = v),
+            ("max_lat_accel_mps2", |s, v| s.max_lat_accel_mps2 = v),
+        ];
+        for (name, set) in cases {
+            for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+                let mut spec = good.clone();
+                set(&mut spec, bad);
+                match VehicleParams::new(spec) {
+                    Err(VehicleError::InvalidField { field, .. }) => assert_eq!(field, name),
+                    other => panic!("{name} = {bad}: expected an error, got {other:?}"),
+                }
+            }
+        }
+        let mut spec = good;
+        spec.max_steer_rad = FRAC_PI_2;
+        let err = VehicleParams::new(spec).unwrap_err();
+        assert!(err.to_string().contains("max_steer_rad"), "{err}");
+    }
+
+    #[test]
+    fn unknown_preset_names_the_choices() {
+        let err = VehicleParams::preset("tractor").unwrap_err();
+        assert!(err.to_string().contains("tractor") && err.to_string().contains("gaz_a65r32"));
+    }
+}
