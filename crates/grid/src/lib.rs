@@ -1,1 +1,92 @@
-//! placeholder
+//! Occupancy grids for kinopath: a [`GridSpec`] mapping world metres to cells, a
+//! compact bit-packed [`OccupancyGrid`], and rasterisation of obstacles
+//! (polygons, segments, circles) with outlines traced by Bresenham's algorithm or
+//! conservatively, and interiors filled by scanline.
+//!
+//! Cell `(0, 0)` has its lower-left corner at the grid origin; `ix` grows with x
+//! and `iy` (the row) grows with y. Out-of-range queries return `None`.
+//!
+//! ```
+//! use kinopath_grid::{GridSpec, OccupancyGrid, Outline};
+//! use kinopath_vehicle_model::Point2;
+//!
+//! # fn main() -> Result<(), kinopath_grid::GridError> {
+//! let spec = GridSpec::new(Point2::new(0.0, 0.0), 0.5, 20, 20)?;
+//! let mut grid = OccupancyGrid::new_free(spec);
+//! let square = [Point2::new(2.0, 2.0), Point2::new(4.0, 2.0), Point2::new(4.0, 4.0), Point2::new(2.0, 4.0)];
+//! grid.fill_polygon(&square, Outline::Conservative)?;
+//! let centre = spec.cell_of(Point2::new(3.0, 3.0)).expect("inside the grid");
+//! assert!(grid.is_occupied(centre));
+//! assert!(!grid.is_occupied(spec.cell_of(Point2::new(8.0, 8.0)).expect("inside the grid")));
+//! # Ok(())
+//! # }
+//! ```
+
+mod bresenham;
+mod occupancy;
+mod raster;
+mod spec;
+
+pub use bresenham::{BresenhamLine, bresenham_line};
+pub use occupancy::{OccupancyGrid, Row};
+pub use raster::Outline;
+pub use spec::{Cell, GridSpec};
+
+use kinopath_vehicle_model::Real;
+
+/// Why a grid could not be made or an obstacle could not be drawn.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GridError {
+    /// The resolution is not finite and positive.
+    #[error("grid resolution_m = {0} is invalid: must be finite and > 0")]
+    InvalidResolution(Real),
+    /// The origin is not finite.
+    #[error("grid origin ({x}, {y}) is invalid: both coordinates must be finite")]
+    InvalidOrigin {
+        /// x of the origin given, m.
+        x: Real,
+        /// y of the origin given, m.
+        y: Real,
+    },
+    /// Width × height does not fit in memory's index type.
+    #[error("grid of {width} x {height} cells is too large to index")]
+    TooLarge {
+        /// Cells along x.
+        width: usize,
+        /// Cells along y.
+        height: usize,
+    },
+    /// Bounds that are empty, inverted or not finite.
+    #[error("grid bounds [{min_x}, {max_x}] x [{min_y}, {max_y}] are invalid: need finite min < max")]
+    InvalidBounds {
+        /// Lower x bound, m.
+        min_x: Real,
+        /// Lower y bound, m.
+        min_y: Real,
+        /// Upper x bound, m.
+        max_x: Real,
+        /// Upper y bound, m.
+        max_y: Real,
+    },
+    /// A polygon with fewer than three vertices.
+    #[error("polygon has {0} vertices; a polygon needs at least 3")]
+    TooFewVertices(usize),
+    /// A coordinate of an obstacle that is NaN or infinite.
+    #[error("obstacle coordinate {0} is not finite")]
+    NonFiniteCoordinate(Real),
+    /// A circle radius that is negative or not finite.
+    #[error("circle radius_m = {0} is invalid: must be finite and >= 0")]
+    InvalidRadius(Real),
+    /// A padding margin that is negative or not finite.
+    #[error("margin_m = {0} is invalid: must be finite and >= 0")]
+    InvalidMargin(Real),
+    /// Cell data whose length does not match the grid.
+    #[error("cell data has {got} entries but the grid has {expected} cells")]
+    CellCountMismatch {
+        /// Cells in the grid.
+        expected: usize,
+        /// Entries given.
+        got: usize,
+    },
+}

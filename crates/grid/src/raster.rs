@@ -1,0 +1,382 @@
+//! Rasterising obstacles onto an [`OccupancyGrid`].
+//!
+//! Polygons are drawn in two passes: the outline, then the interior by scanline
+//! (even–odd rule, so either winding, concave shapes and collinear vertices work).
+//! The interior pass marks every cell whose centre lies inside. The outline pass
+//! is chosen by [`Outline`]:
+//!
+//! - [`Outline::Conservative`] (the default) marks every cell an edge touches,
+//!   closed cells included, so a path that avoids occupied cells never touches an
+//!   obstacle: a cell the polygon touches either meets its boundary or lies wholly
+//!   inside, where its centre is inside too.
+//! - [`Outline::Bresenham`] traces each edge between its end cells with
+//!   Bresenham's algorithm exactly as the paper does. It is 8-connected but may
+//!   skip cells a steep edge clips by a corner, so it is not conservative.
+//!
+//! Circles are ours (the paper draws only outlines of polygons): every cell the
+//! closed disc touches is marked, whatever the outline mode.
+
+use crate::{GridError, OccupancyGrid, bresenham_line};
+use kinopath_vehicle_model::{Point2, Real};
+
+/// How obstacle outlines are traced onto the grid.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Outline {
+    /// Every cell an edge touches: safe for planning (the default).
+    #[default]
+    Conservative,
+    /// Bresenham's line between the cells of each edge's ends, as in the paper.
+    Bresenham,
+}
+
+fn check_point(p: Point2) -> Result<(), GridError> {
+    for v in [p.x, p.y] {
+        if !v.is_finite() {
+            return Err(GridError::NonFiniteCoordinate(v));
+        }
+    }
+    Ok(())
+}
+
+/// Clamps a cell coordinate into a range that i64 arithmetic handles, one cell
+/// beyond the grid on either side, so far-away geometry costs nothing.
+fn clamp_cells(v: Real, n: usize) -> Real {
+    v.clamp(-2.0, n as Real + 2.0)
+}
+
+impl OccupancyGrid {
+    /// Marks a closed polygon (at least three vertices, implicitly closed) and
+    /// its interior as occupied.
+    pub fn fill_polygon(&mut self, vertices_in_world: &[Point2], outline: Outline) -> Result<(), GridError> {
+        if vertices_in_world.len() < 3 {
+            return Err(GridError::TooFewVertices(vertices_in_world.len()));
+        }
+        for &p in vertices_in_world {
+            check_point(p)?;
+        }
+        let n = vertices_in_world.len();
+        for i in 0..n {
+            self.draw_segment_unchecked(vertices_in_world[i], vertices_in_world[(i + 1) % n], outline);
+        }
+        self.fill_interior(vertices_in_world);
+        Ok(())
+    }
+
+    /// Marks the cells of a line segment as occupied.
+    pub fn draw_segment(&mut self, a_in_world: Point2, b_in_world: Point2, outline: Outline) -> Result<(), GridError> {
+        check_point(a_in_world)?;
+        check_point(b_in_world)?;
+        self.draw_segment_unchecked(a_in_world, b_in_world, outline);
+        Ok(())
+    }
+
+    /// Marks every cell the closed disc touches as occupied.
+    pub fn fill_circle(&mut self, centre_in_world: Point2, radius_m: Real) -> Result<(), GridError> {
+        check_point(centre_in_world)?;
+        if !(radius_m.is_finite() && radius_m >= 0.0) {
+            return Err(GridError::InvalidRadius(radius_m));
+        }
+        let spec = *self.spec();
+        let (cu, cv) = spec.world_to_cell_units(centre_in_world);
+        let r = radius_m / spec.resolution_m();
+        let row_lo = clamp_cells((cv - r).ceil() - 1.0, spec.height()) as i64;
+        let row_hi = clamp_cells((cv + r).floor(), spec.height()) as i64;
+        for iy in row_lo.max(0)..=row_hi.min(spec.height() as i64 - 1) {
+            let (lo, hi) = (iy as Real, iy as Real + 1.0);
+            let dy = if cv < lo { lo - cv } else if cv > hi { cv - hi } else { 0.0 };
+            if dy > r {
+                continue;
+            }
+            let half = (r * r - dy * dy).sqrt();
+            let c0 = clamp_cells((cu - half).ceil() - 1.0, spec.width()) as i64;
+            let c1 = clamp_cells((cu + half).floor(), spec.width()) as i64;
+            self.fill_span(iy, c0, c1);
+        }
+        Ok(())
+    }
+
+    fn draw_segment_unchecked(&mut self, a: Point2, b: Point2, outline: Outline) {
+        let spec = *self.spec();
+        let (au, av) = spec.world_to_cell_units(a);
+        let (bu, bv) = spec.world_to_cell_units(b);
+        match outline {
+            Outline::Bresenham => {
+                let Some(((au, av), (bu, bv))) = clip_to_box((au, av), (bu, bv), spec.width() as Real, spec.height() as Real) else {
+                    return;
+                };
+                let cell = |u: Real, v: Real| (u.floor() as i64, v.floor() as i64);
+                for (ix, iy) in bresenham_line(cell(au, av), cell(bu, bv)) {
+                    self.occupy(ix, iy);
+                }
+            }
+            Outline::Conservative => self.supercover((au, av), (bu, bv)),
+        }
+    }
+
+    /// Every closed cell the segment touches, row strip by row strip: within the
+    /// strip `v ∈ [iy, iy+1]` the segment covers `u ∈ [u_lo, u_hi]`, and the
+    /// closed cells meeting that interval are `ceil(u_lo)−1 ..= floor(u_hi)`.
+    fn supercover(&mut self, a: (Real, Real), b: (Real, Real)) {
+        let spec = *self.spec();
+        let (h, w) = (spec.height(), spec.width());
+        let (vmin, vmax) = (a.1.min(b.1), a.1.max(b.1));
+        let row_lo = (clamp_cells(vmin, h).ceil() as i64 - 1).max(0);
+        let row_hi = (clamp_cells(vmax, h).floor() as i64).min(h as i64 - 1);
+        let dv = b.1 - a.1;
+        for iy in row_lo..=row_hi {
+            let (lo, hi) = (iy as Real, iy as Real + 1.0);
+            let (u_lo, u_hi) = if dv == 0.0 {
+                (a.0.min(b.0), a.0.max(b.0))
+            } else {
+                // Parameters where the segment crosses the strip's bounds.
+                let t0 = ((lo - a.1) / dv).clamp(0.0, 1.0);
+                let t1 = ((hi - a.1) / dv).clamp(0.0, 1.0);
+                let u0 = a.0 + (b.0 - a.0) * t0;
+                let u1 = a.0 + (b.0 - a.0) * t1;
+                (u0.min(u1), u0.max(u1))
+            };
+            let c0 = clamp_cells(u_lo, w).ceil() as i64 - 1;
+            let c1 = clamp_cells(u_hi, w).floor() as i64;
+            self.fill_span(iy, c0, c1);
+        }
+    }
+
+    /// Marks every cell whose centre lies inside the polygon (even–odd rule).
+    fn fill_interior(&mut self, vertices: &[Point2]) {
+        let spec = *self.spec();
+        let pts: Vec<(Real, Real)> = vertices.iter().map(|&p| spec.world_to_cell_units(p)).collect();
+        let (vmin, vmax) = pts.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
+        let row_lo = (clamp_cells(vmin - 0.5, spec.height()).ceil() as i64).max(0);
+        let row_hi = (clamp_cells(vmax - 0.5, spec.height()).floor() as i64).min(spec.height() as i64 - 1);
+        let mut crossings: Vec<Real> = Vec::new();
+        for iy in row_lo..=row_hi {
+            let vc = iy as Real + 0.5;
+            crossings.clear();
+            for (i, &p) in pts.iter().enumerate() {
+                let q = pts[(i + 1) % pts.len()];
+                // Half-open rule: an edge counts when it straddles the scanline
+                // with one end strictly above, which handles vertices on it.
+                if (p.1 <= vc) != (q.1 <= vc) {
+                    crossings.push(p.0 + (vc - p.1) * (q.0 - p.0) / (q.1 - p.1));
+                }
+            }
+            crossings.sort_by(Real::total_cmp);
+            for pair in crossings.chunks_exact(2) {
+                let c0 = clamp_cells(pair[0] - 0.5, spec.width()).ceil() as i64;
+                let c1 = clamp_cells(pair[1] - 0.5, spec.width()).floor() as i64;
+                self.fill_span(iy, c0, c1);
+            }
+        }
+    }
+}
+
+/// Liang–Barsky clipping of a segment to `[0, w] × [0, h]`.
+fn clip_to_box(a: (Real, Real), b: (Real, Real), w: Real, h: Real) -> Option<((Real, Real), (Real, Real))> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    // Keep points strictly inside the last cell, so floor() stays in range.
+    let (w, h) = (w - 1e-9, h - 1e-9);
+    for (p, q) in [(-dx, a.0), (dx, w - a.0), (-dy, a.1), (dy, h - a.1)] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    (t0 <= t1).then(|| ((a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Cell, GridSpec};
+    use proptest::prelude::*;
+    use std::f64::consts::PI;
+
+    const RES: f64 = 0.5;
+    const N: usize = 48;
+
+    fn grid() -> OccupancyGrid {
+        OccupancyGrid::new_free(GridSpec::new(Point2::new(-2.0, -1.0), RES, N, N).unwrap())
+    }
+
+    /// Crossing-number point-in-polygon, independent of the rasteriser's scanline.
+    fn inside(poly: &[Point2], p: Point2) -> bool {
+        let mut c = false;
+        for i in 0..poly.len() {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
+                c = !c;
+            }
+        }
+        c
+    }
+
+    fn segment_distance(p: Point2, a: Point2, b: Point2) -> f64 {
+        let ab = b - a;
+        let t = if ab.norm_squared() == 0.0 { 0.0 } else { ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0) };
+        (p - (a + ab * t)).norm()
+    }
+
+    fn distance_to_polygon(poly: &[Point2], p: Point2) -> f64 {
+        if inside(poly, p) {
+            return 0.0;
+        }
+        (0..poly.len()).map(|i| segment_distance(p, poly[i], poly[(i + 1) % poly.len()])).fold(f64::INFINITY, f64::min)
+    }
+
+    /// Distance from a point to the closed square of a cell.
+    fn distance_point_to_cell(spec: &GridSpec, c: Cell, p: Point2) -> f64 {
+        let centre = spec.cell_centre(c);
+        let h = spec.resolution_m() / 2.0;
+        let dx = ((p.x - centre.x).abs() - h).max(0.0);
+        let dy = ((p.y - centre.y).abs() - h).max(0.0);
+        dx.hypot(dy)
+    }
+
+    /// Star-shaped polygons with random radii: concave, either winding, with
+    /// collinear and repeated-angle vertices now and then; some reach past the grid.
+    fn polygon() -> impl Strategy<Value = Vec<Point2>> {
+        (3..12_usize, -2.0..26.0_f64, -1.0..25.0_f64, any::<bool>(), 0.0..1.0_f64)
+            .prop_flat_map(|(n, cx, cy, clockwise, phase)| {
+                proptest::collection::vec(0.2..12.0_f64, n).prop_map(move |radii| {
+                    let n = radii.len();
+                    let mut pts: Vec<Point2> = radii
+                        .iter()
+                        .enumerate()
+                        .map(|(i, r)| {
+                            let a = 2.0 * PI * (i as f64 + phase) / n as f64;
+                            Point2::new(cx + r * a.cos(), cy + r * a.sin())
+                        })
+                        .collect();
+                    if clockwise {
+                        pts.reverse();
+                    }
+                    pts
+                })
+            })
+            .prop_filter("polygon must have some area", |p| p.len() >= 3)
+    }
+
+    fn collinear_square() -> Vec<Point2> {
+        // A square with an extra vertex in the middle of each side.
+        [(1.0, 1.0), (3.0, 1.0), (5.0, 1.0), (5.0, 3.0), (5.0, 5.0), (3.0, 5.0), (1.0, 5.0), (1.0, 3.0)].iter().map(|&(x, y)| Point2::new(x, y)).collect()
+    }
+
+    proptest! {
+        #[test]
+        fn polygon_fill_is_conservative_and_tight(poly in polygon(), bresenham in any::<bool>()) {
+            let outline = if bresenham { Outline::Bresenham } else { Outline::Conservative };
+            let mut g = grid();
+            g.fill_polygon(&poly, outline).unwrap();
+            let spec = *g.spec();
+            let diag = RES * std::f64::consts::SQRT_2;
+            for iy in 0..N {
+                for ix in 0..N {
+                    let c = Cell { ix, iy };
+                    let centre = spec.cell_centre(c);
+                    let occ = g.is_occupied(c);
+                    if inside(&poly, centre) {
+                        prop_assert!(occ, "cell {c:?} has its centre inside but is free");
+                    }
+                    if occ {
+                        prop_assert!(distance_to_polygon(&poly, centre) <= diag + 1e-9, "cell {c:?} is occupied far from the polygon");
+                    }
+                }
+            }
+        }
+
+        #[test]
+        fn conservative_outline_marks_every_touched_cell(poly in polygon(), t in 0.0..1.0_f64, edge in 0..12_usize) {
+            // Any point of the boundary lies in (or on the boundary of) an occupied cell.
+            let mut g = grid();
+            g.fill_polygon(&poly, Outline::Conservative).unwrap();
+            let spec = *g.spec();
+            let i = edge % poly.len();
+            let p = poly[i] + (poly[(i + 1) % poly.len()] - poly[i]) * t;
+            let (u, v) = spec.world_to_cell_units(p);
+            let touching = (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy))).filter_map(|(dx, dy)| spec.cell_at(u.floor() as i64 + dx, v.floor() as i64 + dy)).filter(|&c| distance_point_to_cell(&spec, c, p) == 0.0);
+            for c in touching {
+                prop_assert!(g.is_occupied(c), "cell {c:?} touches boundary point {p:?} but is free");
+            }
+        }
+
+        #[test]
+        fn circle_marks_exactly_the_touched_cells(cx in -3.0..26.0_f64, cy in -3.0..26.0_f64, r in 0.0..8.0_f64) {
+            let mut g = grid();
+            let centre = Point2::new(cx, cy);
+            g.fill_circle(centre, r).unwrap();
+            let spec = *g.spec();
+            for iy in 0..N {
+                for ix in 0..N {
+                    let c = Cell { ix, iy };
+                    let d = distance_point_to_cell(&spec, c, centre);
+                    if d <= r - 1e-9 {
+                        prop_assert!(g.is_occupied(c), "cell {c:?} at {d} m is inside radius {r}");
+                    }
+                    if d > r + 1e-9 {
+                        prop_assert!(!g.is_occupied(c), "cell {c:?} at {d} m is outside radius {r}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn collinear_vertices_and_winding_do_not_matter() {
+        let square = collinear_square();
+        let mut a = grid();
+        a.fill_polygon(&square, Outline::Conservative).unwrap();
+        let mut reversed = square.clone();
+        reversed.reverse();
+        let mut b = grid();
+        b.fill_polygon(&reversed, Outline::Conservative).unwrap();
+        assert_eq!(a, b);
+        // 4 m x 4 m square aligned with the 0.5 m cells, touching closed cells on
+        // each side: (8 + 2) x (8 + 2) cells.
+        assert_eq!(a.occupied_count(), 100);
+    }
+
+    #[test]
+    fn bad_geometry_is_an_error() {
+        let mut g = grid();
+        assert_eq!(g.fill_polygon(&[Point2::new(0.0, 0.0), Point2::new(1.0, 1.0)], Outline::Conservative), Err(GridError::TooFewVertices(2)));
+        let nan = [Point2::new(0.0, 0.0), Point2::new(f64::NAN, 1.0), Point2::new(1.0, 0.0)];
+        assert!(matches!(g.fill_polygon(&nan, Outline::Conservative), Err(GridError::NonFiniteCoordinate(_))));
+        assert!(matches!(g.fill_circle(Point2::new(0.0, 0.0), -1.0), Err(GridError::InvalidRadius(_))));
+        assert!(g.draw_segment(Point2::new(0.0, 0.0), Point2::new(f64::INFINITY, 0.0), Outline::Bresenham).is_err());
+        assert_eq!(g.occupied_count(), 0);
+    }
+
+    #[test]
+    fn far_away_and_huge_geometry_is_clipped_cheaply() {
+        let mut g = grid();
+        g.draw_segment(Point2::new(-1e12, 3.0), Point2::new(1e12, 3.0), Outline::Bresenham).unwrap();
+        g.draw_segment(Point2::new(-1e12, 5.0), Point2::new(1e12, 5.0), Outline::Conservative).unwrap();
+        g.fill_circle(Point2::new(1e15, 1e15), 1.0).unwrap();
+        let big = [Point2::new(-1e9, -1e9), Point2::new(1e9, -1e9), Point2::new(0.0, 1e9)];
+        let mut full = grid();
+        full.fill_polygon(&big, Outline::Conservative).unwrap();
+        assert_eq!(full.occupied_count(), N * N);
+        // The two horizontal lines cover whole rows.
+        assert!(g.occupied_count() >= 2 * N && g.occupied_count() <= 4 * N, "{}", g.occupied_count());
+    }
+
+    #[test]
+    fn segment_on_a_cell_boundary_marks_both_sides() {
+        let mut g = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 1.0, 10, 10).unwrap());
+        g.draw_segment(Point2::new(2.5, 4.0), Point2::new(6.5, 4.0), Outline::Conservative).unwrap();
+        for ix in 2..=6 {
+            assert!(g.get(ix, 3).unwrap() && g.get(ix, 4).unwrap());
+        }
+        assert_eq!(g.occupied_count(), 10);
+    }
+}
