@@ -1,0 +1,208 @@
+//! The paper's two scenes, generated deterministically: `random-100` (100
+//! random rectangles in a 200 m square) and `parking` (a bus depot with two
+//! rows of bays). The random numbers come from SplitMix64 and integer-to-float
+//! conversion only, with values rounded to millimetres, so every platform
+//! produces the same scenario, bit for bit.
+
+use crate::load::LoadError;
+use crate::scenario::{Bounds, MapSource, Obstacle, PlannerSettings, Scenario, VehicleChoice};
+use kinopath_vehicle_model::{Pose2, Real, VehicleParams};
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// The built-in names, for messages.
+pub const BUILTIN_NAMES: &str = "parking, random-100, random-100:SEED";
+
+/// The seed of the committed `fixtures/random-100.ron`.
+pub const DEFAULT_SEED: u64 = 1;
+
+/// The built-in scenario for a name, `None` when the name is not a built-in.
+pub fn builtin(name: &str) -> Option<Result<Scenario, LoadError>> {
+    match name {
+        "parking" => Some(Ok(parking())),
+        "random-100" => Some(Ok(random_100(DEFAULT_SEED))),
+        _ => name.strip_prefix("random-100:").map(|seed| {
+            seed.parse::<u64>()
+                .map(random_100)
+                .map_err(|_| LoadError::Builtin { name: name.to_owned(), message: format!("seed `{seed}` is not a whole number in 0..=18446744073709551615") })
+        }),
+    }
+}
+
+/// SplitMix64 (Steele, Lea, Flood 2014): tiny, fast, and the same on every platform.
+#[derive(Clone, Debug)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    /// A generator from a seed.
+    #[must_use]
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1), from the top 53 bits.
+    pub fn unit(&mut self) -> Real {
+        (self.next_u64() >> 11) as Real * (1.0 / (1u64 << 53) as Real)
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn uniform(&mut self, lo: Real, hi: Real) -> Real {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+fn round_to(v: Real, step: Real) -> Real {
+    (v / step).round() * step
+}
+
+/// The paper's random scene: a 200 m × 200 m world at 0.2 m, 100 rectangles
+/// with sides uniform in [2, 12] m, headings uniform, centres uniform and
+/// rejected within 15 m of the start or goal position; start (10, 10, 0), goal
+/// (190, 190, π/2), the GAZ-A65R32 bus.
+#[must_use]
+pub fn random_100(seed: u64) -> Scenario {
+    const SIZE_M: Real = 200.0;
+    const KEEP_CLEAR_M: Real = 15.0;
+    let start = Pose2::new(10.0, 10.0, 0.0);
+    let goal = Pose2::new(190.0, 190.0, FRAC_PI_2);
+    let mut rng = SplitMix64::new(seed);
+    let mut obstacles = Vec::with_capacity(100);
+    while obstacles.len() < 100 {
+        let centre = [round_to(rng.uniform(0.0, SIZE_M), 1e-3), round_to(rng.uniform(0.0, SIZE_M), 1e-3)];
+        let length_m = round_to(rng.uniform(2.0, 12.0), 1e-3);
+        let width_m = round_to(rng.uniform(2.0, 12.0), 1e-3);
+        let heading_rad = round_to(rng.uniform(0.0, PI), 1e-4);
+        let clear = [start, goal].iter().all(|p| (centre[0] - p.x()).hypot(centre[1] - p.y()) >= KEEP_CLEAR_M);
+        if clear {
+            obstacles.push(Obstacle::Rectangle { centre, length_m, width_m, heading_rad });
+        }
+    }
+    Scenario {
+        name: if seed == DEFAULT_SEED { "random-100".into() } else { format!("random-100:{seed}") },
+        map: MapSource::Obstacles { bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: SIZE_M, max_y: SIZE_M }, resolution_m: 0.2, obstacles },
+        start,
+        goal,
+        vehicle: VehicleChoice::Preset("gaz_a65r32".into()),
+        planner: PlannerSettings::default(),
+        source_offset_m: None,
+    }
+}
+
+/// Geometry of the parking scene, m.
+mod depot {
+    pub const LENGTH: f64 = 60.0;
+    pub const WIDTH: f64 = 40.0;
+    pub const WALL: f64 = 0.3;
+    /// The entrance: a gap in the left wall around the aisle's centre line.
+    pub const ENTRANCE: (f64, f64) = (14.0, 26.0);
+    pub const BAY_WIDTH: f64 = 3.6;
+    pub const BAY_DEPTH: f64 = 9.0;
+    pub const BAYS_PER_ROW: usize = 12;
+    pub const FIRST_BAY_X: f64 = 10.0;
+    /// Bus-sized boxes in the occupied bays: a little larger than the bus.
+    pub const PARKED_LENGTH: f64 = 7.3;
+    pub const PARKED_WIDTH: f64 = 2.2;
+    /// Gap between the back wall and a parked bus's rear.
+    pub const BACK_GAP: f64 = 0.5;
+    /// The empty bay: bottom row, sixth from the entrance.
+    pub const GOAL_BAY: usize = 5;
+    pub const PILLAR: f64 = 0.6;
+}
+
+/// The paper's parking scene: a 60 m × 40 m depot at 0.05 m with perimeter
+/// walls and an entrance on the left, two rows of twelve bus bays (3.6 m wide,
+/// 9 m deep) facing a 21.4 m central aisle, a bus-sized box in every bay but
+/// one, and pillars at the ends of both rows. The bus starts in the entrance
+/// heading along the aisle; the goal is the empty bay with the nose pointing
+/// out, so it must be entered in reverse.
+#[must_use]
+pub fn parking() -> Scenario {
+    use depot::{BACK_GAP, BAY_DEPTH, BAY_WIDTH, BAYS_PER_ROW, ENTRANCE, FIRST_BAY_X, GOAL_BAY, LENGTH, PARKED_LENGTH, PARKED_WIDTH, PILLAR, WALL, WIDTH};
+    let rect = |x0: Real, y0: Real, x1: Real, y1: Real| Obstacle::Polygon { vertices: vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]] };
+    let mut obstacles = vec![
+        rect(0.0, 0.0, LENGTH, WALL),
+        rect(0.0, WIDTH - WALL, LENGTH, WIDTH),
+        rect(LENGTH - WALL, 0.0, LENGTH, WIDTH),
+        rect(0.0, 0.0, WALL, ENTRANCE.0),
+        rect(0.0, ENTRANCE.1, WALL, WIDTH),
+    ];
+    // Bottom row backs onto y = WALL and faces +y; the top row mirrors it.
+    let rows = [(WALL, 1.0), (WIDTH - WALL, -1.0)];
+    for (row, &(back_y, facing)) in rows.iter().enumerate() {
+        for bay in 0..BAYS_PER_ROW {
+            if row == 0 && bay == GOAL_BAY {
+                continue;
+            }
+            let x = FIRST_BAY_X + (bay as Real + 0.5) * BAY_WIDTH;
+            let y = back_y + facing * (BACK_GAP + 0.5 * PARKED_LENGTH);
+            obstacles.push(Obstacle::Rectangle { centre: [x, y], length_m: PARKED_LENGTH, width_m: PARKED_WIDTH, heading_rad: FRAC_PI_2 });
+        }
+        // Pillars just outside both ends of the row, at the bay mouths.
+        let mouth_y = back_y + facing * (BAY_DEPTH - 0.5 * PILLAR);
+        for x in [FIRST_BAY_X - PILLAR, FIRST_BAY_X + BAYS_PER_ROW as Real * BAY_WIDTH + PILLAR] {
+            obstacles.push(Obstacle::Rectangle { centre: [x, mouth_y], length_m: PILLAR, width_m: PILLAR, heading_rad: 0.0 });
+        }
+    }
+    let goal_x = FIRST_BAY_X + (GOAL_BAY as Real + 0.5) * BAY_WIDTH;
+    // The bus's rear bumper sits BACK_GAP from the wall: the rear axle is a
+    // rear overhang further in.
+    let rear_overhang = VehicleParams::gaz_a65r32().rear_overhang_m();
+    let goal = Pose2::new(goal_x, WALL + BACK_GAP + rear_overhang, FRAC_PI_2);
+    let start = Pose2::new(5.0, 0.5 * (ENTRANCE.0 + ENTRANCE.1), 0.0);
+    Scenario {
+        name: "parking".into(),
+        map: MapSource::Obstacles { bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: LENGTH, max_y: WIDTH }, resolution_m: 0.05, obstacles },
+        start,
+        goal,
+        vehicle: VehicleChoice::Preset("gaz_a65r32".into()),
+        planner: PlannerSettings::default(),
+        source_offset_m: None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn splitmix_matches_reference_values() {
+        // First outputs for seed 0 from the reference implementation.
+        let mut r = SplitMix64::new(0);
+        assert_eq!(r.next_u64(), 0xE220_A839_7B1D_CDAF);
+        assert_eq!(r.next_u64(), 0x6E78_9E6A_A1B9_65F4);
+    }
+
+    #[test]
+    fn random_scene_obeys_its_rules() {
+        for seed in [0, 1, 2, 77] {
+            let s = random_100(seed);
+            let MapSource::Obstacles { obstacles, .. } = &s.map else { panic!("obstacles") };
+            assert_eq!(obstacles.len(), 100);
+            for o in obstacles {
+                let Obstacle::Rectangle { centre, length_m, width_m, heading_rad } = o else { panic!("rectangles") };
+                assert!((2.0..=12.0).contains(length_m) && (2.0..=12.0).contains(width_m));
+                assert!((0.0..=PI).contains(heading_rad));
+                assert!((centre[0] - 10.0).hypot(centre[1] - 10.0) >= 15.0);
+                assert!((centre[0] - 190.0).hypot(centre[1] - 190.0) >= 15.0);
+            }
+        }
+        assert_ne!(random_100(1), random_100(2));
+        assert_eq!(random_100(5), random_100(5));
+    }
+
+    #[test]
+    fn builtin_names() {
+        assert_eq!(builtin("random-100:7").unwrap().unwrap().name, "random-100:7");
+        assert!(builtin("random-100:x").unwrap().is_err());
+        assert!(builtin("nothing").is_none());
+        assert_eq!(builtin("parking").unwrap().unwrap().name, "parking");
+    }
+}

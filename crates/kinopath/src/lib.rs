@@ -1,0 +1,27 @@
+//! kinopath: global motion planning for car-like vehicles among obstacles, after
+//! Sinodkin et al. 2021 and Dolgov et al. 2008.
+//!
+//! This facade re-exports each layer of the pipeline as a module and adds what
+//! composes them: scenarios, their loaders and generators, and pictures.
+//!
+//! ```
+//! # fn main() -> Result<(), kinopath::LoadError> {
+//! let world = kinopath::load::load_world("parking", &kinopath::LoadOptions::default())?;
+//! assert_eq!(world.grid.spec().width(), 1200);
+//! assert!(world.grid.occupied_count() > 0);
+//! let svg = kinopath::render::render_world(&world);
+//! assert!(svg.starts_with("<svg"));
+//! # Ok(())
+//! # }
+//! ```
+
+pub use kinopath_grid as grid;
+pub use kinopath_vehicle_model as vehicle_model;
+
+pub mod generate;
+pub mod load;
+pub mod render;
+pub mod scenario;
+
+pub use load::{LoadError, LoadOptions, Loaded, load_world};
+pub use scenario::{Bounds, MapSource, Obstacle, PlannerSettings, Scenario, ScenarioError, VehicleChoice, World};

@@ -1,0 +1,181 @@
+//! Loading scenarios from files and built-in names: RON scenarios, TPCAP case
+//! CSVs and ROS `map_server` maps (YAML + PGM).
+
+mod ronfile;
+pub mod rosmap;
+pub mod tpcap;
+
+use crate::generate;
+use crate::scenario::{Scenario, ScenarioError, VehicleChoice, World};
+use kinopath_vehicle_model::Pose2;
+use std::path::{Path, PathBuf};
+
+/// Why a scenario could not be loaded. Every message names the file, the line
+/// where the format has lines, and the bad value.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LoadError {
+    /// The file could not be read.
+    #[error("{}: cannot read: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// A RON scenario that does not parse.
+    #[error("{}:{line}:{col}: {message}", path.display())]
+    Ron {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        col: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A TPCAP case CSV that does not parse.
+    #[error("{}:{line}: value {position} ({what}): {message}", path.display())]
+    Tpcap {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line (the format has one line).
+        line: usize,
+        /// 1-based index of the value in the flat vector (0 when the whole file is at fault).
+        position: usize,
+        /// What the value should be.
+        what: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A ROS map YAML that does not parse or has a bad value.
+    #[error("{}:{line}: {message}", path.display())]
+    Yaml {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line (0 when a required key is missing).
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A PGM image that does not parse.
+    #[error("{}: {message}", path.display())]
+    Pgm {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// A scenario that parses but has invalid values.
+    #[error("{}: {source}", path.display())]
+    Scenario {
+        /// The file (or built-in name).
+        path: PathBuf,
+        /// What is invalid.
+        source: ScenarioError,
+    },
+    /// A path whose extension is not a known format, and not a built-in name.
+    #[error("{}: unknown scenario format; expected a .ron, .csv (TPCAP) or .yaml (ROS map) file, or a built-in name ({})", path.display(), generate::BUILTIN_NAMES)]
+    UnknownFormat {
+        /// The path given.
+        path: PathBuf,
+    },
+    /// A built-in name with a bad argument.
+    #[error("built-in scenario `{name}`: {message}")]
+    Builtin {
+        /// The name given.
+        name: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A ROS map, which has no start, goal or vehicle, without that override.
+    #[error("{}: a ROS map has no {which} of its own; give one with --{which}", path.display())]
+    MissingField {
+        /// The file.
+        path: PathBuf,
+        /// `start`, `goal` or `vehicle`.
+        which: &'static str,
+    },
+}
+
+/// Overrides applied on top of whatever the source says (the CLI's `--start`,
+/// `--goal` and `--vehicle`). A ROS map has none of these of its own, so it needs all three.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LoadOptions {
+    /// Replaces the start pose.
+    pub start: Option<Pose2>,
+    /// Replaces the goal pose.
+    pub goal: Option<Pose2>,
+    /// Replaces the vehicle.
+    pub vehicle: Option<VehicleChoice>,
+}
+
+/// A loaded scenario and the folder its relative paths start from.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Where relative paths inside it are taken from.
+    pub base_dir: PathBuf,
+    /// The file it came from, or the built-in name.
+    pub source: PathBuf,
+}
+
+impl Loaded {
+    /// Validates and rasterises the scenario.
+    pub fn resolve(&self) -> Result<World, LoadError> {
+        self.scenario.resolve(&self.base_dir).map_err(|source| LoadError::Scenario { path: self.source.clone(), source })
+    }
+}
+
+fn read(path: &Path) -> Result<Vec<u8>, LoadError> {
+    std::fs::read(path).map_err(|source| LoadError::Io { path: path.to_owned(), source })
+}
+
+fn read_text(path: &Path) -> Result<String, LoadError> {
+    let bytes = read(path)?;
+    String::from_utf8(bytes).map_err(|e| LoadError::Io { path: path.to_owned(), source: std::io::Error::new(std::io::ErrorKind::InvalidData, format!("not UTF-8 text: {e}")) })
+}
+
+/// Loads a scenario from a `.ron`, `.csv` (TPCAP) or `.yaml`/`.yml` (ROS map)
+/// file, or a built-in name (`parking`, `random-100`, `random-100:SEED`), and
+/// applies the overrides. An existing file wins over a built-in of the same name.
+pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded, LoadError> {
+    let path = PathBuf::from(source);
+    let base_dir = path.parent().map(Path::to_owned).unwrap_or_default();
+    let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let mut scenario = match extension.as_deref() {
+        Some("ron") => ronfile::parse(&path, &read_text(&path)?)?,
+        Some("csv") => tpcap::parse(&path, &read_text(&path)?)?,
+        Some("yaml" | "yml") => {
+            // A ROS map has no poses or vehicle of its own: they must be given.
+            let missing = |which| LoadError::MissingField { path: path.clone(), which };
+            let start = options.start.ok_or_else(|| missing("start"))?;
+            let goal = options.goal.ok_or_else(|| missing("goal"))?;
+            let vehicle = options.vehicle.clone().ok_or_else(|| missing("vehicle"))?;
+            // Paths inside are then relative to the working directory, like the path given.
+            return Ok(Loaded { scenario: rosmap::scenario_for_map(&path, start, goal, vehicle)?, base_dir: PathBuf::new(), source: path });
+        }
+        _ if !path.exists() => match generate::builtin(source) {
+            Some(result) => result?,
+            None => return Err(LoadError::UnknownFormat { path }),
+        },
+        _ => return Err(LoadError::UnknownFormat { path }),
+    };
+    if let Some(start) = options.start {
+        scenario.start = start;
+    }
+    if let Some(goal) = options.goal {
+        scenario.goal = goal;
+    }
+    if let Some(vehicle) = &options.vehicle {
+        scenario.vehicle = vehicle.clone();
+    }
+    Ok(Loaded { scenario, base_dir, source: path })
+}
+
+/// Loads, validates and rasterises in one step.
+pub fn load_world(source: &str, options: &LoadOptions) -> Result<World, LoadError> {
+    load(source, options)?.resolve()
+}

@@ -1,0 +1,252 @@
+//! ROS `map_server` maps: a YAML file (`image`, `resolution`, `origin`,
+//! `negate`, `occupied_thresh`, `free_thresh`, `mode`) naming a PGM image.
+//!
+//! Pixels follow map_server's rule: with `negate: 0` the occupancy probability
+//! is `(max − value) / max`, so dark is occupied. A pixel is free below
+//! `free_thresh`, occupied above `occupied_thresh`, and unknown in between;
+//! unknown counts as occupied, so nothing is planned through unseen space.
+//! Image row 0 is the top of the map, which is grid row `height − 1`.
+
+use super::{LoadError, read, read_text};
+use crate::scenario::{MAX_GRID_CELLS, MapSource, PlannerSettings, Scenario, VehicleChoice};
+use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
+use kinopath_vehicle_model::{Point2, Pose2, Real};
+use std::path::{Path, PathBuf};
+
+/// The contents of a map YAML file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapYaml {
+    /// The image path as written.
+    pub image: PathBuf,
+    /// Cell size, m.
+    pub resolution_m: Real,
+    /// World pose of the lower-left pixel: x, y, yaw.
+    pub origin: [Real; 3],
+    /// Whether white means occupied.
+    pub negate: bool,
+    /// Above this probability a pixel is occupied.
+    pub occupied_thresh: Real,
+    /// Below this probability a pixel is free.
+    pub free_thresh: Real,
+}
+
+/// A scenario whose map is the given YAML file.
+pub fn scenario_for_map(path: &Path, start: Pose2, goal: Pose2, vehicle: VehicleChoice) -> Result<Scenario, LoadError> {
+    // Parse now, so a bad file is reported at load time, not later.
+    parse_yaml(path, &read_text(path)?)?;
+    let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("map").to_owned();
+    Ok(Scenario { name, map: MapSource::RosMap { yaml: path.to_owned() }, start, goal, vehicle, planner: PlannerSettings::default(), source_offset_m: None })
+}
+
+/// Reads the YAML file and its image into an occupancy grid.
+pub fn load_grid(path: &Path) -> Result<OccupancyGrid, LoadError> {
+    let yaml = parse_yaml(path, &read_text(path)?)?;
+    let image_path = if yaml.image.is_absolute() { yaml.image.clone() } else { path.parent().unwrap_or(Path::new("")).join(&yaml.image) };
+    let image = parse_pgm(&image_path, &read(&image_path)?)?;
+    let spec = GridSpec::new(Point2::new(yaml.origin[0], yaml.origin[1]), yaml.resolution_m, image.width, image.height)
+        .map_err(|e| LoadError::Pgm { path: image_path.clone(), message: e.to_string() })?;
+    let mut grid = OccupancyGrid::new_free(spec);
+    let max = Real::from(image.maxval);
+    for row in 0..image.height {
+        for col in 0..image.width {
+            let value = Real::from(image.samples[row * image.width + col]);
+            let p = if yaml.negate { value / max } else { (max - value) / max };
+            // Free only when clearly free; occupied and unknown both block.
+            if p >= yaml.free_thresh {
+                grid.set(Cell { ix: col, iy: image.height - 1 - row }, true);
+            }
+        }
+    }
+    Ok(grid)
+}
+
+/// Parses the flat `key: value` YAML that map_server writes.
+pub fn parse_yaml(path: &Path, text: &str) -> Result<MapYaml, LoadError> {
+    let err = |line: usize, message: String| LoadError::Yaml { path: path.to_owned(), line, message };
+    let mut image = None;
+    let mut resolution = None;
+    let mut origin = None;
+    let mut negate = false;
+    let mut occupied_thresh = 0.65;
+    let mut free_thresh = 0.196;
+    for (i, raw) in text.lines().enumerate() {
+        let line_no = i + 1;
+        let line = strip_comment(raw).trim();
+        if line.is_empty() || line == "---" {
+            continue;
+        }
+        let Some((key, value)) = line.split_once(':') else {
+            return Err(err(line_no, format!("expected `key: value`, found `{line}`")));
+        };
+        let (key, value) = (key.trim(), unquote(value.trim()));
+        let number = |v: &str| -> Result<Real, LoadError> {
+            v.parse::<Real>().ok().filter(|x| x.is_finite()).ok_or_else(|| err(line_no, format!("`{key}`: `{v}` is not a finite number")))
+        };
+        match key {
+            "image" => {
+                if value.is_empty() {
+                    return Err(err(line_no, "`image` is empty".into()));
+                }
+                image = Some(PathBuf::from(value));
+            }
+            "resolution" => {
+                let r = number(value)?;
+                if r <= 0.0 {
+                    return Err(err(line_no, format!("`resolution`: {r} must be > 0")));
+                }
+                resolution = Some(r);
+            }
+            "origin" => {
+                let inner = value.strip_prefix('[').and_then(|v| v.strip_suffix(']')).ok_or_else(|| err(line_no, format!("`origin`: `{value}` is not a list [x, y, yaw]")))?;
+                let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
+                if parts.len() != 3 {
+                    return Err(err(line_no, format!("`origin`: expected 3 numbers [x, y, yaw], found {}", parts.len())));
+                }
+                let o = [number(parts[0])?, number(parts[1])?, number(parts[2])?];
+                if o[2] != 0.0 {
+                    return Err(err(line_no, format!("`origin`: yaw {} is not supported (only 0); rotate the image instead", o[2])));
+                }
+                origin = Some(o);
+            }
+            "negate" => {
+                negate = match value {
+                    "0" | "false" => false,
+                    "1" | "true" => true,
+                    other => return Err(err(line_no, format!("`negate`: `{other}` must be 0 or 1"))),
+                };
+            }
+            "occupied_thresh" | "free_thresh" => {
+                let t = number(value)?;
+                if !(0.0..=1.0).contains(&t) {
+                    return Err(err(line_no, format!("`{key}`: {t} must be in [0, 1]")));
+                }
+                if key == "occupied_thresh" {
+                    occupied_thresh = t;
+                } else {
+                    free_thresh = t;
+                }
+            }
+            "mode" => match value {
+                "trinary" | "scale" => {}
+                other => return Err(err(line_no, format!("`mode`: `{other}` is not supported (trinary or scale)"))),
+            },
+            other => return Err(err(line_no, format!("unknown key `{other}`"))),
+        }
+    }
+    let missing = |key: &str| err(0, format!("missing required key `{key}`"));
+    if free_thresh > occupied_thresh {
+        return Err(err(0, format!("`free_thresh` {free_thresh} is above `occupied_thresh` {occupied_thresh}")));
+    }
+    Ok(MapYaml {
+        image: image.ok_or_else(|| missing("image"))?,
+        resolution_m: resolution.ok_or_else(|| missing("resolution"))?,
+        origin: origin.ok_or_else(|| missing("origin"))?,
+        negate,
+        occupied_thresh,
+        free_thresh,
+    })
+}
+
+fn strip_comment(line: &str) -> &str {
+    // A `#` starts a comment unless it sits inside quotes.
+    let mut quote = None;
+    for (i, c) in line.char_indices() {
+        match (c, quote) {
+            ('"' | '\'', None) => quote = Some(c),
+            (q, Some(open)) if q == open => quote = None,
+            ('#', None) => return &line[..i],
+            _ => {}
+        }
+    }
+    line
+}
+
+fn unquote(v: &str) -> &str {
+    for q in ['"', '\''] {
+        if let Some(inner) = v.strip_prefix(q).and_then(|s| s.strip_suffix(q)) {
+            return inner;
+        }
+    }
+    v
+}
+
+/// A greyscale image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pgm {
+    /// Pixels per row.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// The largest sample value.
+    pub maxval: u16,
+    /// Samples, row 0 (the top) first.
+    pub samples: Vec<u16>,
+}
+
+/// Parses a binary (`P5`) or plain (`P2`) PGM image.
+pub fn parse_pgm(path: &Path, bytes: &[u8]) -> Result<Pgm, LoadError> {
+    let err = |message: String| LoadError::Pgm { path: path.to_owned(), message };
+    let mut pos = 0;
+    // Reads one whitespace-separated header token, skipping `#` comments.
+    let mut token = |what: &str| -> Result<String, LoadError> {
+        loop {
+            while pos < bytes.len() && bytes[pos].is_ascii_whitespace() {
+                pos += 1;
+            }
+            if pos < bytes.len() && bytes[pos] == b'#' {
+                while pos < bytes.len() && bytes[pos] != b'\n' {
+                    pos += 1;
+                }
+            } else {
+                break;
+            }
+        }
+        let start = pos;
+        while pos < bytes.len() && !bytes[pos].is_ascii_whitespace() {
+            pos += 1;
+        }
+        if start == pos {
+            return Err(err(format!("the file ends before the {what}")));
+        }
+        Ok(String::from_utf8_lossy(&bytes[start..pos]).into_owned())
+    };
+    let magic = token("magic number")?;
+    if magic != "P5" && magic != "P2" {
+        return Err(err(format!("magic number `{magic}` is not a PGM (P5 or P2)")));
+    }
+    let mut dim = |what: &str| -> Result<usize, LoadError> {
+        let t = token(what)?;
+        t.parse::<usize>().map_err(|_| err(format!("{what} `{t}` is not a whole number")))
+    };
+    let width = dim("width")?;
+    let height = dim("height")?;
+    let maxval = dim("maxval")?;
+    if maxval == 0 || maxval > 65535 {
+        return Err(err(format!("maxval {maxval} must be in 1..=65535")));
+    }
+    let cells = width.checked_mul(height).filter(|&n| n <= MAX_GRID_CELLS).ok_or_else(|| err(format!("{width} x {height} pixels exceeds the limit of {MAX_GRID_CELLS} cells")))?;
+    let maxval = maxval as u16;
+    let samples = if magic == "P5" {
+        // Exactly one whitespace byte separates the header from the raster.
+        let data = bytes.get(pos + 1..).unwrap_or(&[]);
+        let bytes_per = if maxval < 256 { 1 } else { 2 };
+        if data.len() < cells * bytes_per {
+            return Err(err(format!("pixel data is truncated: {width} x {height} needs {} bytes, found {}", cells * bytes_per, data.len())));
+        }
+        if bytes_per == 1 { data[..cells].iter().map(|&b| u16::from(b)).collect() } else { data[..2 * cells].chunks_exact(2).map(|c| u16::from_be_bytes([c[0], c[1]])).collect() }
+    } else {
+        let text = String::from_utf8_lossy(&bytes[pos..]);
+        let mut samples = Vec::with_capacity(cells);
+        for t in text.split_ascii_whitespace().take(cells) {
+            samples.push(t.parse::<u16>().map_err(|_| err(format!("sample `{t}` is not a whole number")))?);
+        }
+        if samples.len() < cells {
+            return Err(err(format!("pixel data is truncated: {width} x {height} needs {cells} samples, found {}", samples.len())));
+        }
+        samples
+    };
+    if let Some(bad) = samples.iter().find(|&&s| s > maxval) {
+        return Err(err(format!("sample {bad} exceeds maxval {maxval}")));
+    }
+    Ok(Pgm { width, height, maxval, samples })
+}

@@ -1,0 +1,201 @@
+//! SVG pictures of a world: the occupancy grid (embedded as a 1-bit PNG), the
+//! obstacles as given, the vehicle's footprint at start and goal, a scale bar
+//! and a legend. The picture is built as a string; callers write it.
+
+use crate::scenario::{Obstacle, World};
+use base64::Engine as _;
+use kinopath_grid::OccupancyGrid;
+use kinopath_vehicle_model::{Footprint, Point2, Pose2, Real};
+use std::fmt::Write as _;
+
+/// Longest side of the drawing area, px.
+const CANVAS_PX: Real = 1000.0;
+/// Room for the title above and the scale bar and legend below, px.
+const HEADER_PX: Real = 40.0;
+const FOOTER_PX: Real = 50.0;
+
+/// Maps world metres to SVG pixels (y up in the world, down on screen).
+#[derive(Clone, Copy, Debug)]
+pub struct Frame {
+    min_x: Real,
+    max_y: Real,
+    px_per_m: Real,
+    width_px: Real,
+    height_px: Real,
+}
+
+impl Frame {
+    /// A frame showing the grid's whole area.
+    #[must_use]
+    pub fn for_grid(grid: &OccupancyGrid) -> Self {
+        let spec = grid.spec();
+        let (w, h) = (spec.width_m().max(1e-9), spec.height_m().max(1e-9));
+        let px_per_m = CANVAS_PX / w.max(h);
+        Self { min_x: spec.origin().x, max_y: spec.origin().y + h, px_per_m, width_px: w * px_per_m, height_px: h * px_per_m }
+    }
+
+    /// Screen position of a world point.
+    #[must_use]
+    pub fn px(&self, p: Point2) -> (Real, Real) {
+        ((p.x - self.min_x) * self.px_per_m, HEADER_PX + (self.max_y - p.y) * self.px_per_m)
+    }
+
+    /// A length in pixels.
+    #[must_use]
+    pub fn len_px(&self, metres: Real) -> Real {
+        metres * self.px_per_m
+    }
+
+    fn points(&self, pts: impl IntoIterator<Item = Point2>) -> String {
+        pts.into_iter().map(|p| self.px(p)).map(|(x, y)| format!("{x:.2},{y:.2}")).collect::<Vec<_>>().join(" ")
+    }
+}
+
+/// The occupancy as a 1-bit indexed PNG (occupied dark, free transparent), row 0 at the top.
+#[must_use]
+pub fn occupancy_png(grid: &OccupancyGrid) -> Vec<u8> {
+    let spec = grid.spec();
+    let (w, h) = (spec.width().max(1), spec.height().max(1));
+    let stride = w.div_ceil(8);
+    let mut data = vec![0u8; stride * h];
+    for iy in 0..spec.height() {
+        let row = grid.row(iy).expect("row in range");
+        let out = &mut data[(spec.height() - 1 - iy) * stride..][..stride];
+        for ix in row.occupied_columns() {
+            out[ix / 8] |= 0x80 >> (ix % 8);
+        }
+    }
+    let mut bytes = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut bytes, w as u32, h as u32);
+        encoder.set_color(png::ColorType::Indexed);
+        encoder.set_depth(png::BitDepth::One);
+        encoder.set_palette(vec![255, 255, 255, 0x44, 0x4b, 0x55]);
+        encoder.set_trns(vec![0, 255]);
+        encoder.set_compression(png::Compression::High);
+        let mut writer = encoder.write_header().expect("writing a PNG header to memory");
+        writer.write_image_data(&data).expect("writing PNG data to memory");
+    }
+    bytes
+}
+
+fn footprint_svg(out: &mut String, frame: &Frame, footprint: &Footprint, pose: &Pose2, colour: &str, label: &str) {
+    let corners = footprint.corners_at(pose);
+    let _ = writeln!(out, r#"<polygon points="{}" fill="{colour}" fill-opacity="0.25" stroke="{colour}" stroke-width="1.5"/>"#, frame.points(corners));
+    // An arrow from the rear axle to the front bumper shows the heading.
+    let (x0, y0) = frame.px(pose.position());
+    let (x1, y1) = frame.px(pose.transform_point(Point2::new(footprint.front_m(), 0.0)));
+    let _ = writeln!(out, r#"<line x1="{x0:.2}" y1="{y0:.2}" x2="{x1:.2}" y2="{y1:.2}" stroke="{colour}" stroke-width="2" marker-end="url(#arrow-{label})"/>"#);
+    let _ = writeln!(out, r#"<circle cx="{x0:.2}" cy="{y0:.2}" r="2.5" fill="{colour}"/>"#);
+    let _ = writeln!(out, r#"<text x="{:.2}" y="{:.2}" font-size="13" fill="{colour}" font-weight="bold">{label}</text>"#, x0 + 6.0, y0 - 6.0);
+}
+
+fn obstacle_svg(out: &mut String, frame: &Frame, obstacle: &Obstacle) {
+    const STYLE: &str = r##"fill="none" stroke="#c0392b" stroke-width="1""##;
+    match obstacle {
+        Obstacle::Polygon { .. } | Obstacle::Rectangle { .. } => {
+            let pts = obstacle.polygon().expect("polygons and rectangles have outlines");
+            let _ = writeln!(out, r#"<polygon points="{}" {STYLE}/>"#, frame.points(pts));
+        }
+        Obstacle::Segment { a, b } => {
+            let _ = writeln!(out, r#"<polyline points="{}" {STYLE}/>"#, frame.points([Point2::new(a[0], a[1]), Point2::new(b[0], b[1])]));
+        }
+        Obstacle::Circle { centre, radius_m } => {
+            let (cx, cy) = frame.px(Point2::new(centre[0], centre[1]));
+            let _ = writeln!(out, r#"<circle cx="{cx:.2}" cy="{cy:.2}" r="{:.2}" {STYLE}/>"#, frame.len_px(*radius_m));
+        }
+    }
+}
+
+/// A round scale-bar length near a fifth of the world's width.
+fn scale_bar_m(width_m: Real) -> Real {
+    let target = width_m / 5.0;
+    let magnitude = 10f64.powf(target.log10().floor());
+    [1.0, 2.0, 5.0, 10.0].iter().map(|k| k * magnitude).take_while(|&v| v <= target).last().unwrap_or(magnitude)
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// The world as an SVG document.
+#[must_use]
+pub fn render_world(world: &World) -> String {
+    let grid = &world.grid;
+    let spec = grid.spec();
+    let frame = Frame::for_grid(grid);
+    let (w, h) = (frame.width_px, frame.height_px);
+    let total_h = HEADER_PX + h + FOOTER_PX;
+    let mut out = String::new();
+    let _ = writeln!(out, r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{total_h:.0}" viewBox="0 0 {w:.2} {total_h:.2}" font-family="sans-serif">"#);
+    out.push_str(r##"<defs><marker id="arrow-start" viewBox="0 0 10 10" refX="8" refY="5" markerWidth="6" markerHeight="6" orient="auto"><path d="M0,0 L10,5 L0,10 z" fill="#1e8449"/></marker><marker id="arrow-goal" viewBox="0 0 10 10" refX="8" refY="5" markerWidth="6" markerHeight="6" orient="auto"><path d="M0,0 L10,5 L0,10 z" fill="#2e86c1"/></marker></defs>"##);
+    out.push('\n');
+    let occupied_pct = 100.0 * grid.occupied_count() as Real / spec.cell_count().max(1) as Real;
+    let _ = writeln!(
+        out,
+        r#"<text x="4" y="24" font-size="16"><tspan font-weight="bold">{}</tspan> — {} × {} cells at {} m, {:.1} % occupied, vehicle {}</text>"#,
+        escape(&world.scenario.name),
+        spec.width(),
+        spec.height(),
+        spec.resolution_m(),
+        occupied_pct,
+        escape(world.vehicle.name())
+    );
+    let _ = writeln!(out, r##"<rect x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}" fill="#fbfcfc" stroke="#7f8c8d"/>"##);
+    let png = base64::engine::general_purpose::STANDARD.encode(occupancy_png(grid));
+    let _ = writeln!(out, r#"<image x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}" preserveAspectRatio="none" style="image-rendering:pixelated" href="data:image/png;base64,{png}"/>"#);
+    for o in &world.obstacles {
+        obstacle_svg(&mut out, &frame, o);
+    }
+    let footprint = Footprint::of(&world.vehicle);
+    footprint_svg(&mut out, &frame, &footprint, &world.scenario.start, "#1e8449", "start");
+    footprint_svg(&mut out, &frame, &footprint, &world.scenario.goal, "#2e86c1", "goal");
+
+    // Scale bar and legend along the bottom.
+    let bar_m = scale_bar_m(spec.width_m());
+    let (bx, by) = (10.0, HEADER_PX + h + 30.0);
+    let bar_px = frame.len_px(bar_m);
+    let _ = writeln!(out, r#"<g stroke="black" stroke-width="2"><line x1="{bx}" y1="{by}" x2="{:.2}" y2="{by}"/><line x1="{bx}" y1="{:.1}" x2="{bx}" y2="{:.1}"/><line x1="{:.2}" y1="{:.1}" x2="{:.2}" y2="{:.1}"/></g>"#, bx + bar_px, by - 5.0, by + 5.0, bx + bar_px, by - 5.0, bx + bar_px, by + 5.0);
+    let _ = writeln!(out, r#"<text x="{:.2}" y="{:.1}" font-size="13">{bar_m} m</text>"#, bx + bar_px + 8.0, by + 4.0);
+    let lx = (bx + bar_px + 80.0).max(w * 0.35);
+    let legend = [("#444b55", "occupied cell"), ("#c0392b", "obstacle outline"), ("#1e8449", "start footprint"), ("#2e86c1", "goal footprint")];
+    for (i, (colour, text)) in legend.iter().enumerate() {
+        let x = lx + i as Real * 150.0;
+        let _ = writeln!(out, r#"<rect x="{x:.1}" y="{:.1}" width="14" height="14" fill="{colour}"/><text x="{:.1}" y="{:.1}" font-size="13">{text}</text>"#, by - 9.0, x + 20.0, by + 3.0);
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scale_bar_is_round() {
+        assert_eq!(scale_bar_m(200.0), 20.0);
+        assert_eq!(scale_bar_m(60.0), 10.0);
+        assert_eq!(scale_bar_m(7.0), 1.0);
+    }
+
+    #[test]
+    fn png_decodes_to_the_grid() {
+        let world = crate::generate::parking().resolve(std::path::Path::new("")).unwrap();
+        let bytes = occupancy_png(&world.grid);
+        let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        let spec = world.grid.spec();
+        assert_eq!((info.width as usize, info.height as usize), (spec.width(), spec.height()));
+        let mut count = 0;
+        for row in 0..spec.height() {
+            for col in 0..spec.width() {
+                let bit = buf[row * info.line_size + col / 8] >> (7 - col % 8) & 1 == 1;
+                assert_eq!(bit, world.grid.is_occupied(kinopath_grid::Cell { ix: col, iy: spec.height() - 1 - row }));
+                count += usize::from(bit);
+            }
+        }
+        assert_eq!(count, world.grid.occupied_count());
+    }
+}

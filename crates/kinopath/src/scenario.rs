@@ -1,0 +1,406 @@
+//! Scenarios: the world, its obstacles or occupancy map, the start and goal poses,
+//! the vehicle and optional planner settings. Stored as RON; `docs/scenario-format.md`
+//! documents every field.
+//!
+//! A [`Scenario`] is plain data exactly as the user wrote it. [`Scenario::resolve`]
+//! validates it and turns it into a [`World`]: the validated vehicle, the obstacles
+//! in world coordinates and the rasterised occupancy grid.
+
+use crate::load::{LoadError, rosmap};
+use kinopath_grid::{GridError, GridSpec, OccupancyGrid, Outline};
+use kinopath_vehicle_model::{Point2, Pose2, Real, VehicleError, VehicleParams, VehicleSpec};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The largest grid a scenario may ask for, in cells (about 400 MB of field data
+/// later in the pipeline); checked before anything is allocated.
+pub const MAX_GRID_CELLS: usize = 100_000_000;
+
+/// A planning problem as the user wrote it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// A short name used in reports and file names.
+    pub name: String,
+    /// Where the obstacles come from, and the world's extent and resolution.
+    pub map: MapSource,
+    /// Start pose of the rear-axle centre (m, m, rad).
+    pub start: Pose2,
+    /// Goal pose of the rear-axle centre (m, m, rad).
+    pub goal: Pose2,
+    /// The vehicle: a preset name or a full specification.
+    pub vehicle: VehicleChoice,
+    /// Planner settings; every field has a default.
+    #[serde(default)]
+    pub planner: PlannerSettings,
+    /// Where this scenario's frame sits in the source data's frame, m: source
+    /// coordinates = scenario coordinates + this offset. Loaders set it when they
+    /// move far-away data to a local origin (TPCAP cases 13–15), so nothing is lost.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source_offset_m: Option<[Real; 2]>,
+}
+
+/// Where the occupancy comes from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum MapSource {
+    /// Obstacles given as geometry, rasterised onto a grid over `bounds`.
+    Obstacles {
+        /// The world rectangle the grid covers, m.
+        bounds: Bounds,
+        /// Side of a grid cell, m (> 0).
+        resolution_m: Real,
+        /// The obstacles.
+        obstacles: Vec<Obstacle>,
+    },
+    /// A ROS `map_server` map: a YAML file naming a PGM image. A relative path is
+    /// taken from the scenario file's folder.
+    RosMap {
+        /// Path of the map's YAML file.
+        yaml: PathBuf,
+    },
+}
+
+/// An axis-aligned world rectangle, m.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bounds {
+    /// Lower x, m.
+    pub min_x: Real,
+    /// Lower y, m.
+    pub min_y: Real,
+    /// Upper x, m.
+    pub max_x: Real,
+    /// Upper y, m.
+    pub max_y: Real,
+}
+
+/// One obstacle, in world coordinates (m, rad).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Obstacle {
+    /// A closed polygon, either winding, convex or concave; at least 3 vertices.
+    Polygon {
+        /// Vertices in order; the last connects back to the first.
+        vertices: Vec<[Real; 2]>,
+    },
+    /// An oriented rectangle.
+    Rectangle {
+        /// Centre, m.
+        centre: [Real; 2],
+        /// Side along the heading, m (> 0).
+        length_m: Real,
+        /// Side across the heading, m (> 0).
+        width_m: Real,
+        /// Direction of the length side, rad from the x axis.
+        heading_rad: Real,
+    },
+    /// A wall of no thickness.
+    Segment {
+        /// One end, m.
+        a: [Real; 2],
+        /// The other end, m.
+        b: [Real; 2],
+    },
+    /// A disc.
+    Circle {
+        /// Centre, m.
+        centre: [Real; 2],
+        /// Radius, m (≥ 0).
+        radius_m: Real,
+    },
+}
+
+/// The vehicle of a scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum VehicleChoice {
+    /// A named preset: `gaz_a65r32` or `tpcap`.
+    Preset(String),
+    /// A full specification.
+    Custom(VehicleSpec),
+}
+
+/// Settings for the pipeline. Only what the stages built so far use.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerSettings {
+    /// Extra padding around every obstacle, m (≥ 0). The vehicle footprint is
+    /// checked exactly, so 0 is safe; a margin adds a safety distance.
+    pub margin_m: Real,
+    /// How obstacle outlines are rasterised: `Conservative` (every touched cell)
+    /// or `Bresenham` (the paper's line tracing).
+    pub outline: Outline,
+}
+
+impl Default for PlannerSettings {
+    fn default() -> Self {
+        Self { margin_m: 0.0, outline: Outline::Conservative }
+    }
+}
+
+/// Why a scenario is invalid. Each message names the field and the value.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// A field with a bad value.
+    #[error("scenario field `{field}` = {value} is invalid: {requirement}")]
+    InvalidField {
+        /// Path of the field, such as `map.obstacles[3].radius_m`.
+        field: String,
+        /// The value given, as text.
+        value: String,
+        /// What it must satisfy.
+        requirement: String,
+    },
+    /// The vehicle specification or preset is invalid.
+    #[error("scenario field `vehicle`: {0}")]
+    Vehicle(#[from] VehicleError),
+    /// The grid the scenario asks for cannot be made.
+    #[error("scenario grid: {0}")]
+    Grid(#[from] GridError),
+    /// The ROS map the scenario names could not be read.
+    #[error("scenario map: {0}")]
+    Map(#[from] Box<LoadError>),
+}
+
+/// A validated scenario ready for the pipeline.
+#[derive(Clone, Debug)]
+pub struct World {
+    /// The scenario as given.
+    pub scenario: Scenario,
+    /// The validated vehicle.
+    pub vehicle: VehicleParams,
+    /// The obstacles as given, in world coordinates; empty for image maps.
+    pub obstacles: Vec<Obstacle>,
+    /// The rasterised occupancy, after the margin.
+    pub grid: OccupancyGrid,
+}
+
+fn invalid(field: impl Into<String>, value: impl ToString, requirement: &str) -> ScenarioError {
+    ScenarioError::InvalidField { field: field.into(), value: value.to_string(), requirement: requirement.to_owned() }
+}
+
+fn finite(field: &str, v: Real) -> Result<(), ScenarioError> {
+    if v.is_finite() { Ok(()) } else { Err(invalid(field, v, "must be finite")) }
+}
+
+fn finite_point(field: &str, p: [Real; 2]) -> Result<(), ScenarioError> {
+    finite(&format!("{field}[0]"), p[0])?;
+    finite(&format!("{field}[1]"), p[1])
+}
+
+fn positive(field: &str, v: Real) -> Result<(), ScenarioError> {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(field, v, "must be finite and > 0")) }
+}
+
+impl Obstacle {
+    /// The obstacle's outline as polygon vertices (rectangles: 4 corners, anticlockwise).
+    /// Segments and circles have no polygon and return `None`.
+    #[must_use]
+    pub fn polygon(&self) -> Option<Vec<Point2>> {
+        match self {
+            Obstacle::Polygon { vertices } => Some(vertices.iter().map(|v| Point2::new(v[0], v[1])).collect()),
+            Obstacle::Rectangle { centre, length_m, width_m, heading_rad } => {
+                let (s, c) = heading_rad.sin_cos();
+                let (hl, hw) = (0.5 * length_m, 0.5 * width_m);
+                Some(
+                    [(-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw)]
+                        .iter()
+                        .map(|&(u, v)| Point2::new(centre[0] + c * u - s * v, centre[1] + s * u + c * v))
+                        .collect(),
+                )
+            }
+            Obstacle::Segment { .. } | Obstacle::Circle { .. } => None,
+        }
+    }
+
+    fn validate(&self, field: &str) -> Result<(), ScenarioError> {
+        match self {
+            Obstacle::Polygon { vertices } => {
+                if vertices.len() < 3 {
+                    return Err(invalid(format!("{field}.vertices"), format!("{} vertices", vertices.len()), "a polygon needs at least 3 vertices"));
+                }
+                for (i, v) in vertices.iter().enumerate() {
+                    finite_point(&format!("{field}.vertices[{i}]"), *v)?;
+                }
+            }
+            Obstacle::Rectangle { centre, length_m, width_m, heading_rad } => {
+                finite_point(&format!("{field}.centre"), *centre)?;
+                positive(&format!("{field}.length_m"), *length_m)?;
+                positive(&format!("{field}.width_m"), *width_m)?;
+                finite(&format!("{field}.heading_rad"), *heading_rad)?;
+            }
+            Obstacle::Segment { a, b } => {
+                finite_point(&format!("{field}.a"), *a)?;
+                finite_point(&format!("{field}.b"), *b)?;
+            }
+            Obstacle::Circle { centre, radius_m } => {
+                finite_point(&format!("{field}.centre"), *centre)?;
+                if !(radius_m.is_finite() && *radius_m >= 0.0) {
+                    return Err(invalid(format!("{field}.radius_m"), radius_m, "must be finite and >= 0"));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Draws the obstacle onto the grid.
+    pub fn rasterise(&self, grid: &mut OccupancyGrid, outline: Outline) -> Result<(), GridError> {
+        match self {
+            Obstacle::Segment { a, b } => grid.draw_segment(Point2::new(a[0], a[1]), Point2::new(b[0], b[1]), outline),
+            Obstacle::Circle { centre, radius_m } => grid.fill_circle(Point2::new(centre[0], centre[1]), *radius_m),
+            Obstacle::Polygon { .. } | Obstacle::Rectangle { .. } => {
+                grid.fill_polygon(&self.polygon().expect("polygons and rectangles have outlines"), outline)
+            }
+        }
+    }
+}
+
+impl VehicleChoice {
+    /// The validated vehicle.
+    pub fn params(&self) -> Result<VehicleParams, VehicleError> {
+        match self {
+            VehicleChoice::Preset(name) => VehicleParams::preset(name),
+            VehicleChoice::Custom(spec) => VehicleParams::new(spec.clone()),
+        }
+    }
+}
+
+impl Scenario {
+    /// Checks every field and returns the validated vehicle.
+    pub fn validate(&self) -> Result<VehicleParams, ScenarioError> {
+        if self.name.trim().is_empty() {
+            return Err(invalid("name", "\"\"", "must not be empty"));
+        }
+        for (field, pose) in [("start", &self.start), ("goal", &self.goal)] {
+            finite(&format!("{field}.x"), pose.x())?;
+            finite(&format!("{field}.y"), pose.y())?;
+            finite(&format!("{field}.theta"), pose.theta())?;
+        }
+        if !(self.planner.margin_m.is_finite() && self.planner.margin_m >= 0.0) {
+            return Err(invalid("planner.margin_m", self.planner.margin_m, "must be finite and >= 0"));
+        }
+        if let Some(offset) = self.source_offset_m {
+            finite_point("source_offset_m", offset)?;
+        }
+        if let MapSource::Obstacles { bounds, resolution_m, obstacles } = &self.map {
+            positive("map.resolution_m", *resolution_m)?;
+            for (name, v) in [("min_x", bounds.min_x), ("min_y", bounds.min_y), ("max_x", bounds.max_x), ("max_y", bounds.max_y)] {
+                finite(&format!("map.bounds.{name}"), v)?;
+            }
+            if bounds.max_x <= bounds.min_x {
+                return Err(invalid("map.bounds.max_x", bounds.max_x, &format!("must be > min_x = {}", bounds.min_x)));
+            }
+            if bounds.max_y <= bounds.min_y {
+                return Err(invalid("map.bounds.max_y", bounds.max_y, &format!("must be > min_y = {}", bounds.min_y)));
+            }
+            let cells = ((bounds.max_x - bounds.min_x) / resolution_m).ceil() * ((bounds.max_y - bounds.min_y) / resolution_m).ceil();
+            if cells > MAX_GRID_CELLS as Real {
+                return Err(invalid("map.resolution_m", resolution_m, &format!("gives {cells:.0} cells, more than the limit of {MAX_GRID_CELLS}; use a coarser resolution")));
+            }
+            for (i, o) in obstacles.iter().enumerate() {
+                o.validate(&format!("map.obstacles[{i}]"))?;
+            }
+        }
+        Ok(self.vehicle.params()?)
+    }
+
+    /// Validates the scenario, reads its map when it names one (relative paths
+    /// from `base_dir`), and rasterises it.
+    pub fn resolve(&self, base_dir: &Path) -> Result<World, ScenarioError> {
+        let vehicle = self.validate()?;
+        let (mut grid, obstacles) = match &self.map {
+            MapSource::Obstacles { bounds, resolution_m, obstacles } => {
+                let spec = GridSpec::covering(Point2::new(bounds.min_x, bounds.min_y), Point2::new(bounds.max_x, bounds.max_y), *resolution_m)?;
+                let mut grid = OccupancyGrid::new_free(spec);
+                for o in obstacles {
+                    o.rasterise(&mut grid, self.planner.outline)?;
+                }
+                (grid, obstacles.clone())
+            }
+            MapSource::RosMap { yaml } => {
+                let path = if yaml.is_absolute() { yaml.clone() } else { base_dir.join(yaml) };
+                (rosmap::load_grid(&path).map_err(Box::new)?, Vec::new())
+            }
+        };
+        grid.dilate(self.planner.margin_m)?;
+        Ok(World { scenario: self.clone(), vehicle, obstacles, grid })
+    }
+
+    /// The scenario as pretty RON, as the fixtures store it.
+    #[must_use]
+    pub fn to_ron(&self) -> String {
+        let config = ron::ser::PrettyConfig::new().depth_limit(4).indentor("  ".to_owned());
+        let mut text = ron::ser::to_string_pretty(self, config).expect("a scenario always serialises");
+        text.push('\n');
+        text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn small() -> Scenario {
+        Scenario {
+            name: "small".into(),
+            map: MapSource::Obstacles {
+                bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: 20.0, max_y: 10.0 },
+                resolution_m: 0.5,
+                obstacles: vec![
+                    Obstacle::Polygon { vertices: vec![[8.0, 2.0], [12.0, 2.0], [10.0, 6.0]] },
+                    Obstacle::Rectangle { centre: [3.0, 8.0], length_m: 2.0, width_m: 1.0, heading_rad: 0.3 },
+                    Obstacle::Segment { a: [15.0, 1.0], b: [18.0, 4.0] },
+                    Obstacle::Circle { centre: [16.0, 8.0], radius_m: 1.0 },
+                ],
+            },
+            start: Pose2::new(2.0, 2.0, 0.0),
+            goal: Pose2::new(18.0, 6.0, 1.0),
+            vehicle: VehicleChoice::Preset("tpcap".into()),
+            planner: PlannerSettings::default(),
+            source_offset_m: None,
+        }
+    }
+
+    #[test]
+    fn resolves_and_round_trips() {
+        let s = small();
+        let world = s.resolve(Path::new(".")).unwrap();
+        assert_eq!(world.grid.spec().width(), 40);
+        assert!(world.grid.occupied_count() > 0);
+        let text = s.to_ron();
+        let back: Scenario = ron::from_str(&text).unwrap();
+        assert_eq!(back, s);
+    }
+
+    #[test]
+    fn bad_fields_are_named() {
+        let mut s = small();
+        if let MapSource::Obstacles { obstacles, .. } = &mut s.map {
+            obstacles[3] = Obstacle::Circle { centre: [1.0, 1.0], radius_m: -2.0 };
+        }
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains("map.obstacles[3].radius_m") && e.contains("-2"), "{e}");
+
+        let mut s = small();
+        if let MapSource::Obstacles { obstacles, .. } = &mut s.map {
+            obstacles[0] = Obstacle::Polygon { vertices: vec![[0.0, 0.0], [1.0, 1.0]] };
+        }
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains("map.obstacles[0].vertices") && e.contains("2 vertices"), "{e}");
+
+        let mut s = small();
+        s.map = MapSource::Obstacles { bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: 10.0, max_y: 10.0 }, resolution_m: -0.1, obstacles: vec![] };
+        assert!(s.validate().unwrap_err().to_string().contains("map.resolution_m"));
+
+        let mut s = small();
+        s.map = MapSource::Obstacles { bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: 1e6, max_y: 1e6 }, resolution_m: 0.01, obstacles: vec![] };
+        assert!(s.validate().unwrap_err().to_string().contains("limit"));
+
+        let mut s = small();
+        s.start = Pose2::new(f64::NAN, 0.0, 0.0);
+        assert!(s.validate().unwrap_err().to_string().contains("start.x"));
+
+        let mut s = small();
+        s.vehicle = VehicleChoice::Preset("tank".into());
+        assert!(s.validate().unwrap_err().to_string().contains("tank"));
+    }
+}

@@ -1,0 +1,106 @@
+//! Project automation, run as `cargo xtask <command>`.
+//!
+//! - `cargo xtask layers`: checks that every kinopath crate depends only on
+//!   crates below it in the pipeline (the layering invariant of
+//!   `docs/ARCHITECTURE.md`).
+
+use anyhow::{Context, Result, bail};
+use std::process::Command;
+
+/// The pipeline from the bottom up. A crate may depend only on crates earlier
+/// in this list.
+const LAYERS: [&str; 9] = [
+    "kinopath-vehicle-model",
+    "kinopath-grid",
+    "kinopath-voronoi-field",
+    "kinopath-hybrid-astar",
+    "kinopath-smoother",
+    "kinopath-velocity-profile",
+    "kinopath-tracker",
+    "kinopath",
+    "kinopath-cli",
+];
+
+/// The workspace's internal dependency edges, `(from, to)`, from `cargo metadata`.
+fn internal_edges() -> Result<Vec<(String, String)>> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
+    let output = Command::new(cargo).args(["metadata", "--format-version", "1", "--no-deps", "--offline"]).output().context("running cargo metadata")?;
+    if !output.status.success() {
+        bail!("cargo metadata failed: {}", String::from_utf8_lossy(&output.stderr));
+    }
+    let metadata: serde_json::Value = serde_json::from_slice(&output.stdout).context("parsing cargo metadata")?;
+    let packages = metadata["packages"].as_array().context("cargo metadata has no packages")?;
+    let names: Vec<&str> = packages.iter().filter_map(|p| p["name"].as_str()).collect();
+    let mut edges = Vec::new();
+    for p in packages {
+        let from = p["name"].as_str().unwrap_or_default();
+        for d in p["dependencies"].as_array().into_iter().flatten() {
+            let to = d["name"].as_str().unwrap_or_default();
+            // Dev-dependencies may reach up (tests of a low crate may use the
+            // facade's fixtures loader); normal and build edges may not.
+            if names.contains(&to) && d["kind"].as_str() != Some("dev") {
+                edges.push((from.to_owned(), to.to_owned()));
+            }
+        }
+    }
+    Ok(edges)
+}
+
+/// Every edge that breaks the layering, as a message.
+fn layering_violations(edges: &[(String, String)]) -> Vec<String> {
+    let rank = |name: &str| LAYERS.iter().position(|l| *l == name);
+    let mut problems = Vec::new();
+    for (from, to) in edges {
+        if from == "xtask" {
+            continue;
+        }
+        match (rank(from), rank(to)) {
+            (Some(a), Some(b)) if b < a => {}
+            (Some(_), Some(_)) => problems.push(format!("{from} depends on {to}, which is not below it in the pipeline")),
+            (None, _) => problems.push(format!("{from} is not in the layer list of xtask (add it where it belongs)")),
+            (_, None) => problems.push(format!("{from} depends on {to}, which is not a pipeline crate")),
+        }
+    }
+    problems
+}
+
+fn layers() -> Result<()> {
+    let problems = layering_violations(&internal_edges()?);
+    if problems.is_empty() {
+        println!("layering ok: every crate depends only on crates below it");
+        Ok(())
+    } else {
+        bail!("layering broken:\n  {}", problems.join("\n  "))
+    }
+}
+
+fn main() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.first().map(String::as_str) {
+        Some("layers") => layers(),
+        _ => bail!("usage: cargo xtask layers"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn workspace_respects_the_layering() {
+        let edges = internal_edges().unwrap();
+        assert!(edges.iter().any(|(f, t)| f == "kinopath" && t == "kinopath-grid"), "expected the facade to use the grid: {edges:?}");
+        let problems = layering_violations(&edges);
+        assert!(problems.is_empty(), "{problems:#?}");
+    }
+
+    #[test]
+    fn an_upward_edge_is_caught() {
+        let edges = vec![("kinopath-grid".to_owned(), "kinopath".to_owned()), ("kinopath-grid".to_owned(), "kinopath-vehicle-model".to_owned())];
+        let problems = layering_violations(&edges);
+        assert_eq!(problems.len(), 1, "{problems:?}");
+        assert!(problems[0].contains("kinopath-grid depends on kinopath"));
+        let unknown = vec![("kinopath-new".to_owned(), "kinopath-grid".to_owned())];
+        assert_eq!(layering_violations(&unknown).len(), 1);
+    }
+}
