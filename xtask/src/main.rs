@@ -24,7 +24,10 @@ const LAYERS: [&str; 9] = [
 /// The workspace's internal dependency edges, `(from, to)`, from `cargo metadata`.
 fn internal_edges() -> Result<Vec<(String, String)>> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned());
-    let output = Command::new(cargo).args(["metadata", "--format-version", "1", "--no-deps", "--offline"]).output().context("running cargo metadata")?;
+    let output = Command::new(cargo)
+        .args(["metadata", "--format-version", "1", "--no-deps", "--offline"])
+        .output()
+        .context("running cargo metadata")?;
     if !output.status.success() {
         bail!("cargo metadata failed: {}", String::from_utf8_lossy(&output.stderr));
     }
@@ -56,7 +59,9 @@ fn layering_violations(edges: &[(String, String)]) -> Vec<String> {
         }
         match (rank(from), rank(to)) {
             (Some(a), Some(b)) if b < a => {}
-            (Some(_), Some(_)) => problems.push(format!("{from} depends on {to}, which is not below it in the pipeline")),
+            (Some(_), Some(_)) => {
+                problems.push(format!("{from} depends on {to}, which is not below it in the pipeline"))
+            }
             (None, _) => problems.push(format!("{from} is not in the layer list of xtask (add it where it belongs)")),
             (_, None) => problems.push(format!("{from} depends on {to}, which is not a pipeline crate")),
         }
@@ -89,14 +94,20 @@ mod tests {
     #[test]
     fn workspace_respects_the_layering() {
         let edges = internal_edges().unwrap();
-        assert!(edges.iter().any(|(f, t)| f == "kinopath" && t == "kinopath-grid"), "expected the facade to use the grid: {edges:?}");
+        assert!(
+            edges.iter().any(|(f, t)| f == "kinopath" && t == "kinopath-grid"),
+            "expected the facade to use the grid: {edges:?}"
+        );
         let problems = layering_violations(&edges);
         assert!(problems.is_empty(), "{problems:#?}");
     }
 
     #[test]
     fn an_upward_edge_is_caught() {
-        let edges = vec![("kinopath-grid".to_owned(), "kinopath".to_owned()), ("kinopath-grid".to_owned(), "kinopath-vehicle-model".to_owned())];
+        let edges = vec![
+            ("kinopath-grid".to_owned(), "kinopath".to_owned()),
+            ("kinopath-grid".to_owned(), "kinopath-vehicle-model".to_owned()),
+        ];
         let problems = layering_violations(&edges);
         assert_eq!(problems.len(), 1, "{problems:?}");
         assert!(problems[0].contains("kinopath-grid depends on kinopath"));

@@ -54,7 +54,11 @@ fn parse_pose(flag: &str, text: &str) -> Result<Pose2> {
     }
     let mut v = [0.0; 3];
     for (slot, (part, name)) in v.iter_mut().zip(parts.iter().zip(["X", "Y", "THETA"])) {
-        *slot = part.parse::<f64>().ok().filter(|x| x.is_finite()).with_context(|| format!("--{flag} `{text}`: {name} = `{part}` is not a finite number"))?;
+        *slot = part
+            .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .with_context(|| format!("--{flag} `{text}`: {name} = `{part}` is not a finite number"))?;
     }
     Ok(Pose2::new(v[0], v[1], v[2]))
 }

@@ -32,9 +32,19 @@ impl BresenhamLine {
         let dy = (to.1 - from.1).abs();
         let sx = (to.0 - from.0).signum();
         let sy = (to.1 - from.1).signum();
-        let (step_major, step_minor, d_major, d_minor) = if dx >= dy { ((sx, 0), (0, sy), dx, dy) } else { ((0, sy), (sx, 0), dy, dx) };
+        let (step_major, step_minor, d_major, d_minor) =
+            if dx >= dy { ((sx, 0), (0, sy), dx, dy) } else { ((0, sy), (sx, 0), dy, dx) };
         // The true error e = d_minor/d_major − 0.5 after the first step, times 2·d_major.
-        Self { x: from.0, y: from.1, step_major, step_minor, d_major, d_minor, error: 2 * d_minor - d_major, remaining: d_major + 1 }
+        Self {
+            x: from.0,
+            y: from.1,
+            step_major,
+            step_minor,
+            d_major,
+            d_minor,
+            error: 2 * d_minor - d_major,
+            remaining: d_major + 1,
+        }
     }
 }
 

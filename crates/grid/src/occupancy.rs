@@ -158,7 +158,10 @@ impl OccupancyGrid {
     /// Row `iy`, or `None` past the top.
     #[must_use]
     pub fn row(&self, iy: usize) -> Option<Row<'_>> {
-        (iy < self.spec.height()).then(|| Row { words: &self.bits[iy * self.words_per_row..][..self.words_per_row], width: self.spec.width() })
+        (iy < self.spec.height()).then(|| Row {
+            words: &self.bits[iy * self.words_per_row..][..self.words_per_row],
+            width: self.spec.width(),
+        })
     }
 
     /// Every row from `iy = 0` up.
@@ -180,7 +183,9 @@ impl OccupancyGrid {
 
     /// Every occupied cell, row by row.
     pub fn occupied_cells(&self) -> impl Iterator<Item = Cell> + '_ {
-        self.rows().enumerate().flat_map(|(iy, row)| row.occupied_columns().map(move |ix| Cell { ix, iy }).collect::<Vec<_>>())
+        self.rows()
+            .enumerate()
+            .flat_map(|(iy, row)| row.occupied_columns().map(move |ix| Cell { ix, iy }).collect::<Vec<_>>())
     }
 
     /// One flag per cell in row-major order, the inverse of [`OccupancyGrid::from_cells`].

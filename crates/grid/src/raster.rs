@@ -84,7 +84,13 @@ impl OccupancyGrid {
         let row_hi = clamp_cells((cv + r).floor(), spec.height()) as i64;
         for iy in row_lo.max(0)..=row_hi.min(spec.height() as i64 - 1) {
             let (lo, hi) = (iy as Real, iy as Real + 1.0);
-            let dy = if cv < lo { lo - cv } else if cv > hi { cv - hi } else { 0.0 };
+            let dy = if cv < lo {
+                lo - cv
+            } else if cv > hi {
+                cv - hi
+            } else {
+                0.0
+            };
             if dy > r {
                 continue;
             }
@@ -102,7 +108,9 @@ impl OccupancyGrid {
         let (bu, bv) = spec.world_to_cell_units(b);
         match outline {
             Outline::Bresenham => {
-                let Some(((au, av), (bu, bv))) = clip_to_box((au, av), (bu, bv), spec.width() as Real, spec.height() as Real) else {
+                let Some(((au, av), (bu, bv))) =
+                    clip_to_box((au, av), (bu, bv), spec.width() as Real, spec.height() as Real)
+                else {
                     return;
                 };
                 let cell = |u: Real, v: Real| (u.floor() as i64, v.floor() as i64);
@@ -146,7 +154,8 @@ impl OccupancyGrid {
     fn fill_interior(&mut self, vertices: &[Point2]) {
         let spec = *self.spec();
         let pts: Vec<(Real, Real)> = vertices.iter().map(|&p| spec.world_to_cell_units(p)).collect();
-        let (vmin, vmax) = pts.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
+        let (vmin, vmax) =
+            pts.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
         let row_lo = (clamp_cells(vmin - 0.5, spec.height()).ceil() as i64).max(0);
         let row_hi = (clamp_cells(vmax - 0.5, spec.height()).floor() as i64).min(spec.height() as i64 - 1);
         let mut crossings: Vec<Real> = Vec::new();
@@ -268,7 +277,10 @@ mod tests {
 
     fn collinear_square() -> Vec<Point2> {
         // A square with an extra vertex in the middle of each side.
-        [(1.0, 1.0), (3.0, 1.0), (5.0, 1.0), (5.0, 3.0), (5.0, 5.0), (3.0, 5.0), (1.0, 5.0), (1.0, 3.0)].iter().map(|&(x, y)| Point2::new(x, y)).collect()
+        [(1.0, 1.0), (3.0, 1.0), (5.0, 1.0), (5.0, 3.0), (5.0, 5.0), (3.0, 5.0), (1.0, 5.0), (1.0, 3.0)]
+            .iter()
+            .map(|&(x, y)| Point2::new(x, y))
+            .collect()
     }
 
     proptest! {
@@ -348,7 +360,10 @@ mod tests {
     #[test]
     fn bad_geometry_is_an_error() {
         let mut g = grid();
-        assert_eq!(g.fill_polygon(&[Point2::new(0.0, 0.0), Point2::new(1.0, 1.0)], Outline::Conservative), Err(GridError::TooFewVertices(2)));
+        assert_eq!(
+            g.fill_polygon(&[Point2::new(0.0, 0.0), Point2::new(1.0, 1.0)], Outline::Conservative),
+            Err(GridError::TooFewVertices(2))
+        );
         let nan = [Point2::new(0.0, 0.0), Point2::new(f64::NAN, 1.0), Point2::new(1.0, 0.0)];
         assert!(matches!(g.fill_polygon(&nan, Outline::Conservative), Err(GridError::NonFiniteCoordinate(_))));
         assert!(matches!(g.fill_circle(Point2::new(0.0, 0.0), -1.0), Err(GridError::InvalidRadius(_))));

@@ -34,7 +34,10 @@ impl GridSpec {
             return Err(GridError::InvalidOrigin { x: origin_in_world.x, y: origin_in_world.y });
         }
         // Cell indices go through i64 arithmetic in the rasterisers.
-        if width.checked_mul(height).is_none_or(|n| n > i64::MAX as usize / 2) || width > u32::MAX as usize || height > u32::MAX as usize {
+        if width.checked_mul(height).is_none_or(|n| n > i64::MAX as usize / 2)
+            || width > u32::MAX as usize
+            || height > u32::MAX as usize
+        {
             return Err(GridError::TooLarge { width, height });
         }
         Ok(Self { origin_x_m: origin_in_world.x, origin_y_m: origin_in_world.y, resolution_m, width, height })
@@ -43,7 +46,12 @@ impl GridSpec {
     /// The smallest grid at `resolution_m` whose origin is `min` and which covers
     /// every point up to `max`.
     pub fn covering(min: Point2, max: Point2, resolution_m: Real) -> Result<Self, GridError> {
-        let bounds_ok = min.x.is_finite() && min.y.is_finite() && max.x.is_finite() && max.y.is_finite() && min.x < max.x && min.y < max.y;
+        let bounds_ok = min.x.is_finite()
+            && min.y.is_finite()
+            && max.x.is_finite()
+            && max.y.is_finite()
+            && min.x < max.x
+            && min.y < max.y;
         if !bounds_ok {
             return Err(GridError::InvalidBounds { min_x: min.x, min_y: min.y, max_x: max.x, max_y: max.y });
         }
@@ -106,7 +114,10 @@ impl GridSpec {
     /// The world point in continuous cell units: cell `(i, j)` spans `[i, i+1) × [j, j+1)`.
     #[must_use]
     pub fn world_to_cell_units(&self, point_in_world: Point2) -> (Real, Real) {
-        ((point_in_world.x - self.origin_x_m) / self.resolution_m, (point_in_world.y - self.origin_y_m) / self.resolution_m)
+        (
+            (point_in_world.x - self.origin_x_m) / self.resolution_m,
+            (point_in_world.y - self.origin_y_m) / self.resolution_m,
+        )
     }
 
     /// The cell containing a world point, or `None` outside the grid (or for NaN).
@@ -124,7 +135,8 @@ impl GridSpec {
     /// The cell at signed indices, or `None` outside the grid.
     #[must_use]
     pub fn cell_at(&self, ix: i64, iy: i64) -> Option<Cell> {
-        (ix >= 0 && iy >= 0 && (ix as usize) < self.width && (iy as usize) < self.height).then(|| Cell { ix: ix as usize, iy: iy as usize })
+        (ix >= 0 && iy >= 0 && (ix as usize) < self.width && (iy as usize) < self.height)
+            .then(|| Cell { ix: ix as usize, iy: iy as usize })
     }
 
     /// Whether the cell lies in the grid.
@@ -165,7 +177,10 @@ mod tests {
         let o = Point2::new(0.0, 0.0);
         assert_eq!(GridSpec::new(o, -0.1, 10, 10), Err(GridError::InvalidResolution(-0.1)));
         assert!(matches!(GridSpec::new(o, f64::NAN, 10, 10), Err(GridError::InvalidResolution(r)) if r.is_nan()));
-        assert!(matches!(GridSpec::new(Point2::new(f64::INFINITY, 0.0), 1.0, 1, 1), Err(GridError::InvalidOrigin { .. })));
+        assert!(matches!(
+            GridSpec::new(Point2::new(f64::INFINITY, 0.0), 1.0, 1, 1),
+            Err(GridError::InvalidOrigin { .. })
+        ));
         assert!(matches!(GridSpec::new(o, 1.0, usize::MAX, 2), Err(GridError::TooLarge { .. })));
         assert!(GridSpec::covering(Point2::new(1.0, 0.0), Point2::new(0.0, 1.0), 0.1).is_err());
     }

@@ -6,7 +6,9 @@ use std::hint::black_box;
 use std::path::Path;
 
 fn rasterise(c: &mut Criterion) {
-    for (name, scenario) in [("random-100", generate::random_100(generate::DEFAULT_SEED)), ("parking", generate::parking())] {
+    for (name, scenario) in
+        [("random-100", generate::random_100(generate::DEFAULT_SEED)), ("parking", generate::parking())]
+    {
         c.bench_function(&format!("rasterise/{name}"), |b| {
             b.iter(|| black_box(scenario.resolve(Path::new("")).expect("built-in scenes are valid")));
         });

@@ -21,9 +21,10 @@ pub fn builtin(name: &str) -> Option<Result<Scenario, LoadError>> {
         "parking" => Some(Ok(parking())),
         "random-100" => Some(Ok(random_100(DEFAULT_SEED))),
         _ => name.strip_prefix("random-100:").map(|seed| {
-            seed.parse::<u64>()
-                .map(random_100)
-                .map_err(|_| LoadError::Builtin { name: name.to_owned(), message: format!("seed `{seed}` is not a whole number in 0..=18446744073709551615") })
+            seed.parse::<u64>().map(random_100).map_err(|_| LoadError::Builtin {
+                name: name.to_owned(),
+                message: format!("seed `{seed}` is not a whole number in 0..=18446744073709551615"),
+            })
         }),
     }
 }
@@ -59,8 +60,11 @@ impl SplitMix64 {
     }
 }
 
-fn round_to(v: Real, step: Real) -> Real {
-    (v / step).round() * step
+/// Rounds to `decimals` places; dividing by an exact power of ten gives the
+/// double nearest the decimal, so the fixtures print short.
+fn round_to(v: Real, decimals: i32) -> Real {
+    let scale = 10f64.powi(decimals);
+    (v * scale).round() / scale
 }
 
 /// The paper's random scene: a 200 m × 200 m world at 0.2 m, 100 rectangles
@@ -76,10 +80,10 @@ pub fn random_100(seed: u64) -> Scenario {
     let mut rng = SplitMix64::new(seed);
     let mut obstacles = Vec::with_capacity(100);
     while obstacles.len() < 100 {
-        let centre = [round_to(rng.uniform(0.0, SIZE_M), 1e-3), round_to(rng.uniform(0.0, SIZE_M), 1e-3)];
-        let length_m = round_to(rng.uniform(2.0, 12.0), 1e-3);
-        let width_m = round_to(rng.uniform(2.0, 12.0), 1e-3);
-        let heading_rad = round_to(rng.uniform(0.0, PI), 1e-4);
+        let centre = [round_to(rng.uniform(0.0, SIZE_M), 3), round_to(rng.uniform(0.0, SIZE_M), 3)];
+        let length_m = round_to(rng.uniform(2.0, 12.0), 3);
+        let width_m = round_to(rng.uniform(2.0, 12.0), 3);
+        let heading_rad = round_to(rng.uniform(0.0, PI), 4);
         let clear = [start, goal].iter().all(|p| (centre[0] - p.x()).hypot(centre[1] - p.y()) >= KEEP_CLEAR_M);
         if clear {
             obstacles.push(Obstacle::Rectangle { centre, length_m, width_m, heading_rad });
@@ -87,7 +91,11 @@ pub fn random_100(seed: u64) -> Scenario {
     }
     Scenario {
         name: if seed == DEFAULT_SEED { "random-100".into() } else { format!("random-100:{seed}") },
-        map: MapSource::Obstacles { bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: SIZE_M, max_y: SIZE_M }, resolution_m: 0.2, obstacles },
+        map: MapSource::Obstacles {
+            bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: SIZE_M, max_y: SIZE_M },
+            resolution_m: 0.2,
+            obstacles,
+        },
         start,
         goal,
         vehicle: VehicleChoice::Preset("gaz_a65r32".into()),
@@ -125,8 +133,13 @@ mod depot {
 /// out, so it must be entered in reverse.
 #[must_use]
 pub fn parking() -> Scenario {
-    use depot::{BACK_GAP, BAY_DEPTH, BAY_WIDTH, BAYS_PER_ROW, ENTRANCE, FIRST_BAY_X, GOAL_BAY, LENGTH, PARKED_LENGTH, PARKED_WIDTH, PILLAR, WALL, WIDTH};
-    let rect = |x0: Real, y0: Real, x1: Real, y1: Real| Obstacle::Polygon { vertices: vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]] };
+    use depot::{
+        BACK_GAP, BAY_DEPTH, BAY_WIDTH, BAYS_PER_ROW, ENTRANCE, FIRST_BAY_X, GOAL_BAY, LENGTH, PARKED_LENGTH,
+        PARKED_WIDTH, PILLAR, WALL, WIDTH,
+    };
+    let rect = |x0: Real, y0: Real, x1: Real, y1: Real| Obstacle::Polygon {
+        vertices: vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]],
+    };
     let mut obstacles = vec![
         rect(0.0, 0.0, LENGTH, WALL),
         rect(0.0, WIDTH - WALL, LENGTH, WIDTH),
@@ -143,12 +156,22 @@ pub fn parking() -> Scenario {
             }
             let x = FIRST_BAY_X + (bay as Real + 0.5) * BAY_WIDTH;
             let y = back_y + facing * (BACK_GAP + 0.5 * PARKED_LENGTH);
-            obstacles.push(Obstacle::Rectangle { centre: [x, y], length_m: PARKED_LENGTH, width_m: PARKED_WIDTH, heading_rad: FRAC_PI_2 });
+            obstacles.push(Obstacle::Rectangle {
+                centre: [x, y],
+                length_m: PARKED_LENGTH,
+                width_m: PARKED_WIDTH,
+                heading_rad: FRAC_PI_2,
+            });
         }
         // Pillars just outside both ends of the row, at the bay mouths.
         let mouth_y = back_y + facing * (BAY_DEPTH - 0.5 * PILLAR);
         for x in [FIRST_BAY_X - PILLAR, FIRST_BAY_X + BAYS_PER_ROW as Real * BAY_WIDTH + PILLAR] {
-            obstacles.push(Obstacle::Rectangle { centre: [x, mouth_y], length_m: PILLAR, width_m: PILLAR, heading_rad: 0.0 });
+            obstacles.push(Obstacle::Rectangle {
+                centre: [x, mouth_y],
+                length_m: PILLAR,
+                width_m: PILLAR,
+                heading_rad: 0.0,
+            });
         }
     }
     let goal_x = FIRST_BAY_X + (GOAL_BAY as Real + 0.5) * BAY_WIDTH;
@@ -159,7 +182,11 @@ pub fn parking() -> Scenario {
     let start = Pose2::new(5.0, 0.5 * (ENTRANCE.0 + ENTRANCE.1), 0.0);
     Scenario {
         name: "parking".into(),
-        map: MapSource::Obstacles { bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: LENGTH, max_y: WIDTH }, resolution_m: 0.05, obstacles },
+        map: MapSource::Obstacles {
+            bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: LENGTH, max_y: WIDTH },
+            resolution_m: 0.05,
+            obstacles,
+        },
         start,
         goal,
         vehicle: VehicleChoice::Preset("gaz_a65r32".into()),

@@ -31,7 +31,13 @@ impl Frame {
         let spec = grid.spec();
         let (w, h) = (spec.width_m().max(1e-9), spec.height_m().max(1e-9));
         let px_per_m = CANVAS_PX / w.max(h);
-        Self { min_x: spec.origin().x, max_y: spec.origin().y + h, px_per_m, width_px: w * px_per_m, height_px: h * px_per_m }
+        Self {
+            min_x: spec.origin().x,
+            max_y: spec.origin().y + h,
+            px_per_m,
+            width_px: w * px_per_m,
+            height_px: h * px_per_m,
+        }
     }
 
     /// Screen position of a world point.
@@ -81,13 +87,25 @@ pub fn occupancy_png(grid: &OccupancyGrid) -> Vec<u8> {
 
 fn footprint_svg(out: &mut String, frame: &Frame, footprint: &Footprint, pose: &Pose2, colour: &str, label: &str) {
     let corners = footprint.corners_at(pose);
-    let _ = writeln!(out, r#"<polygon points="{}" fill="{colour}" fill-opacity="0.25" stroke="{colour}" stroke-width="1.5"/>"#, frame.points(corners));
+    let _ = writeln!(
+        out,
+        r#"<polygon points="{}" fill="{colour}" fill-opacity="0.25" stroke="{colour}" stroke-width="1.5"/>"#,
+        frame.points(corners)
+    );
     // An arrow from the rear axle to the front bumper shows the heading.
     let (x0, y0) = frame.px(pose.position());
     let (x1, y1) = frame.px(pose.transform_point(Point2::new(footprint.front_m(), 0.0)));
-    let _ = writeln!(out, r#"<line x1="{x0:.2}" y1="{y0:.2}" x2="{x1:.2}" y2="{y1:.2}" stroke="{colour}" stroke-width="2" marker-end="url(#arrow-{label})"/>"#);
+    let _ = writeln!(
+        out,
+        r#"<line x1="{x0:.2}" y1="{y0:.2}" x2="{x1:.2}" y2="{y1:.2}" stroke="{colour}" stroke-width="2" marker-end="url(#arrow-{label})"/>"#
+    );
     let _ = writeln!(out, r#"<circle cx="{x0:.2}" cy="{y0:.2}" r="2.5" fill="{colour}"/>"#);
-    let _ = writeln!(out, r#"<text x="{:.2}" y="{:.2}" font-size="13" fill="{colour}" font-weight="bold">{label}</text>"#, x0 + 6.0, y0 - 6.0);
+    let _ = writeln!(
+        out,
+        r#"<text x="{:.2}" y="{:.2}" font-size="13" fill="{colour}" font-weight="bold">{label}</text>"#,
+        x0 + 6.0,
+        y0 - 6.0
+    );
 }
 
 fn obstacle_svg(out: &mut String, frame: &Frame, obstacle: &Obstacle) {
@@ -98,7 +116,11 @@ fn obstacle_svg(out: &mut String, frame: &Frame, obstacle: &Obstacle) {
             let _ = writeln!(out, r#"<polygon points="{}" {STYLE}/>"#, frame.points(pts));
         }
         Obstacle::Segment { a, b } => {
-            let _ = writeln!(out, r#"<polyline points="{}" {STYLE}/>"#, frame.points([Point2::new(a[0], a[1]), Point2::new(b[0], b[1])]));
+            let _ = writeln!(
+                out,
+                r#"<polyline points="{}" {STYLE}/>"#,
+                frame.points([Point2::new(a[0], a[1]), Point2::new(b[0], b[1])])
+            );
         }
         Obstacle::Circle { centre, radius_m } => {
             let (cx, cy) = frame.px(Point2::new(centre[0], centre[1]));
@@ -127,7 +149,10 @@ pub fn render_world(world: &World) -> String {
     let (w, h) = (frame.width_px, frame.height_px);
     let total_h = HEADER_PX + h + FOOTER_PX;
     let mut out = String::new();
-    let _ = writeln!(out, r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{total_h:.0}" viewBox="0 0 {w:.2} {total_h:.2}" font-family="sans-serif">"#);
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w:.0}" height="{total_h:.0}" viewBox="0 0 {w:.2} {total_h:.2}" font-family="sans-serif">"#
+    );
     out.push_str(r##"<defs><marker id="arrow-start" viewBox="0 0 10 10" refX="8" refY="5" markerWidth="6" markerHeight="6" orient="auto"><path d="M0,0 L10,5 L0,10 z" fill="#1e8449"/></marker><marker id="arrow-goal" viewBox="0 0 10 10" refX="8" refY="5" markerWidth="6" markerHeight="6" orient="auto"><path d="M0,0 L10,5 L0,10 z" fill="#2e86c1"/></marker></defs>"##);
     out.push('\n');
     let occupied_pct = 100.0 * grid.occupied_count() as Real / spec.cell_count().max(1) as Real;
@@ -141,12 +166,24 @@ pub fn render_world(world: &World) -> String {
         occupied_pct,
         escape(world.vehicle.name())
     );
-    let _ = writeln!(out, r##"<rect x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}" fill="#fbfcfc" stroke="#7f8c8d"/>"##);
+    let _ = writeln!(
+        out,
+        r##"<rect x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}" fill="#fbfcfc" stroke="#7f8c8d"/>"##
+    );
     let png = base64::engine::general_purpose::STANDARD.encode(occupancy_png(grid));
-    let _ = writeln!(out, r#"<image x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}" preserveAspectRatio="none" style="image-rendering:pixelated" href="data:image/png;base64,{png}"/>"#);
+    let _ = writeln!(
+        out,
+        r#"<image x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}" preserveAspectRatio="none" style="image-rendering:pixelated" href="data:image/png;base64,{png}"/>"#
+    );
+    // Obstacles may reach past the grid; clip their outlines to it.
+    let _ = writeln!(
+        out,
+        r#"<clipPath id="map"><rect x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}"/></clipPath><g clip-path="url(#map)">"#
+    );
     for o in &world.obstacles {
         obstacle_svg(&mut out, &frame, o);
     }
+    out.push_str("</g>\n");
     let footprint = Footprint::of(&world.vehicle);
     footprint_svg(&mut out, &frame, &footprint, &world.scenario.start, "#1e8449", "start");
     footprint_svg(&mut out, &frame, &footprint, &world.scenario.goal, "#2e86c1", "goal");
@@ -155,13 +192,34 @@ pub fn render_world(world: &World) -> String {
     let bar_m = scale_bar_m(spec.width_m());
     let (bx, by) = (10.0, HEADER_PX + h + 30.0);
     let bar_px = frame.len_px(bar_m);
-    let _ = writeln!(out, r#"<g stroke="black" stroke-width="2"><line x1="{bx}" y1="{by}" x2="{:.2}" y2="{by}"/><line x1="{bx}" y1="{:.1}" x2="{bx}" y2="{:.1}"/><line x1="{:.2}" y1="{:.1}" x2="{:.2}" y2="{:.1}"/></g>"#, bx + bar_px, by - 5.0, by + 5.0, bx + bar_px, by - 5.0, bx + bar_px, by + 5.0);
+    let _ = writeln!(
+        out,
+        r#"<g stroke="black" stroke-width="2"><line x1="{bx}" y1="{by}" x2="{:.2}" y2="{by}"/><line x1="{bx}" y1="{:.1}" x2="{bx}" y2="{:.1}"/><line x1="{:.2}" y1="{:.1}" x2="{:.2}" y2="{:.1}"/></g>"#,
+        bx + bar_px,
+        by - 5.0,
+        by + 5.0,
+        bx + bar_px,
+        by - 5.0,
+        bx + bar_px,
+        by + 5.0
+    );
     let _ = writeln!(out, r#"<text x="{:.2}" y="{:.1}" font-size="13">{bar_m} m</text>"#, bx + bar_px + 8.0, by + 4.0);
     let lx = (bx + bar_px + 80.0).max(w * 0.35);
-    let legend = [("#444b55", "occupied cell"), ("#c0392b", "obstacle outline"), ("#1e8449", "start footprint"), ("#2e86c1", "goal footprint")];
+    let legend = [
+        ("#444b55", "occupied cell"),
+        ("#c0392b", "obstacle outline"),
+        ("#1e8449", "start footprint"),
+        ("#2e86c1", "goal footprint"),
+    ];
     for (i, (colour, text)) in legend.iter().enumerate() {
         let x = lx + i as Real * 150.0;
-        let _ = writeln!(out, r#"<rect x="{x:.1}" y="{:.1}" width="14" height="14" fill="{colour}"/><text x="{:.1}" y="{:.1}" font-size="13">{text}</text>"#, by - 9.0, x + 20.0, by + 3.0);
+        let _ = writeln!(
+            out,
+            r#"<rect x="{x:.1}" y="{:.1}" width="14" height="14" fill="{colour}"/><text x="{:.1}" y="{:.1}" font-size="13">{text}</text>"#,
+            by - 9.0,
+            x + 20.0,
+            by + 3.0
+        );
     }
     out.push_str("</svg>\n");
     out

@@ -216,7 +216,11 @@ impl Obstacle {
         match self {
             Obstacle::Polygon { vertices } => {
                 if vertices.len() < 3 {
-                    return Err(invalid(format!("{field}.vertices"), format!("{} vertices", vertices.len()), "a polygon needs at least 3 vertices"));
+                    return Err(invalid(
+                        format!("{field}.vertices"),
+                        format!("{} vertices", vertices.len()),
+                        "a polygon needs at least 3 vertices",
+                    ));
                 }
                 for (i, v) in vertices.iter().enumerate() {
                     finite_point(&format!("{field}.vertices[{i}]"), *v)?;
@@ -283,7 +287,9 @@ impl Scenario {
         }
         if let MapSource::Obstacles { bounds, resolution_m, obstacles } = &self.map {
             positive("map.resolution_m", *resolution_m)?;
-            for (name, v) in [("min_x", bounds.min_x), ("min_y", bounds.min_y), ("max_x", bounds.max_x), ("max_y", bounds.max_y)] {
+            for (name, v) in
+                [("min_x", bounds.min_x), ("min_y", bounds.min_y), ("max_x", bounds.max_x), ("max_y", bounds.max_y)]
+            {
                 finite(&format!("map.bounds.{name}"), v)?;
             }
             if bounds.max_x <= bounds.min_x {
@@ -292,9 +298,16 @@ impl Scenario {
             if bounds.max_y <= bounds.min_y {
                 return Err(invalid("map.bounds.max_y", bounds.max_y, &format!("must be > min_y = {}", bounds.min_y)));
             }
-            let cells = ((bounds.max_x - bounds.min_x) / resolution_m).ceil() * ((bounds.max_y - bounds.min_y) / resolution_m).ceil();
+            let cells = ((bounds.max_x - bounds.min_x) / resolution_m).ceil()
+                * ((bounds.max_y - bounds.min_y) / resolution_m).ceil();
             if cells > MAX_GRID_CELLS as Real {
-                return Err(invalid("map.resolution_m", resolution_m, &format!("gives {cells:.0} cells, more than the limit of {MAX_GRID_CELLS}; use a coarser resolution")));
+                return Err(invalid(
+                    "map.resolution_m",
+                    resolution_m,
+                    &format!(
+                        "gives {cells:.0} cells, more than the limit of {MAX_GRID_CELLS}; use a coarser resolution"
+                    ),
+                ));
             }
             for (i, o) in obstacles.iter().enumerate() {
                 o.validate(&format!("map.obstacles[{i}]"))?;
@@ -309,7 +322,11 @@ impl Scenario {
         let vehicle = self.validate()?;
         let (mut grid, obstacles) = match &self.map {
             MapSource::Obstacles { bounds, resolution_m, obstacles } => {
-                let spec = GridSpec::covering(Point2::new(bounds.min_x, bounds.min_y), Point2::new(bounds.max_x, bounds.max_y), *resolution_m)?;
+                let spec = GridSpec::covering(
+                    Point2::new(bounds.min_x, bounds.min_y),
+                    Point2::new(bounds.max_x, bounds.max_y),
+                    *resolution_m,
+                )?;
                 let mut grid = OccupancyGrid::new_free(spec);
                 for o in obstacles {
                     o.rasterise(&mut grid, self.planner.outline)?;
@@ -388,11 +405,19 @@ mod tests {
         assert!(e.contains("map.obstacles[0].vertices") && e.contains("2 vertices"), "{e}");
 
         let mut s = small();
-        s.map = MapSource::Obstacles { bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: 10.0, max_y: 10.0 }, resolution_m: -0.1, obstacles: vec![] };
+        s.map = MapSource::Obstacles {
+            bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: 10.0, max_y: 10.0 },
+            resolution_m: -0.1,
+            obstacles: vec![],
+        };
         assert!(s.validate().unwrap_err().to_string().contains("map.resolution_m"));
 
         let mut s = small();
-        s.map = MapSource::Obstacles { bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: 1e6, max_y: 1e6 }, resolution_m: 0.01, obstacles: vec![] };
+        s.map = MapSource::Obstacles {
+            bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: 1e6, max_y: 1e6 },
+            resolution_m: 0.01,
+            obstacles: vec![],
+        };
         assert!(s.validate().unwrap_err().to_string().contains("limit"));
 
         let mut s = small();

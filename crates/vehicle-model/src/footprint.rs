@@ -1,7 +1,7 @@
 //! The vehicle's footprint: the oriented rectangle of its body, exactly (corners
 //! and a parry shape), and a conservative cover of equal discs for fast checks.
 
-use crate::{Isometry2, Point2, Pose2, Real, VehicleParams, Vector2};
+use crate::{Isometry2, Point2, Pose2, Real, Vector2, VehicleParams};
 use parry2d_f64::shape::Cuboid;
 
 /// The body rectangle in the vehicle frame: x forward from the rear-axle centre,
@@ -110,8 +110,7 @@ impl Footprint {
     pub fn disc_cover(&self, n: usize) -> DiscCover {
         let n = n.max(1);
         let slice = self.length_m() / n as Real;
-        let centres_in_vehicle =
-            (0..n).map(|i| Point2::new(-self.rear_m + (i as Real + 0.5) * slice, 0.0)).collect();
+        let centres_in_vehicle = (0..n).map(|i| Point2::new(-self.rear_m + (i as Real + 0.5) * slice, 0.0)).collect();
         DiscCover { centres_in_vehicle, radius_m: (0.5 * slice).hypot(self.half_width_m) }
     }
 

@@ -125,7 +125,9 @@ pub struct Loaded {
 impl Loaded {
     /// Validates and rasterises the scenario.
     pub fn resolve(&self) -> Result<World, LoadError> {
-        self.scenario.resolve(&self.base_dir).map_err(|source| LoadError::Scenario { path: self.source.clone(), source })
+        self.scenario
+            .resolve(&self.base_dir)
+            .map_err(|source| LoadError::Scenario { path: self.source.clone(), source })
     }
 }
 
@@ -135,7 +137,10 @@ fn read(path: &Path) -> Result<Vec<u8>, LoadError> {
 
 fn read_text(path: &Path) -> Result<String, LoadError> {
     let bytes = read(path)?;
-    String::from_utf8(bytes).map_err(|e| LoadError::Io { path: path.to_owned(), source: std::io::Error::new(std::io::ErrorKind::InvalidData, format!("not UTF-8 text: {e}")) })
+    String::from_utf8(bytes).map_err(|e| LoadError::Io {
+        path: path.to_owned(),
+        source: std::io::Error::new(std::io::ErrorKind::InvalidData, format!("not UTF-8 text: {e}")),
+    })
 }
 
 /// Loads a scenario from a `.ron`, `.csv` (TPCAP) or `.yaml`/`.yml` (ROS map)
@@ -155,7 +160,11 @@ pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded, LoadError> {
             let goal = options.goal.ok_or_else(|| missing("goal"))?;
             let vehicle = options.vehicle.clone().ok_or_else(|| missing("vehicle"))?;
             // Paths inside are then relative to the working directory, like the path given.
-            return Ok(Loaded { scenario: rosmap::scenario_for_map(&path, start, goal, vehicle)?, base_dir: PathBuf::new(), source: path });
+            return Ok(Loaded {
+                scenario: rosmap::scenario_for_map(&path, start, goal, vehicle)?,
+                base_dir: PathBuf::new(),
+                source: path,
+            });
         }
         _ if !path.exists() => match generate::builtin(source) {
             Some(result) => result?,

@@ -35,13 +35,25 @@ pub fn scenario_for_map(path: &Path, start: Pose2, goal: Pose2, vehicle: Vehicle
     // Parse now, so a bad file is reported at load time, not later.
     parse_yaml(path, &read_text(path)?)?;
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("map").to_owned();
-    Ok(Scenario { name, map: MapSource::RosMap { yaml: path.to_owned() }, start, goal, vehicle, planner: PlannerSettings::default(), source_offset_m: None })
+    Ok(Scenario {
+        name,
+        map: MapSource::RosMap { yaml: path.to_owned() },
+        start,
+        goal,
+        vehicle,
+        planner: PlannerSettings::default(),
+        source_offset_m: None,
+    })
 }
 
 /// Reads the YAML file and its image into an occupancy grid.
 pub fn load_grid(path: &Path) -> Result<OccupancyGrid, LoadError> {
     let yaml = parse_yaml(path, &read_text(path)?)?;
-    let image_path = if yaml.image.is_absolute() { yaml.image.clone() } else { path.parent().unwrap_or(Path::new("")).join(&yaml.image) };
+    let image_path = if yaml.image.is_absolute() {
+        yaml.image.clone()
+    } else {
+        path.parent().unwrap_or(Path::new("")).join(&yaml.image)
+    };
     let image = parse_pgm(&image_path, &read(&image_path)?)?;
     let spec = GridSpec::new(Point2::new(yaml.origin[0], yaml.origin[1]), yaml.resolution_m, image.width, image.height)
         .map_err(|e| LoadError::Pgm { path: image_path.clone(), message: e.to_string() })?;
@@ -80,7 +92,10 @@ pub fn parse_yaml(path: &Path, text: &str) -> Result<MapYaml, LoadError> {
         };
         let (key, value) = (key.trim(), unquote(value.trim()));
         let number = |v: &str| -> Result<Real, LoadError> {
-            v.parse::<Real>().ok().filter(|x| x.is_finite()).ok_or_else(|| err(line_no, format!("`{key}`: `{v}` is not a finite number")))
+            v.parse::<Real>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| err(line_no, format!("`{key}`: `{v}` is not a finite number")))
         };
         match key {
             "image" => {
@@ -97,14 +112,23 @@ pub fn parse_yaml(path: &Path, text: &str) -> Result<MapYaml, LoadError> {
                 resolution = Some(r);
             }
             "origin" => {
-                let inner = value.strip_prefix('[').and_then(|v| v.strip_suffix(']')).ok_or_else(|| err(line_no, format!("`origin`: `{value}` is not a list [x, y, yaw]")))?;
+                let inner = value
+                    .strip_prefix('[')
+                    .and_then(|v| v.strip_suffix(']'))
+                    .ok_or_else(|| err(line_no, format!("`origin`: `{value}` is not a list [x, y, yaw]")))?;
                 let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
                 if parts.len() != 3 {
-                    return Err(err(line_no, format!("`origin`: expected 3 numbers [x, y, yaw], found {}", parts.len())));
+                    return Err(err(
+                        line_no,
+                        format!("`origin`: expected 3 numbers [x, y, yaw], found {}", parts.len()),
+                    ));
                 }
                 let o = [number(parts[0])?, number(parts[1])?, number(parts[2])?];
                 if o[2] != 0.0 {
-                    return Err(err(line_no, format!("`origin`: yaw {} is not supported (only 0); rotate the image instead", o[2])));
+                    return Err(err(
+                        line_no,
+                        format!("`origin`: yaw {} is not supported (only 0); rotate the image instead", o[2]),
+                    ));
                 }
                 origin = Some(o);
             }
@@ -224,16 +248,27 @@ pub fn parse_pgm(path: &Path, bytes: &[u8]) -> Result<Pgm, LoadError> {
     if maxval == 0 || maxval > 65535 {
         return Err(err(format!("maxval {maxval} must be in 1..=65535")));
     }
-    let cells = width.checked_mul(height).filter(|&n| n <= MAX_GRID_CELLS).ok_or_else(|| err(format!("{width} x {height} pixels exceeds the limit of {MAX_GRID_CELLS} cells")))?;
+    let cells = width
+        .checked_mul(height)
+        .filter(|&n| n <= MAX_GRID_CELLS)
+        .ok_or_else(|| err(format!("{width} x {height} pixels exceeds the limit of {MAX_GRID_CELLS} cells")))?;
     let maxval = maxval as u16;
     let samples = if magic == "P5" {
         // Exactly one whitespace byte separates the header from the raster.
         let data = bytes.get(pos + 1..).unwrap_or(&[]);
         let bytes_per = if maxval < 256 { 1 } else { 2 };
         if data.len() < cells * bytes_per {
-            return Err(err(format!("pixel data is truncated: {width} x {height} needs {} bytes, found {}", cells * bytes_per, data.len())));
+            return Err(err(format!(
+                "pixel data is truncated: {width} x {height} needs {} bytes, found {}",
+                cells * bytes_per,
+                data.len()
+            )));
         }
-        if bytes_per == 1 { data[..cells].iter().map(|&b| u16::from(b)).collect() } else { data[..2 * cells].chunks_exact(2).map(|c| u16::from_be_bytes([c[0], c[1]])).collect() }
+        if bytes_per == 1 {
+            data[..cells].iter().map(|&b| u16::from(b)).collect()
+        } else {
+            data[..2 * cells].chunks_exact(2).map(|c| u16::from_be_bytes([c[0], c[1]])).collect()
+        }
     } else {
         let text = String::from_utf8_lossy(&bytes[pos..]);
         let mut samples = Vec::with_capacity(cells);
@@ -241,7 +276,10 @@ pub fn parse_pgm(path: &Path, bytes: &[u8]) -> Result<Pgm, LoadError> {
             samples.push(t.parse::<u16>().map_err(|_| err(format!("sample `{t}` is not a whole number")))?);
         }
         if samples.len() < cells {
-            return Err(err(format!("pixel data is truncated: {width} x {height} needs {cells} samples, found {}", samples.len())));
+            return Err(err(format!(
+                "pixel data is truncated: {width} x {height} needs {cells} samples, found {}",
+                samples.len()
+            )));
         }
         samples
     };

@@ -22,7 +22,13 @@ pub const PADDING_M: Real = 5.0;
 
 /// Parses one TPCAP case.
 pub fn parse(path: &Path, text: &str) -> Result<Scenario, LoadError> {
-    let err = |position: usize, what: &str, message: String| LoadError::Tpcap { path: path.to_owned(), line: 1, position, what: what.to_owned(), message };
+    let err = |position: usize, what: &str, message: String| LoadError::Tpcap {
+        path: path.to_owned(),
+        line: 1,
+        position,
+        what: what.to_owned(),
+        message,
+    };
     let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
     if lines.len() != 1 {
         return Err(LoadError::Tpcap {
@@ -43,7 +49,11 @@ pub fn parse(path: &Path, text: &str) -> Result<Scenario, LoadError> {
         values.push(v);
     }
     if values.len() < 7 {
-        return Err(err(values.len() + 1, "start, goal and obstacle count", format!("the file ends after {} values; the header needs 7", values.len())));
+        return Err(err(
+            values.len() + 1,
+            "start, goal and obstacle count",
+            format!("the file ends after {} values; the header needs 7", values.len()),
+        ));
     }
     let as_count = |i: usize, what: &str, min: usize| -> Result<usize, LoadError> {
         let v = values[i];
@@ -54,9 +64,14 @@ pub fn parse(path: &Path, text: &str) -> Result<Scenario, LoadError> {
     };
     let m = as_count(6, "obstacle count", 0)?;
     if values.len() < 7 + m {
-        return Err(err(values.len() + 1, "vertex count", format!("the file ends after {} values; {m} obstacles need {} vertex counts", values.len(), m)));
+        return Err(err(
+            values.len() + 1,
+            "vertex count",
+            format!("the file ends after {} values; {m} obstacles need {} vertex counts", values.len(), m),
+        ));
     }
-    let counts: Vec<usize> = (0..m).map(|k| as_count(7 + k, &format!("vertex count of obstacle {}", k + 1), 3)).collect::<Result<_, _>>()?;
+    let counts: Vec<usize> =
+        (0..m).map(|k| as_count(7 + k, &format!("vertex count of obstacle {}", k + 1), 3)).collect::<Result<_, _>>()?;
     let expected = 7 + m + 2 * counts.iter().sum::<usize>();
     if values.len() != expected {
         return Err(err(
@@ -92,7 +107,12 @@ pub fn parse(path: &Path, text: &str) -> Result<Scenario, LoadError> {
         min = [min[0].min(p.x), min[1].min(p.y)];
         max = [max[0].max(p.x), max[1].max(p.y)];
     }
-    let bounds = Bounds { min_x: min[0] - PADDING_M, min_y: min[1] - PADDING_M, max_x: max[0] + PADDING_M, max_y: max[1] + PADDING_M };
+    let bounds = Bounds {
+        min_x: min[0] - PADDING_M,
+        min_y: min[1] - PADDING_M,
+        max_x: max[0] + PADDING_M,
+        max_y: max[1] + PADDING_M,
+    };
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("tpcap").to_owned();
     Ok(Scenario {
         name,

@@ -1,0 +1,342 @@
+//! The facade's integration tests: committed fixtures, every loader on shipped
+//! examples, and the documented errors for malformed input.
+
+use kinopath::generate;
+use kinopath::load::{self, LoadError, LoadOptions};
+use kinopath::scenario::{MapSource, Obstacle, Scenario, ScenarioError};
+use kinopath::vehicle_model::parry::query;
+use kinopath::vehicle_model::parry::shape::Polyline;
+use kinopath::vehicle_model::{Footprint, Isometry2, Point2, Pose2, VehicleParams};
+use std::path::{Path, PathBuf};
+
+fn fixtures() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
+}
+
+fn fixture(rel: &str) -> String {
+    fixtures().join(rel).to_string_lossy().into_owned()
+}
+
+/// A scratch file with the given contents, in a folder unique to the test.
+fn scratch(test: &str, name: &str, contents: &[u8]) -> String {
+    let dir = std::env::temp_dir().join(format!("kinopath-tests-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, contents).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+#[test]
+fn committed_scenes_regenerate_unchanged() {
+    for (file, scenario) in
+        [("random-100.ron", generate::random_100(generate::DEFAULT_SEED)), ("parking.ron", generate::parking())]
+    {
+        let path = fixtures().join(file);
+        let text = scenario.to_ron();
+        if std::env::var_os("KINOPATH_BLESS").is_some() {
+            std::fs::write(&path, &text).unwrap();
+        }
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            committed == text,
+            "{file} differs from its generator; rerun with KINOPATH_BLESS=1 if the change is intended"
+        );
+        // And the committed text loads back to the same scenario.
+        let loaded = load::load(&path.to_string_lossy(), &LoadOptions::default()).unwrap();
+        assert_eq!(loaded.scenario, scenario);
+    }
+}
+
+#[test]
+fn builtin_names_and_files_agree() {
+    let from_name = load::load("random-100", &LoadOptions::default()).unwrap().scenario;
+    let from_file = load::load(&fixture("random-100.ron"), &LoadOptions::default()).unwrap().scenario;
+    assert_eq!(from_name, from_file);
+    let world = load::load_world("random-100:3", &LoadOptions::default()).unwrap();
+    assert_eq!(world.scenario.name, "random-100:3");
+    assert_eq!((world.grid.spec().width(), world.grid.spec().height()), (1000, 1000));
+}
+
+#[test]
+fn parking_goal_is_an_empty_bay_entered_in_reverse() {
+    let world = load::load_world("parking", &LoadOptions::default()).unwrap();
+    let fp = Footprint::of(&world.vehicle);
+    for pose in [world.scenario.start, world.scenario.goal] {
+        assert!(clearance(&world.obstacles, &fp, &pose) > 0.3, "{pose:?}");
+    }
+    // The goal's nose points out of the bay, toward the aisle (+y from the bottom row).
+    assert!((world.scenario.goal.theta() - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    assert!(world.scenario.goal.y() < 9.3);
+}
+
+/// Exact clearance of the footprint to polygon obstacles, m (0 when overlapping).
+fn clearance(obstacles: &[Obstacle], fp: &Footprint, pose: &Pose2) -> f64 {
+    let body = fp.cuboid();
+    let at = fp.world_from_body(pose);
+    let corners = fp.corners_at(pose);
+    obstacles
+        .iter()
+        .filter_map(Obstacle::polygon)
+        .map(|poly| {
+            let mut pts = poly.clone();
+            pts.push(poly[0]);
+            let boundary = Polyline::new(pts, None);
+            let d = query::distance(&at, &body, &Isometry2::identity(), &boundary).unwrap();
+            // Boundary distance misses one shape lying wholly inside the other.
+            let inside = point_in_polygon(&poly, corners[0]) || poly.iter().any(|p| point_in_polygon(&corners, *p));
+            if inside { 0.0 } else { d }
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn point_in_polygon(poly: &[Point2], p: Point2) -> bool {
+    let mut c = false;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
+            c = !c;
+        }
+    }
+    c
+}
+
+fn csv_rows(rel: &str) -> Vec<Vec<String>> {
+    std::fs::read_to_string(fixtures().join(rel))
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.trim().split(',').map(str::to_owned).collect())
+        .collect()
+}
+
+#[test]
+fn all_tpcap_cases_load_and_match_their_published_summary() {
+    let summary = csv_rows("tpcap/tpcap_summary_with_rs_lower_bound.csv");
+    let geometry = csv_rows("tpcap/tpcap_geometry_check.csv");
+    let fp = Footprint::of(&VehicleParams::tpcap());
+    for case in 1..=20 {
+        let loaded = load::load(&fixture(&format!("tpcap/Case{case}.csv")), &LoadOptions::default()).unwrap();
+        let s = &loaded.scenario;
+        let row = &summary[case - 1];
+        let num = |i: usize| row[i].parse::<f64>().unwrap();
+        let offset = s.source_offset_m.unwrap_or([0.0, 0.0]);
+        // Poses in the source frame equal the summary's to the data's own precision.
+        let tol = 1e-6 * num(1).abs().max(1.0);
+        assert!(
+            (s.start.x() + offset[0] - num(1)).abs() <= tol && (s.start.y() + offset[1] - num(2)).abs() <= tol,
+            "case {case}"
+        );
+        assert!(
+            (s.goal.x() + offset[0] - num(4)).abs() <= tol && (s.goal.y() + offset[1] - num(5)).abs() <= tol,
+            "case {case}"
+        );
+        assert!(s.start.heading_error_to(&Pose2::new(0.0, 0.0, num(3))) < 1e-12);
+        let MapSource::Obstacles { obstacles, .. } = &s.map else { panic!("TPCAP cases are polygons") };
+        assert_eq!(obstacles.len(), row[7].parse::<usize>().unwrap(), "case {case}");
+        // Local coordinates stay small, so the cases near 5e9 m keep their precision.
+        assert!(s.start.x().abs() <= 0.5 && s.start.y().abs() <= 0.5);
+        // The footprint convention (rear-axle pose, overhangs) reproduces the
+        // published start and goal clearances.
+        let g = &geometry[case - 1];
+        let start_clear = clearance(obstacles, &fp, &s.start);
+        let goal_clear = clearance(obstacles, &fp, &s.goal);
+        assert!(
+            (start_clear - g[4].parse::<f64>().unwrap()).abs() < 2e-4,
+            "case {case}: start clearance {start_clear} vs {}",
+            g[4]
+        );
+        assert!(
+            (goal_clear - g[5].parse::<f64>().unwrap()).abs() < 2e-4,
+            "case {case}: goal clearance {goal_clear} vs {}",
+            g[5]
+        );
+        // And the grid holds both footprints.
+        let world = loaded.resolve().unwrap();
+        for p in fp.corners_at(&s.start).into_iter().chain(fp.corners_at(&s.goal)) {
+            assert!(world.grid.spec().cell_of(p).is_some(), "case {case}: {p:?} is off the grid");
+        }
+    }
+}
+
+#[test]
+fn ros_map_loads_with_the_image_upside_down() {
+    let world = load::load_world(&fixture("ros/warehouse.ron"), &LoadOptions::default()).unwrap();
+    let spec = *world.grid.spec();
+    assert_eq!((spec.width(), spec.height(), spec.resolution_m()), (240, 160, 0.1));
+    let at = |x: f64, y: f64| world.grid.is_occupied(spec.cell_of(Point2::new(x, y)).unwrap());
+    // Shelves at x 6..7.2, y 3..11 (world y up); free aisles between.
+    assert!(at(6.5, 5.0) && at(6.5, 10.9));
+    assert!(!at(6.5, 2.5) && !at(6.5, 11.5) && !at(8.5, 7.0));
+    // The unmapped corner counts as occupied; the walls are walls.
+    assert!(at(3.0, 14.0) && at(0.1, 8.0) && at(12.0, 15.9));
+    // A bare YAML needs the poses and the vehicle from the caller.
+    let yaml = fixture("ros/warehouse.yaml");
+    let err = load::load(&yaml, &LoadOptions::default()).unwrap_err();
+    assert!(matches!(err, LoadError::MissingField { which: "start", .. }), "{err}");
+    let options = LoadOptions {
+        start: Some(Pose2::new(2.5, 7.0, 1.0)),
+        goal: Some(Pose2::new(21.5, 7.0, 0.0)),
+        vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
+    };
+    let bare = load::load_world(&yaml, &options).unwrap();
+    assert_eq!(bare.grid, world.grid);
+}
+
+fn load_err(path: &str) -> String {
+    match load::load_world(path, &LoadOptions::default()) {
+        Ok(_) => panic!("{path} loaded but should not have"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn malformed_tpcap_gives_positioned_errors() {
+    let t = "tpcap";
+    let good = std::fs::read_to_string(fixtures().join("tpcap/Case1.csv")).unwrap();
+    let truncated = scratch(t, "truncated.csv", &good.as_bytes()[..good.len() / 2]);
+    let e = load_err(&truncated);
+    assert!(e.contains("truncated.csv:1:") && e.contains("vertex counts call for"), "{e}");
+
+    let header_only = scratch(t, "short.csv", b"1,2,3,4\n");
+    assert!(load_err(&header_only).contains("header needs 7"));
+
+    let wrong_count = scratch(t, "wrong.csv", good.replacen(",3,4,4,4,", ",3,4,2,4,", 1).as_bytes());
+    let e = load_err(&wrong_count);
+    assert!(e.contains("value 9") && e.contains("vertex count of obstacle 2"), "{e}");
+
+    let nan = scratch(t, "nan.csv", good.replacen("-16.0199004975124", "NaN", 1).as_bytes());
+    let e = load_err(&nan);
+    assert!(e.contains("value 1") && e.contains("NaN"), "{e}");
+
+    let word = scratch(t, "word.csv", good.replacen(",3,", ",three,", 1).as_bytes());
+    assert!(load_err(&word).contains("`three` is not a number"));
+
+    let empty = scratch(t, "empty.csv", b"");
+    assert!(load_err(&empty).contains("exactly one line"));
+}
+
+const HEAD: &str =
+    "Scenario(name: \"x\", map: Obstacles(bounds: (min_x: 0.0, min_y: 0.0, max_x: 10.0, max_y: 10.0), resolution_m: ";
+const TAIL: &str = ", start: (x: 1.0, y: 1.0, theta: 0.0), goal: (x: 5.0, y: 5.0, theta: 0.0), vehicle: ";
+
+fn ron_scenario(resolution: &str, obstacles: &str, vehicle: &str) -> Vec<u8> {
+    format!("{HEAD}{resolution}, obstacles: [{obstacles}]){TAIL}{vehicle})").into_bytes()
+}
+
+#[test]
+fn malformed_ron_gives_line_and_field() {
+    let t = "ron";
+    let unknown = scratch(
+        t,
+        "unknown.ron",
+        b"Scenario(\n  name: \"x\",\n  map: Obstacles(bounds: (min_x: 0.0, min_y: 0.0, max_x: 10.0, max_y: 10.0), resolution_m: 0.1, obstacles: []),\n  start: (x: 1.0, y: 1.0, theta: 0.0),\n  goal: (x: 5.0, y: 5.0, theta: 0.0),\n  vehicle: Preset(\"tpcap\"),\n  colour: \"red\",\n)\n",
+    );
+    let e = load_err(&unknown);
+    assert!(e.contains("unknown.ron:7:") && e.contains("colour"), "{e}");
+
+    let negative = scratch(t, "negative.ron", &ron_scenario("-0.1", "", "Preset(\"tpcap\")"));
+    let e = load_err(&negative);
+    assert!(e.contains("negative.ron") && e.contains("map.resolution_m") && e.contains("-0.1"), "{e}");
+
+    let nan_vertex = scratch(
+        t,
+        "nan.ron",
+        &ron_scenario("0.1", "Polygon(vertices: [(1.0, 1.0), (NaN, 2.0), (3.0, 1.0)])", "Preset(\"tpcap\")"),
+    );
+    let e = load_err(&nan_vertex);
+    assert!(e.contains("map.obstacles[0].vertices[1][0]") && e.contains("NaN"), "{e}");
+
+    let two_vertices =
+        scratch(t, "two.ron", &ron_scenario("0.1", "Polygon(vertices: [(1.0, 1.0), (3.0, 1.0)])", "Preset(\"tpcap\")"));
+    assert!(load_err(&two_vertices).contains("2 vertices"));
+
+    let vehicle = "Custom((wheelbase_m: 2.8, front_overhang_m: 0.9, rear_overhang_m: 0.9, width_m: 1.9, max_steer_rad: 2.0, max_steer_rate_radps: 0.5, max_forward_speed_mps: 2.0, max_reverse_speed_mps: 1.0, max_accel_mps2: 1.0, max_decel_mps2: 1.0, max_lat_accel_mps2: 1.0))";
+    let bad_vehicle = scratch(t, "vehicle.ron", &ron_scenario("0.1", "", vehicle));
+    let e = load_err(&bad_vehicle);
+    assert!(e.contains("max_steer_rad") && e.contains("= 2"), "{e}");
+
+    let good_vehicle = scratch(
+        t,
+        "good-vehicle.ron",
+        &ron_scenario(
+            "0.1",
+            "Circle(centre: (5.0, 2.0), radius_m: 1.0)",
+            &vehicle.replace("max_steer_rad: 2.0", "max_steer_rad: 0.6"),
+        ),
+    );
+    let world = load::load_world(&good_vehicle, &LoadOptions::default()).unwrap();
+    assert_eq!(world.vehicle.name(), "custom");
+    assert!(world.grid.occupied_count() > 0);
+
+    let missing = scratch(t, "missing.ron", b"Scenario(name: \"x\")");
+    assert!(load_err(&missing).contains("missing.ron:1:"));
+}
+
+#[test]
+fn malformed_ros_maps_give_the_documented_errors() {
+    let t = "ros";
+    let pgm = std::fs::read(fixtures().join("ros/warehouse.pgm")).unwrap();
+    let with_map = |yaml: &str, image: Option<&[u8]>| -> Result<(), String> {
+        let y = scratch(t, "bad.yaml", yaml.as_bytes());
+        if let Some(bytes) = image {
+            scratch(t, "bad.pgm", bytes);
+        }
+        let ron = format!(
+            "Scenario(name: \"m\", map: RosMap(yaml: {y:?}), start: (x: 1.0, y: 1.0, theta: 0.0), goal: (x: 2.0, y: 2.0, theta: 0.0), vehicle: Preset(\"tpcap\"))"
+        );
+        let path = scratch(t, "bad-map.ron", ron.as_bytes());
+        load::load_world(&path, &LoadOptions::default()).map(|_| ()).map_err(|e| e.to_string())
+    };
+    let e = with_map("image: missing-image.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", None).unwrap_err();
+    assert!(e.contains("missing-image.pgm") && e.contains("cannot read"), "{e}");
+    let e = with_map("image: bad.pgm\nresolution: -0.1\norigin: [0, 0, 0]\n", Some(&pgm)).unwrap_err();
+    assert!(e.contains("bad.yaml:2:") && e.contains("-0.1"), "{e}");
+    let e = with_map("image: bad.pgm\nresolution: 0.1\n", Some(&pgm)).unwrap_err();
+    assert!(e.contains("missing required key `origin`"), "{e}");
+    let e = with_map("image: bad.pgm\nresolution: 0.1\norigin: [0, 0, 0.5]\n", Some(&pgm)).unwrap_err();
+    assert!(e.contains("bad.yaml:3:") && e.contains("yaw"), "{e}");
+    let e = with_map("image: bad.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nfavourite: 3\n", Some(&pgm)).unwrap_err();
+    assert!(e.contains("bad.yaml:4:") && e.contains("favourite"), "{e}");
+    let e =
+        with_map("image: bad.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", Some(&pgm[..pgm.len() - 100])).unwrap_err();
+    assert!(e.contains("bad.pgm") && e.contains("truncated"), "{e}");
+    let e = with_map("image: bad.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", Some(b"P6\n2 2\n255\n")).unwrap_err();
+    assert!(e.contains("P6"), "{e}");
+    let e = with_map("image: bad.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nfree_thresh: 0.9\n", Some(&pgm)).unwrap_err();
+    assert!(e.contains("free_thresh"), "{e}");
+    // The same file with good values loads.
+    with_map("image: bad.pgm   # the image\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nmode: scale\n", Some(&pgm))
+        .unwrap();
+}
+
+#[test]
+fn plain_pgm_maps_rows_top_down() {
+    let y = scratch("plain", "tiny.yaml", b"image: \"tiny.pgm\"\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n");
+    scratch("plain", "tiny.pgm", b"P2\n# a comment\n3 2\n255\n0 254 254\n254 254 0\n");
+    let options = LoadOptions {
+        start: Some(Pose2::new(0.0, 0.0, 0.0)),
+        goal: Some(Pose2::new(0.0, 0.0, 0.0)),
+        vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
+    };
+    let world = load::load_world(&y, &options).unwrap();
+    // Image row 0 (top) is grid row 1.
+    assert_eq!(world.grid.to_cells(), vec![false, false, true, true, false, false]);
+    assert_eq!(world.grid.spec().origin(), Point2::new(1.0, 2.0));
+}
+
+#[test]
+fn unknown_sources_are_explained() {
+    let e = load_err("no-such-scene");
+    assert!(e.contains("no-such-scene") && e.contains("random-100"), "{e}");
+    let e = load_err("random-100:abc");
+    assert!(e.contains("abc"), "{e}");
+    let e = load_err("/nonexistent/scene.ron");
+    assert!(e.contains("/nonexistent/scene.ron") && e.contains("cannot read"), "{e}");
+}
+
+#[test]
+fn scenario_errors_are_typed() {
+    let mut s: Scenario = generate::parking();
+    s.planner.margin_m = -1.0;
+    assert!(matches!(s.validate(), Err(ScenarioError::InvalidField { ref field, .. }) if field == "planner.margin_m"));
+}
