@@ -57,14 +57,13 @@ fn layering_violations(edges: &[(String, String)]) -> Vec<String> {
         if from == "xtask" {
             continue;
         }
-        match (rank(from), rank(to)) {
-            (Some(a), Some(b)) if b < a => {}
-            (Some(_), Some(_)) => {
-                problems.push(format!("{from} depends on {to}, which is not below it in the pipeline"))
-            }
-            (None, _) => problems.push(format!("{from} is not in the layer list of xtask (add it where it belongs)")),
-            (_, None) => problems.push(format!("{from} depends on {to}, which is not a pipeline crate")),
-        }
+        let problem = match (rank(from), rank(to)) {
+            (Some(a), Some(b)) if b < a => continue,
+            (Some(_), Some(_)) => format!("{from} depends on {to}, which is not below it in the pipeline"),
+            (None, _) => format!("{from} is not in the layer list of xtask (add it where it belongs)"),
+            (_, None) => format!("{from} depends on {to}, which is not a pipeline crate"),
+        };
+        problems.push(problem);
     }
     problems
 }

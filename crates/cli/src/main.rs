@@ -42,7 +42,7 @@ struct ScenarioArgs {
     /// Replace the goal pose: x,y in metres and heading in radians.
     #[arg(long, value_name = "X,Y,THETA", allow_hyphen_values = true)]
     goal: Option<String>,
-    /// Replace the vehicle with a preset: gaz_a65r32 or tpcap.
+    /// Replace the vehicle with a preset: `gaz_a65r32` or `tpcap`.
     #[arg(long, value_name = "PRESET")]
     vehicle: Option<String>,
 }

@@ -22,6 +22,9 @@
 //! # }
 //! ```
 
+// Tests compare floats exactly where exactness is the property (round trips, determinism).
+#![cfg_attr(test, allow(clippy::float_cmp))]
+
 mod bresenham;
 mod occupancy;
 mod raster;

@@ -255,7 +255,7 @@ mod tests {
         #[test]
         fn cells_round_trip(w in 0..90_usize, h in 0..20_usize, seed in any::<u64>()) {
             let s = spec(w, h);
-            let flags: Vec<bool> = (0..s.cell_count()).map(|i| (seed.rotate_left(i as u32 % 64) ^ i as u64) % 3 == 0).collect();
+            let flags: Vec<bool> = (0..s.cell_count()).map(|i| (seed.rotate_left(i as u32 % 64) ^ i as u64).is_multiple_of(3)).collect();
             let g = OccupancyGrid::from_cells(s, &flags).unwrap();
             prop_assert_eq!(g.to_cells(), flags.clone());
             prop_assert_eq!(g.occupied_count(), flags.iter().filter(|f| **f).count());

@@ -60,7 +60,7 @@ impl GridSpec {
         }
         let cells = |extent: Real| -> Result<usize, GridError> {
             let n = (extent / resolution_m).ceil();
-            if n.is_finite() && n <= u32::MAX as Real {
+            if n.is_finite() && n <= Real::from(u32::MAX) {
                 Ok((n as usize).max(1))
             } else {
                 Err(GridError::TooLarge { width: usize::MAX, height: usize::MAX })
@@ -136,7 +136,7 @@ impl GridSpec {
     #[must_use]
     pub fn cell_at(&self, ix: i64, iy: i64) -> Option<Cell> {
         (ix >= 0 && iy >= 0 && (ix as usize) < self.width && (iy as usize) < self.height)
-            .then(|| Cell { ix: ix as usize, iy: iy as usize })
+            .then_some(Cell { ix: ix as usize, iy: iy as usize })
     }
 
     /// Whether the cell lies in the grid.

@@ -1,5 +1,8 @@
 //! Rasterising the paper's scenes onto their grids.
 
+// criterion_group! generates undocumented functions.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use kinopath::generate;
 use std::hint::black_box;

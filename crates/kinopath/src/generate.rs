@@ -1,6 +1,6 @@
 //! The paper's two scenes, generated deterministically: `random-100` (100
 //! random rectangles in a 200 m square) and `parking` (a bus depot with two
-//! rows of bays). The random numbers come from SplitMix64 and integer-to-float
+//! rows of bays). The random numbers come from `SplitMix64` and integer-to-float
 //! conversion only, with values rounded to millimetres, so every platform
 //! produces the same scenario, bit for bit.
 
@@ -16,6 +16,7 @@ pub const BUILTIN_NAMES: &str = "parking, random-100, random-100:SEED";
 pub const DEFAULT_SEED: u64 = 1;
 
 /// The built-in scenario for a name, `None` when the name is not a built-in.
+#[must_use]
 pub fn builtin(name: &str) -> Option<Result<Scenario, LoadError>> {
     match name {
         "parking" => Some(Ok(parking())),
@@ -29,7 +30,7 @@ pub fn builtin(name: &str) -> Option<Result<Scenario, LoadError>> {
     }
 }
 
-/// SplitMix64 (Steele, Lea, Flood 2014): tiny, fast, and the same on every platform.
+/// `SplitMix64` (Steele, Lea, Flood 2014): tiny, fast, and the same on every platform.
 #[derive(Clone, Debug)]
 pub struct SplitMix64(u64);
 

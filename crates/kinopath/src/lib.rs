@@ -15,6 +15,9 @@
 //! # }
 //! ```
 
+// Tests compare floats exactly where exactness is the property (round trips, determinism).
+#![cfg_attr(test, allow(clippy::float_cmp))]
+
 pub use kinopath_grid as grid;
 pub use kinopath_vehicle_model as vehicle_model;
 

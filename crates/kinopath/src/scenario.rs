@@ -174,12 +174,12 @@ pub struct World {
     pub grid: OccupancyGrid,
 }
 
-fn invalid(field: impl Into<String>, value: impl ToString, requirement: &str) -> ScenarioError {
+fn invalid(field: impl Into<String>, value: &dyn std::fmt::Display, requirement: &str) -> ScenarioError {
     ScenarioError::InvalidField { field: field.into(), value: value.to_string(), requirement: requirement.to_owned() }
 }
 
 fn finite(field: &str, v: Real) -> Result<(), ScenarioError> {
-    if v.is_finite() { Ok(()) } else { Err(invalid(field, v, "must be finite")) }
+    if v.is_finite() { Ok(()) } else { Err(invalid(field, &v, "must be finite")) }
 }
 
 fn finite_point(field: &str, p: [Real; 2]) -> Result<(), ScenarioError> {
@@ -188,7 +188,7 @@ fn finite_point(field: &str, p: [Real; 2]) -> Result<(), ScenarioError> {
 }
 
 fn positive(field: &str, v: Real) -> Result<(), ScenarioError> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(field, v, "must be finite and > 0")) }
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(field, &v, "must be finite and > 0")) }
 }
 
 impl Obstacle {
@@ -218,7 +218,7 @@ impl Obstacle {
                 if vertices.len() < 3 {
                     return Err(invalid(
                         format!("{field}.vertices"),
-                        format!("{} vertices", vertices.len()),
+                        &format!("{} vertices", vertices.len()),
                         "a polygon needs at least 3 vertices",
                     ));
                 }
@@ -239,7 +239,7 @@ impl Obstacle {
             Obstacle::Circle { centre, radius_m } => {
                 finite_point(&format!("{field}.centre"), *centre)?;
                 if !(radius_m.is_finite() && *radius_m >= 0.0) {
-                    return Err(invalid(format!("{field}.radius_m"), radius_m, "must be finite and >= 0"));
+                    return Err(invalid(format!("{field}.radius_m"), &radius_m, "must be finite and >= 0"));
                 }
             }
         }
@@ -251,9 +251,10 @@ impl Obstacle {
         match self {
             Obstacle::Segment { a, b } => grid.draw_segment(Point2::new(a[0], a[1]), Point2::new(b[0], b[1]), outline),
             Obstacle::Circle { centre, radius_m } => grid.fill_circle(Point2::new(centre[0], centre[1]), *radius_m),
-            Obstacle::Polygon { .. } | Obstacle::Rectangle { .. } => {
-                grid.fill_polygon(&self.polygon().expect("polygons and rectangles have outlines"), outline)
-            }
+            Obstacle::Polygon { .. } | Obstacle::Rectangle { .. } => match self.polygon() {
+                Some(vertices) => grid.fill_polygon(&vertices, outline),
+                None => Ok(()),
+            },
         }
     }
 }
@@ -272,7 +273,7 @@ impl Scenario {
     /// Checks every field and returns the validated vehicle.
     pub fn validate(&self) -> Result<VehicleParams, ScenarioError> {
         if self.name.trim().is_empty() {
-            return Err(invalid("name", "\"\"", "must not be empty"));
+            return Err(invalid("name", &"\"\"", "must not be empty"));
         }
         for (field, pose) in [("start", &self.start), ("goal", &self.goal)] {
             finite(&format!("{field}.x"), pose.x())?;
@@ -280,7 +281,7 @@ impl Scenario {
             finite(&format!("{field}.theta"), pose.theta())?;
         }
         if !(self.planner.margin_m.is_finite() && self.planner.margin_m >= 0.0) {
-            return Err(invalid("planner.margin_m", self.planner.margin_m, "must be finite and >= 0"));
+            return Err(invalid("planner.margin_m", &self.planner.margin_m, "must be finite and >= 0"));
         }
         if let Some(offset) = self.source_offset_m {
             finite_point("source_offset_m", offset)?;
@@ -293,17 +294,17 @@ impl Scenario {
                 finite(&format!("map.bounds.{name}"), v)?;
             }
             if bounds.max_x <= bounds.min_x {
-                return Err(invalid("map.bounds.max_x", bounds.max_x, &format!("must be > min_x = {}", bounds.min_x)));
+                return Err(invalid("map.bounds.max_x", &bounds.max_x, &format!("must be > min_x = {}", bounds.min_x)));
             }
             if bounds.max_y <= bounds.min_y {
-                return Err(invalid("map.bounds.max_y", bounds.max_y, &format!("must be > min_y = {}", bounds.min_y)));
+                return Err(invalid("map.bounds.max_y", &bounds.max_y, &format!("must be > min_y = {}", bounds.min_y)));
             }
             let cells = ((bounds.max_x - bounds.min_x) / resolution_m).ceil()
                 * ((bounds.max_y - bounds.min_y) / resolution_m).ceil();
             if cells > MAX_GRID_CELLS as Real {
                 return Err(invalid(
                     "map.resolution_m",
-                    resolution_m,
+                    &resolution_m,
                     &format!(
                         "gives {cells:.0} cells, more than the limit of {MAX_GRID_CELLS}; use a coarser resolution"
                     ),

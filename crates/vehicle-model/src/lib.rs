@@ -23,6 +23,9 @@
 //! # }
 //! ```
 
+// Tests compare floats exactly where exactness is the property (round trips, determinism).
+#![cfg_attr(test, allow(clippy::float_cmp))]
+
 mod footprint;
 mod kinematics;
 mod params;

@@ -110,7 +110,7 @@ impl VehicleParams {
     /// The names [`VehicleParams::preset`] accepts.
     pub const PRESETS: [&'static str; 2] = ["gaz_a65r32", "tpcap"];
 
-    /// The paper's GAZ-A65R32 bus (GAZelle NEXT). These are approximations from
+    /// The paper's GAZ-A65R32 bus (a `GAZelle NEXT`). These are approximations from
     /// public specifications, not manufacturer data: length 7.14 m, width 2.07 m,
     /// wheelbase 3.745 m, front overhang 1.2 m (so the rear overhang is 2.195 m),
     /// steering 35°; lateral acceleration 0.5 m/s² as in the paper's simulation.
@@ -130,7 +130,8 @@ impl VehicleParams {
             max_decel_mps2: 2.0,
             max_lat_accel_mps2: 0.5,
         };
-        Self::named("gaz_a65r32", spec).expect("the gaz_a65r32 preset is valid")
+        // A unit test validates every preset through `VehicleParams::named`.
+        Self { spec, name: "gaz_a65r32".to_owned() }
     }
 
     /// The TPCAP competition's vehicle: wheelbase 2.8 m, front overhang 0.96 m,
@@ -152,7 +153,7 @@ impl VehicleParams {
             max_decel_mps2: 1.0,
             max_lat_accel_mps2: 1.0,
         };
-        Self::named("tpcap", spec).expect("the tpcap preset is valid")
+        Self { spec, name: "tpcap".to_owned() }
     }
 
     /// The preset's name, or `custom`.
@@ -256,12 +257,16 @@ mod tests {
         assert!((car.min_turning_radius_m() - 3.324).abs() < 1e-3);
         assert!((car.kappa_max() * car.min_turning_radius_m() - 1.0).abs() < 1e-12);
         assert_eq!(VehicleParams::preset("tpcap").unwrap(), car);
+        for name in VehicleParams::PRESETS {
+            let preset = VehicleParams::preset(name).unwrap();
+            assert_eq!(VehicleParams::named(name, preset.spec().clone()).unwrap(), preset);
+        }
     }
 
     #[test]
     fn every_field_is_validated_by_name() {
-        let good = VehicleParams::tpcap().spec().clone();
         type Setter = fn(&mut VehicleSpec, f64);
+        let good = VehicleParams::tpcap().spec().clone();
         let cases: [(&str, Setter); 11] = [
             ("wheelbase_m", |s, v| s.wheelbase_m = v),
             ("front_overhang_m", |s, v| s.front_overhang_m = v),

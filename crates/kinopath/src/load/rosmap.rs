@@ -1,7 +1,7 @@
 //! ROS `map_server` maps: a YAML file (`image`, `resolution`, `origin`,
 //! `negate`, `occupied_thresh`, `free_thresh`, `mode`) naming a PGM image.
 //!
-//! Pixels follow map_server's rule: with `negate: 0` the occupancy probability
+//! Pixels follow `map_server`'s rule: with `negate: 0` the occupancy probability
 //! is `(max − value) / max`, so dark is occupied. A pixel is free below
 //! `free_thresh`, occupied above `occupied_thresh`, and unknown in between;
 //! unknown counts as occupied, so nothing is planned through unseen space.
@@ -72,7 +72,7 @@ pub fn load_grid(path: &Path) -> Result<OccupancyGrid, LoadError> {
     Ok(grid)
 }
 
-/// Parses the flat `key: value` YAML that map_server writes.
+/// Parses the flat `key: value` YAML that `map_server` writes.
 pub fn parse_yaml(path: &Path, text: &str) -> Result<MapYaml, LoadError> {
     let err = |line: usize, message: String| LoadError::Yaml { path: path.to_owned(), line, message };
     let mut image = None;
