@@ -340,3 +340,15 @@ fn scenario_errors_are_typed() {
     s.planner.margin_m = -1.0;
     assert!(matches!(s.validate(), Err(ScenarioError::InvalidField { ref field, .. }) if field == "planner.margin_m"));
 }
+
+#[test]
+fn the_documented_example_scenario_loads() {
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scenario-format.md")).unwrap();
+    let start = doc.find("```ron\n").expect("the format doc has a RON example") + "```ron\n".len();
+    let end = start + doc[start..].find("```").unwrap();
+    let path = scratch("doc", "example.ron", doc[start..end].as_bytes());
+    let world = load::load_world(&path, &LoadOptions::default()).unwrap();
+    assert_eq!(world.scenario.name, "small-yard");
+    assert_eq!(world.obstacles.len(), 4);
+    assert_eq!((world.grid.spec().width(), world.grid.spec().height()), (400, 200));
+}
