@@ -343,7 +343,8 @@ fn scenario_errors_are_typed() {
 
 #[test]
 fn the_documented_example_scenario_loads() {
-    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scenario-format.md")).unwrap();
+    let doc =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scenario-format.md")).unwrap();
     let start = doc.find("```ron\n").expect("the format doc has a RON example") + "```ron\n".len();
     let end = start + doc[start..].find("```").unwrap();
     let path = scratch("doc", "example.ron", doc[start..end].as_bytes());
