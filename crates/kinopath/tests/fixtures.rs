@@ -347,7 +347,7 @@ fn the_documented_example_scenario_loads() {
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scenario-format.md")).unwrap();
     let start = doc.find("```ron\n").expect("the format doc has a RON example") + "```ron\n".len();
     let end = start + doc[start..].find("```").unwrap();
-    let path = scratch("doc", "example.ron", doc[start..end].as_bytes());
+    let path = scratch("doc", "example.ron", &doc.as_bytes()[start..end]);
     let world = load::load_world(&path, &LoadOptions::default()).unwrap();
     assert_eq!(world.scenario.name, "small-yard");
     assert_eq!(world.obstacles.len(), 4);
