@@ -164,6 +164,19 @@ impl OccupancyGrid {
         })
     }
 
+    /// All rows' bits, row after row, [`OccupancyGrid::words_per_row`] words
+    /// each; bits past the width are zero.
+    #[must_use]
+    pub fn words(&self) -> &[u64] {
+        &self.bits
+    }
+
+    /// Words per row in [`OccupancyGrid::words`]: the width over 64, rounded up.
+    #[must_use]
+    pub fn words_per_row(&self) -> usize {
+        self.words_per_row
+    }
+
     /// Every row from `iy = 0` up.
     pub fn rows(&self) -> impl Iterator<Item = Row<'_>> + '_ {
         (0..self.spec.height()).filter_map(|iy| self.row(iy))

@@ -1,0 +1,525 @@
+//! The Voronoi field over a grid: building it in parallel, and querying it at
+//! any world point.
+
+use crate::edt::{NONE, Sites, transform};
+use crate::labels::label;
+use crate::{FieldConfig, FieldError};
+use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
+use kinopath_vehicle_model::{Point2, Real, Vector2};
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// Wall time of each sub-stage of [`VoronoiField::build`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FieldTimings {
+    /// Labelling obstacles (8-connected components).
+    pub labels: Duration,
+    /// Distance and feature transform to the obstacles.
+    pub obstacle_distance: Duration,
+    /// Marking the generalized Voronoi diagram.
+    pub gvd: Duration,
+    /// Distance transform to the GVD.
+    pub voronoi_distance: Duration,
+    /// Evaluating ρ_V.
+    pub field: Duration,
+}
+
+impl FieldTimings {
+    /// The sum of the sub-stages.
+    #[must_use]
+    pub fn total(&self) -> Duration {
+        self.labels + self.obstacle_distance + self.gvd + self.voronoi_distance + self.field
+    }
+}
+
+/// The obstacle distance map, generalized Voronoi diagram and Voronoi field of
+/// an occupancy grid, cell by cell, with interpolated queries.
+#[derive(Clone, Debug)]
+pub struct VoronoiField {
+    spec: GridSpec,
+    config: FieldConfig,
+    obstacle_distance_m: Vec<f32>,
+    nearest_obstacle: Vec<u32>,
+    voronoi_distance_m: Vec<f32>,
+    field: Vec<f32>,
+    gvd_words_per_row: usize,
+    gvd: Vec<u64>,
+    obstacle_count: usize,
+    timings: FieldTimings,
+}
+
+/// A value and its gradient at a point, by bilinear interpolation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// The interpolated value.
+    pub value: Real,
+    /// Its gradient in world coordinates (per metre).
+    pub gradient: Vector2,
+}
+
+impl VoronoiField {
+    /// Builds the field on the current rayon pool (the global one unless called
+    /// inside [`rayon::ThreadPool::install`]).
+    pub fn build(grid: &OccupancyGrid, config: &FieldConfig) -> Result<Self, FieldError> {
+        config.validate()?;
+        Ok(Self::build_unchecked(grid, config))
+    }
+
+    /// Builds the field on a pool of exactly `threads` threads.
+    pub fn build_with_threads(grid: &OccupancyGrid, config: &FieldConfig, threads: usize) -> Result<Self, FieldError> {
+        config.validate()?;
+        if threads == 0 {
+            return Err(FieldError::InvalidThreads(threads));
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| FieldError::ThreadPool(e.to_string()))?;
+        Ok(pool.install(|| Self::build_unchecked(grid, config)))
+    }
+
+    fn build_unchecked(grid: &OccupancyGrid, config: &FieldConfig) -> Self {
+        let spec = *grid.spec();
+        let (w, h) = (spec.width(), spec.height());
+        let res = spec.resolution_m();
+        let words_per_row = w.div_ceil(64);
+        let mut timings = FieldTimings::default();
+
+        let t = Instant::now();
+        let labels = label(grid);
+        timings.labels = t.elapsed();
+
+        let t = Instant::now();
+        let sites = Sites { width: w, height: h, words_per_row: grid.words_per_row(), bits: grid.words() };
+        let obstacle = transform(sites, res);
+        timings.obstacle_distance = t.elapsed();
+
+        // A free cell is on the GVD when a 4-neighbour's nearest obstacle is a
+        // different obstacle than its own and the neighbour is no farther from
+        // its obstacle than this cell is from its own. Of each such pair only
+        // the cell nearer the bisector is marked (both on a tie), which keeps
+        // the GVD one or two cells wide and every GVD cell within one cell of
+        // equidistant. An occupied neighbour's nearest obstacle is itself.
+        let t = Instant::now();
+        let nearest_label = |i: usize| -> u32 {
+            let own = labels.per_cell[i];
+            if own != NONE {
+                own
+            } else if obstacle.feature[i] != NONE {
+                labels.per_cell[obstacle.feature[i] as usize]
+            } else {
+                NONE
+            }
+        };
+        let mut gvd = vec![0u64; words_per_row * h];
+        if w > 0 {
+            gvd.par_chunks_mut(words_per_row).enumerate().for_each(|(y, out)| {
+                for x in 0..w {
+                    let i = y * w + x;
+                    if labels.per_cell[i] != NONE {
+                        continue;
+                    }
+                    let mine = nearest_label(i);
+                    if mine == NONE {
+                        continue;
+                    }
+                    let d_mine = obstacle.distance[i];
+                    let differs = |j: usize| {
+                        let theirs = nearest_label(j);
+                        theirs != NONE && theirs != mine && obstacle.distance[j] <= d_mine
+                    };
+                    let on_gvd = (x > 0 && differs(i - 1))
+                        || (x + 1 < w && differs(i + 1))
+                        || (y > 0 && differs(i - w))
+                        || (y + 1 < h && differs(i + w));
+                    if on_gvd {
+                        out[x / 64] |= 1 << (x % 64);
+                    }
+                }
+            });
+        }
+        timings.gvd = t.elapsed();
+
+        let t = Instant::now();
+        let voronoi = transform(Sites { width: w, height: h, words_per_row, bits: &gvd }, res);
+        timings.voronoi_distance = t.elapsed();
+
+        let t = Instant::now();
+        let mut field = vec![0f32; w * h];
+        if w > 0 {
+            field.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+                for (x, out) in row.iter_mut().enumerate() {
+                    let i = y * w + x;
+                    let occupied = labels.per_cell[i] != NONE;
+                    *out = config.rho(occupied, obstacle.distance[i], voronoi.distance[i]);
+                }
+            });
+        }
+        timings.field = t.elapsed();
+
+        Self {
+            spec,
+            config: *config,
+            obstacle_distance_m: obstacle.distance,
+            nearest_obstacle: obstacle.feature,
+            voronoi_distance_m: voronoi.distance,
+            field,
+            gvd_words_per_row: words_per_row,
+            gvd,
+            obstacle_count: labels.count,
+            timings,
+        }
+    }
+
+    /// The grid geometry the field was built on.
+    #[must_use]
+    pub fn spec(&self) -> &GridSpec {
+        &self.spec
+    }
+
+    /// The configuration it was built with.
+    #[must_use]
+    pub fn config(&self) -> &FieldConfig {
+        &self.config
+    }
+
+    /// Wall time of each sub-stage of the build.
+    #[must_use]
+    pub fn timings(&self) -> &FieldTimings {
+        &self.timings
+    }
+
+    /// Number of obstacles (8-connected components of occupied cells).
+    #[must_use]
+    pub fn obstacle_count(&self) -> usize {
+        self.obstacle_count
+    }
+
+    /// Distance from each cell centre to the nearest occupied cell centre, m,
+    /// row-major (`iy * width + ix`); 0 on occupied cells, `f32::INFINITY` on a
+    /// grid without obstacles.
+    #[must_use]
+    pub fn obstacle_distances(&self) -> &[f32] {
+        &self.obstacle_distance_m
+    }
+
+    /// Distance from each cell centre to the nearest GVD cell centre, m,
+    /// row-major; `f32::INFINITY` when the grid has no GVD (fewer than two obstacles).
+    #[must_use]
+    pub fn voronoi_distances(&self) -> &[f32] {
+        &self.voronoi_distance_m
+    }
+
+    /// ρ_V at each cell centre, in [0, 1], row-major.
+    #[must_use]
+    pub fn field_values(&self) -> &[f32] {
+        &self.field
+    }
+
+    /// Whether a cell lies on the generalized Voronoi diagram.
+    #[must_use]
+    pub fn is_gvd(&self, cell: Cell) -> bool {
+        self.spec.contains(cell) && self.gvd[cell.iy * self.gvd_words_per_row + cell.ix / 64] >> (cell.ix % 64) & 1 == 1
+    }
+
+    /// Number of GVD cells.
+    #[must_use]
+    pub fn gvd_count(&self) -> usize {
+        self.gvd.iter().map(|w| w.count_ones() as usize).sum()
+    }
+
+    /// The occupied cell nearest to `cell` (its feature), `None` off the grid
+    /// or when there is no obstacle.
+    #[must_use]
+    pub fn nearest_obstacle_cell(&self, cell: Cell) -> Option<Cell> {
+        let i = self.spec.index_of(cell)?;
+        let f = self.nearest_obstacle[i];
+        (f != NONE).then(|| self.spec.cell_at_index(f as usize)).flatten()
+    }
+
+    /// The centre of the occupied cell nearest to the cell containing `point`,
+    /// `None` off the grid or without obstacles.
+    #[must_use]
+    pub fn nearest_obstacle_point(&self, point_in_world: Point2) -> Option<Point2> {
+        let cell = self.spec.cell_of(point_in_world)?;
+        self.nearest_obstacle_cell(cell).map(|c| self.spec.cell_centre(c))
+    }
+
+    /// `d_O` at a cell, m (infinite off the grid's obstacles, 0 off the grid).
+    #[must_use]
+    pub fn obstacle_distance_at(&self, cell: Cell) -> Real {
+        self.spec.index_of(cell).map_or(0.0, |i| Real::from(self.obstacle_distance_m[i]))
+    }
+
+    /// `d_V` at a cell, m.
+    #[must_use]
+    pub fn voronoi_distance_at(&self, cell: Cell) -> Real {
+        self.spec.index_of(cell).map_or(0.0, |i| Real::from(self.voronoi_distance_m[i]))
+    }
+
+    /// ρ_V at a cell (1 off the grid).
+    #[must_use]
+    pub fn field_at(&self, cell: Cell) -> Real {
+        self.spec.index_of(cell).map_or(1.0, |i| Real::from(self.field[i]))
+    }
+
+    /// Bilinear interpolation of per-cell values between cell centres. Points
+    /// off the grid get `outside` with a zero gradient; within the half cell
+    /// along the border the nearest centres are used. An infinite corner value
+    /// makes the sample infinite with a zero gradient.
+    fn interpolate(&self, values: &[f32], point_in_world: Point2, outside: Real) -> Sample {
+        let zero = Vector2::zeros();
+        if self.spec.cell_of(point_in_world).is_none() {
+            return Sample { value: outside, gradient: zero };
+        }
+        let (u, v) = self.spec.world_to_cell_units(point_in_world);
+        let (w, h) = (self.spec.width(), self.spec.height());
+        let (u, v) = (u - 0.5, v - 0.5);
+        let (fu, fv) = (u.floor(), v.floor());
+        let (tx, ty) = (u - fu, v - fv);
+        let clamp = |i: Real, n: usize| (i.max(0.0) as usize).min(n - 1);
+        let (x0, y0) = (clamp(fu, w), clamp(fv, h));
+        let (x1, y1) = (clamp(fu + 1.0, w), clamp(fv + 1.0, h));
+        let at = |x: usize, y: usize| Real::from(values[y * w + x]);
+        let (v00, v10, v01, v11) = (at(x0, y0), at(x1, y0), at(x0, y1), at(x1, y1));
+        if !(v00.is_finite() && v10.is_finite() && v01.is_finite() && v11.is_finite()) {
+            return Sample { value: Real::INFINITY, gradient: zero };
+        }
+        let value = (1.0 - ty) * ((1.0 - tx) * v00 + tx * v10) + ty * ((1.0 - tx) * v01 + tx * v11);
+        // Along a clamped axis the two samples coincide and the slope is 0.
+        let du = (1.0 - ty) * (v10 - v00) + ty * (v11 - v01);
+        let dv = (1.0 - tx) * (v01 - v00) + tx * (v11 - v10);
+        let res = self.spec.resolution_m();
+        Sample { value, gradient: Vector2::new(du / res, dv / res) }
+    }
+
+    /// `d_O` and its gradient at any world point, m and m/m. Off the grid counts
+    /// as occupied: 0 with a zero gradient.
+    #[must_use]
+    pub fn obstacle_distance(&self, point_in_world: Point2) -> Sample {
+        self.interpolate(&self.obstacle_distance_m, point_in_world, 0.0)
+    }
+
+    /// ρ_V and its gradient at any world point, 1/m. Off the grid counts as
+    /// occupied: 1 with a zero gradient.
+    #[must_use]
+    pub fn voronoi_field(&self, point_in_world: Point2) -> Sample {
+        self.interpolate(&self.field, point_in_world, 1.0)
+    }
+
+    /// Bytes the field keeps per cell: `d_O`, `d_V` and ρ_V as `f32`, the nearest
+    /// obstacle cell as `u32`, and one GVD bit.
+    pub const BYTES_PER_CELL: f64 = 16.125;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinopath_grid::Outline;
+    use proptest::prelude::*;
+
+    fn grid_from(w: usize, h: usize, res: f64, cells: &[bool]) -> OccupancyGrid {
+        OccupancyGrid::from_cells(GridSpec::new(Point2::new(-1.0, 2.0), res, w, h).unwrap(), cells).unwrap()
+    }
+
+    /// Random grids of a few random rectangles, so there are several obstacles.
+    fn scene() -> impl Strategy<Value = (usize, usize, Vec<bool>)> {
+        (2..64_usize, 2..64_usize, proptest::collection::vec((0.0..1.0_f64, 0.0..1.0_f64, 0..12_usize, 0..12_usize), 0..8)).prop_map(
+            |(w, h, rects)| {
+                let mut cells = vec![false; w * h];
+                for (fx, fy, rw, rh) in rects {
+                    let (x0, y0) = ((fx * w as f64) as usize, (fy * h as f64) as usize);
+                    for y in y0..(y0 + rh).min(h) {
+                        for x in x0..(x0 + rw).min(w) {
+                            cells[y * w + x] = true;
+                        }
+                    }
+                }
+                (w, h, cells)
+            },
+        )
+    }
+
+    proptest! {
+        #[test]
+        fn gvd_cells_sit_between_two_obstacles((w, h, cells) in scene()) {
+            let grid = grid_from(w, h, 0.5, &cells);
+            let f = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+            let labels = label(&grid);
+            for y in 0..h {
+                for x in 0..w {
+                    let cell = Cell { ix: x, iy: y };
+                    if !f.is_gvd(cell) {
+                        continue;
+                    }
+                    prop_assert!(!cells[y * w + x], "an occupied cell is on the GVD");
+                    // Brute-force distance (in cells) to each obstacle.
+                    let mut per_obstacle = vec![f64::INFINITY; labels.count];
+                    for (i, &l) in labels.per_cell.iter().enumerate() {
+                        if l != NONE {
+                            let d = (((i % w) as f64 - x as f64).powi(2) + ((i / w) as f64 - y as f64).powi(2)).sqrt();
+                            per_obstacle[l as usize] = per_obstacle[l as usize].min(d);
+                        }
+                    }
+                    per_obstacle.sort_by(f64::total_cmp);
+                    prop_assert!(per_obstacle.len() >= 2, "a GVD cell needs two obstacles");
+                    prop_assert!(per_obstacle[1] - per_obstacle[0] <= 1.0 + 1e-6,
+                        "GVD cell ({x}, {y}): nearest obstacles at {} and {} cells", per_obstacle[0], per_obstacle[1]);
+                }
+            }
+        }
+
+        #[test]
+        fn field_is_bounded_and_has_its_fixed_points((w, h, cells) in scene(), alpha in 0.1..5.0_f64, dmax in 0.5..10.0_f64) {
+            let grid = grid_from(w, h, 0.25, &cells);
+            let config = FieldConfig { alpha_m: alpha, d_o_max_m: dmax };
+            let f = VoronoiField::build(&grid, &config).unwrap();
+            for (i, &rho) in f.field_values().iter().enumerate() {
+                let cell = f.spec().cell_at_index(i).unwrap();
+                prop_assert!((0.0..=1.0).contains(&rho), "rho = {rho}");
+                if cells[i] {
+                    prop_assert_eq!(rho, 1.0);
+                    prop_assert_eq!(f.obstacle_distances()[i], 0.0);
+                } else {
+                    prop_assert!(rho < 1.0);
+                }
+                if f.is_gvd(cell) {
+                    prop_assert_eq!(rho, 0.0);
+                    prop_assert_eq!(f.voronoi_distances()[i], 0.0);
+                }
+                if f64::from(f.obstacle_distances()[i]) > dmax {
+                    prop_assert_eq!(rho, 0.0);
+                }
+                if let Some(o) = f.nearest_obstacle_cell(cell) {
+                    prop_assert!(cells[f.spec().index_of(o).unwrap()]);
+                }
+            }
+        }
+
+        #[test]
+        fn interpolation_matches_cell_values_at_centres((w, h, cells) in scene(), ix in 0..64_usize, iy in 0..64_usize) {
+            let grid = grid_from(w, h, 0.5, &cells);
+            let f = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+            let cell = Cell { ix: ix % w, iy: iy % h };
+            let p = f.spec().cell_centre(cell);
+            let d = f.obstacle_distance(p).value;
+            let expected = f.obstacle_distance_at(cell);
+            prop_assert!((d == expected) || (d - expected).abs() < 1e-9, "{d} vs {expected}");
+            prop_assert!((f.voronoi_field(p).value - f.field_at(cell)).abs() < 1e-9);
+        }
+    }
+
+    fn two_walls(threads: usize) -> VoronoiField {
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 300, 101).unwrap());
+        grid.fill_polygon(&[Point2::new(0.0, 0.0), Point2::new(30.0, 0.0), Point2::new(30.0, 0.5), Point2::new(0.0, 0.5)], Outline::Conservative).unwrap();
+        grid.fill_polygon(&[Point2::new(0.0, 9.6), Point2::new(30.0, 9.6), Point2::new(30.0, 10.1), Point2::new(0.0, 10.1)], Outline::Conservative).unwrap();
+        // A concave notch in the lower wall: an L-shaped bump.
+        grid.fill_polygon(&[Point2::new(10.0, 0.5), Point2::new(14.0, 0.5), Point2::new(14.0, 1.5), Point2::new(11.0, 1.5), Point2::new(11.0, 3.0), Point2::new(10.0, 3.0)], Outline::Conservative).unwrap();
+        VoronoiField::build_with_threads(&grid, &FieldConfig::default(), threads).unwrap()
+    }
+
+    #[test]
+    fn corridor_gvd_is_thin_centred_and_has_no_spurs() {
+        let f = two_walls(2);
+        assert_eq!(f.obstacle_count(), 2);
+        let spec = *f.spec();
+        for ix in 0..spec.width() {
+            let rows: Vec<usize> = (0..spec.height()).filter(|&iy| f.is_gvd(Cell { ix, iy })).collect();
+            assert!(!rows.is_empty() && rows.len() <= 2, "column {ix}: GVD rows {rows:?}");
+            // Every column has its GVD cells together, halfway between the walls
+            // (shifted up where the bump pushes it).
+            assert!(rows.windows(2).all(|p| p[1] == p[0] + 1), "column {ix}: {rows:?}");
+            let y = spec.cell_centre(Cell { ix, iy: rows[0] }).y;
+            assert!(y > 4.5 && y < 6.6, "column {ix}: GVD at y = {y}");
+        }
+    }
+
+    #[test]
+    fn one_and_two_threads_agree_bit_for_bit() {
+        let (a, b) = (two_walls(1), two_walls(2));
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(a.obstacle_distances()), bits(b.obstacle_distances()));
+        assert_eq!(bits(a.voronoi_distances()), bits(b.voronoi_distances()));
+        assert_eq!(bits(a.field_values()), bits(b.field_values()));
+        assert_eq!(a.gvd, b.gvd);
+        assert_eq!(a.nearest_obstacle, b.nearest_obstacle);
+    }
+
+    #[test]
+    fn gradients_point_away_from_obstacles() {
+        let f = two_walls(2);
+        let low = Point2::new(25.0, 2.0);
+        let d = f.obstacle_distance(low);
+        assert!((d.value - 1.5).abs() < 0.06, "{}", d.value);
+        assert!(d.gradient.y > 0.9 && d.gradient.x.abs() < 0.1, "{:?}", d.gradient);
+        let rho = f.voronoi_field(low);
+        assert!(rho.gradient.y < 0.0);
+        // Off the grid is occupied.
+        let off = f.voronoi_field(Point2::new(-1.0, 5.0));
+        assert_eq!((off.value, off.gradient), (1.0, Vector2::zeros()));
+        assert_eq!(f.obstacle_distance(Point2::new(40.0, 5.0)).value, 0.0);
+        assert_eq!(f.obstacle_distance(Point2::new(f64::NAN, 5.0)).value, 0.0);
+    }
+
+    #[test]
+    fn degenerate_grids_are_defined() {
+        let config = FieldConfig::default();
+        // Empty.
+        let empty = VoronoiField::build(&grid_from(0, 0, 1.0, &[]), &config).unwrap();
+        assert_eq!(empty.field_values().len(), 0);
+        assert_eq!(empty.voronoi_field(Point2::new(0.0, 0.0)).value, 1.0);
+        // No obstacles: infinite distances, zero field.
+        let free = VoronoiField::build(&grid_from(7, 5, 1.0, &[false; 35]), &config).unwrap();
+        assert!(free.obstacle_distances().iter().all(|d| d.is_infinite()));
+        assert!(free.field_values().iter().all(|&r| r == 0.0));
+        assert_eq!(free.gvd_count(), 0);
+        let s = free.obstacle_distance(Point2::new(1.0, 4.0));
+        assert!(s.value.is_infinite() && s.gradient == Vector2::zeros());
+        // Fully occupied.
+        let full = VoronoiField::build(&grid_from(4, 3, 1.0, &[true; 12]), &config).unwrap();
+        assert!(full.field_values().iter().all(|&r| r == 1.0));
+        assert_eq!(full.obstacle_count(), 1);
+        // 1 x N with one obstacle: no GVD, d_V infinite, field from d_O alone.
+        let mut cells = vec![false; 9];
+        cells[0] = true;
+        let line = VoronoiField::build(&grid_from(1, 9, 1.0, &cells), &config).unwrap();
+        assert_eq!(line.gvd_count(), 0);
+        assert!(line.field_values()[1] > 0.0 && line.field_values()[8] == 0.0);
+        // 1 x N with two obstacles: the GVD is the middle.
+        cells[8] = true;
+        let two = VoronoiField::build(&grid_from(1, 9, 1.0, &cells), &config).unwrap();
+        assert!(two.is_gvd(Cell { ix: 0, iy: 4 }));
+        assert!(two.field_values().iter().all(|r| r.is_finite()));
+    }
+
+    #[test]
+    fn bad_config_is_named() {
+        let g = grid_from(2, 2, 1.0, &[false; 4]);
+        let e = VoronoiField::build(&g, &FieldConfig { alpha_m: 0.0, d_o_max_m: 5.0 }).unwrap_err();
+        assert!(e.to_string().contains("alpha_m"));
+        let e = VoronoiField::build(&g, &FieldConfig { alpha_m: 1.0, d_o_max_m: f64::NAN }).unwrap_err();
+        assert!(e.to_string().contains("d_o_max_m"));
+        assert_eq!(VoronoiField::build_with_threads(&g, &FieldConfig::default(), 0).unwrap_err(), FieldError::InvalidThreads(0));
+    }
+}
+
+#[cfg(test)]
+mod distance_map_tests {
+    use crate::{DistanceMap, FieldConfig, VoronoiField};
+    use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
+    use kinopath_vehicle_model::Point2;
+
+    #[test]
+    fn standalone_transform_matches_the_field() {
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.3, 130, 70).unwrap());
+        for (x, y) in [(3, 4), (100, 60), (64, 1), (65, 69)] {
+            grid.set(Cell { ix: x, iy: y }, true);
+        }
+        let map = DistanceMap::of_grid(&grid);
+        let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+        assert_eq!(map.distances_m(), field.obstacle_distances());
+        assert_eq!(map.nearest(Cell { ix: 4, iy: 4 }), Some(Cell { ix: 3, iy: 4 }));
+        assert_eq!(map.nearest(Cell { ix: 130, iy: 0 }), None);
+        assert_eq!(map.nearest(Cell { ix: 0, iy: 70 }), None);
+    }
+}

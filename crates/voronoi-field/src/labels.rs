@@ -1,0 +1,158 @@
+//! Obstacle identity: each occupied cell belongs to the obstacle that is its
+//! 8-connected component of occupied cells. Components are found over runs of
+//! occupied cells (a union–find over runs, not cells), then written out row by
+//! row in parallel.
+
+use kinopath_grid::OccupancyGrid;
+use rayon::prelude::*;
+
+/// A label per cell: the obstacle id (0-based, in order of first appearance
+/// scanning rows upward) for occupied cells, [`crate::edt::NONE`] for free ones.
+pub(crate) struct Labels {
+    pub per_cell: Vec<u32>,
+    pub count: usize,
+}
+
+fn find(parent: &mut [u32], mut i: u32) -> u32 {
+    while parent[i as usize] != i {
+        parent[i as usize] = parent[parent[i as usize] as usize];
+        i = parent[i as usize];
+    }
+    i
+}
+
+pub(crate) fn label(grid: &OccupancyGrid) -> Labels {
+    let spec = grid.spec();
+    let (w, h) = (spec.width(), spec.height());
+    let runs: Vec<Vec<(usize, usize)>> = (0..h).into_par_iter().map(|iy| grid.row(iy).map(|r| r.occupied_runs()).unwrap_or_default()).collect();
+    // Run ids, row by row.
+    let mut first_id = Vec::with_capacity(h + 1);
+    let mut total = 0usize;
+    for r in &runs {
+        first_id.push(total);
+        total += r.len();
+    }
+    first_id.push(total);
+    let mut parent: Vec<u32> = (0..total as u32).collect();
+    for y in 1..h {
+        let (below, here) = (&runs[y - 1], &runs[y]);
+        let mut j = 0;
+        for (i, &(a, b)) in here.iter().enumerate() {
+            // Runs below that touch [a − 1, b + 1] (8-connectivity).
+            while j < below.len() && below[j].1 + 1 < a {
+                j += 1;
+            }
+            let mut k = j;
+            while k < below.len() && below[k].0 <= b + 1 {
+                let (ra, rb) = (find(&mut parent, (first_id[y] + i) as u32), find(&mut parent, (first_id[y - 1] + k) as u32));
+                if ra != rb {
+                    // The smaller id is the root, so labels follow scan order.
+                    let (lo, hi) = (ra.min(rb), ra.max(rb));
+                    parent[hi as usize] = lo;
+                }
+                k += 1;
+            }
+        }
+    }
+    // Dense labels in order of each component's first run.
+    let mut dense = vec![crate::edt::NONE; total];
+    let mut count = 0u32;
+    let mut run_label = vec![0u32; total];
+    for id in 0..total {
+        let root = find(&mut parent, id as u32) as usize;
+        if dense[root] == crate::edt::NONE {
+            dense[root] = count;
+            count += 1;
+        }
+        run_label[id] = dense[root];
+    }
+    let mut per_cell = vec![crate::edt::NONE; w * h];
+    if w > 0 {
+        per_cell.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+            for (i, &(a, b)) in runs[y].iter().enumerate() {
+                row[a..=b].fill(run_label[first_id[y] + i]);
+            }
+        });
+    }
+    Labels { per_cell, count: count as usize }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinopath_grid::{Cell, GridSpec};
+    use kinopath_vehicle_model::Point2;
+    use proptest::prelude::*;
+
+    fn grid(w: usize, h: usize, cells: &[bool]) -> OccupancyGrid {
+        OccupancyGrid::from_cells(GridSpec::new(Point2::new(0.0, 0.0), 1.0, w, h).unwrap(), cells).unwrap()
+    }
+
+    /// Flood fill, the obvious way.
+    fn brute(w: usize, h: usize, cells: &[bool]) -> Vec<Option<usize>> {
+        let mut out = vec![None; w * h];
+        let mut next = 0;
+        for start in 0..w * h {
+            if !cells[start] || out[start].is_some() {
+                continue;
+            }
+            let mut stack = vec![start];
+            out[start] = Some(next);
+            while let Some(c) = stack.pop() {
+                let (x, y) = ((c % w) as i64, (c / w) as i64);
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        let (nx, ny) = (x + dx, y + dy);
+                        if nx >= 0 && ny >= 0 && (nx as usize) < w && (ny as usize) < h {
+                            let n = ny as usize * w + nx as usize;
+                            if cells[n] && out[n].is_none() {
+                                out[n] = Some(next);
+                                stack.push(n);
+                            }
+                        }
+                    }
+                }
+            }
+            next += 1;
+        }
+        out
+    }
+
+    proptest! {
+        #[test]
+        fn labels_are_the_8_connected_components(w in 1..40_usize, h in 1..30_usize, seed in any::<u64>(), density in 0.0..0.7_f64) {
+            let mut s = seed;
+            let cells: Vec<bool> = (0..w * h).map(|_| { s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1); ((s >> 33) as f64 / (1u64 << 31) as f64) < density }).collect();
+            let got = label(&grid(w, h, &cells));
+            let want = brute(w, h, &cells);
+            prop_assert_eq!(got.count, want.iter().flatten().max().map_or(0, |m| m + 1));
+            // Same partition: labels agree up to renaming, and free cells have none.
+            let mut map = std::collections::HashMap::new();
+            for i in 0..w * h {
+                match want[i] {
+                    None => prop_assert_eq!(got.per_cell[i], crate::edt::NONE),
+                    Some(b) => {
+                        let g = *map.entry(b).or_insert(got.per_cell[i]);
+                        prop_assert_eq!(g, got.per_cell[i]);
+                    }
+                }
+            }
+            prop_assert_eq!(map.len(), got.count);
+        }
+    }
+
+    #[test]
+    fn diagonal_touch_joins_and_gap_separates() {
+        // x . x
+        // . x .
+        // . . . x
+        let mut g = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 1.0, 4, 3).unwrap());
+        for (x, y) in [(0, 2), (2, 2), (1, 1), (3, 0)] {
+            g.set(Cell { ix: x, iy: y }, true);
+        }
+        let l = label(&g);
+        assert_eq!(l.count, 1 + 1);
+        assert_eq!(l.per_cell[2 * 4], l.per_cell[4 + 1]);
+        assert_ne!(l.per_cell[3], l.per_cell[4 + 1]);
+    }
+}

@@ -1,0 +1,167 @@
+//! The obstacle distance map, generalized Voronoi diagram (GVD) and Voronoi
+//! field of Dolgov et al. 2008 over a [`kinopath_grid::OccupancyGrid`], built in
+//! linear time and in parallel with rayon.
+//!
+//! - `d_O`: the exact Euclidean distance from each cell centre to the nearest
+//!   occupied cell centre (Felzenszwalb–Huttenlocher), with the feature
+//!   transform (which occupied cell is nearest).
+//! - Obstacles are the 8-connected components of occupied cells; the GVD is the
+//!   set of free cells whose nearest obstacle differs from a 4-neighbour's, so a
+//!   single obstacle's concave corner grows no spur.
+//! - `d_V`: the distance to the nearest GVD cell, by the same transform.
+//! - `ρ_V = α/(α + d_O) · d_V/(d_O + d_V) · (d_O − d_O^max)²/(d_O^max)²` for
+//!   `d_O ≤ d_O^max`, else 0: 1 on obstacles, 0 on the GVD.
+//!
+//! The result is the same bit for bit on any number of threads.
+//!
+//! **Memory.** The finished field keeps 16.125 bytes per cell
+//! ([`VoronoiField::BYTES_PER_CELL`]): `d_O`, `d_V` and ρ_V as `f32`, the nearest
+//! obstacle cell as `u32` and a GVD bit; 16 MB for a 1000 × 1000 grid. Building
+//! it needs about 12 more bytes per cell for a moment (labels and the column
+//! pass). Distances are computed exactly in integers, scaled to metres in `f64`
+//! and rounded once to `f32`: a relative error of at most 2⁻²⁴ (6·10⁻⁸), under
+//! 0.1 mm for any distance below 1.6 km.
+//!
+//! **Empty cases.** On a grid without obstacles `d_O` and `d_V` are infinite
+//! (not capped) and ρ_V is 0 everywhere; on a grid with one obstacle there is
+//! no GVD, `d_V` is infinite and its factor is taken as 1; a fully occupied
+//! grid has `d_O = 0` and ρ_V = 1 everywhere. Empty and 1 × N grids work.
+//!
+//! ```
+//! use kinopath_grid::{GridSpec, OccupancyGrid, Outline};
+//! use kinopath_vehicle_model::Point2;
+//! use kinopath_voronoi_field::{FieldConfig, VoronoiField};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! // A corridor between two walls, 10 m apart.
+//! let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 200, 100)?);
+//! grid.draw_segment(Point2::new(0.0, 0.0), Point2::new(20.0, 0.0), Outline::Conservative)?;
+//! grid.draw_segment(Point2::new(0.0, 9.95), Point2::new(20.0, 9.95), Outline::Conservative)?;
+//! let field = VoronoiField::build(&grid, &FieldConfig::default())?;
+//! assert_eq!(field.obstacle_count(), 2);
+//! // The field vanishes on the centre line and grows toward the walls.
+//! let centre = field.voronoi_field(Point2::new(10.0, 5.0));
+//! let near_wall = field.voronoi_field(Point2::new(10.0, 1.0));
+//! assert!(centre.value < 0.02 && near_wall.value > 0.3);
+//! // Its gradient points toward the nearer wall.
+//! assert!(near_wall.gradient.y < 0.0);
+//! # Ok(())
+//! # }
+//! ```
+
+// Tests compare floats exactly where exactness is the property (brute-force equality, determinism).
+#![cfg_attr(test, allow(clippy::float_cmp))]
+
+mod edt;
+mod field;
+mod labels;
+
+pub use field::{FieldTimings, Sample, VoronoiField};
+
+use kinopath_grid::{Cell, OccupancyGrid};
+
+use kinopath_vehicle_model::Real;
+
+/// The exact Euclidean distance and feature transform of an occupancy grid on
+/// its own, for users who need only that (the [`VoronoiField`] computes it too).
+#[derive(Clone, Debug)]
+pub struct DistanceMap {
+    width: usize,
+    distance_m: Vec<f32>,
+    nearest: Vec<u32>,
+}
+
+impl DistanceMap {
+    /// Distances from every cell centre to the nearest occupied cell centre, on
+    /// the current rayon pool, in linear time.
+    #[must_use]
+    pub fn of_grid(grid: &OccupancyGrid) -> Self {
+        let spec = grid.spec();
+        let sites = edt::Sites { width: spec.width(), height: spec.height(), words_per_row: grid.words_per_row(), bits: grid.words() };
+        let t = edt::transform(sites, spec.resolution_m());
+        Self { width: spec.width(), distance_m: t.distance, nearest: t.feature }
+    }
+
+    /// Distances in metres, row-major; 0 on occupied cells, infinite without obstacles.
+    #[must_use]
+    pub fn distances_m(&self) -> &[f32] {
+        &self.distance_m
+    }
+
+    /// The nearest occupied cell to `cell`, `None` off the grid or without obstacles.
+    #[must_use]
+    pub fn nearest(&self, cell: Cell) -> Option<Cell> {
+        if cell.ix >= self.width {
+            return None;
+        }
+        let f = *self.nearest.get(cell.iy * self.width + cell.ix)?;
+        (f != edt::NONE).then(|| Cell { ix: f as usize % self.width, iy: f as usize / self.width })
+    }
+}
+
+/// Why a field could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FieldError {
+    /// A configuration value out of range.
+    #[error("field config `{field}` = {value} is invalid: must be finite and > 0")]
+    InvalidConfig {
+        /// The field's name in [`FieldConfig`].
+        field: &'static str,
+        /// The value given.
+        value: Real,
+    },
+    /// A thread count of zero.
+    #[error("threads = {0} is invalid: need at least 1")]
+    InvalidThreads(usize),
+    /// The thread pool could not be made.
+    #[error("cannot build a thread pool: {0}")]
+    ThreadPool(String),
+}
+
+/// Parameters of Dolgov's Voronoi field.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct FieldConfig {
+    /// Fall-off rate α, m (> 0): the field at distance `d` from an obstacle
+    /// scales with `α / (α + d)`, so a small α makes it drop quickly. Default 2 m.
+    pub alpha_m: Real,
+    /// Range `d_O^max`, m (> 0): beyond this distance from every obstacle the
+    /// field is 0. Default 5 m, a little more than a bus's width either side.
+    pub d_o_max_m: Real,
+}
+
+impl Default for FieldConfig {
+    fn default() -> Self {
+        Self { alpha_m: 2.0, d_o_max_m: 5.0 }
+    }
+}
+
+impl FieldConfig {
+    /// Checks that both parameters are finite and positive.
+    pub fn validate(&self) -> Result<(), FieldError> {
+        for (field, value) in [("alpha_m", self.alpha_m), ("d_o_max_m", self.d_o_max_m)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(FieldError::InvalidConfig { field, value });
+            }
+        }
+        Ok(())
+    }
+
+    /// ρ_V from `d_O` and `d_V` (m), Dolgov's equation 1, as `f32`.
+    #[must_use]
+    pub fn rho(&self, occupied: bool, d_o_m: f32, d_v_m: f32) -> f32 {
+        if occupied {
+            return 1.0;
+        }
+        let (d_o, d_v) = (f64::from(d_o_m), f64::from(d_v_m));
+        if d_o > self.d_o_max_m {
+            return 0.0;
+        }
+        // Without a GVD (one obstacle), d_V is infinite and d_V/(d_O + d_V) → 1.
+        let share = if d_v.is_finite() { d_v / (d_o + d_v) } else { 1.0 };
+        let reach = (d_o - self.d_o_max_m) / self.d_o_max_m;
+        (self.alpha_m / (self.alpha_m + d_o) * share * reach * reach) as f32
+    }
+}
