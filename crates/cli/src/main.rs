@@ -4,8 +4,11 @@
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 use kinopath::vehicle_model::Pose2;
+use kinopath::npy;
+use kinopath::voronoi_field::VoronoiField;
 use kinopath::{LoadOptions, VehicleChoice};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 use std::process::ExitCode;
 
 /// Global motion planning for car-like vehicles among obstacles.
@@ -26,6 +29,25 @@ enum Command {
         /// Where to write the SVG picture.
         #[arg(long, value_name = "FILE.svg")]
         out: PathBuf,
+    },
+    /// Build the obstacle distance map, generalized Voronoi diagram and Voronoi
+    /// field, write them as NumPy arrays and a picture, and print the time of
+    /// each sub-stage.
+    ///
+    /// Writes occupancy.npy (u8, 1 = occupied), obstacle_distance.npy and
+    /// voronoi_distance.npy (f32, metres, inf where there is nothing to be near),
+    /// voronoi_field.npy (f32, unitless in [0, 1]) with row = y index from the
+    /// grid origin and column = x index, and field.png (ρ_V in colour, obstacles
+    /// black, GVD white, north up).
+    Field {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Folder to write into (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Threads for the field's construction (default: one per core).
+        #[arg(long, value_name = "N")]
+        threads: Option<usize>,
     },
 }
 
@@ -73,8 +95,56 @@ impl ScenarioArgs {
     }
 }
 
+fn write(path: &Path, bytes: &[u8]) -> Result<()> {
+    std::fs::write(path, bytes).with_context(|| format!("{}: cannot write", path.display()))
+}
+
+fn ms(d: Duration) -> String {
+    format!("{:8.3} ms", d.as_secs_f64() * 1e3)
+}
+
+fn field(scenario: &ScenarioArgs, out: &Path, threads: Option<usize>) -> Result<()> {
+    let t = Instant::now();
+    let world = kinopath::load_world(&scenario.source, &scenario.options()?)?;
+    let load_time = t.elapsed();
+    let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
+    let config = world.scenario.planner.field;
+    let field = VoronoiField::build_with_threads(&world.grid, &config, threads)?;
+    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the folder", out.display()))?;
+    let spec = world.grid.spec();
+    let (rows, cols) = (spec.height(), spec.width());
+    let occupancy: Vec<u8> = world.grid.to_cells().into_iter().map(u8::from).collect();
+    write(&out.join("occupancy.npy"), &npy::encode_2d(rows, cols, &occupancy).map_err(anyhow::Error::msg)?)?;
+    for (name, data) in [
+        ("obstacle_distance.npy", field.obstacle_distances()),
+        ("voronoi_distance.npy", field.voronoi_distances()),
+        ("voronoi_field.npy", field.field_values()),
+    ] {
+        write(&out.join(name), &npy::encode_2d(rows, cols, data).map_err(anyhow::Error::msg)?)?;
+    }
+    write(&out.join("field.png"), &kinopath::render::field_png(&world.grid, &field))?;
+    let timings = field.timings();
+    println!(
+        "{}: {cols} x {rows} cells at {} m, {} obstacles, {} GVD cells, {threads} thread(s)",
+        world.scenario.name,
+        spec.resolution_m(),
+        field.obstacle_count(),
+        field.gvd_count()
+    );
+    println!("  load + rasterise   {}", ms(load_time));
+    println!("  obstacle labels    {}", ms(timings.labels));
+    println!("  obstacle distance  {}", ms(timings.obstacle_distance));
+    println!("  GVD                {}", ms(timings.gvd));
+    println!("  Voronoi distance   {}", ms(timings.voronoi_distance));
+    println!("  Voronoi field      {}", ms(timings.field));
+    println!("  field total        {}", ms(timings.total()));
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
+        Command::Field { scenario, out, threads } => field(&scenario, &out, threads),
         Command::Render { scenario, out } => {
             let world = kinopath::load_world(&scenario.source, &scenario.options()?)?;
             let svg = kinopath::render::render_world(&world);

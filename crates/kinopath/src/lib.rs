@@ -20,9 +20,11 @@
 
 pub use kinopath_grid as grid;
 pub use kinopath_vehicle_model as vehicle_model;
+pub use kinopath_voronoi_field as voronoi_field;
 
 pub mod generate;
 pub mod load;
+pub mod npy;
 pub mod render;
 pub mod scenario;
 

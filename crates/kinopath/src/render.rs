@@ -4,7 +4,8 @@
 
 use crate::scenario::{Obstacle, World};
 use base64::Engine as _;
-use kinopath_grid::OccupancyGrid;
+use kinopath_grid::{Cell, OccupancyGrid};
+use kinopath_voronoi_field::VoronoiField;
 use kinopath_vehicle_model::{Footprint, Point2, Pose2, Real};
 use std::fmt::Write as _;
 
@@ -80,6 +81,57 @@ pub fn occupancy_png(grid: &OccupancyGrid) -> Vec<u8> {
         encoder.set_trns(vec![0, 255]);
         encoder.set_compression(png::Compression::High);
         let mut writer = encoder.write_header().expect("writing a PNG header to memory");
+        writer.write_image_data(&data).expect("writing PNG data to memory");
+    }
+    bytes
+}
+
+/// Stops of the colour map for ρ_V (0 → 1): the viridis palette's ends and
+/// three inner points, interpolated linearly.
+const FIELD_COLOURS: [(f32, [u8; 3]); 5] =
+    [(0.0, [68, 1, 84]), (0.25, [59, 82, 139]), (0.5, [33, 145, 140]), (0.75, [94, 201, 98]), (1.0, [253, 231, 37])];
+
+fn field_colour(rho: f32) -> [u8; 3] {
+    let rho = rho.clamp(0.0, 1.0);
+    for pair in FIELD_COLOURS.windows(2) {
+        let ((a, ca), (b, cb)) = (pair[0], pair[1]);
+        if rho <= b {
+            let t = (rho - a) / (b - a);
+            return std::array::from_fn(|k| (f32::from(ca[k]) + t * (f32::from(cb[k]) - f32::from(ca[k]))).round() as u8);
+        }
+    }
+    FIELD_COLOURS[FIELD_COLOURS.len() - 1].1
+}
+
+/// The Voronoi field as an RGB PNG, one pixel per cell, row 0 at the top:
+/// ρ_V in viridis colours, occupied cells black, GVD cells white.
+#[must_use]
+pub fn field_png(grid: &OccupancyGrid, field: &VoronoiField) -> Vec<u8> {
+    let spec = grid.spec();
+    let (w, h) = (spec.width(), spec.height());
+    let mut data = Vec::with_capacity(3 * w * h);
+    for row in (0..h).rev() {
+        for col in 0..w {
+            let cell = Cell { ix: col, iy: row };
+            let rgb = if grid.is_occupied(cell) {
+                [0, 0, 0]
+            } else if field.is_gvd(cell) {
+                [255, 255, 255]
+            } else {
+                field_colour(field.field_values()[row * w + col])
+            };
+            data.extend_from_slice(&rgb);
+        }
+    }
+    let mut bytes = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut bytes, w.max(1) as u32, h.max(1) as u32);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().expect("writing a PNG header to memory");
+        if data.is_empty() {
+            data = vec![0; 3];
+        }
         writer.write_image_data(&data).expect("writing PNG data to memory");
     }
     bytes
@@ -234,6 +286,34 @@ mod tests {
         assert_eq!(scale_bar_m(200.0), 20.0);
         assert_eq!(scale_bar_m(60.0), 10.0);
         assert_eq!(scale_bar_m(7.0), 1.0);
+    }
+
+    #[test]
+    fn colour_map_runs_from_purple_to_yellow() {
+        assert_eq!(field_colour(0.0), [68, 1, 84]);
+        assert_eq!(field_colour(1.0), [253, 231, 37]);
+        assert_eq!(field_colour(0.5), [33, 145, 140]);
+        assert_eq!(field_colour(7.0), [253, 231, 37]);
+    }
+
+    #[test]
+    fn field_png_marks_obstacles_black_and_the_gvd_white() {
+        let world = crate::generate::parking().resolve(std::path::Path::new("")).unwrap();
+        let field = world.voronoi_field().unwrap();
+        let bytes = field_png(&world.grid, &field);
+        let mut reader = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        let spec = world.grid.spec();
+        let pixel = |cell: Cell| {
+            let row = spec.height() - 1 - cell.iy;
+            let i = row * info.line_size + 3 * cell.ix;
+            [buf[i], buf[i + 1], buf[i + 2]]
+        };
+        let wall = spec.cell_of(Point2::new(30.0, 0.1)).unwrap();
+        assert_eq!(pixel(wall), [0, 0, 0]);
+        let gvd = (0..spec.cell_count()).map(|i| spec.cell_at_index(i).unwrap()).find(|&c| field.is_gvd(c)).unwrap();
+        assert_eq!(pixel(gvd), [255, 255, 255]);
     }
 
     #[test]

@@ -9,6 +9,7 @@
 use crate::load::{LoadError, rosmap};
 use kinopath_grid::{GridError, GridSpec, OccupancyGrid, Outline};
 use kinopath_vehicle_model::{Point2, Pose2, Real, VehicleError, VehicleParams, VehicleSpec};
+use kinopath_voronoi_field::{FieldConfig, FieldError, VoronoiField};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -128,11 +129,13 @@ pub struct PlannerSettings {
     /// How obstacle outlines are rasterised: `Conservative` (every touched cell)
     /// or `Bresenham` (the paper's line tracing).
     pub outline: Outline,
+    /// The Voronoi field's fall-off `alpha_m` and range `d_o_max_m`, m.
+    pub field: FieldConfig,
 }
 
 impl Default for PlannerSettings {
     fn default() -> Self {
-        Self { margin_m: 0.0, outline: Outline::Conservative }
+        Self { margin_m: 0.0, outline: Outline::Conservative, field: FieldConfig::default() }
     }
 }
 
@@ -156,6 +159,9 @@ pub enum ScenarioError {
     /// The grid the scenario asks for cannot be made.
     #[error("scenario grid: {0}")]
     Grid(#[from] GridError),
+    /// The Voronoi field settings are invalid.
+    #[error("scenario field `planner.field`: {0}")]
+    Field(#[from] FieldError),
     /// The ROS map the scenario names could not be read.
     #[error("scenario map: {0}")]
     Map(#[from] Box<LoadError>),
@@ -259,6 +265,14 @@ impl Obstacle {
     }
 }
 
+impl World {
+    /// The Voronoi field of the grid with the scenario's settings, on the
+    /// current rayon pool.
+    pub fn voronoi_field(&self) -> Result<VoronoiField, FieldError> {
+        VoronoiField::build(&self.grid, &self.scenario.planner.field)
+    }
+}
+
 impl VehicleChoice {
     /// The validated vehicle.
     pub fn params(&self) -> Result<VehicleParams, VehicleError> {
@@ -283,6 +297,7 @@ impl Scenario {
         if !(self.planner.margin_m.is_finite() && self.planner.margin_m >= 0.0) {
             return Err(invalid("planner.margin_m", &self.planner.margin_m, "must be finite and >= 0"));
         }
+        self.planner.field.validate()?;
         if let Some(offset) = self.source_offset_m {
             finite_point("source_offset_m", offset)?;
         }

@@ -1,22 +1,33 @@
 //! The exact Euclidean distance and feature transform of Felzenszwalb and
 //! Huttenlocher ("Distance Transforms of Sampled Functions", 2012), in linear
-//! time, in two separable passes.
+//! time, in two separable passes, over horizontal bands of rows in parallel.
 //!
-//! Pass 1 runs down every column and finds, for each cell, the nearest site in
-//! its column. It works on vertical strips of 64 columns (one bit-word wide), so
-//! memory is read a row segment at a time and strips run in parallel.
+//! Pass 1 finds, for each cell, the nearest site in its column. A cheap
+//! pre-pass over the site bits records, at each band's edges, the nearest site
+//! below and above in every column; each band then sweeps its own rows up and
+//! down, touching only its own cache-sized buffer.
 //! Pass 2 runs along every row and takes the lower envelope of the parabolas
 //! `(x − q)² + f(q)`, where `f(q)` is the squared column distance from pass 1.
 //! Envelope breakpoints are compared as exact fractions in integer arithmetic,
-//! so the result is exact and does not depend on how rows are split over threads.
+//! so the result is exact and does not depend on how bands are spread over
+//! threads.
 
 use rayon::prelude::*;
 
-/// Marks the absence of a site (no nearest row, no feature).
+/// Marks the absence of a site (no feature).
 pub(crate) const NONE: u32 = u32::MAX;
 
-/// Columns per pass-1 strip: one 64-bit word of a bit row.
-const STRIP: usize = 64;
+/// Rows per band: a band's column buffer (rows × width × 4 bytes) stays in cache.
+const BAND: usize = 32;
+
+/// Column rows standing for "no site below" and "no site above": far enough
+/// that no real distance comes near, small enough that differences fit `i32`.
+const NO_SITE_BELOW: i32 = -(1 << 30);
+const NO_SITE_ABOVE: i32 = 1 << 30;
+
+/// The largest side [`transform`] handles, so that rows fit the sentinels above
+/// and breakpoint products stay in `i64`.
+pub(crate) const MAX_SIDE: usize = 1 << 20;
 
 /// Sites as bit rows, in the layout of `OccupancyGrid` rows.
 #[derive(Clone, Copy)]
@@ -28,8 +39,18 @@ pub(crate) struct Sites<'a> {
 }
 
 impl Sites<'_> {
-    fn word(&self, strip: usize, y: usize) -> u64 {
-        self.bits[y * self.words_per_row + strip]
+    /// The columns of the sites in row `y`, in order.
+    fn columns(&self, y: usize) -> impl Iterator<Item = usize> + '_ {
+        self.bits[y * self.words_per_row..][..self.words_per_row].iter().enumerate().flat_map(|(wi, &word)| {
+            let mut rest = word;
+            std::iter::from_fn(move || {
+                (rest != 0).then(|| {
+                    let bit = rest.trailing_zeros() as usize;
+                    rest &= rest - 1;
+                    wi * 64 + bit
+                })
+            })
+        })
     }
 }
 
@@ -38,137 +59,198 @@ pub(crate) struct Transform {
     /// Distance from each cell centre to the nearest site centre, in cells times
     /// the scale given (`f32::INFINITY` when there is no site).
     pub distance: Vec<f32>,
-    /// Row-major index of the nearest site, or [`NONE`].
+    /// Row-major index of the nearest site, or [`NONE`]; empty when the
+    /// feature transform was not asked for.
     pub feature: Vec<u32>,
 }
 
-/// Pass 1 for one strip: the nearest site row in each column, `NONE` if the
-/// column has none. Stored row-major within the strip (`y * strip_width + dx`).
-fn column_pass(sites: Sites<'_>, strip: usize) -> Vec<u32> {
-    let x0 = strip * STRIP;
-    let w = STRIP.min(sites.width - x0);
-    let h = sites.height;
-    let mut nearest = vec![NONE; w * h];
-    // Upward sweep: the last site at or below each cell.
-    let mut last = [NONE; STRIP];
-    for y in 0..h {
-        let word = sites.word(strip, y);
-        let row = &mut nearest[y * w..][..w];
-        for (dx, slot) in row.iter_mut().enumerate() {
-            if word >> dx & 1 == 1 {
-                last[dx] = y as u32;
-            }
-            *slot = last[dx];
-        }
-    }
-    // Downward sweep: a site above that is strictly nearer wins; ties keep the lower one.
-    let mut next = [NONE; STRIP];
-    for y in (0..h).rev() {
-        let word = sites.word(strip, y);
-        let row = &mut nearest[y * w..][..w];
-        for (dx, slot) in row.iter_mut().enumerate() {
-            if word >> dx & 1 == 1 {
-                next[dx] = y as u32;
-            }
-            let above = next[dx];
-            if above != NONE && (*slot == NONE || above as usize - y < y - *slot as usize) {
-                *slot = above;
+/// For every band, the nearest site row strictly below the band and at or
+/// above its top edge, per column: `(below, above)`, each `bands × width`.
+fn band_edges(sites: Sites<'_>) -> (Vec<i32>, Vec<i32>) {
+    let (w, h) = (sites.width, sites.height);
+    let bands = h.div_ceil(BAND);
+    let mut below = vec![NO_SITE_BELOW; bands * w];
+    let mut above = vec![NO_SITE_ABOVE; bands * w];
+    let mut last = vec![NO_SITE_BELOW; w];
+    for b in 0..bands {
+        below[b * w..(b + 1) * w].copy_from_slice(&last);
+        for y in b * BAND..((b + 1) * BAND).min(h) {
+            for x in sites.columns(y) {
+                last[x] = y as i32;
             }
         }
     }
-    nearest
+    let mut next = vec![NO_SITE_ABOVE; w];
+    for b in (0..bands).rev() {
+        above[b * w..(b + 1) * w].copy_from_slice(&next);
+        for y in (b * BAND..((b + 1) * BAND).min(h)).rev() {
+            for x in sites.columns(y) {
+                next[x] = y as i32;
+            }
+        }
+    }
+    (below, above)
 }
 
-/// Scratch space for one row's lower envelope.
-#[derive(Default)]
-struct Envelope {
-    /// Apex columns of the parabolas on the envelope.
-    apex: Vec<usize>,
+/// Scratch space for one band, reused across the bands a thread handles.
+struct Scratch {
+    /// Pass 1: the nearest site row of each cell of the band, row-major.
+    nearest_row: Vec<i32>,
+    /// The running nearest row during a sweep.
+    sweep: Vec<i32>,
+    /// Apex columns of the parabolas on a row's envelope.
+    apex: Vec<i64>,
     /// `f(q) + q²` of each, exact.
     offset: Vec<i64>,
-    /// Breakpoint between parabola i and i + 1, as numerator / denominator (> 0).
-    breaks: Vec<(i64, i64)>,
+    /// Breakpoint between parabola i and i + 1: numerator and denominator (> 0).
+    break_num: Vec<i64>,
+    break_den: Vec<i64>,
 }
 
-impl Envelope {
-    /// Adds the parabola with apex `q` and height `fq` (columns added in increasing order).
-    fn push(&mut self, q: usize, fq: i64) {
-        let hq = fq + (q * q) as i64;
-        while let Some(&p) = self.apex.last() {
-            let n = self.apex.len();
-            // Where parabola q overtakes parabola p: s = (h_q − h_p) / (2(q − p)).
-            let s = (hq - self.offset[n - 1], 2 * (q - p) as i64);
-            if n >= 2 {
-                let (zn, zd) = self.breaks[n - 2];
-                // s ≤ z, as exact fractions with positive denominators.
-                if i128::from(s.0) * i128::from(zd) <= i128::from(zn) * i128::from(s.1) {
-                    self.apex.pop();
-                    self.offset.pop();
-                    self.breaks.pop();
-                    continue;
-                }
+impl Scratch {
+    fn new(w: usize) -> Self {
+        Self {
+            nearest_row: vec![0; BAND * w],
+            sweep: vec![0; w],
+            apex: vec![0; w],
+            offset: vec![0; w],
+            break_num: vec![0; w],
+            break_den: vec![0; w],
+        }
+    }
+}
+
+/// Pass 1 for band `b`: sweep up from the sites below it, then down from the
+/// sites above it, keeping the nearer (the lower on a tie).
+fn column_pass(sites: Sites<'_>, b: usize, below: &[i32], above: &[i32], s: &mut Scratch) -> usize {
+    let w = sites.width;
+    let y0 = b * BAND;
+    let rows = BAND.min(sites.height - y0);
+    s.sweep.copy_from_slice(&below[b * w..(b + 1) * w]);
+    for r in 0..rows {
+        for x in sites.columns(y0 + r) {
+            s.sweep[x] = (y0 + r) as i32;
+        }
+        s.nearest_row[r * w..(r + 1) * w].copy_from_slice(&s.sweep);
+    }
+    s.sweep.copy_from_slice(&above[b * w..(b + 1) * w]);
+    for r in (0..rows).rev() {
+        let y = (y0 + r) as i32;
+        for x in sites.columns(y0 + r) {
+            s.sweep[x] = y;
+        }
+        for (slot, &up) in s.nearest_row[r * w..(r + 1) * w].iter_mut().zip(&s.sweep) {
+            // Strictly nearer above replaces the site below.
+            if up - y < y - *slot {
+                *slot = up;
             }
-            self.breaks.push(s);
+        }
+    }
+    rows
+}
+
+/// `a/b ≤ c/d` for positive denominators, exactly: products fit `i64` for
+/// sides up to [`MAX_SIDE`].
+#[inline]
+fn frac_le(a: i64, b: i64, c: i64, d: i64) -> bool {
+    a * d <= c * b
+}
+
+/// Pass 2 for one row: the lower envelope of `(x − q)² + f(q)` over the columns
+/// that have a site, then one branch-free loop per envelope segment. Writes the
+/// scaled distance and, when asked, the feature of every cell of the row.
+fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32], feat_row: Option<&mut [u32]>) {
+    let w = dist_row.len();
+    let rows = &s.nearest_row[r * w..(r + 1) * w];
+    let mut n = 0;
+    for (q, &nr) in rows.iter().enumerate() {
+        let dy = i64::from(nr) - y as i64;
+        if dy.unsigned_abs() > MAX_SIDE as u64 {
+            continue;
+        }
+        let q = q as i64;
+        let hq = dy * dy + q * q;
+        while n > 0 {
+            let (sn, sd) = (hq - s.offset[n - 1], 2 * (q - s.apex[n - 1]));
+            if n >= 2 && frac_le(sn, sd, s.break_num[n - 2], s.break_den[n - 2]) {
+                n -= 1;
+                continue;
+            }
+            s.break_num[n - 1] = sn;
+            s.break_den[n - 1] = sd;
             break;
         }
-        self.apex.push(q);
-        self.offset.push(hq);
+        s.apex[n] = q;
+        s.offset[n] = hq;
+        n += 1;
     }
-
-    fn clear(&mut self) {
-        self.apex.clear();
-        self.offset.clear();
-        self.breaks.clear();
+    if n == 0 {
+        dist_row.fill(f32::INFINITY);
+        if let Some(f) = feat_row {
+            f.fill(NONE);
+        }
+        return;
+    }
+    // Parabola k is lowest on (z[k−1], z[k]]: on integer columns from
+    // floor(z[k−1]) + 1 to floor(z[k]), ties going to the left one.
+    let mut feat_row = feat_row;
+    let mut x_start = 0i64;
+    for k in 0..n {
+        let x_end = if k + 1 < n { s.break_num[k].div_euclid(s.break_den[k]).min(w as i64 - 1) } else { w as i64 - 1 };
+        if x_end < x_start {
+            continue;
+        }
+        let q = s.apex[k];
+        // Exact in f64: every value here is an integer below 2⁵³.
+        let f = (s.offset[k] - q * q) as f64;
+        let (lo, hi) = (x_start as usize, x_end as usize);
+        let first_dx = (x_start - q) as i32;
+        for (i, out) in dist_row[lo..=hi].iter_mut().enumerate() {
+            let dx = f64::from(first_dx + i as i32);
+            *out = ((dx * dx + f).sqrt() * scale) as f32;
+        }
+        if let Some(fr) = feat_row.as_deref_mut() {
+            fr[lo..=hi].fill(rows[q as usize] as u32 * w as u32 + q as u32);
+        }
+        x_start = x_end + 1;
     }
 }
 
-/// The exact distance and feature transform of `sites`, on the current rayon
-/// pool. Distances are multiplied by `scale` (the cell size, for metres) in
-/// double precision and rounded to `f32` once.
-pub(crate) fn transform(sites: Sites<'_>, scale: f64) -> Transform {
+/// The exact distance transform of `sites` into `distance` (and the feature
+/// transform into `feature`, when given), on the current rayon pool. Both
+/// buffers hold `width × height` values; every value is overwritten, so they
+/// can be reused from an earlier transform. Distances are multiplied by `scale`
+/// (the cell size, for metres) in double precision and rounded to `f32` once.
+/// Both sides must be at most [`MAX_SIDE`]; callers check.
+pub(crate) fn transform_into(sites: Sites<'_>, scale: f64, distance: &mut [f32], feature: Option<&mut [u32]>) {
     let (w, h) = (sites.width, sites.height);
-    let mut distance = vec![f32::INFINITY; w * h];
-    let mut feature = vec![NONE; w * h];
     if w == 0 || h == 0 {
-        return Transform { distance, feature };
+        return;
     }
-    let strips: Vec<Vec<u32>> = (0..w.div_ceil(STRIP)).into_par_iter().map(|s| column_pass(sites, s)).collect();
-    distance.par_chunks_mut(w).zip(feature.par_chunks_mut(w)).enumerate().for_each_init(
-        Envelope::default,
-        |env, (y, (dist_row, feat_row))| {
-            env.clear();
-            // The nearest site row in column q, from its strip.
-            let nearest_row = |q: usize| {
-                let sw = STRIP.min(w - (q / STRIP) * STRIP);
-                strips[q / STRIP][y * sw + q % STRIP]
-            };
-            for q in 0..w {
-                let r = nearest_row(q);
-                if r != NONE {
-                    let dy = r as i64 - y as i64;
-                    env.push(q, dy * dy);
-                }
-            }
-            if env.apex.is_empty() {
-                return;
-            }
-            let mut k = 0;
-            for x in 0..w {
-                // Move right past breakpoints strictly left of x (z < x ⇔ zn < x·zd).
-                while k < env.breaks.len() && {
-                    let (zn, zd) = env.breaks[k];
-                    i128::from(zn) < i128::from(x as i64) * i128::from(zd)
-                } {
-                    k += 1;
-                }
-                let q = env.apex[k];
-                let dx = x as i64 - q as i64;
-                let d2 = dx * dx + (env.offset[k] - (q * q) as i64);
-                dist_row[x] = ((d2 as f64).sqrt() * scale) as f32;
-                feat_row[x] = nearest_row(q) * w as u32 + q as u32;
-            }
-        },
-    );
+    let (below, above) = band_edges(sites);
+    let band = |s: &mut Scratch, b: usize, dist: &mut [f32], mut feat: Option<&mut [u32]>| {
+        let rows = column_pass(sites, b, &below, &above, s);
+        for r in 0..rows {
+            let f = feat.as_deref_mut().map(|f| &mut f[r * w..(r + 1) * w]);
+            row_pass(s, r, b * BAND + r, scale, &mut dist[r * w..(r + 1) * w], f);
+        }
+    };
+    match feature {
+        Some(feature) => distance
+            .par_chunks_mut(BAND * w)
+            .zip(feature.par_chunks_mut(BAND * w))
+            .enumerate()
+            .for_each_init(|| Scratch::new(w), |s, (b, (d, f))| band(s, b, d, Some(f))),
+        None => distance.par_chunks_mut(BAND * w).enumerate().for_each_init(|| Scratch::new(w), |s, (b, d)| band(s, b, d, None)),
+    }
+}
+
+/// [`transform_into`] into fresh buffers.
+pub(crate) fn transform(sites: Sites<'_>, scale: f64, with_feature: bool) -> Transform {
+    let n = sites.width * sites.height;
+    let mut distance = vec![0f32; n];
+    let mut feature = if with_feature { vec![0u32; n] } else { Vec::new() };
+    transform_into(sites, scale, &mut distance, with_feature.then_some(feature.as_mut_slice()));
     Transform { distance, feature }
 }
 
@@ -206,7 +288,7 @@ mod tests {
         #[test]
         fn transform_equals_brute_force((w, h, cells) in grid()) {
             let (wpr, bits) = bits_from(w, h, &cells);
-            let t = transform(Sites { width: w, height: h, words_per_row: wpr, bits: &bits }, 1.0);
+            let t = transform(Sites { width: w, height: h, words_per_row: wpr, bits: &bits }, 1.0, true);
             let sites: Vec<(i64, i64)> = cells.iter().enumerate().filter(|(_, c)| **c).map(|(i, _)| ((i % w) as i64, (i / w) as i64)).collect();
             for y in 0..h as i64 {
                 for x in 0..w as i64 {
@@ -236,7 +318,7 @@ mod tests {
         let cells: Vec<bool> = (0..w * h).map(|i| (i * 7919) % 101 == 0 || (i % w > 100 && i % w < 110 && i / w > 50)).collect();
         let (wpr, bits) = bits_from(w, h, &cells);
         let sites = Sites { width: w, height: h, words_per_row: wpr, bits: &bits };
-        let run = |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap().install(|| transform(sites, 0.2));
+        let run = |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap().install(|| transform(sites, 0.2, true));
         let (a, b) = (run(1), run(2));
         assert_eq!(a.feature, b.feature);
         assert!(a.distance.iter().zip(&b.distance).all(|(x, y)| x.to_bits() == y.to_bits()));
@@ -245,11 +327,11 @@ mod tests {
     #[test]
     fn degenerate_shapes() {
         for (w, h) in [(0, 0), (0, 5), (5, 0)] {
-            let t = transform(Sites { width: w, height: h, words_per_row: w.div_ceil(64), bits: &[] }, 1.0);
+            let t = transform(Sites { width: w, height: h, words_per_row: w.div_ceil(64), bits: &[] }, 1.0, true);
             assert!(t.feature.is_empty());
         }
         let (wpr, bits) = bits_from(1, 7, &[false, false, true, false, false, false, false]);
-        let t = transform(Sites { width: 1, height: 7, words_per_row: wpr, bits: &bits }, 1.0);
+        let t = transform(Sites { width: 1, height: 7, words_per_row: wpr, bits: &bits }, 1.0, true);
         assert_eq!(t.distance, vec![2.0, 1.0, 0.0, 1.0, 2.0, 3.0, 4.0]);
     }
 }

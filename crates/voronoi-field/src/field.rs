@@ -1,8 +1,8 @@
 //! The Voronoi field over a grid: building it in parallel, and querying it at
 //! any world point.
 
-use crate::edt::{NONE, Sites, transform};
-use crate::labels::label;
+use crate::edt::{MAX_SIDE, NONE, Sites, transform_into};
+use crate::labels::{Labels, label};
 use crate::{FieldConfig, FieldError};
 use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
 use kinopath_vehicle_model::{Point2, Real, Vector2};
@@ -57,17 +57,54 @@ pub struct Sample {
     pub gradient: Vector2,
 }
 
+/// Grids longer than [`MAX_SIDE`] on a side are refused (their breakpoint
+/// arithmetic would overflow).
+pub(crate) fn check_size(grid: &OccupancyGrid) -> Result<(), FieldError> {
+    let spec = grid.spec();
+    if spec.width() > MAX_SIDE || spec.height() > MAX_SIDE {
+        return Err(FieldError::GridTooLarge { width: spec.width(), height: spec.height(), max_side: MAX_SIDE });
+    }
+    Ok(())
+}
+
+/// Rows per parallel task of the GVD pass.
+const GVD_ROWS: usize = 32;
+
+/// The nearest obstacle's label for each cell of a row, from the row's
+/// features; features come in runs, so most cells reuse the previous lookup.
+fn nearest_labels(labels: &Labels, features: &[u32], width: usize, out: &mut [u32]) {
+    let (mut last_feature, mut last_label) = (NONE, NONE);
+    for (o, &f) in out.iter_mut().zip(features) {
+        if f != last_feature {
+            last_feature = f;
+            last_label = if f == NONE { NONE } else { labels.at(f as usize % width, f as usize / width) };
+        }
+        *o = last_label;
+    }
+}
+
 impl VoronoiField {
     /// Builds the field on the current rayon pool (the global one unless called
     /// inside [`rayon::ThreadPool::install`]).
     pub fn build(grid: &OccupancyGrid, config: &FieldConfig) -> Result<Self, FieldError> {
-        config.validate()?;
-        Ok(Self::build_unchecked(grid, config))
+        let mut field = Self {
+            spec: *grid.spec(),
+            config: *config,
+            obstacle_distance_m: Vec::new(),
+            nearest_obstacle: Vec::new(),
+            voronoi_distance_m: Vec::new(),
+            field: Vec::new(),
+            gvd_words_per_row: 0,
+            gvd: Vec::new(),
+            obstacle_count: 0,
+            timings: FieldTimings::default(),
+        };
+        field.rebuild(grid, config)?;
+        Ok(field)
     }
 
     /// Builds the field on a pool of exactly `threads` threads.
     pub fn build_with_threads(grid: &OccupancyGrid, config: &FieldConfig, threads: usize) -> Result<Self, FieldError> {
-        config.validate()?;
         if threads == 0 {
             return Err(FieldError::InvalidThreads(threads));
         }
@@ -75,15 +112,27 @@ impl VoronoiField {
             .num_threads(threads)
             .build()
             .map_err(|e| FieldError::ThreadPool(e.to_string()))?;
-        Ok(pool.install(|| Self::build_unchecked(grid, config)))
+        pool.install(|| Self::build(grid, config))
     }
 
-    fn build_unchecked(grid: &OccupancyGrid, config: &FieldConfig) -> Self {
+    /// Rebuilds the field in place for a new grid (of any size) or config,
+    /// reusing this field's memory: on the same size of grid no allocation is
+    /// made, which saves the cost of mapping fresh pages (several milliseconds
+    /// for a million cells). The result equals [`VoronoiField::build`]'s.
+    pub fn rebuild(&mut self, grid: &OccupancyGrid, config: &FieldConfig) -> Result<(), FieldError> {
+        config.validate()?;
+        check_size(grid)?;
         let spec = *grid.spec();
         let (w, h) = (spec.width(), spec.height());
+        let n = w * h;
         let res = spec.resolution_m();
         let words_per_row = w.div_ceil(64);
         let mut timings = FieldTimings::default();
+        // Every value of these buffers is overwritten below.
+        for buf in [&mut self.obstacle_distance_m, &mut self.voronoi_distance_m, &mut self.field] {
+            buf.resize(n, 0.0);
+        }
+        self.nearest_obstacle.resize(n, 0);
 
         let t = Instant::now();
         let labels = label(grid);
@@ -91,7 +140,7 @@ impl VoronoiField {
 
         let t = Instant::now();
         let sites = Sites { width: w, height: h, words_per_row: grid.words_per_row(), bits: grid.words() };
-        let obstacle = transform(sites, res);
+        transform_into(sites, res, &mut self.obstacle_distance_m, Some(&mut self.nearest_obstacle));
         timings.obstacle_distance = t.elapsed();
 
         // A free cell is on the GVD when a 4-neighbour's nearest obstacle is a
@@ -99,76 +148,75 @@ impl VoronoiField {
         // its obstacle than this cell is from its own. Of each such pair only
         // the cell nearer the bisector is marked (both on a tie), which keeps
         // the GVD one or two cells wide and every GVD cell within one cell of
-        // equidistant. An occupied neighbour's nearest obstacle is itself.
+        // equidistant. An occupied cell's nearest obstacle is itself.
         let t = Instant::now();
-        let nearest_label = |i: usize| -> u32 {
-            let own = labels.per_cell[i];
-            if own != NONE {
-                own
-            } else if obstacle.feature[i] != NONE {
-                labels.per_cell[obstacle.feature[i] as usize]
-            } else {
-                NONE
-            }
-        };
-        let mut gvd = vec![0u64; words_per_row * h];
+        self.gvd.clear();
+        self.gvd.resize(words_per_row * h, 0);
+        let (d_o, features) = (&self.obstacle_distance_m, &self.nearest_obstacle);
         if w > 0 {
-            gvd.par_chunks_mut(words_per_row).enumerate().for_each(|(y, out)| {
-                for x in 0..w {
-                    let i = y * w + x;
-                    if labels.per_cell[i] != NONE {
-                        continue;
+            self.gvd.par_chunks_mut(words_per_row * GVD_ROWS).enumerate().for_each(|(chunk, out)| {
+                let y0 = chunk * GVD_ROWS;
+                let rows = out.len() / words_per_row;
+                // Labels of rows y − 1, y, y + 1, rolled upward.
+                let mut window = [vec![NONE; w], vec![NONE; w], vec![NONE; w]];
+                let fill = |y: usize, buf: &mut Vec<u32>| nearest_labels(&labels, &features[y * w..(y + 1) * w], w, buf);
+                if y0 > 0 {
+                    fill(y0 - 1, &mut window[0]);
+                }
+                fill(y0, &mut window[1]);
+                for r in 0..rows {
+                    let y = y0 + r;
+                    if y + 1 < h {
+                        fill(y + 1, &mut window[2]);
                     }
-                    let mine = nearest_label(i);
-                    if mine == NONE {
-                        continue;
+                    let dist = |yy: usize| &d_o[yy * w..(yy + 1) * w];
+                    let (here, d_here) = (&window[1], dist(y));
+                    let below = (y > 0).then(|| (&window[0], dist(y - 1)));
+                    let above = (y + 1 < h).then(|| (&window[2], dist(y + 1)));
+                    let out_row = &mut out[r * words_per_row..(r + 1) * words_per_row];
+                    for x in 0..w {
+                        let (mine, d_mine) = (here[x], d_here[x]);
+                        if mine == NONE || d_mine == 0.0 {
+                            continue;
+                        }
+                        let differs = |l: u32, d: f32| l != NONE && l != mine && d <= d_mine;
+                        let on_gvd = (x > 0 && differs(here[x - 1], d_here[x - 1]))
+                            || (x + 1 < w && differs(here[x + 1], d_here[x + 1]))
+                            || below.is_some_and(|(l, d)| differs(l[x], d[x]))
+                            || above.is_some_and(|(l, d)| differs(l[x], d[x]));
+                        if on_gvd {
+                            out_row[x / 64] |= 1 << (x % 64);
+                        }
                     }
-                    let d_mine = obstacle.distance[i];
-                    let differs = |j: usize| {
-                        let theirs = nearest_label(j);
-                        theirs != NONE && theirs != mine && obstacle.distance[j] <= d_mine
-                    };
-                    let on_gvd = (x > 0 && differs(i - 1))
-                        || (x + 1 < w && differs(i + 1))
-                        || (y > 0 && differs(i - w))
-                        || (y + 1 < h && differs(i + w));
-                    if on_gvd {
-                        out[x / 64] |= 1 << (x % 64);
-                    }
+                    window.rotate_left(1);
                 }
             });
         }
         timings.gvd = t.elapsed();
 
         let t = Instant::now();
-        let voronoi = transform(Sites { width: w, height: h, words_per_row, bits: &gvd }, res);
+        transform_into(Sites { width: w, height: h, words_per_row, bits: &self.gvd }, res, &mut self.voronoi_distance_m, None);
         timings.voronoi_distance = t.elapsed();
 
         let t = Instant::now();
-        let mut field = vec![0f32; w * h];
         if w > 0 {
-            field.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
-                for (x, out) in row.iter_mut().enumerate() {
-                    let i = y * w + x;
-                    let occupied = labels.per_cell[i] != NONE;
-                    *out = config.rho(occupied, obstacle.distance[i], voronoi.distance[i]);
+            let (d_o, d_v) = (&self.obstacle_distance_m, &self.voronoi_distance_m);
+            self.field.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+                let (d_o, d_v) = (&d_o[y * w..(y + 1) * w], &d_v[y * w..(y + 1) * w]);
+                for ((out, &d_o), &d_v) in row.iter_mut().zip(d_o).zip(d_v) {
+                    // Occupied cells, and only they, are at distance 0.
+                    *out = config.rho(d_o == 0.0, d_o, d_v);
                 }
             });
         }
         timings.field = t.elapsed();
 
-        Self {
-            spec,
-            config: *config,
-            obstacle_distance_m: obstacle.distance,
-            nearest_obstacle: obstacle.feature,
-            voronoi_distance_m: voronoi.distance,
-            field,
-            gvd_words_per_row: words_per_row,
-            gvd,
-            obstacle_count: labels.count,
-            timings,
-        }
+        self.spec = spec;
+        self.config = *config;
+        self.gvd_words_per_row = words_per_row;
+        self.obstacle_count = labels.count;
+        self.timings = timings;
+        Ok(())
     }
 
     /// The grid geometry the field was built on.
@@ -355,7 +403,8 @@ mod tests {
                     prop_assert!(!cells[y * w + x], "an occupied cell is on the GVD");
                     // Brute-force distance (in cells) to each obstacle.
                     let mut per_obstacle = vec![f64::INFINITY; labels.count];
-                    for (i, &l) in labels.per_cell.iter().enumerate() {
+                    for i in 0..w * h {
+                        let l = labels.at(i % w, i / w);
                         if l != NONE {
                             let d = (((i % w) as f64 - x as f64).powi(2) + ((i / w) as f64 - y as f64).powi(2)).sqrt();
                             per_obstacle[l as usize] = per_obstacle[l as usize].min(d);
@@ -446,6 +495,26 @@ mod tests {
     }
 
     #[test]
+    fn rebuild_in_place_equals_a_fresh_build() {
+        let fresh = two_walls(2);
+        // Start from a field of another size and config, then rebuild.
+        let mut reused = VoronoiField::build(&grid_from(5, 3, 1.0, &[true; 15]), &FieldConfig { alpha_m: 0.5, d_o_max_m: 1.0 }).unwrap();
+        let mut grid = OccupancyGrid::new_free(*fresh.spec());
+        for i in 0..fresh.spec().cell_count() {
+            if fresh.obstacle_distances()[i] == 0.0 {
+                grid.set(fresh.spec().cell_at_index(i).unwrap(), true);
+            }
+        }
+        reused.rebuild(&grid, &FieldConfig::default()).unwrap();
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(reused.field_values()), bits(fresh.field_values()));
+        assert_eq!(bits(reused.voronoi_distances()), bits(fresh.voronoi_distances()));
+        assert_eq!(reused.gvd, fresh.gvd);
+        assert_eq!(reused.spec(), fresh.spec());
+        assert_eq!(reused.obstacle_count(), 2);
+    }
+
+    #[test]
     fn gradients_point_away_from_obstacles() {
         let f = two_walls(2);
         let low = Point2::new(25.0, 2.0);
@@ -515,7 +584,7 @@ mod distance_map_tests {
         for (x, y) in [(3, 4), (100, 60), (64, 1), (65, 69)] {
             grid.set(Cell { ix: x, iy: y }, true);
         }
-        let map = DistanceMap::of_grid(&grid);
+        let map = DistanceMap::of_grid(&grid).unwrap();
         let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
         assert_eq!(map.distances_m(), field.obstacle_distances());
         assert_eq!(map.nearest(Cell { ix: 4, iy: 4 }), Some(Cell { ix: 3, iy: 4 }));

@@ -6,11 +6,29 @@
 use kinopath_grid::OccupancyGrid;
 use rayon::prelude::*;
 
-/// A label per cell: the obstacle id (0-based, in order of first appearance
-/// scanning rows upward) for occupied cells, [`crate::edt::NONE`] for free ones.
+/// Obstacle labels (0-based, in order of first appearance scanning rows
+/// upward), stored per run of occupied cells rather than per cell.
 pub(crate) struct Labels {
-    pub per_cell: Vec<u32>,
+    /// Runs `[start, end]` of occupied columns in each row.
+    runs: Vec<Vec<(u32, u32)>>,
+    /// Id of each row's first run.
+    first_id: Vec<usize>,
+    /// Label of each run, by id.
+    run_label: Vec<u32>,
+    /// Number of obstacles.
     pub count: usize,
+}
+
+impl Labels {
+    /// The label of an occupied cell, [`crate::edt::NONE`] for a free one.
+    pub fn at(&self, x: usize, y: usize) -> u32 {
+        let runs = &self.runs[y];
+        let i = runs.partition_point(|&(_, end)| (end as usize) < x);
+        match runs.get(i) {
+            Some(&(start, _)) if start as usize <= x => self.run_label[self.first_id[y] + i],
+            _ => crate::edt::NONE,
+        }
+    }
 }
 
 fn find(parent: &mut [u32], mut i: u32) -> u32 {
@@ -22,9 +40,11 @@ fn find(parent: &mut [u32], mut i: u32) -> u32 {
 }
 
 pub(crate) fn label(grid: &OccupancyGrid) -> Labels {
-    let spec = grid.spec();
-    let (w, h) = (spec.width(), spec.height());
-    let runs: Vec<Vec<(usize, usize)>> = (0..h).into_par_iter().map(|iy| grid.row(iy).map(|r| r.occupied_runs()).unwrap_or_default()).collect();
+    let h = grid.spec().height();
+    let runs: Vec<Vec<(u32, u32)>> = (0..h)
+        .into_par_iter()
+        .map(|iy| grid.row(iy).map(|r| r.occupied_runs().into_iter().map(|(a, b)| (a as u32, b as u32)).collect()).unwrap_or_default())
+        .collect();
     // Run ids, row by row.
     let mut first_id = Vec::with_capacity(h + 1);
     let mut total = 0usize;
@@ -66,15 +86,7 @@ pub(crate) fn label(grid: &OccupancyGrid) -> Labels {
         }
         run_label[id] = dense[root];
     }
-    let mut per_cell = vec![crate::edt::NONE; w * h];
-    if w > 0 {
-        per_cell.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
-            for (i, &(a, b)) in runs[y].iter().enumerate() {
-                row[a..=b].fill(run_label[first_id[y] + i]);
-            }
-        });
-    }
-    Labels { per_cell, count: count as usize }
+    Labels { runs, first_id, run_label, count: count as usize }
 }
 
 #[cfg(test)]
@@ -123,21 +135,22 @@ mod tests {
         fn labels_are_the_8_connected_components(w in 1..40_usize, h in 1..30_usize, seed in any::<u64>(), density in 0.0..0.7_f64) {
             let mut s = seed;
             let cells: Vec<bool> = (0..w * h).map(|_| { s = s.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1); ((s >> 33) as f64 / (1u64 << 31) as f64) < density }).collect();
-            let got = label(&grid(w, h, &cells));
+            let labels = label(&grid(w, h, &cells));
+            let got: Vec<u32> = (0..w * h).map(|i| labels.at(i % w, i / w)).collect();
             let want = brute(w, h, &cells);
-            prop_assert_eq!(got.count, want.iter().flatten().max().map_or(0, |m| m + 1));
+            prop_assert_eq!(labels.count, want.iter().flatten().max().map_or(0, |m| m + 1));
             // Same partition: labels agree up to renaming, and free cells have none.
             let mut map = std::collections::HashMap::new();
             for i in 0..w * h {
                 match want[i] {
-                    None => prop_assert_eq!(got.per_cell[i], crate::edt::NONE),
+                    None => prop_assert_eq!(got[i], crate::edt::NONE),
                     Some(b) => {
-                        let g = *map.entry(b).or_insert(got.per_cell[i]);
-                        prop_assert_eq!(g, got.per_cell[i]);
+                        let g = *map.entry(b).or_insert(got[i]);
+                        prop_assert_eq!(g, got[i]);
                     }
                 }
             }
-            prop_assert_eq!(map.len(), got.count);
+            prop_assert_eq!(map.len(), labels.count);
         }
     }
 
@@ -152,7 +165,8 @@ mod tests {
         }
         let l = label(&g);
         assert_eq!(l.count, 1 + 1);
-        assert_eq!(l.per_cell[2 * 4], l.per_cell[4 + 1]);
-        assert_ne!(l.per_cell[3], l.per_cell[4 + 1]);
+        assert_eq!(l.at(0, 2), l.at(1, 1));
+        assert_ne!(l.at(3, 0), l.at(1, 1));
+        assert_eq!(l.at(1, 0), crate::edt::NONE);
     }
 }

@@ -74,12 +74,12 @@ pub struct DistanceMap {
 impl DistanceMap {
     /// Distances from every cell centre to the nearest occupied cell centre, on
     /// the current rayon pool, in linear time.
-    #[must_use]
-    pub fn of_grid(grid: &OccupancyGrid) -> Self {
+    pub fn of_grid(grid: &OccupancyGrid) -> Result<Self, FieldError> {
+        field::check_size(grid)?;
         let spec = grid.spec();
         let sites = edt::Sites { width: spec.width(), height: spec.height(), words_per_row: grid.words_per_row(), bits: grid.words() };
-        let t = edt::transform(sites, spec.resolution_m());
-        Self { width: spec.width(), distance_m: t.distance, nearest: t.feature }
+        let t = edt::transform(sites, spec.resolution_m(), true);
+        Ok(Self { width: spec.width(), distance_m: t.distance, nearest: t.feature })
     }
 
     /// Distances in metres, row-major; 0 on occupied cells, infinite without obstacles.
@@ -110,6 +110,16 @@ pub enum FieldError {
         field: &'static str,
         /// The value given.
         value: Real,
+    },
+    /// A grid too long on one side for the transform's exact arithmetic.
+    #[error("grid of {width} x {height} cells is too long: each side may have at most {max_side} cells")]
+    GridTooLarge {
+        /// Cells along x.
+        width: usize,
+        /// Cells along y.
+        height: usize,
+        /// The limit per side.
+        max_side: usize,
     },
     /// A thread count of zero.
     #[error("threads = {0} is invalid: need at least 1")]
