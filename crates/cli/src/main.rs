@@ -3,13 +3,13 @@
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
-use kinopath::vehicle_model::Pose2;
 use kinopath::npy;
+use kinopath::vehicle_model::Pose2;
 use kinopath::voronoi_field::VoronoiField;
 use kinopath::{LoadOptions, VehicleChoice};
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
 
 /// Global motion planning for car-like vehicles among obstacles.
 #[derive(Parser, Debug)]
@@ -34,11 +34,11 @@ enum Command {
     /// field, write them as NumPy arrays and a picture, and print the time of
     /// each sub-stage.
     ///
-    /// Writes occupancy.npy (u8, 1 = occupied), obstacle_distance.npy and
-    /// voronoi_distance.npy (f32, metres, inf where there is nothing to be near),
-    /// voronoi_field.npy (f32, unitless in [0, 1]) with row = y index from the
-    /// grid origin and column = x index, and field.png (ρ_V in colour, obstacles
-    /// black, GVD white, north up).
+    /// Writes `occupancy.npy` (u8, 1 = occupied), `obstacle_distance.npy` and
+    /// `voronoi_distance.npy` (f32, metres, inf where there is nothing to be
+    /// near), `voronoi_field.npy` (f32, unitless in [0, 1]), all with row = y
+    /// index from the grid origin and column = x index, and `field.png` (the
+    /// field in colour, obstacles black, GVD white, north up).
     Field {
         #[command(flatten)]
         scenario: ScenarioArgs,

@@ -1,5 +1,8 @@
 //! The `kinopath` binary end to end: what a user types and sees.
 
+// Field values written to disk are compared exactly: 0 and 1 are exact.
+#![allow(clippy::float_cmp)]
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -83,4 +86,58 @@ fn help_says_what_each_command_does() {
     let output = kinopath(&["render", "--help"]);
     let text = String::from_utf8_lossy(&output.stdout);
     assert!(text.contains("SVG") && text.contains("random-100:SEED") && text.contains("--start"), "{text}");
+}
+
+/// Reads a `.npy` file written by `kinopath field`: (descr, shape, data bytes).
+fn read_npy(path: &Path) -> (String, (usize, usize), Vec<u8>) {
+    let bytes = std::fs::read(path).unwrap();
+    assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00", "{}", path.display());
+    let len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    assert_eq!((10 + len) % 64, 0);
+    let header = std::str::from_utf8(&bytes[10..10 + len]).unwrap();
+    let descr = header.split("'descr': '").nth(1).unwrap().split('\'').next().unwrap().to_owned();
+    assert!(header.contains("'fortran_order': False"));
+    let shape = header.split("'shape': (").nth(1).unwrap().split(')').next().unwrap();
+    let dims: Vec<usize> =
+        shape.split(',').filter(|s| !s.trim().is_empty()).map(|s| s.trim().parse().unwrap()).collect();
+    (descr, (dims[0], dims[1]), bytes[10 + len..].to_vec())
+}
+
+#[test]
+fn field_writes_numpy_arrays_a_picture_and_timings() {
+    let dir = out_dir("field");
+    let output = kinopath(&["field", &fixture("tpcap/Case1.csv"), "--out", &dir.to_string_lossy(), "--threads", "2"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    for stage in [
+        "obstacle labels",
+        "obstacle distance",
+        "GVD",
+        "Voronoi distance",
+        "Voronoi field",
+        "field total",
+        "2 thread(s)",
+    ] {
+        assert!(stdout.contains(stage), "missing {stage}: {stdout}");
+    }
+    let (descr, (rows, cols), occ) = read_npy(&dir.join("occupancy.npy"));
+    assert_eq!(descr, "|u1");
+    assert_eq!(occ.len(), rows * cols);
+    assert!(occ.iter().all(|&v| v <= 1) && occ.contains(&1) && occ.contains(&0));
+    for name in ["obstacle_distance.npy", "voronoi_distance.npy", "voronoi_field.npy"] {
+        let (descr, shape, data) = read_npy(&dir.join(name));
+        assert_eq!((descr.as_str(), shape), ("<f4", (rows, cols)), "{name}");
+        let values: Vec<f32> = data.chunks_exact(4).map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]])).collect();
+        assert_eq!(values.len(), rows * cols);
+        if name == "voronoi_field.npy" {
+            assert!(values.iter().all(|v| (0.0..=1.0).contains(v)));
+            // Occupied cells are 1, in the same C order as the occupancy.
+            assert!(occ.iter().zip(&values).all(|(&o, &v)| o == 0 || v == 1.0));
+        }
+        if name == "obstacle_distance.npy" {
+            assert!(occ.iter().zip(&values).all(|(&o, &v)| (o == 1) == (v == 0.0)));
+        }
+    }
+    let png = std::fs::read(dir.join("field.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }

@@ -1,5 +1,6 @@
 //! The Voronoi field of the paper's scenes: the distance transform alone and
-//! the whole field (labels, distance, GVD, d_V, ρ_V), on 1 and 2 threads.
+//! the whole field (labels, distance, GVD, `d_V`, `ρ_V`), fresh and rebuilt in
+//! place, on 1 and 2 threads.
 
 // criterion_group! generates undocumented functions.
 #![allow(missing_docs)]
@@ -11,7 +12,9 @@ use std::hint::black_box;
 use std::path::Path;
 
 fn field(c: &mut Criterion) {
-    for (name, scenario) in [("random-100", generate::random_100(generate::DEFAULT_SEED)), ("parking", generate::parking())] {
+    for (name, scenario) in
+        [("random-100", generate::random_100(generate::DEFAULT_SEED)), ("parking", generate::parking())]
+    {
         let world = scenario.resolve(Path::new("")).expect("built-in scenes are valid");
         let config = world.scenario.planner.field;
         for threads in [1, 2] {
@@ -21,6 +24,11 @@ fn field(c: &mut Criterion) {
             });
             c.bench_function(&format!("voronoi_field/{name}/{threads}t"), |b| {
                 b.iter(|| pool.install(|| black_box(VoronoiField::build(&world.grid, &config).expect("valid config"))));
+            });
+            // The same work into the buffers of an existing field: no fresh pages.
+            let mut field = VoronoiField::build(&world.grid, &config).expect("valid config");
+            c.bench_function(&format!("voronoi_field_rebuild/{name}/{threads}t"), |b| {
+                b.iter(|| pool.install(|| field.rebuild(black_box(&world.grid), &config).expect("valid config")));
             });
         }
     }

@@ -5,8 +5,8 @@
 use crate::scenario::{Obstacle, World};
 use base64::Engine as _;
 use kinopath_grid::{Cell, OccupancyGrid};
-use kinopath_voronoi_field::VoronoiField;
 use kinopath_vehicle_model::{Footprint, Point2, Pose2, Real};
+use kinopath_voronoi_field::VoronoiField;
 use std::fmt::Write as _;
 
 /// Longest side of the drawing area, px.
@@ -86,7 +86,7 @@ pub fn occupancy_png(grid: &OccupancyGrid) -> Vec<u8> {
     bytes
 }
 
-/// Stops of the colour map for ρ_V (0 → 1): the viridis palette's ends and
+/// Stops of the colour map for `ρ_V` (0 → 1): the viridis palette's ends and
 /// three inner points, interpolated linearly.
 const FIELD_COLOURS: [(f32, [u8; 3]); 5] =
     [(0.0, [68, 1, 84]), (0.25, [59, 82, 139]), (0.5, [33, 145, 140]), (0.75, [94, 201, 98]), (1.0, [253, 231, 37])];
@@ -97,14 +97,16 @@ fn field_colour(rho: f32) -> [u8; 3] {
         let ((a, ca), (b, cb)) = (pair[0], pair[1]);
         if rho <= b {
             let t = (rho - a) / (b - a);
-            return std::array::from_fn(|k| (f32::from(ca[k]) + t * (f32::from(cb[k]) - f32::from(ca[k]))).round() as u8);
+            return std::array::from_fn(|k| {
+                (f32::from(ca[k]) + t * (f32::from(cb[k]) - f32::from(ca[k]))).round() as u8
+            });
         }
     }
     FIELD_COLOURS[FIELD_COLOURS.len() - 1].1
 }
 
 /// The Voronoi field as an RGB PNG, one pixel per cell, row 0 at the top:
-/// ρ_V in viridis colours, occupied cells black, GVD cells white.
+/// `ρ_V` in viridis colours, occupied cells black, GVD cells white.
 #[must_use]
 pub fn field_png(grid: &OccupancyGrid, field: &VoronoiField) -> Vec<u8> {
     let spec = grid.spec();

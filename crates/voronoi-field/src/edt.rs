@@ -241,7 +241,10 @@ pub(crate) fn transform_into(sites: Sites<'_>, scale: f64, distance: &mut [f32],
             .zip(feature.par_chunks_mut(BAND * w))
             .enumerate()
             .for_each_init(|| Scratch::new(w), |s, (b, (d, f))| band(s, b, d, Some(f))),
-        None => distance.par_chunks_mut(BAND * w).enumerate().for_each_init(|| Scratch::new(w), |s, (b, d)| band(s, b, d, None)),
+        None => distance
+            .par_chunks_mut(BAND * w)
+            .enumerate()
+            .for_each_init(|| Scratch::new(w), |s, (b, d)| band(s, b, d, None)),
     }
 }
 
@@ -272,7 +275,13 @@ mod tests {
     fn grid() -> impl Strategy<Value = (usize, usize, Vec<bool>)> {
         (1..70_usize, 1..40_usize, 0.0..1.0_f64, any::<u64>()).prop_map(|(w, h, density, seed)| {
             // Density from all-free through sparse to all-occupied.
-            let density = if density < 0.1 { 0.0 } else if density > 0.95 { 1.0 } else { density * density };
+            let density = if density < 0.1 {
+                0.0
+            } else if density > 0.95 {
+                1.0
+            } else {
+                density * density
+            };
             let mut state = seed;
             let cells = (0..w * h)
                 .map(|_| {
@@ -315,10 +324,12 @@ mod tests {
     #[test]
     fn same_result_on_one_and_two_threads() {
         let (w, h) = (300, 200);
-        let cells: Vec<bool> = (0..w * h).map(|i| (i * 7919) % 101 == 0 || (i % w > 100 && i % w < 110 && i / w > 50)).collect();
+        let cells: Vec<bool> =
+            (0..w * h).map(|i| (i * 7919) % 101 == 0 || (i % w > 100 && i % w < 110 && i / w > 50)).collect();
         let (wpr, bits) = bits_from(w, h, &cells);
         let sites = Sites { width: w, height: h, words_per_row: wpr, bits: &bits };
-        let run = |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap().install(|| transform(sites, 0.2, true));
+        let run =
+            |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap().install(|| transform(sites, 0.2, true));
         let (a, b) = (run(1), run(2));
         assert_eq!(a.feature, b.feature);
         assert!(a.distance.iter().zip(&b.distance).all(|(x, y)| x.to_bits() == y.to_bits()));

@@ -20,7 +20,7 @@ pub struct FieldTimings {
     pub gvd: Duration,
     /// Distance transform to the GVD.
     pub voronoi_distance: Duration,
-    /// Evaluating ρ_V.
+    /// Evaluating `ρ_V`.
     pub field: Duration,
 }
 
@@ -159,7 +159,8 @@ impl VoronoiField {
                 let rows = out.len() / words_per_row;
                 // Labels of rows y − 1, y, y + 1, rolled upward.
                 let mut window = [vec![NONE; w], vec![NONE; w], vec![NONE; w]];
-                let fill = |y: usize, buf: &mut Vec<u32>| nearest_labels(&labels, &features[y * w..(y + 1) * w], w, buf);
+                let fill =
+                    |y: usize, buf: &mut Vec<u32>| nearest_labels(&labels, &features[y * w..(y + 1) * w], w, buf);
                 if y0 > 0 {
                     fill(y0 - 1, &mut window[0]);
                 }
@@ -195,7 +196,12 @@ impl VoronoiField {
         timings.gvd = t.elapsed();
 
         let t = Instant::now();
-        transform_into(Sites { width: w, height: h, words_per_row, bits: &self.gvd }, res, &mut self.voronoi_distance_m, None);
+        transform_into(
+            Sites { width: w, height: h, words_per_row, bits: &self.gvd },
+            res,
+            &mut self.voronoi_distance_m,
+            None,
+        );
         timings.voronoi_distance = t.elapsed();
 
         let t = Instant::now();
@@ -258,7 +264,7 @@ impl VoronoiField {
         &self.voronoi_distance_m
     }
 
-    /// ρ_V at each cell centre, in [0, 1], row-major.
+    /// `ρ_V` at each cell centre, in [0, 1], row-major.
     #[must_use]
     pub fn field_values(&self) -> &[f32] {
         &self.field
@@ -305,7 +311,7 @@ impl VoronoiField {
         self.spec.index_of(cell).map_or(0.0, |i| Real::from(self.voronoi_distance_m[i]))
     }
 
-    /// ρ_V at a cell (1 off the grid).
+    /// `ρ_V` at a cell (1 off the grid).
     #[must_use]
     pub fn field_at(&self, cell: Cell) -> Real {
         self.spec.index_of(cell).map_or(1.0, |i| Real::from(self.field[i]))
@@ -348,14 +354,14 @@ impl VoronoiField {
         self.interpolate(&self.obstacle_distance_m, point_in_world, 0.0)
     }
 
-    /// ρ_V and its gradient at any world point, 1/m. Off the grid counts as
+    /// `ρ_V` and its gradient at any world point, 1/m. Off the grid counts as
     /// occupied: 1 with a zero gradient.
     #[must_use]
     pub fn voronoi_field(&self, point_in_world: Point2) -> Sample {
         self.interpolate(&self.field, point_in_world, 1.0)
     }
 
-    /// Bytes the field keeps per cell: `d_O`, `d_V` and ρ_V as `f32`, the nearest
+    /// Bytes the field keeps per cell: `d_O`, `d_V` and `ρ_V` as `f32`, the nearest
     /// obstacle cell as `u32`, and one GVD bit.
     pub const BYTES_PER_CELL: f64 = 16.125;
 }
@@ -372,8 +378,12 @@ mod tests {
 
     /// Random grids of a few random rectangles, so there are several obstacles.
     fn scene() -> impl Strategy<Value = (usize, usize, Vec<bool>)> {
-        (2..64_usize, 2..64_usize, proptest::collection::vec((0.0..1.0_f64, 0.0..1.0_f64, 0..12_usize, 0..12_usize), 0..8)).prop_map(
-            |(w, h, rects)| {
+        (
+            2..64_usize,
+            2..64_usize,
+            proptest::collection::vec((0.0..1.0_f64, 0.0..1.0_f64, 0..12_usize, 0..12_usize), 0..8),
+        )
+            .prop_map(|(w, h, rects)| {
                 let mut cells = vec![false; w * h];
                 for (fx, fy, rw, rh) in rects {
                     let (x0, y0) = ((fx * w as f64) as usize, (fy * h as f64) as usize);
@@ -384,8 +394,7 @@ mod tests {
                     }
                 }
                 (w, h, cells)
-            },
-        )
+            })
     }
 
     proptest! {
@@ -460,10 +469,29 @@ mod tests {
 
     fn two_walls(threads: usize) -> VoronoiField {
         let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 300, 101).unwrap());
-        grid.fill_polygon(&[Point2::new(0.0, 0.0), Point2::new(30.0, 0.0), Point2::new(30.0, 0.5), Point2::new(0.0, 0.5)], Outline::Conservative).unwrap();
-        grid.fill_polygon(&[Point2::new(0.0, 9.6), Point2::new(30.0, 9.6), Point2::new(30.0, 10.1), Point2::new(0.0, 10.1)], Outline::Conservative).unwrap();
+        grid.fill_polygon(
+            &[Point2::new(0.0, 0.0), Point2::new(30.0, 0.0), Point2::new(30.0, 0.5), Point2::new(0.0, 0.5)],
+            Outline::Conservative,
+        )
+        .unwrap();
+        grid.fill_polygon(
+            &[Point2::new(0.0, 9.6), Point2::new(30.0, 9.6), Point2::new(30.0, 10.1), Point2::new(0.0, 10.1)],
+            Outline::Conservative,
+        )
+        .unwrap();
         // A concave notch in the lower wall: an L-shaped bump.
-        grid.fill_polygon(&[Point2::new(10.0, 0.5), Point2::new(14.0, 0.5), Point2::new(14.0, 1.5), Point2::new(11.0, 1.5), Point2::new(11.0, 3.0), Point2::new(10.0, 3.0)], Outline::Conservative).unwrap();
+        grid.fill_polygon(
+            &[
+                Point2::new(10.0, 0.5),
+                Point2::new(14.0, 0.5),
+                Point2::new(14.0, 1.5),
+                Point2::new(11.0, 1.5),
+                Point2::new(11.0, 3.0),
+                Point2::new(10.0, 3.0),
+            ],
+            Outline::Conservative,
+        )
+        .unwrap();
         VoronoiField::build_with_threads(&grid, &FieldConfig::default(), threads).unwrap()
     }
 
@@ -498,7 +526,9 @@ mod tests {
     fn rebuild_in_place_equals_a_fresh_build() {
         let fresh = two_walls(2);
         // Start from a field of another size and config, then rebuild.
-        let mut reused = VoronoiField::build(&grid_from(5, 3, 1.0, &[true; 15]), &FieldConfig { alpha_m: 0.5, d_o_max_m: 1.0 }).unwrap();
+        let mut reused =
+            VoronoiField::build(&grid_from(5, 3, 1.0, &[true; 15]), &FieldConfig { alpha_m: 0.5, d_o_max_m: 1.0 })
+                .unwrap();
         let mut grid = OccupancyGrid::new_free(*fresh.spec());
         for i in 0..fresh.spec().cell_count() {
             if fresh.obstacle_distances()[i] == 0.0 {
@@ -568,7 +598,10 @@ mod tests {
         assert!(e.to_string().contains("alpha_m"));
         let e = VoronoiField::build(&g, &FieldConfig { alpha_m: 1.0, d_o_max_m: f64::NAN }).unwrap_err();
         assert!(e.to_string().contains("d_o_max_m"));
-        assert_eq!(VoronoiField::build_with_threads(&g, &FieldConfig::default(), 0).unwrap_err(), FieldError::InvalidThreads(0));
+        assert_eq!(
+            VoronoiField::build_with_threads(&g, &FieldConfig::default(), 0).unwrap_err(),
+            FieldError::InvalidThreads(0)
+        );
     }
 }
 

@@ -43,7 +43,11 @@ pub(crate) fn label(grid: &OccupancyGrid) -> Labels {
     let h = grid.spec().height();
     let runs: Vec<Vec<(u32, u32)>> = (0..h)
         .into_par_iter()
-        .map(|iy| grid.row(iy).map(|r| r.occupied_runs().into_iter().map(|(a, b)| (a as u32, b as u32)).collect()).unwrap_or_default())
+        .map(|iy| {
+            grid.row(iy)
+                .map(|r| r.occupied_runs().into_iter().map(|(a, b)| (a as u32, b as u32)).collect())
+                .unwrap_or_default()
+        })
         .collect();
     // Run ids, row by row.
     let mut first_id = Vec::with_capacity(h + 1);
@@ -64,7 +68,8 @@ pub(crate) fn label(grid: &OccupancyGrid) -> Labels {
             }
             let mut k = j;
             while k < below.len() && below[k].0 <= b + 1 {
-                let (ra, rb) = (find(&mut parent, (first_id[y] + i) as u32), find(&mut parent, (first_id[y - 1] + k) as u32));
+                let (ra, rb) =
+                    (find(&mut parent, (first_id[y] + i) as u32), find(&mut parent, (first_id[y - 1] + k) as u32));
                 if ra != rb {
                     // The smaller id is the root, so labels follow scan order.
                     let (lo, hi) = (ra.min(rb), ra.max(rb));
@@ -78,13 +83,13 @@ pub(crate) fn label(grid: &OccupancyGrid) -> Labels {
     let mut dense = vec![crate::edt::NONE; total];
     let mut count = 0u32;
     let mut run_label = vec![0u32; total];
-    for id in 0..total {
+    for (id, out) in run_label.iter_mut().enumerate() {
         let root = find(&mut parent, id as u32) as usize;
         if dense[root] == crate::edt::NONE {
             dense[root] = count;
             count += 1;
         }
-        run_label[id] = dense[root];
+        *out = dense[root];
     }
     Labels { runs, first_id, run_label, count: count as usize }
 }

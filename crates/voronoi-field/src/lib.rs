@@ -15,7 +15,7 @@
 //! The result is the same bit for bit on any number of threads.
 //!
 //! **Memory.** The finished field keeps 16.125 bytes per cell
-//! ([`VoronoiField::BYTES_PER_CELL`]): `d_O`, `d_V` and ρ_V as `f32`, the nearest
+//! ([`VoronoiField::BYTES_PER_CELL`]): `d_O`, `d_V` and `ρ_V` as `f32`, the nearest
 //! obstacle cell as `u32` and a GVD bit; 16 MB for a 1000 × 1000 grid. Building
 //! it needs about 12 more bytes per cell for a moment (labels and the column
 //! pass). Distances are computed exactly in integers, scaled to metres in `f64`
@@ -23,9 +23,9 @@
 //! 0.1 mm for any distance below 1.6 km.
 //!
 //! **Empty cases.** On a grid without obstacles `d_O` and `d_V` are infinite
-//! (not capped) and ρ_V is 0 everywhere; on a grid with one obstacle there is
+//! (not capped) and `ρ_V` is 0 everywhere; on a grid with one obstacle there is
 //! no GVD, `d_V` is infinite and its factor is taken as 1; a fully occupied
-//! grid has `d_O = 0` and ρ_V = 1 everywhere. Empty and 1 × N grids work.
+//! grid has `d_O = 0` and `ρ_V` = 1 everywhere. Empty and 1 × N grids work.
 //!
 //! ```
 //! use kinopath_grid::{GridSpec, OccupancyGrid, Outline};
@@ -77,7 +77,12 @@ impl DistanceMap {
     pub fn of_grid(grid: &OccupancyGrid) -> Result<Self, FieldError> {
         field::check_size(grid)?;
         let spec = grid.spec();
-        let sites = edt::Sites { width: spec.width(), height: spec.height(), words_per_row: grid.words_per_row(), bits: grid.words() };
+        let sites = edt::Sites {
+            width: spec.width(),
+            height: spec.height(),
+            words_per_row: grid.words_per_row(),
+            bits: grid.words(),
+        };
         let t = edt::transform(sites, spec.resolution_m(), true);
         Ok(Self { width: spec.width(), distance_m: t.distance, nearest: t.feature })
     }
@@ -159,7 +164,7 @@ impl FieldConfig {
         Ok(())
     }
 
-    /// ρ_V from `d_O` and `d_V` (m), Dolgov's equation 1, as `f32`.
+    /// `ρ_V` from `d_O` and `d_V` (m), Dolgov's equation 1, as `f32`.
     #[must_use]
     pub fn rho(&self, occupied: bool, d_o_m: f32, d_v_m: f32) -> f32 {
         if occupied {
