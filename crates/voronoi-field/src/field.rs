@@ -157,10 +157,15 @@ impl VoronoiField {
             self.gvd.par_chunks_mut(words_per_row * GVD_ROWS).enumerate().for_each(|(chunk, out)| {
                 let y0 = chunk * GVD_ROWS;
                 let rows = out.len() / words_per_row;
-                // Labels of rows y − 1, y, y + 1, rolled upward.
-                let mut window = [vec![NONE; w], vec![NONE; w], vec![NONE; w]];
-                let fill =
-                    |y: usize, buf: &mut Vec<u32>| nearest_labels(&labels, &features[y * w..(y + 1) * w], w, buf);
+                // Labels and distances of rows y − 1, y, y + 1, rolled upward,
+                // padded by one cell either side with "no obstacle" so every
+                // cell has four neighbours to compare without bounds tests.
+                let blank = || (vec![NONE; w + 2], vec![0f32; w + 2]);
+                let mut window = [blank(), blank(), blank()];
+                let fill = |y: usize, (labels_row, dist_row): &mut (Vec<u32>, Vec<f32>)| {
+                    nearest_labels(&labels, &features[y * w..(y + 1) * w], w, &mut labels_row[1..=w]);
+                    dist_row[1..=w].copy_from_slice(&d_o[y * w..(y + 1) * w]);
+                };
                 if y0 > 0 {
                     fill(y0 - 1, &mut window[0]);
                 }
@@ -169,24 +174,25 @@ impl VoronoiField {
                     let y = y0 + r;
                     if y + 1 < h {
                         fill(y + 1, &mut window[2]);
+                    } else {
+                        window[2].0.fill(NONE);
                     }
-                    let dist = |yy: usize| &d_o[yy * w..(yy + 1) * w];
-                    let (here, d_here) = (&window[1], dist(y));
-                    let below = (y > 0).then(|| (&window[0], dist(y - 1)));
-                    let above = (y + 1 < h).then(|| (&window[2], dist(y + 1)));
+                    if y == 0 {
+                        window[0].0.fill(NONE);
+                    }
+                    let [(below, d_below), (here, d_here), (above, d_above)] = &window;
                     let out_row = &mut out[r * words_per_row..(r + 1) * words_per_row];
-                    for x in 0..w {
+                    for x in 1..=w {
                         let (mine, d_mine) = (here[x], d_here[x]);
-                        if mine == NONE || d_mine == 0.0 {
-                            continue;
-                        }
-                        let differs = |l: u32, d: f32| l != NONE && l != mine && d <= d_mine;
-                        let on_gvd = (x > 0 && differs(here[x - 1], d_here[x - 1]))
-                            || (x + 1 < w && differs(here[x + 1], d_here[x + 1]))
-                            || below.is_some_and(|(l, d)| differs(l[x], d[x]))
-                            || above.is_some_and(|(l, d)| differs(l[x], d[x]));
-                        if on_gvd {
-                            out_row[x / 64] |= 1 << (x % 64);
+                        // A neighbour with another obstacle that is no farther from it.
+                        let differs = |l: u32, d: f32| (l != NONE) & (l != mine) & (d <= d_mine);
+                        let on_gvd = differs(here[x - 1], d_here[x - 1])
+                            | differs(here[x + 1], d_here[x + 1])
+                            | differs(below[x], d_below[x])
+                            | differs(above[x], d_above[x]);
+                        // Free cells only: occupied cells are at distance 0.
+                        if on_gvd & (mine != NONE) & (d_mine > 0.0) {
+                            out_row[(x - 1) / 64] |= 1 << ((x - 1) % 64);
                         }
                     }
                     window.rotate_left(1);
