@@ -2,7 +2,7 @@
 //! any world point.
 
 use crate::edt::{MAX_SIDE, NONE, Sites, transform_into};
-use crate::labels::{Labels, label};
+use crate::labels::label;
 use crate::{FieldConfig, FieldError};
 use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
 use kinopath_vehicle_model::{Point2, Real, Vector2};
@@ -44,6 +44,9 @@ pub struct VoronoiField {
     field: Vec<f32>,
     gvd_words_per_row: usize,
     gvd: Vec<u64>,
+    /// Scratch for the build: each occupied cell's obstacle label. Kept so
+    /// that [`VoronoiField::rebuild`] allocates nothing.
+    cell_labels: Vec<u32>,
     obstacle_count: usize,
     timings: FieldTimings,
 }
@@ -71,15 +74,10 @@ pub(crate) fn check_size(grid: &OccupancyGrid) -> Result<(), FieldError> {
 const GVD_ROWS: usize = 32;
 
 /// The nearest obstacle's label for each cell of a row, from the row's
-/// features; features come in runs, so most cells reuse the previous lookup.
-fn nearest_labels(labels: &Labels, features: &[u32], width: usize, out: &mut [u32]) {
-    let (mut last_feature, mut last_label) = (NONE, NONE);
+/// features and the per-cell labels of the occupied cells.
+fn nearest_labels(cell_labels: &[u32], features: &[u32], out: &mut [u32]) {
     for (o, &f) in out.iter_mut().zip(features) {
-        if f != last_feature {
-            last_feature = f;
-            last_label = if f == NONE { NONE } else { labels.at(f as usize % width, f as usize / width) };
-        }
-        *o = last_label;
+        *o = if f == NONE { NONE } else { cell_labels[f as usize] };
     }
 }
 
@@ -96,6 +94,7 @@ impl VoronoiField {
             field: Vec::new(),
             gvd_words_per_row: 0,
             gvd: Vec::new(),
+            cell_labels: Vec::new(),
             obstacle_count: 0,
             timings: FieldTimings::default(),
         };
@@ -136,6 +135,8 @@ impl VoronoiField {
 
         let t = Instant::now();
         let labels = label(grid);
+        self.cell_labels.resize(n, 0);
+        labels.fill_cells(w, &mut self.cell_labels);
         timings.labels = t.elapsed();
 
         let t = Instant::now();
@@ -152,7 +153,7 @@ impl VoronoiField {
         let t = Instant::now();
         self.gvd.clear();
         self.gvd.resize(words_per_row * h, 0);
-        let (d_o, features) = (&self.obstacle_distance_m, &self.nearest_obstacle);
+        let (d_o, features, cell_labels) = (&self.obstacle_distance_m, &self.nearest_obstacle, &self.cell_labels);
         if w > 0 {
             self.gvd.par_chunks_mut(words_per_row * GVD_ROWS).enumerate().for_each(|(chunk, out)| {
                 let y0 = chunk * GVD_ROWS;
@@ -163,7 +164,7 @@ impl VoronoiField {
                 let blank = || (vec![NONE; w + 2], vec![0f32; w + 2]);
                 let mut window = [blank(), blank(), blank()];
                 let fill = |y: usize, (labels_row, dist_row): &mut (Vec<u32>, Vec<f32>)| {
-                    nearest_labels(&labels, &features[y * w..(y + 1) * w], w, &mut labels_row[1..=w]);
+                    nearest_labels(cell_labels, &features[y * w..(y + 1) * w], &mut labels_row[1..=w]);
                     dist_row[1..=w].copy_from_slice(&d_o[y * w..(y + 1) * w]);
                 };
                 if y0 > 0 {
@@ -368,8 +369,9 @@ impl VoronoiField {
     }
 
     /// Bytes the field keeps per cell: `d_O`, `d_V` and `ρ_V` as `f32`, the nearest
-    /// obstacle cell as `u32`, and one GVD bit.
-    pub const BYTES_PER_CELL: f64 = 16.125;
+    /// obstacle cell as `u32` and one GVD bit (16.125), plus a `u32` of scratch
+    /// (each occupied cell's obstacle) kept for [`VoronoiField::rebuild`].
+    pub const BYTES_PER_CELL: f64 = 20.125;
 }
 
 #[cfg(test)]

@@ -20,7 +20,22 @@ pub(crate) struct Labels {
 }
 
 impl Labels {
+    /// Writes every cell's label into `per_cell` (row-major, `width` wide):
+    /// the obstacle's label on occupied cells, [`crate::edt::NONE`] elsewhere.
+    pub fn fill_cells(&self, width: usize, per_cell: &mut [u32]) {
+        if width == 0 {
+            return;
+        }
+        per_cell.par_chunks_mut(width).enumerate().for_each(|(y, row)| {
+            row.fill(crate::edt::NONE);
+            for (i, &(a, b)) in self.runs[y].iter().enumerate() {
+                row[a as usize..=b as usize].fill(self.run_label[self.first_id[y] + i]);
+            }
+        });
+    }
+
     /// The label of an occupied cell, [`crate::edt::NONE`] for a free one.
+    #[cfg(test)]
     pub fn at(&self, x: usize, y: usize) -> u32 {
         let runs = &self.runs[y];
         let i = runs.partition_point(|&(_, end)| (end as usize) < x);
