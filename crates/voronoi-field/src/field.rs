@@ -154,6 +154,8 @@ impl VoronoiField {
         self.gvd.clear();
         self.gvd.resize(words_per_row * h, 0);
         let (d_o, features, cell_labels) = (&self.obstacle_distance_m, &self.nearest_obstacle, &self.cell_labels);
+        // Bitwise `&`/`|` on booleans keep the per-cell test free of branches.
+        #[allow(clippy::needless_bitwise_bool)]
         if w > 0 {
             self.gvd.par_chunks_mut(words_per_row * GVD_ROWS).enumerate().for_each(|(chunk, out)| {
                 let y0 = chunk * GVD_ROWS;
