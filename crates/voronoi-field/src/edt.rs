@@ -162,14 +162,34 @@ fn frac_le(a: i64, b: i64, c: i64, d: i64) -> bool {
 fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32], feat_row: Option<&mut [u32]>) {
     let w = dist_row.len();
     let rows = &s.nearest_row[r * w..(r + 1) * w];
+    // Squared column distance of column q, or "infinite" (a value no real one
+    // reaches, with room to add to it) where the column has no site.
+    let far = 1i64 << 50;
+    let f_of = |q: usize| {
+        let dy = i64::from(rows[q]) - y as i64;
+        if dy.unsigned_abs() > MAX_SIDE as u64 { far } else { dy * dy }
+    };
     let mut n = 0;
-    for (q, &nr) in rows.iter().enumerate() {
-        let dy = i64::from(nr) - y as i64;
-        if dy.unsigned_abs() > MAX_SIDE as u64 {
+    let (mut f_left, mut f_here) = (far, if w > 0 { f_of(0) } else { far });
+    for q in 0..w {
+        let f_right = if q + 1 < w { f_of(q + 1) } else { far };
+        let (fq, fl) = (f_here, f_left);
+        (f_left, f_here) = (f_here, f_right);
+        if fq >= far {
+            continue;
+        }
+        // Parabola q beats both neighbours at x = q + t only if
+        // (a − 1)/2 < t < (1 − b)/2, with a = f(q) − f(q−1), b = f(q) − f(q+1);
+        // no t fits when a + b ≥ 2, and q is left out. This loses no distance:
+        // at any x, the rightmost of the lowest parabolas q is kept, for were it
+        // left out, q + 1 being higher at x would make q − 1 tie with q there,
+        // so 2t + 1 = a, and q + 1 higher means b < 1 − 2t = 2 − a: a + b < 2.
+        // A missing neighbour counts as infinitely high, so the ends are kept.
+        if (fq - fl) + (fq - f_right) >= 2 {
             continue;
         }
         let q = q as i64;
-        let hq = dy * dy + q * q;
+        let hq = fq + q * q;
         while n > 0 {
             let (sn, sd) = (hq - s.offset[n - 1], 2 * (q - s.apex[n - 1]));
             if n >= 2 && frac_le(sn, sd, s.break_num[n - 2], s.break_den[n - 2]) {
