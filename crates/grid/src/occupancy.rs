@@ -32,6 +32,22 @@ impl Row<'_> {
         self.words
     }
 
+    /// Whether any of columns `ix0..=ix1` is occupied (clipped to the row).
+    #[must_use]
+    pub fn any_occupied(&self, ix0: usize, ix1: usize) -> bool {
+        let ix1 = ix1.min(self.width.saturating_sub(1));
+        if ix0 > ix1 || self.width == 0 {
+            return false;
+        }
+        let (w0, w1) = (ix0 / 64, ix1 / 64);
+        let low = u64::MAX << (ix0 % 64);
+        let high = if ix1 % 64 == 63 { u64::MAX } else { (1u64 << (ix1 % 64 + 1)) - 1 };
+        if w0 == w1 {
+            return self.words[w0] & low & high != 0;
+        }
+        self.words[w0] & low != 0 || self.words[w0 + 1..w1].iter().any(|&w| w != 0) || self.words[w1] & high != 0
+    }
+
     /// Occupied cells in the row.
     #[must_use]
     pub fn occupied_count(&self) -> usize {

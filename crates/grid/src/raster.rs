@@ -395,3 +395,132 @@ mod tests {
         assert_eq!(g.occupied_count(), 10);
     }
 }
+
+impl OccupancyGrid {
+    /// Whether any occupied cell, or any cell outside the grid, meets the
+    /// closed convex polygon (vertices in order, either winding). Exact with
+    /// respect to the grid: within each row strip the polygon covers one
+    /// interval of x, and a cell of that row meets the polygon exactly when its
+    /// closed x-range meets that interval. Reaching past the grid's edge counts
+    /// as a hit, since the world beyond is unknown.
+    #[must_use]
+    pub fn convex_polygon_hits(&self, vertices_in_world: &[Point2]) -> bool {
+        let spec = *self.spec();
+        if vertices_in_world.is_empty() {
+            return false;
+        }
+        let pts: Vec<(Real, Real)> = vertices_in_world.iter().map(|&p| spec.world_to_cell_units(p)).collect();
+        let (mut vmin, mut vmax, mut umin, mut umax) =
+            (Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY);
+        for &(u, v) in &pts {
+            if !(u.is_finite() && v.is_finite()) {
+                return true;
+            }
+            vmin = vmin.min(v);
+            vmax = vmax.max(v);
+            umin = umin.min(u);
+            umax = umax.max(u);
+        }
+        let (w, h) = (spec.width() as Real, spec.height() as Real);
+        if umin < 0.0 || vmin < 0.0 || umax > w || vmax > h {
+            return true;
+        }
+        let row_lo = (vmin.ceil() as i64 - 1).max(0);
+        let row_hi = (vmax.floor() as i64).min(spec.height() as i64 - 1);
+        let n = pts.len();
+        for iy in row_lo..=row_hi {
+            let (lo, hi) = (iy as Real, iy as Real + 1.0);
+            let (mut xa, mut xb) = (Real::INFINITY, Real::NEG_INFINITY);
+            for i in 0..n {
+                let (p, q) = (pts[i], pts[(i + 1) % n]);
+                if p.1.max(q.1) < lo || p.1.min(q.1) > hi {
+                    continue;
+                }
+                let dv = q.1 - p.1;
+                let (u0, u1) = if dv == 0.0 {
+                    (p.0, q.0)
+                } else {
+                    let t0 = ((lo - p.1) / dv).clamp(0.0, 1.0);
+                    let t1 = ((hi - p.1) / dv).clamp(0.0, 1.0);
+                    (p.0 + (q.0 - p.0) * t0, p.0 + (q.0 - p.0) * t1)
+                };
+                xa = xa.min(u0.min(u1));
+                xb = xb.max(u0.max(u1));
+            }
+            if xa > xb {
+                continue;
+            }
+            // Closed cells [ix, ix + 1] meeting [xa, xb].
+            let c0 = (xa.ceil() as i64 - 1).max(0) as usize;
+            let c1 = (xb.floor() as i64).min(spec.width() as i64 - 1) as usize;
+            if c0 <= c1 && self.row(iy as usize).is_some_and(|row| row.any_occupied(c0, c1)) {
+                return true;
+            }
+        }
+        false
+    }
+}
+
+#[cfg(test)]
+mod convex_tests {
+    use crate::{Cell, GridSpec, OccupancyGrid};
+    use kinopath_vehicle_model::Point2;
+    use proptest::prelude::*;
+
+    /// Separating-axis test between a closed cell square and a convex polygon.
+    fn cell_meets_polygon(spec: &GridSpec, c: Cell, poly: &[Point2]) -> bool {
+        let o = spec.origin();
+        let r = spec.resolution_m();
+        let (x0, y0) = (o.x + c.ix as f64 * r, o.y + c.iy as f64 * r);
+        let square =
+            [Point2::new(x0, y0), Point2::new(x0 + r, y0), Point2::new(x0 + r, y0 + r), Point2::new(x0, y0 + r)];
+        let mut axes: Vec<(f64, f64)> = vec![(1.0, 0.0), (0.0, 1.0)];
+        for i in 0..poly.len() {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            axes.push((-(b.y - a.y), b.x - a.x));
+        }
+        axes.iter().all(|&(ax, ay)| {
+            let proj = |pts: &[Point2]| {
+                pts.iter()
+                    .map(|p| p.x * ax + p.y * ay)
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)))
+            };
+            let (a0, a1) = proj(&square);
+            let (b0, b1) = proj(poly);
+            a0 <= b1 + 1e-12 && b0 <= a1 + 1e-12
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn convex_hits_match_separating_axes(
+            cx in 2.0..18.0_f64, cy in 2.0..18.0_f64, len in 0.1..6.0_f64, wid in 0.1..3.0_f64, th in -3.2..3.2_f64,
+            occupied in proptest::collection::vec((0..40_usize, 0..40_usize), 1..6),
+        ) {
+            let spec = GridSpec::new(Point2::new(0.0, 0.0), 0.5, 40, 40).unwrap();
+            let (s, c) = th.sin_cos();
+            let poly: Vec<Point2> = [(-len, -wid), (len, -wid), (len, wid), (-len, wid)]
+                .iter()
+                .map(|&(u, v)| Point2::new(cx + 0.5 * (c * u - s * v), cy + 0.5 * (s * u + c * v)))
+                .collect();
+            let mut g = OccupancyGrid::new_free(spec);
+            for &(x, y) in &occupied {
+                g.set(Cell { ix: x, iy: y }, true);
+            }
+            let off_grid = poly.iter().any(|p| p.x < 0.0 || p.y < 0.0 || p.x > 20.0 || p.y > 20.0);
+            let expected = off_grid || occupied.iter().any(|&(x, y)| cell_meets_polygon(&spec, Cell { ix: x, iy: y }, &poly));
+            prop_assert_eq!(g.convex_polygon_hits(&poly), expected);
+        }
+    }
+
+    #[test]
+    fn leaving_the_grid_is_a_hit() {
+        let g = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 1.0, 10, 10).unwrap());
+        let inside = [Point2::new(1.0, 1.0), Point2::new(3.0, 1.0), Point2::new(3.0, 2.0)];
+        assert!(!g.convex_polygon_hits(&inside));
+        let edge = [Point2::new(8.0, 1.0), Point2::new(10.5, 1.0), Point2::new(9.0, 2.0)];
+        assert!(g.convex_polygon_hits(&edge));
+        assert!(g.convex_polygon_hits(&[Point2::new(f64::NAN, 1.0)]));
+        assert!(!g.convex_polygon_hits(&[]));
+    }
+}
