@@ -4,6 +4,7 @@
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 use kinopath::npy;
+use kinopath::pipeline;
 use kinopath::vehicle_model::Pose2;
 use kinopath::voronoi_field::VoronoiField;
 use kinopath::{LoadOptions, VehicleChoice};
@@ -29,6 +30,29 @@ enum Command {
         /// Where to write the SVG picture.
         #[arg(long, value_name = "FILE.svg")]
         out: PathBuf,
+    },
+    /// Plan a path with Hybrid A* and write `DIR/plan.json` (schema in
+    /// docs/plan-format.md) and `DIR/plan.svg` (the field, the expanded nodes,
+    /// the path with reverse in orange, footprints). Exits with 1 when no path
+    /// is found, 2 on bad input.
+    Plan {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Folder to write into (created if missing).
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+    },
+    /// Reeds–Shepp shortest paths for a car with turning radius R. With a pose
+    /// pair on the command line, print the path's words, segment lengths and
+    /// total length; without one, read `X0 Y0 TH0 X1 Y1 TH1` per line from
+    /// stdin and print one length per line.
+    ReedsShepp {
+        /// Minimum turning radius, m.
+        #[arg(long, value_name = "R")]
+        radius: f64,
+        /// Start and goal: x0 y0 theta0 x1 y1 theta1 (m, rad).
+        #[arg(value_name = "POSES", num_args = 6, allow_hyphen_values = true)]
+        poses: Vec<f64>,
     },
     /// Build the obstacle distance map, generalized Voronoi diagram and Voronoi
     /// field, write them as NumPy arrays and a picture, and print the time of
@@ -142,9 +166,89 @@ fn field(scenario: &ScenarioArgs, out: &Path, threads: Option<usize>) -> Result<
     Ok(())
 }
 
-fn run(cli: Cli) -> Result<()> {
+/// How a run ended, for the exit code: 0 found, 1 no path, 2 bad input (the
+/// default for errors), 3 internal.
+enum Ended {
+    Done,
+    NoPath,
+}
+
+fn plan(scenario: &ScenarioArgs, out: &Path) -> Result<Ended> {
+    let world = kinopath::load_world(&scenario.source, &scenario.options()?)?;
+    let outcome = pipeline::run(&world)?;
+    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the folder", out.display()))?;
+    let report = pipeline::PlanJson::new(&world, &outcome);
+    let json = serde_json::to_string_pretty(&report).context("encoding plan.json")?;
+    write(&out.join("plan.json"), json.as_bytes())?;
+    write(&out.join("plan.svg"), kinopath::render::render_plan(&world, &outcome).as_bytes())?;
+    let t = outcome.timings;
+    println!("{}: {}", world.scenario.name, report.message);
+    println!("  status       {}", report.status);
+    if let (Some(len), Ok(p)) = (report.search.length_m, &outcome.result) {
+        println!("  length       {len:8.2} m");
+        println!("  cusps        {:8}", p.cusps.len());
+    }
+    println!("  expanded     {:8} nodes ({} generated)", report.search.expanded, report.search.generated);
+    println!("  field        {}", ms(Duration::from_secs_f64(t.field)));
+    println!("  heuristic    {}", ms(Duration::from_secs_f64(t.heuristic)));
+    println!("  search       {}", ms(Duration::from_secs_f64(t.search)));
+    println!("  total        {}", ms(Duration::from_secs_f64(t.total)));
+    println!("wrote {} and {}", out.join("plan.json").display(), out.join("plan.svg").display());
+    Ok(if outcome.result.is_ok() { Ended::Done } else { Ended::NoPath })
+}
+
+fn reeds_shepp(radius: f64, poses: &[f64]) -> Result<()> {
+    if !(radius.is_finite() && radius > 0.0) {
+        bail!("--radius {radius}: must be a finite number > 0");
+    }
+    let pair = |v: &[f64]| (Pose2::new(v[0], v[1], v[2]), Pose2::new(v[3], v[4], v[5]));
+    if poses.len() == 6 {
+        if let Some(bad) = poses.iter().find(|v| !v.is_finite()) {
+            bail!("pose value {bad} is not finite");
+        }
+        let (a, b) = pair(poses);
+        let path = kinopath::hybrid_astar::reeds_shepp::shortest_path(&a, &b, radius)
+            .context("no Reeds–Shepp path for these poses")?;
+        println!(
+            "word    {}",
+            if path.segments.is_empty() { "(none: start equals goal)".to_owned() } else { path.word() }
+        );
+        for s in &path.segments {
+            println!("segment {:?} {:?} {:.9} m", s.steer, s.gear, s.length_m);
+        }
+        println!("length  {:.9} m", path.length_m());
+        return Ok(());
+    }
+    for (n, line) in std::io::stdin().lines().enumerate() {
+        let line = line.context("reading stdin")?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let values: Vec<f64> = line
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .filter(|t| !t.is_empty())
+            .map(|t| {
+                t.parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .with_context(|| format!("stdin:{}: `{t}` is not a finite number", n + 1))
+            })
+            .collect::<Result<_>>()?;
+        if values.len() != 6 {
+            bail!("stdin:{}: expected 6 numbers (x0 y0 theta0 x1 y1 theta1), found {}", n + 1, values.len());
+        }
+        let (a, b) = pair(&values);
+        let length = kinopath::hybrid_astar::reeds_shepp::distance_m(&a, &b, radius).context("no Reeds–Shepp path")?;
+        println!("{length:.12}");
+    }
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<Ended> {
     match cli.command {
-        Command::Field { scenario, out, threads } => field(&scenario, &out, threads),
+        Command::Plan { scenario, out } => plan(&scenario, &out),
+        Command::ReedsShepp { radius, poses } => reeds_shepp(radius, &poses).map(|()| Ended::Done),
+        Command::Field { scenario, out, threads } => field(&scenario, &out, threads).map(|()| Ended::Done),
         Command::Render { scenario, out } => {
             let world = kinopath::load_world(&scenario.source, &scenario.options()?)?;
             let svg = kinopath::render::render_world(&world);
@@ -159,17 +263,18 @@ fn run(cli: Cli) -> Result<()> {
                 world.grid.occupied_count(),
                 out.display()
             );
-            Ok(())
+            Ok(Ended::Done)
         }
     }
 }
 
 fn main() -> ExitCode {
     match run(Cli::parse()) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(Ended::Done) => ExitCode::SUCCESS,
+        Ok(Ended::NoPath) => ExitCode::from(1),
         Err(e) => {
             eprintln!("error: {e:#}");
-            ExitCode::FAILURE
+            ExitCode::from(2)
         }
     }
 }

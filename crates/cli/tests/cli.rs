@@ -141,3 +141,67 @@ fn field_writes_numpy_arrays_a_picture_and_timings() {
     let png = std::fs::read(dir.join("field.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
+
+#[test]
+fn plan_writes_json_and_svg_and_exits_by_outcome() {
+    let dir = out_dir("plan");
+    let output = kinopath(&["plan", "parking", "--out", &dir.to_string_lossy()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json = std::fs::read_to_string(dir.join("plan.json")).unwrap();
+    for key in [
+        "\"scenario\"",
+        "\"vehicle\"",
+        "\"status\": \"found\"",
+        "\"timings_s\"",
+        "\"field\"",
+        "\"heuristic\"",
+        "\"search\"",
+        "\"total\"",
+        "\"path\"",
+        "\"reverse\": true",
+        "\"expanded\"",
+    ] {
+        assert!(json.contains(key), "plan.json lacks {key}");
+    }
+    let svg = std::fs::read_to_string(dir.join("plan.svg")).unwrap();
+    assert!(svg.contains("path, reverse") && svg.contains("<polyline"));
+
+    // A goal inside a parked bus: a typed outcome, exit code 1, files still written.
+    let blocked = out_dir("plan-blocked");
+    let output = kinopath(&["plan", "parking", "--goal", "11.8,4.5,1.5708", "--out", &blocked.to_string_lossy()]);
+    assert_eq!(output.status.code(), Some(1), "{}", String::from_utf8_lossy(&output.stderr));
+    let json = std::fs::read_to_string(blocked.join("plan.json")).unwrap();
+    assert!(json.contains("\"status\": \"goal_in_collision\"") && json.contains("\"path\": []"), "{json}");
+
+    // Bad input: exit code 2.
+    let output = kinopath(&["plan", "no-such-scene", "--out", &blocked.to_string_lossy()]);
+    assert_eq!(output.status.code(), Some(2));
+}
+
+#[test]
+fn reeds_shepp_prints_words_and_reads_pairs_from_stdin() {
+    let output = kinopath(&["reeds-shepp", "--radius", "1", "0", "0", "0", "4", "0", "0"]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(text.contains("word    S+") && text.contains("length  4.000000000 m"), "{text}");
+
+    let mut child = Command::new(env!("CARGO_BIN_EXE_kinopath"))
+        .args(["reeds-shepp", "--radius", "2"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    {
+        use std::io::Write as _;
+        let stdin = child.stdin.as_mut().unwrap();
+        writeln!(stdin, "0 0 0 4 0 0").unwrap();
+        writeln!(stdin, "0 0 0 -3 0 0").unwrap();
+    }
+    let output = child.wait_with_output().unwrap();
+    let lines: Vec<f64> = String::from_utf8_lossy(&output.stdout).lines().map(|l| l.parse().unwrap()).collect();
+    assert_eq!(lines.len(), 2);
+    assert!((lines[0] - 4.0).abs() < 1e-9 && (lines[1] - 3.0).abs() < 1e-9, "{lines:?}");
+
+    let output = kinopath(&["reeds-shepp", "--radius", "-1", "0", "0", "0", "1", "1", "1"]);
+    assert_eq!(output.status.code(), Some(2));
+}

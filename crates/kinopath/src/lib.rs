@@ -19,12 +19,14 @@
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
 pub use kinopath_grid as grid;
+pub use kinopath_hybrid_astar as hybrid_astar;
 pub use kinopath_vehicle_model as vehicle_model;
 pub use kinopath_voronoi_field as voronoi_field;
 
 pub mod generate;
 pub mod load;
 pub mod npy;
+pub mod pipeline;
 pub mod render;
 pub mod scenario;
 

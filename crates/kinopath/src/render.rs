@@ -12,8 +12,8 @@ use std::fmt::Write as _;
 /// Longest side of the drawing area, px.
 const CANVAS_PX: Real = 1000.0;
 /// Room for the title above and the scale bar and legend below, px.
-const HEADER_PX: Real = 40.0;
-const FOOTER_PX: Real = 50.0;
+const HEADER_PX: Real = 56.0;
+const FOOTER_PX: Real = 40.0;
 
 /// Maps world metres to SVG pixels (y up in the world, down on screen).
 #[derive(Clone, Copy, Debug)]
@@ -53,7 +53,9 @@ impl Frame {
         metres * self.px_per_m
     }
 
-    fn points(&self, pts: impl IntoIterator<Item = Point2>) -> String {
+    /// Points as an SVG `points` attribute.
+    #[must_use]
+    pub fn points(&self, pts: impl IntoIterator<Item = Point2>) -> String {
         pts.into_iter().map(|p| self.px(p)).map(|(x, y)| format!("{x:.2},{y:.2}")).collect::<Vec<_>>().join(" ")
     }
 }
@@ -197,11 +199,43 @@ fn escape(text: &str) -> String {
 /// The world as an SVG document.
 #[must_use]
 pub fn render_world(world: &World) -> String {
+    svg_document(world, &Layers::default())
+}
+
+/// What a picture draws over the world.
+#[derive(Default)]
+pub struct Layers<'a> {
+    /// A PNG drawn under the occupancy (one pixel per cell, row 0 at the top),
+    /// such as [`field_png`].
+    pub background_png: Option<Vec<u8>>,
+    /// SVG drawn over the obstacles and under the start and goal, given the frame.
+    pub overlay: Option<&'a dyn Fn(&mut String, &Frame)>,
+    /// Extra legend entries: colour and text.
+    pub legend: Vec<(&'static str, String)>,
+    /// A second title line.
+    pub subtitle: Option<String>,
+}
+
+/// The world with extra layers, as an SVG document: title, background, the
+/// occupied cells, obstacles as given, the overlay, the start and goal
+/// footprints, a scale bar and a legend.
+#[must_use]
+pub fn svg_document(world: &World, layers: &Layers<'_>) -> String {
     let grid = &world.grid;
     let spec = grid.spec();
     let frame = Frame::for_grid(grid);
     let (w, h) = (frame.width_px, frame.height_px);
-    let total_h = HEADER_PX + h + FOOTER_PX;
+    let mut legend: Vec<(&str, String)> = vec![
+        ("#444b55", "occupied cell".into()),
+        ("#c0392b", "obstacle outline".into()),
+        ("#1e8449", "start footprint".into()),
+        ("#2e86c1", "goal footprint".into()),
+    ];
+    legend.extend(layers.legend.iter().map(|(c, t)| (*c, t.clone())));
+    let per_row = ((w - 20.0) / 190.0).floor().max(1.0) as usize;
+    let legend_rows = legend.len().div_ceil(per_row);
+    let footer = FOOTER_PX + 22.0 * legend_rows as Real;
+    let total_h = HEADER_PX + h + footer;
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -224,12 +258,18 @@ pub fn render_world(world: &World) -> String {
         out,
         r##"<rect x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}" fill="#fbfcfc" stroke="#7f8c8d"/>"##
     );
-    let png = base64::engine::general_purpose::STANDARD.encode(occupancy_png(grid));
-    let _ = writeln!(
-        out,
-        r#"<image x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}" preserveAspectRatio="none" style="image-rendering:pixelated" href="data:image/png;base64,{png}"/>"#
-    );
-    // Obstacles may reach past the grid; clip their outlines to it.
+    let image = |out: &mut String, png: &[u8], extra: &str| {
+        let data = base64::engine::general_purpose::STANDARD.encode(png);
+        let _ = writeln!(
+            out,
+            r#"<image x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}" preserveAspectRatio="none" style="image-rendering:pixelated"{extra} href="data:image/png;base64,{data}"/>"#
+        );
+    };
+    if let Some(png) = &layers.background_png {
+        image(&mut out, png, r#" opacity="0.85""#);
+    }
+    image(&mut out, &occupancy_png(grid), "");
+    // Obstacles and overlays may reach past the grid; clip them to it.
     let _ = writeln!(
         out,
         r#"<clipPath id="map"><rect x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}"/></clipPath><g clip-path="url(#map)">"#
@@ -237,10 +277,16 @@ pub fn render_world(world: &World) -> String {
     for o in &world.obstacles {
         obstacle_svg(&mut out, &frame, o);
     }
+    if let Some(overlay) = layers.overlay {
+        overlay(&mut out, &frame);
+    }
     out.push_str("</g>\n");
     let footprint = Footprint::of(&world.vehicle);
     footprint_svg(&mut out, &frame, &footprint, &world.scenario.start, "#1e8449", "start");
     footprint_svg(&mut out, &frame, &footprint, &world.scenario.goal, "#2e86c1", "goal");
+    if let Some(sub) = &layers.subtitle {
+        let _ = writeln!(out, r#"<text x="4" y="46" font-size="13">{}</text>"#, escape(sub));
+    }
 
     // Scale bar and legend along the bottom.
     let bar_m = scale_bar_m(spec.width_m());
@@ -258,21 +304,17 @@ pub fn render_world(world: &World) -> String {
         by + 5.0
     );
     let _ = writeln!(out, r#"<text x="{:.2}" y="{:.1}" font-size="13">{bar_m} m</text>"#, bx + bar_px + 8.0, by + 4.0);
-    let lx = (bx + bar_px + 80.0).max(w * 0.35);
-    let legend = [
-        ("#444b55", "occupied cell"),
-        ("#c0392b", "obstacle outline"),
-        ("#1e8449", "start footprint"),
-        ("#2e86c1", "goal footprint"),
-    ];
     for (i, (colour, text)) in legend.iter().enumerate() {
-        let x = lx + i as Real * 150.0;
+        let (row, col) = (i / per_row, i % per_row);
+        let x = 10.0 + col as Real * 190.0;
+        let y = by + 22.0 * (row + 1) as Real;
         let _ = writeln!(
             out,
-            r#"<rect x="{x:.1}" y="{:.1}" width="14" height="14" fill="{colour}"/><text x="{:.1}" y="{:.1}" font-size="13">{text}</text>"#,
-            by - 9.0,
+            r#"<rect x="{x:.1}" y="{:.1}" width="14" height="14" fill="{colour}"/><text x="{:.1}" y="{:.1}" font-size="13">{}</text>"#,
+            y - 9.0,
             x + 20.0,
-            by + 3.0
+            y + 3.0,
+            escape(text)
         );
     }
     out.push_str("</svg>\n");
@@ -338,4 +380,95 @@ mod tests {
         }
         assert_eq!(count, world.grid.occupied_count());
     }
+}
+
+/// Colours of the plan picture.
+const FORWARD: &str = "#1a5fb4";
+const REVERSE: &str = "#e66100";
+const EXPLORED: &str = "#9a9996";
+const BODY: &str = "#613583";
+
+/// A planning run as an SVG document: the Voronoi field as background, the
+/// expanded nodes, the path (forward and reverse in their own colours, cusps
+/// ringed), and the footprint every few metres.
+#[must_use]
+pub fn render_plan(world: &World, outcome: &crate::pipeline::Outcome) -> String {
+    let footprint = Footprint::of(&world.vehicle);
+    let overlay = |out: &mut String, frame: &Frame| {
+        let stats = match &outcome.result {
+            Ok(p) => &p.stats,
+            Err(f) => &f.stats,
+        };
+        // At most a few thousand dots, evenly thinned.
+        let every = stats.explored.len().div_ceil(4000).max(1);
+        let _ = write!(out, r#"<g fill="{EXPLORED}" fill-opacity="0.6">"#);
+        for p in stats.explored.iter().step_by(every) {
+            let (x, y) = frame.px(*p);
+            let _ = write!(out, r#"<circle cx="{x:.1}" cy="{y:.1}" r="1.2"/>"#);
+        }
+        out.push_str("</g>\n");
+        let Ok(plan) = &outcome.result else { return };
+        // Footprints every 3 m of travel, and at each cusp.
+        let mut travelled = 0.0;
+        let mut next_body = 0.0;
+        for (i, w) in plan.poses.windows(2).enumerate() {
+            travelled += w[0].pose.distance_to(&w[1].pose);
+            if travelled >= next_body || plan.cusps.contains(&(i + 1)) {
+                let _ = writeln!(
+                    out,
+                    r#"<polygon points="{}" fill="none" stroke="{BODY}" stroke-opacity="0.45" stroke-width="0.8"/>"#,
+                    frame.points(footprint.corners_at(&w[1].pose))
+                );
+                next_body = travelled + 3.0;
+            }
+        }
+        // The path, one polyline per run of the same direction.
+        let mut start = 0;
+        while start + 1 < plan.poses.len() {
+            let reverse = plan.poses[start + 1].reverse;
+            let mut end = start + 1;
+            while end + 1 < plan.poses.len() && plan.poses[end + 1].reverse == reverse {
+                end += 1;
+            }
+            let colour = if reverse { REVERSE } else { FORWARD };
+            let _ = writeln!(
+                out,
+                r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2.5" stroke-linejoin="round"/>"#,
+                frame.points(plan.poses[start..=end].iter().map(|p| p.pose.position()))
+            );
+            start = end;
+        }
+        for &c in &plan.cusps {
+            let (x, y) = frame.px(plan.poses[c].pose.position());
+            let _ = writeln!(
+                out,
+                r#"<circle cx="{x:.1}" cy="{y:.1}" r="5" fill="none" stroke="black" stroke-width="1.5"/>"#
+            );
+        }
+    };
+    let subtitle = match &outcome.result {
+        Ok(p) => format!(
+            "found: {:.1} m, {} cusp(s); field {:.1} ms, heuristic {:.1} ms, search {:.1} ms",
+            p.length_m,
+            p.cusps.len(),
+            outcome.timings.field * 1e3,
+            outcome.timings.heuristic * 1e3,
+            outcome.timings.search * 1e3
+        ),
+        Err(f) => format!("{}", f.kind),
+    };
+    let layers = Layers {
+        background_png: Some(field_png(&world.grid, &outcome.field)),
+        overlay: Some(&overlay),
+        legend: vec![
+            (FORWARD, "path, forward".into()),
+            (REVERSE, "path, reverse".into()),
+            (EXPLORED, "expanded node".into()),
+            (BODY, "footprint every 3 m".into()),
+            ("#fde725", "Voronoi field near 1".into()),
+            ("#440154", "field 0 (GVD: white)".into()),
+        ],
+        subtitle: Some(subtitle),
+    };
+    svg_document(world, &layers)
 }

@@ -8,6 +8,7 @@
 
 use crate::load::{LoadError, rosmap};
 use kinopath_grid::{GridError, GridSpec, OccupancyGrid, Outline};
+use kinopath_hybrid_astar::{FailureKind, SearchConfig};
 use kinopath_vehicle_model::{Point2, Pose2, Real, VehicleError, VehicleParams, VehicleSpec};
 use kinopath_voronoi_field::{FieldConfig, FieldError, VoronoiField};
 use serde::{Deserialize, Serialize};
@@ -131,11 +132,18 @@ pub struct PlannerSettings {
     pub outline: Outline,
     /// The Voronoi field's fall-off `alpha_m` and range `d_o_max_m`, m.
     pub field: FieldConfig,
+    /// The Hybrid A* search: cells, steering, penalties, budgets.
+    pub search: SearchConfig,
 }
 
 impl Default for PlannerSettings {
     fn default() -> Self {
-        Self { margin_m: 0.0, outline: Outline::Conservative, field: FieldConfig::default() }
+        Self {
+            margin_m: 0.0,
+            outline: Outline::Conservative,
+            field: FieldConfig::default(),
+            search: SearchConfig::default(),
+        }
     }
 }
 
@@ -162,6 +170,9 @@ pub enum ScenarioError {
     /// The Voronoi field settings are invalid.
     #[error("scenario field `planner.field`: {0}")]
     Field(#[from] FieldError),
+    /// The search settings are invalid.
+    #[error("scenario field `planner.search`: {0}")]
+    Search(#[from] FailureKind),
     /// The ROS map the scenario names could not be read.
     #[error("scenario map: {0}")]
     Map(#[from] Box<LoadError>),
@@ -298,6 +309,7 @@ impl Scenario {
             return Err(invalid("planner.margin_m", &self.planner.margin_m, "must be finite and >= 0"));
         }
         self.planner.field.validate()?;
+        self.planner.search.validate()?;
         if let Some(offset) = self.source_offset_m {
             finite_point("source_offset_m", offset)?;
         }

@@ -1,30 +1,12 @@
-//! The facade's integration tests: committed fixtures, every loader on shipped
-//! examples, and the documented errors for malformed input.
+//! Committed fixtures, every loader on shipped examples, and the documented
+//! errors for malformed input.
 
+use super::{clearance, fixture, fixtures, scratch};
 use kinopath::generate;
 use kinopath::load::{self, LoadError, LoadOptions};
-use kinopath::scenario::{MapSource, Obstacle, Scenario, ScenarioError};
-use kinopath::vehicle_model::parry::query;
-use kinopath::vehicle_model::parry::shape::Polyline;
-use kinopath::vehicle_model::{Footprint, Isometry2, Point2, Pose2, VehicleParams};
-use std::path::{Path, PathBuf};
-
-fn fixtures() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
-}
-
-fn fixture(rel: &str) -> String {
-    fixtures().join(rel).to_string_lossy().into_owned()
-}
-
-/// A scratch file with the given contents, in a folder unique to the test.
-fn scratch(test: &str, name: &str, contents: &[u8]) -> String {
-    let dir = std::env::temp_dir().join(format!("kinopath-tests-{}-{test}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, contents).unwrap();
-    path.to_string_lossy().into_owned()
-}
+use kinopath::scenario::{MapSource, Scenario, ScenarioError};
+use kinopath::vehicle_model::{Footprint, Point2, Pose2, VehicleParams};
+use std::path::Path;
 
 #[test]
 fn committed_scenes_regenerate_unchanged() {
@@ -67,37 +49,6 @@ fn parking_goal_is_an_empty_bay_entered_in_reverse() {
     // The goal's nose points out of the bay, toward the aisle (+y from the bottom row).
     assert!((world.scenario.goal.theta() - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
     assert!(world.scenario.goal.y() < 9.3);
-}
-
-/// Exact clearance of the footprint to polygon obstacles, m (0 when overlapping).
-fn clearance(obstacles: &[Obstacle], fp: &Footprint, pose: &Pose2) -> f64 {
-    let body = fp.cuboid();
-    let at = fp.world_from_body(pose);
-    let corners = fp.corners_at(pose);
-    obstacles
-        .iter()
-        .filter_map(Obstacle::polygon)
-        .map(|poly| {
-            let mut pts = poly.clone();
-            pts.push(poly[0]);
-            let boundary = Polyline::new(pts, None);
-            let d = query::distance(&at, &body, &Isometry2::identity(), &boundary).unwrap();
-            // Boundary distance misses one shape lying wholly inside the other.
-            let inside = point_in_polygon(&poly, corners[0]) || poly.iter().any(|p| point_in_polygon(&corners, *p));
-            if inside { 0.0 } else { d }
-        })
-        .fold(f64::INFINITY, f64::min)
-}
-
-fn point_in_polygon(poly: &[Point2], p: Point2) -> bool {
-    let mut c = false;
-    for i in 0..poly.len() {
-        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
-            c = !c;
-        }
-    }
-    c
 }
 
 fn csv_rows(rel: &str) -> Vec<Vec<String>> {

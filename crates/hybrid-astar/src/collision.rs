@@ -1,0 +1,216 @@
+//! Collision checks of the vehicle's footprint against the occupancy grid.
+//!
+//! A pose is free when no occupied cell (and no point off the grid) meets the
+//! footprint rectangle: exact with respect to the grid
+//! ([`OccupancyGrid::convex_polygon_hits`]). Most poses are far from obstacles,
+//! so a disc cover is tried first against the distance map: when every disc is
+//! clear by more than a cell diagonal (the distance map measures between cell
+//! centres), the body is clear too and the exact test is skipped.
+//!
+//! A motion is checked at samples close enough that no point of the body moves
+//! more than `s` between two of them, each sample with the rectangle grown by
+//! `s / 2`: any point of the swept body lies within `s / 2` of the same body
+//! point at the nearer sample, so the grown rectangles cover the whole sweep
+//! and nothing slips between samples.
+
+use kinopath_grid::OccupancyGrid;
+use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams, arc_pose};
+use kinopath_voronoi_field::VoronoiField;
+
+/// Checks footprints and motions of one vehicle on one grid.
+#[derive(Clone, Debug)]
+pub struct CollisionChecker<'a> {
+    grid: &'a OccupancyGrid,
+    field: &'a VoronoiField,
+    footprint: Footprint,
+    cover: DiscCover,
+    /// Largest displacement of any body point between two motion samples, m.
+    sweep_step_m: Real,
+}
+
+impl<'a> CollisionChecker<'a> {
+    /// A checker whose motion samples are at most half a cell apart (for every
+    /// point of the body), so motions are checked with rectangles grown by a
+    /// quarter cell.
+    #[must_use]
+    pub fn new(vehicle: &VehicleParams, grid: &'a OccupancyGrid, field: &'a VoronoiField) -> Self {
+        let footprint = Footprint::of(vehicle);
+        Self {
+            grid,
+            field,
+            cover: footprint.default_disc_cover(),
+            footprint,
+            sweep_step_m: 0.5 * grid.spec().resolution_m(),
+        }
+    }
+
+    /// The vehicle's footprint.
+    #[must_use]
+    pub fn footprint(&self) -> &Footprint {
+        &self.footprint
+    }
+
+    /// The grid checked against.
+    #[must_use]
+    pub fn grid(&self) -> &OccupancyGrid {
+        self.grid
+    }
+
+    /// Whether the footprint at `pose` meets no occupied cell and stays on the grid.
+    #[must_use]
+    pub fn pose_is_free(&self, pose: &Pose2) -> bool {
+        self.grown_is_free(pose, 0.0)
+    }
+
+    /// The footprint grown by `margin_m` on every side, at `pose`.
+    fn grown_corners(&self, pose: &Pose2, margin_m: Real) -> [Point2; 4] {
+        let (f, r, w) = (
+            self.footprint.front_m() + margin_m,
+            self.footprint.rear_m() + margin_m,
+            0.5 * self.footprint.width_m() + margin_m,
+        );
+        [Point2::new(-r, -w), Point2::new(f, -w), Point2::new(f, w), Point2::new(-r, w)]
+            .map(|c| pose.transform_point(c))
+    }
+
+    /// Whether the footprint grown by `margin_m` is on the grid.
+    fn on_grid(&self, corners: &[Point2; 4]) -> bool {
+        let spec = self.grid.spec();
+        let origin = spec.origin();
+        corners.iter().all(|c| {
+            c.x >= origin.x && c.y >= origin.y && c.x <= origin.x + spec.width_m() && c.y <= origin.y + spec.height_m()
+        })
+    }
+
+    /// A lower bound on the distance from the body at `pose` to the nearest
+    /// occupied cell, from the disc cover and the distance map: the map is
+    /// between cell centres, so a point's true clearance is at least the map
+    /// value less one cell diagonal. Negative means "look closer".
+    fn clearance_bound_m(&self, pose: &Pose2) -> Real {
+        let spec = self.grid.spec();
+        let slack = spec.resolution_m() * std::f64::consts::SQRT_2;
+        self.cover
+            .centres_at(pose)
+            .map(|c| {
+                spec.cell_of(c).map_or(Real::NEG_INFINITY, |cell| {
+                    self.field.obstacle_distance_at(cell) - slack - self.cover.radius_m
+                })
+            })
+            .fold(Real::INFINITY, Real::min)
+    }
+
+    fn grown_is_free(&self, pose: &Pose2, margin_m: Real) -> bool {
+        if !pose.is_finite() {
+            return false;
+        }
+        let corners = self.grown_corners(pose, margin_m);
+        if !self.on_grid(&corners) {
+            return false;
+        }
+        self.clearance_bound_m(pose) > margin_m || !self.grid.convex_polygon_hits(&corners)
+    }
+
+    /// Spacing of samples along a motion of curvature `kappa` so that no body
+    /// point moves more than the sweep step between samples.
+    #[must_use]
+    pub fn sample_spacing_m(&self, kappa: Real) -> Real {
+        self.sweep_step_m / (1.0 + kappa.abs() * self.footprint.bounding_radius_m())
+    }
+
+    /// Whether the whole motion from `start` along an arc of curvature `kappa`
+    /// for `distance_m` (negative in reverse) is collision-free.
+    ///
+    /// Where the body is far from obstacles the check advances by the
+    /// clearance itself (no body point can move farther than that before
+    /// anything is touched); near obstacles it falls back to samples at the
+    /// sweep spacing, each checked exactly with the body grown by half a sweep
+    /// step.
+    #[must_use]
+    pub fn arc_is_free(&self, start: &Pose2, kappa: Real, distance_m: Real) -> bool {
+        let length = distance_m.abs();
+        if !length.is_finite() {
+            return false;
+        }
+        let sign = distance_m.signum();
+        let margin = 0.5 * self.sweep_step_m;
+        // Arc length per metre that any body point may move.
+        let stretch = 1.0 + kappa.abs() * self.footprint.bounding_radius_m();
+        let fine = self.sample_spacing_m(kappa);
+        let mut s = 0.0;
+        loop {
+            let pose = arc_pose(*start, kappa, sign * s);
+            if !pose.is_finite() {
+                return false;
+            }
+            let corners = self.grown_corners(&pose, margin);
+            if !self.on_grid(&corners) {
+                return false;
+            }
+            let clear = self.clearance_bound_m(&pose);
+            let advance = if clear > margin {
+                // Free here with room to spare: no body point can come
+                // nearer than the margin before moving `clear − margin`; at
+                // least a fine step, which the grown checks at both ends cover.
+                ((clear - margin) / stretch).max(fine)
+            } else if self.grid.convex_polygon_hits(&corners) {
+                return false;
+            } else {
+                fine
+            };
+            if s >= length {
+                return true;
+            }
+            s = (s + advance).min(length);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinopath_grid::{GridSpec, Outline};
+    use kinopath_voronoi_field::FieldConfig;
+
+    fn world() -> (OccupancyGrid, VehicleParams) {
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 300, 200).unwrap());
+        // A wall across the middle with a post in front of it.
+        grid.fill_polygon(
+            &[Point2::new(15.0, 0.0), Point2::new(15.2, 0.0), Point2::new(15.2, 12.0), Point2::new(15.0, 12.0)],
+            Outline::Conservative,
+        )
+        .unwrap();
+        grid.fill_circle(Point2::new(8.0, 10.0), 0.05).unwrap();
+        (grid, VehicleParams::tpcap())
+    }
+
+    #[test]
+    fn poses_near_and_far() {
+        let (grid, car) = world();
+        let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+        let check = CollisionChecker::new(&car, &grid, &field);
+        assert!(check.pose_is_free(&Pose2::new(5.0, 5.0, 0.0)));
+        // Nose 3.76 m ahead of the rear axle: touching the wall at x = 15.
+        assert!(!check.pose_is_free(&Pose2::new(11.3, 5.0, 0.0)));
+        assert!(check.pose_is_free(&Pose2::new(11.1, 5.0, 0.0)));
+        // A post the size of half a cell is still seen by the exact test.
+        assert!(!check.pose_is_free(&Pose2::new(6.0, 10.0, 0.0)));
+        // Off the map.
+        assert!(!check.pose_is_free(&Pose2::new(0.5, 5.0, 0.0)));
+        assert!(!check.pose_is_free(&Pose2::new(f64::NAN, 5.0, 0.0)));
+    }
+
+    #[test]
+    fn a_motion_through_a_thin_post_is_caught() {
+        let (grid, car) = world();
+        let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+        let check = CollisionChecker::new(&car, &grid, &field);
+        // Both ends are free, the middle passes over the post.
+        let start = Pose2::new(2.0, 10.0, 0.0);
+        let end = Pose2::new(9.0, 10.0, 0.0);
+        assert!(check.pose_is_free(&start) && !check.pose_is_free(&Pose2::new(5.0, 10.0, 0.0)));
+        assert!(check.pose_is_free(&Pose2::new(8.2, 10.0 + 2.0, 0.0)));
+        assert!(!check.arc_is_free(&start, 0.0, end.x() - start.x()));
+        assert!(check.arc_is_free(&Pose2::new(2.0, 5.0, 0.0), 0.0, 7.0));
+        assert!(check.arc_is_free(&Pose2::new(9.0, 5.0, 0.0), 0.0, -7.0));
+    }
+}

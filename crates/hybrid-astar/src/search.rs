@@ -1,0 +1,727 @@
+//! The Hybrid A* search over (x, y, θ, direction), after Dolgov et al. 2008
+//! and the paper's equation (2).
+//!
+//! Nodes hold continuous poses; the closed set is over cells of
+//! [`SearchConfig::cell_size_m`] × heading bins × direction, and a cell is
+//! reopened when it is reached more cheaply. Successors are arcs at a set of
+//! steering angles, forwards and in reverse, long enough to leave the cell.
+//! Every few expansions (every one near the goal) the Reeds–Shepp (or Dubins)
+//! candidates to the exact goal are tried, cheapest first under the same cost,
+//! and the first collision-free one ends the search.
+
+use crate::collision::CollisionChecker;
+use crate::heuristic::HolonomicHeuristic;
+use crate::{dubins, reeds_shepp};
+use kinopath_grid::OccupancyGrid;
+use kinopath_vehicle_model::{Point2, Pose2, Real, VehicleParams, arc_pose};
+use kinopath_voronoi_field::VoronoiField;
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap};
+use std::time::{Duration, Instant};
+
+/// Which ways the vehicle may drive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Motion {
+    /// Forwards and in reverse: Reeds–Shepp curves.
+    ForwardAndReverse,
+    /// Forwards only: Dubins curves.
+    ForwardOnly,
+}
+
+/// Settings of the search. Lengths in metres, angles in radians; penalties
+/// are dimensionless multipliers of length unless a unit is given.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct SearchConfig {
+    /// Side of a closed-set cell, m; `None` means a third of the vehicle's
+    /// width, whatever the map's resolution.
+    pub cell_size_m: Option<Real>,
+    /// Heading bins of the closed set (72: 5° each).
+    pub heading_bins: usize,
+    /// Steering angles either side of straight: 2 gives five arcs (full and half
+    /// steer each way, and straight).
+    pub steering_steps: usize,
+    /// Arc length of one expansion, m; `None` means just over a cell diagonal,
+    /// so every successor leaves its parent's cell.
+    pub step_m: Option<Real>,
+    /// Which ways the vehicle may drive.
+    pub motion: Motion,
+    /// ν: extra cost per metre driven in reverse (1 doubles it).
+    pub reverse_penalty: Real,
+    /// ρ: extra cost per metre per unit of Voronoi field.
+    pub voronoi_penalty: Real,
+    /// σ: cost of each change of direction, m.
+    pub switch_penalty_m: Real,
+    /// Extra cost per metre per radian of steering.
+    pub steer_penalty: Real,
+    /// Cost per radian of change in steering between motions, m.
+    pub steer_change_penalty_m: Real,
+    /// Analytic expansions are tried every this many expansions far from the
+    /// goal, and at every expansion within two turning circles of it.
+    pub analytic_interval: usize,
+    /// Reeds–Shepp candidates with a segment shorter than this are rejected, m
+    /// (0 keeps all).
+    pub min_segment_m: Real,
+    /// Largest number of expansions before giving up.
+    pub max_expansions: usize,
+    /// Wall-clock budget for the search, s.
+    pub time_budget_s: Real,
+    /// Spacing of the output poses, m.
+    pub path_spacing_m: Real,
+    /// Side of the coarse cells of the 2-D heuristic, m (rounded to whole
+    /// cells of the map).
+    pub heuristic_cell_m: Real,
+    /// Weight on the heuristic (≥ 1). Above 1 the search is weighted A*:
+    /// it expands far fewer nodes and its path costs at most this factor times
+    /// the cheapest at the search's discretisation.
+    pub heuristic_weight: Real,
+}
+
+impl Default for SearchConfig {
+    fn default() -> Self {
+        Self {
+            cell_size_m: None,
+            heading_bins: 72,
+            steering_steps: 2,
+            step_m: None,
+            motion: Motion::ForwardAndReverse,
+            reverse_penalty: 1.0,
+            voronoi_penalty: 2.0,
+            switch_penalty_m: 5.0,
+            steer_penalty: 0.05,
+            steer_change_penalty_m: 0.2,
+            analytic_interval: 10,
+            min_segment_m: 0.0,
+            max_expansions: 200_000,
+            time_budget_s: 2.0,
+            path_spacing_m: 0.1,
+            heuristic_cell_m: 0.5,
+            heuristic_weight: 1.5,
+        }
+    }
+}
+
+/// What the search is asked to solve.
+#[derive(Clone, Copy, Debug)]
+pub struct Problem<'a> {
+    /// The vehicle.
+    pub vehicle: &'a VehicleParams,
+    /// The occupancy grid.
+    pub grid: &'a OccupancyGrid,
+    /// The Voronoi field of that grid.
+    pub field: &'a VoronoiField,
+    /// Start pose of the rear-axle centre.
+    pub start: Pose2,
+    /// Goal pose of the rear-axle centre.
+    pub goal: Pose2,
+}
+
+/// Counts and times of one search.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SearchStats {
+    /// Nodes taken off the open list and expanded.
+    pub expanded: usize,
+    /// Successors generated (collision-free, before duplicate pruning).
+    pub generated: usize,
+    /// Analytic expansions attempted.
+    pub analytic_attempts: usize,
+    /// Time to build the 2-D heuristic.
+    pub heuristic_time: Duration,
+    /// Time of the search proper.
+    pub search_time: Duration,
+    /// Positions of the expanded nodes, in expansion order, for pictures.
+    pub explored: Vec<Point2>,
+}
+
+/// One pose of a planned path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathPose {
+    /// The rear-axle pose.
+    pub pose: Pose2,
+    /// Whether the vehicle drives in reverse on the way to this pose.
+    pub reverse: bool,
+}
+
+/// A found path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Poses from start to goal, at most [`SearchConfig::path_spacing_m`] apart.
+    pub poses: Vec<PathPose>,
+    /// Indices of the poses where the direction of travel changes.
+    pub cusps: Vec<usize>,
+    /// Cost under equation (2).
+    pub cost: Real,
+    /// Length driven, m.
+    pub length_m: Real,
+    /// Counts and times.
+    pub stats: SearchStats,
+}
+
+/// Why no path came out.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FailureKind {
+    /// A configuration value out of range.
+    #[error("search config `{field}` = {value} is invalid: {requirement}")]
+    InvalidConfig {
+        /// The field.
+        field: &'static str,
+        /// The value, as text.
+        value: String,
+        /// What it must be.
+        requirement: &'static str,
+    },
+    /// The start pose's footprint leaves the map.
+    #[error("the start pose ({x}, {y}) puts the vehicle outside the map")]
+    StartOutsideMap {
+        /// x, m.
+        x: Real,
+        /// y, m.
+        y: Real,
+    },
+    /// The goal pose's footprint leaves the map.
+    #[error("the goal pose ({x}, {y}) puts the vehicle outside the map")]
+    GoalOutsideMap {
+        /// x, m.
+        x: Real,
+        /// y, m.
+        y: Real,
+    },
+    /// The vehicle at the start overlaps an obstacle.
+    #[error("the vehicle at the start pose ({x}, {y}) overlaps an obstacle")]
+    StartInCollision {
+        /// x, m.
+        x: Real,
+        /// y, m.
+        y: Real,
+    },
+    /// The vehicle at the goal overlaps an obstacle.
+    #[error("the vehicle at the goal pose ({x}, {y}) overlaps an obstacle")]
+    GoalInCollision {
+        /// x, m.
+        x: Real,
+        /// y, m.
+        y: Real,
+    },
+    /// Every reachable state was expanded without reaching the goal: no path exists
+    /// at this discretisation.
+    #[error("no path: the search exhausted every reachable state")]
+    Exhausted,
+    /// The expansion budget ran out.
+    #[error("no path within the budget of {0} expansions")]
+    ExpansionLimit(usize),
+    /// The time budget ran out.
+    #[error("no path within the time budget of {0} s")]
+    TimeLimit(Real),
+}
+
+/// A failed search: why, and what it did before giving up.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{kind}")]
+pub struct PlanFailure {
+    /// Why.
+    pub kind: FailureKind,
+    /// What the search did.
+    pub stats: SearchStats,
+}
+
+/// Total order on costs for the open list; NaN never enters (costs are sums of
+/// finite positive terms and are checked at the boundary).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Open {
+    f: Real,
+    g: Real,
+    node: u32,
+}
+
+impl Eq for Open {}
+
+impl Ord for Open {
+    fn cmp(&self, other: &Self) -> Ordering {
+        // Min-heap on f, ties to the larger g (deeper), then the older node.
+        other.f.total_cmp(&self.f).then_with(|| self.g.total_cmp(&other.g)).then_with(|| other.node.cmp(&self.node))
+    }
+}
+
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// A search node: the motion that reached it from its parent, and the costs.
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    pose: Pose2,
+    reverse: bool,
+    steer: Real,
+    g: Real,
+    parent: u32,
+    key: Key,
+}
+
+/// Closed-set cell: x, y, heading bin, direction.
+type Key = (i32, i32, u16, bool);
+
+/// A small, fast, deterministic hasher for closed-set keys (FxHash's mix).
+#[derive(Default, Clone, Copy)]
+struct KeyHasher(u64);
+
+impl std::hash::Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_i32(&mut self, v: i32) {
+        self.write_u64(u64::from(v as u32));
+    }
+    fn write_u16(&mut self, v: u16) {
+        self.write_u64(u64::from(v));
+    }
+    fn write_u8(&mut self, v: u8) {
+        self.write_u64(u64::from(v));
+    }
+}
+
+type KeyMap = HashMap<Key, u32, std::hash::BuildHasherDefault<KeyHasher>>;
+
+const NO_PARENT: u32 = u32::MAX;
+
+/// Settings resolved against the vehicle and map.
+struct Resolved {
+    cell_m: Real,
+    step_m: Real,
+    kappas: Vec<Real>,
+    steers: Vec<Real>,
+    radius_m: Real,
+}
+
+fn invalid(field: &'static str, value: impl std::fmt::Display, requirement: &'static str) -> FailureKind {
+    FailureKind::InvalidConfig { field, value: value.to_string(), requirement }
+}
+
+fn positive(field: &'static str, v: Real) -> Result<(), FailureKind> {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(field, v, "must be finite and > 0")) }
+}
+
+fn non_negative(field: &'static str, v: Real) -> Result<(), FailureKind> {
+    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(invalid(field, v, "must be finite and >= 0")) }
+}
+
+impl SearchConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), FailureKind> {
+        if let Some(c) = self.cell_size_m {
+            positive("cell_size_m", c)?;
+        }
+        if let Some(s) = self.step_m {
+            positive("step_m", s)?;
+        }
+        if self.heading_bins == 0 || self.heading_bins > usize::from(u16::MAX) {
+            return Err(invalid("heading_bins", self.heading_bins, "must be in 1..=65535"));
+        }
+        if self.steering_steps == 0 || self.steering_steps > 16 {
+            return Err(invalid("steering_steps", self.steering_steps, "must be in 1..=16"));
+        }
+        non_negative("reverse_penalty", self.reverse_penalty)?;
+        non_negative("voronoi_penalty", self.voronoi_penalty)?;
+        non_negative("switch_penalty_m", self.switch_penalty_m)?;
+        non_negative("steer_penalty", self.steer_penalty)?;
+        non_negative("steer_change_penalty_m", self.steer_change_penalty_m)?;
+        non_negative("min_segment_m", self.min_segment_m)?;
+        if self.analytic_interval == 0 {
+            return Err(invalid("analytic_interval", 0, "must be at least 1"));
+        }
+        if self.max_expansions == 0 {
+            return Err(invalid("max_expansions", 0, "must be at least 1"));
+        }
+        positive("time_budget_s", self.time_budget_s)?;
+        positive("path_spacing_m", self.path_spacing_m)?;
+        positive("heuristic_cell_m", self.heuristic_cell_m)?;
+        if !(self.heuristic_weight.is_finite() && self.heuristic_weight >= 1.0) {
+            return Err(invalid("heuristic_weight", self.heuristic_weight, "must be finite and >= 1"));
+        }
+        Ok(())
+    }
+
+    fn resolve(&self, vehicle: &VehicleParams) -> Resolved {
+        let cell_m = self.cell_size_m.unwrap_or(vehicle.width_m() / 3.0);
+        let step_m = self.step_m.unwrap_or(cell_m * std::f64::consts::SQRT_2 * 1.05);
+        let n = self.steering_steps as i64;
+        let steers: Vec<Real> = (-n..=n).map(|i| vehicle.max_steer_rad() * i as Real / n as Real).collect();
+        let kappas = steers.iter().map(|&s| s.tan() / vehicle.wheelbase_m()).collect();
+        Resolved { cell_m, step_m, kappas, steers, radius_m: vehicle.min_turning_radius_m() }
+    }
+}
+
+/// One search: the borrowed problem, the settings, and the per-query state
+/// (cleared by dropping it, in time proportional to what it touched).
+struct Search<'a> {
+    problem: Problem<'a>,
+    config: &'a SearchConfig,
+    resolved: Resolved,
+    checker: CollisionChecker<'a>,
+    heuristic: HolonomicHeuristic,
+    nodes: Vec<Node>,
+    best: KeyMap,
+    open: BinaryHeap<Open>,
+    stats: SearchStats,
+}
+
+/// An analytic expansion's path to the goal, with its cost.
+enum Shot {
+    ReedsShepp(reeds_shepp::Path),
+    Dubins(dubins::Path),
+}
+
+/// Plans a path from `problem.start` to exactly `problem.goal`.
+pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFailure> {
+    let fail = |kind, stats| PlanFailure { kind, stats };
+    config.validate().map_err(|k| fail(k, SearchStats::default()))?;
+    let checker = CollisionChecker::new(problem.vehicle, problem.grid, problem.field);
+    let (start, goal) = (problem.start, problem.goal);
+    let off_map = |p: &Pose2| {
+        let spec = problem.grid.spec();
+        let o = spec.origin();
+        !p.is_finite()
+            || checker
+                .footprint()
+                .corners_at(p)
+                .iter()
+                .any(|c| c.x < o.x || c.y < o.y || c.x > o.x + spec.width_m() || c.y > o.y + spec.height_m())
+    };
+    if off_map(&start) {
+        return Err(fail(FailureKind::StartOutsideMap { x: start.x(), y: start.y() }, SearchStats::default()));
+    }
+    if off_map(&goal) {
+        return Err(fail(FailureKind::GoalOutsideMap { x: goal.x(), y: goal.y() }, SearchStats::default()));
+    }
+    if !checker.pose_is_free(&start) {
+        return Err(fail(FailureKind::StartInCollision { x: start.x(), y: start.y() }, SearchStats::default()));
+    }
+    if !checker.pose_is_free(&goal) {
+        return Err(fail(FailureKind::GoalInCollision { x: goal.x(), y: goal.y() }, SearchStats::default()));
+    }
+    let t = Instant::now();
+    let factor = (config.heuristic_cell_m / problem.grid.spec().resolution_m()).round().max(1.0) as usize;
+    let heuristic = HolonomicHeuristic::new(problem.grid, goal.position(), factor);
+    let mut stats = SearchStats { heuristic_time: t.elapsed(), ..SearchStats::default() };
+    let t = Instant::now();
+    let mut search = Search {
+        problem: *problem,
+        config,
+        resolved: config.resolve(problem.vehicle),
+        checker,
+        heuristic,
+        nodes: Vec::new(),
+        best: KeyMap::default(),
+        open: BinaryHeap::new(),
+        stats: SearchStats::default(),
+    };
+    let outcome = search.run(t);
+    stats.expanded = search.stats.expanded;
+    stats.generated = search.stats.generated;
+    stats.analytic_attempts = search.stats.analytic_attempts;
+    stats.explored = std::mem::take(&mut search.stats.explored);
+    stats.search_time = t.elapsed();
+    match outcome {
+        Ok((node, shot)) => Ok(search.assemble(node, &shot, stats)),
+        Err(kind) => Err(fail(kind, stats)),
+    }
+}
+
+impl Search<'_> {
+    fn key(&self, pose: &Pose2, reverse: bool) -> Key {
+        let origin = self.problem.grid.spec().origin();
+        let cx = ((pose.x() - origin.x) / self.resolved.cell_m).floor() as i32;
+        let cy = ((pose.y() - origin.y) / self.resolved.cell_m).floor() as i32;
+        let bins = self.config.heading_bins;
+        let turn = (pose.theta() + std::f64::consts::PI) / std::f64::consts::TAU;
+        let bin = ((turn * bins as Real).floor() as usize).min(bins - 1) as u16;
+        (cx, cy, bin, reverse)
+    }
+
+    /// ρ_V where the vehicle is: at the middle of its body.
+    fn field_at(&self, pose: &Pose2) -> Real {
+        let fp = self.checker.footprint();
+        let centre = pose.transform_point(Point2::new(0.5 * (fp.front_m() - fp.rear_m()), 0.0));
+        self.problem.field.voronoi_field(centre).value
+    }
+
+    fn h(&self, pose: &Pose2) -> Real {
+        let holonomic = self.heuristic.distance_m(pose.position());
+        let analytic = match self.config.motion {
+            Motion::ForwardAndReverse => reeds_shepp::distance_m(pose, &self.problem.goal, self.resolved.radius_m),
+            Motion::ForwardOnly => dubins::distance_m(pose, &self.problem.goal, self.resolved.radius_m),
+        };
+        holonomic.max(analytic.unwrap_or(0.0))
+    }
+
+    fn push(&mut self, node: Node) {
+        let f = node.g + self.config.heuristic_weight * self.h(&node.pose);
+        if !f.is_finite() {
+            return;
+        }
+        let index = self.nodes.len() as u32;
+        self.best.insert(node.key, index);
+        self.nodes.push(node);
+        self.open.push(Open { f, g: node.g, node: index });
+    }
+
+    fn run(&mut self, started: Instant) -> Result<(u32, Shot), FailureKind> {
+        let start = self.problem.start;
+        // Both directions at the start: the first motion may go either way
+        // without a switch penalty.
+        let directions: &[bool] = match self.config.motion {
+            Motion::ForwardAndReverse => &[false, true],
+            Motion::ForwardOnly => &[false],
+        };
+        for &reverse in directions {
+            let key = self.key(&start, reverse);
+            self.push(Node { pose: start, reverse, steer: 0.0, g: 0.0, parent: NO_PARENT, key });
+        }
+        let budget = Duration::from_secs_f64(self.config.time_budget_s);
+        let near_goal = 2.0 * self.resolved.radius_m;
+        while let Some(Open { g, node, .. }) = self.open.pop() {
+            let current = self.nodes[node as usize];
+            // Skip entries superseded by a cheaper arrival in the same cell.
+            if g > current.g || self.best.get(&current.key) != Some(&node) {
+                continue;
+            }
+            if self.stats.expanded >= self.config.max_expansions {
+                return Err(FailureKind::ExpansionLimit(self.config.max_expansions));
+            }
+            if self.stats.expanded % 64 == 0 && started.elapsed() > budget {
+                return Err(FailureKind::TimeLimit(self.config.time_budget_s));
+            }
+            self.stats.expanded += 1;
+            self.stats.explored.push(current.pose.position());
+            let close = current.pose.distance_to(&self.problem.goal) < near_goal;
+            if (close || self.stats.expanded % self.config.analytic_interval == 1)
+                && let Some(shot) = self.analytic(&current)
+            {
+                return Ok((node, shot));
+            }
+            self.expand(node, &current);
+        }
+        Err(FailureKind::Exhausted)
+    }
+
+    fn expand(&mut self, index: u32, current: &Node) {
+        let c = self.config;
+        let directions: &[bool] = match c.motion {
+            Motion::ForwardAndReverse => &[false, true],
+            Motion::ForwardOnly => &[false],
+        };
+        for &reverse in directions {
+            for k in 0..self.resolved.kappas.len() {
+                let (kappa, steer) = (self.resolved.kappas[k], self.resolved.steers[k]);
+                let step = self.resolved.step_m;
+                let distance = if reverse { -step } else { step };
+                if !self.checker.arc_is_free(&current.pose, kappa, distance) {
+                    continue;
+                }
+                let pose = arc_pose(current.pose, kappa, distance);
+                self.stats.generated += 1;
+                let switch = current.parent != NO_PARENT && reverse != current.reverse;
+                let rev = if reverse { c.reverse_penalty } else { 0.0 };
+                let g = current.g
+                    + step * (1.0 + rev + c.voronoi_penalty * self.field_at(&pose) + c.steer_penalty * steer.abs())
+                    + if switch { c.switch_penalty_m } else { 0.0 }
+                    + c.steer_change_penalty_m * (steer - current.steer).abs();
+                let key = self.key(&pose, reverse);
+                if let Some(&other) = self.best.get(&key)
+                    && self.nodes[other as usize].g <= g
+                {
+                    continue;
+                }
+                self.push(Node { pose, reverse, steer, g, parent: index, key });
+            }
+        }
+    }
+
+    /// Cost of an analytic path from `from` under the search's cost; without
+    /// the Voronoi term (a lower bound) unless `with_field`.
+    fn shot_cost(&self, from: &Node, segments: &[(bool, Real, Real)], with_field: bool) -> Real {
+        let c = self.config;
+        let mut cost = 0.0;
+        let mut reverse = from.reverse;
+        let mut pose = from.pose;
+        let first = from.parent == NO_PARENT;
+        for (i, &(back, kappa, length)) in segments.iter().enumerate() {
+            if back != reverse && !(first && i == 0) {
+                cost += c.switch_penalty_m;
+            }
+            reverse = back;
+            // Voronoi cost sampled every half metre along the segment.
+            let pieces = (length / 0.5).ceil().max(1.0) as usize;
+            let signed = if back { -length } else { length };
+            let mut field_sum = 0.0;
+            if with_field {
+                for j in 1..=pieces {
+                    field_sum += self.field_at(&arc_pose(pose, kappa, signed * j as Real / pieces as Real));
+                }
+            }
+            let steer = (kappa * self.problem.vehicle.wheelbase_m()).atan().abs();
+            cost += length * (1.0 + if back { c.reverse_penalty } else { 0.0 } + c.steer_penalty * steer)
+                + c.voronoi_penalty * field_sum * length / pieces as Real;
+            pose = arc_pose(pose, kappa, signed);
+        }
+        cost
+    }
+
+    /// Tries the analytic paths from `node` to the goal, cheapest first.
+    fn analytic(&mut self, node: &Node) -> Option<Shot> {
+        self.stats.analytic_attempts += 1;
+        let r = self.resolved.radius_m;
+        let goal = self.problem.goal;
+        let min_seg = self.config.min_segment_m;
+        let shots: Vec<Shot> = match self.config.motion {
+            Motion::ForwardAndReverse => reeds_shepp::all_paths(&node.pose, &goal, r)
+                .into_iter()
+                .filter(|p| p.segments.iter().all(|s| s.length_m >= min_seg))
+                .map(Shot::ReedsShepp)
+                .collect(),
+            Motion::ForwardOnly => dubins::all_paths(&node.pose, &goal, r)
+                .into_iter()
+                .filter(|p| p.lengths_m.iter().all(|&l| l >= min_seg || l == 0.0))
+                .map(Shot::Dubins)
+                .collect(),
+        };
+        let mut candidates: Vec<(Real, Vec<(bool, Real, Real)>, Shot)> =
+            shots.into_iter().map(|shot| (0.0, shot_segments(&shot, r), shot)).collect();
+        // The cost without the Voronoi term is a lower bound on the full cost:
+        // rank by it, and compute full costs only while a candidate could
+        // still be the cheapest. Candidates then come out in full-cost order.
+        for c in &mut candidates {
+            c.0 = self.shot_cost(node, &c.1, false);
+        }
+        candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut ranked: Vec<(Real, usize)> = Vec::new();
+        let mut next = 0;
+        loop {
+            while next < candidates.len() && ranked.iter().all(|&(full, _)| candidates[next].0 < full) {
+                ranked.push((self.shot_cost(node, &candidates[next].1, true), next));
+                next += 1;
+            }
+            let Some(best) = (0..ranked.len()).min_by(|&a, &b| ranked[a].0.total_cmp(&ranked[b].0)) else {
+                return None;
+            };
+            let (_, i) = ranked.swap_remove(best);
+            let mut pose = node.pose;
+            let free = candidates[i].1.iter().all(|&(back, kappa, length)| {
+                let signed = if back { -length } else { length };
+                let ok = self.checker.arc_is_free(&pose, kappa, signed);
+                pose = arc_pose(pose, kappa, signed);
+                ok
+            });
+            if free {
+                return Some(candidates.swap_remove(i).2);
+            }
+        }
+    }
+
+    /// The path from the start through `last` and the analytic shot, sampled.
+    fn assemble(&self, last: u32, shot: &Shot, stats: SearchStats) -> Plan {
+        let c = self.config;
+        let r = self.resolved.radius_m;
+        let mut chain = Vec::new();
+        let mut i = last;
+        while i != NO_PARENT {
+            chain.push(i);
+            i = self.nodes[i as usize].parent;
+        }
+        chain.reverse();
+        let start_node = self.nodes[chain[0] as usize];
+        let mut poses = vec![PathPose { pose: self.problem.start, reverse: start_node.reverse }];
+        let mut length = 0.0;
+        // Each node was reached by one arc from its parent: redraw it finely.
+        for pair in chain.windows(2) {
+            let (from, to) = (self.nodes[pair[0] as usize], self.nodes[pair[1] as usize]);
+            let kappa = to.steer.tan() / self.problem.vehicle.wheelbase_m();
+            let step = self.resolved.step_m;
+            let signed = if to.reverse { -step } else { step };
+            let pieces = (step / c.path_spacing_m).ceil().max(1.0) as usize;
+            for j in 1..=pieces {
+                poses.push(PathPose {
+                    pose: arc_pose(from.pose, kappa, signed * j as Real / pieces as Real),
+                    reverse: to.reverse,
+                });
+            }
+            length += step;
+        }
+        let tail = self.nodes[last as usize].pose;
+        let (shot_poses, shot_len): (Vec<PathPose>, Real) = match shot {
+            Shot::ReedsShepp(p) => (
+                p.sample(&tail, r, c.path_spacing_m)
+                    .into_iter()
+                    .skip(1)
+                    .map(|(pose, gear)| PathPose { pose, reverse: gear == reeds_shepp::Gear::Backward })
+                    .collect(),
+                p.length_m(),
+            ),
+            Shot::Dubins(p) => (
+                p.sample(&tail, r, c.path_spacing_m)
+                    .into_iter()
+                    .skip(1)
+                    .map(|pose| PathPose { pose, reverse: false })
+                    .collect(),
+                p.length_m(),
+            ),
+        };
+        poses.extend(shot_poses);
+        length += shot_len;
+        // The first pose drives the way the path first moves.
+        if poses.len() > 1 {
+            poses[0].reverse = poses[1].reverse;
+        }
+        let cusps = (1..poses.len().saturating_sub(1)).filter(|&k| poses[k].reverse != poses[k + 1].reverse).collect();
+        let cost =
+            self.nodes[last as usize].g + self.shot_cost(&self.nodes[last as usize], &shot_segments(shot, r), true);
+        Plan { poses, cusps, cost, length_m: length, stats }
+    }
+}
+
+fn dubins_curvatures(word: dubins::Word, r: Real) -> [Real; 3] {
+    let (l, s, rt) = (1.0 / r, 0.0, -1.0 / r);
+    match word {
+        dubins::Word::Lsl => [l, s, l],
+        dubins::Word::Rsr => [rt, s, rt],
+        dubins::Word::Lsr => [l, s, rt],
+        dubins::Word::Rsl => [rt, s, l],
+        dubins::Word::Rlr => [rt, l, rt],
+        dubins::Word::Lrl => [l, rt, l],
+    }
+}
+
+fn shot_segments(shot: &Shot, r: Real) -> Vec<(bool, Real, Real)> {
+    match shot {
+        Shot::ReedsShepp(p) => p
+            .segments
+            .iter()
+            .map(|s| {
+                let kappa = match s.steer {
+                    reeds_shepp::Steer::Left => 1.0 / r,
+                    reeds_shepp::Steer::Straight => 0.0,
+                    reeds_shepp::Steer::Right => -1.0 / r,
+                };
+                (s.gear == reeds_shepp::Gear::Backward, kappa, s.length_m)
+            })
+            .collect(),
+        Shot::Dubins(p) => dubins_curvatures(p.word, r)
+            .iter()
+            .zip(p.lengths_m)
+            .filter(|(_, l)| *l > 0.0)
+            .map(|(&k, l)| (false, k, l))
+            .collect(),
+    }
+}

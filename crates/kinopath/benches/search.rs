@@ -1,0 +1,39 @@
+//! The 2-D heuristic and the Hybrid A* search on the paper's scenes (the field
+//! is built once, outside the timing).
+
+// criterion_group! generates undocumented functions.
+#![allow(missing_docs)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use kinopath::generate;
+use kinopath::hybrid_astar::heuristic::HolonomicHeuristic;
+use kinopath::hybrid_astar::{Problem, plan};
+use std::hint::black_box;
+use std::path::Path;
+
+fn search(c: &mut Criterion) {
+    for (name, scenario) in
+        [("random-100", generate::random_100(generate::DEFAULT_SEED)), ("parking", generate::parking())]
+    {
+        let world = scenario.resolve(Path::new("")).expect("built-in scenes are valid");
+        let field = world.voronoi_field().expect("valid field settings");
+        let config = &world.scenario.planner.search;
+        let factor = (config.heuristic_cell_m / world.grid.spec().resolution_m()).round().max(1.0) as usize;
+        c.bench_function(&format!("heuristic/{name}"), |b| {
+            b.iter(|| black_box(HolonomicHeuristic::new(&world.grid, world.scenario.goal.position(), factor)));
+        });
+        let problem = Problem {
+            vehicle: &world.vehicle,
+            grid: &world.grid,
+            field: &field,
+            start: world.scenario.start,
+            goal: world.scenario.goal,
+        };
+        c.bench_function(&format!("search/{name}"), |b| {
+            b.iter(|| black_box(plan(&problem, config).expect("the built-in scenes are solvable")));
+        });
+    }
+}
+
+criterion_group!(benches, search);
+criterion_main!(benches);

@@ -1,0 +1,184 @@
+//! The pipeline over a [`World`]: Voronoi field, then Hybrid A*, with the wall
+//! time of each stage, and the report `kinopath plan` writes as `plan.json`
+//! (its schema is `docs/plan-format.md`).
+
+use crate::scenario::World;
+use kinopath_hybrid_astar::{FailureKind, Plan, PlanFailure, Problem, SearchStats, plan};
+use kinopath_vehicle_model::{Real, VehicleSpec};
+use kinopath_voronoi_field::{FieldError, VoronoiField};
+use serde::Serialize;
+use std::time::Instant;
+
+/// Everything one planning run produced.
+#[derive(Debug)]
+pub struct Outcome {
+    /// The Voronoi field the search used.
+    pub field: VoronoiField,
+    /// The path, or why there is none.
+    pub result: Result<Plan, PlanFailure>,
+    /// Wall time of each stage.
+    pub timings: Timings,
+}
+
+/// Wall time of each stage, s.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Timings {
+    /// Building the Voronoi field (labels, distances, GVD, field).
+    pub field: Real,
+    /// Building the obstacle-aware 2-D heuristic.
+    pub heuristic: Real,
+    /// The search proper, analytic expansions included.
+    pub search: Real,
+    /// The whole run.
+    pub total: Real,
+}
+
+/// Runs the pipeline on `world` with its scenario's settings.
+pub fn run(world: &World) -> Result<Outcome, FieldError> {
+    let t = Instant::now();
+    let field = world.voronoi_field()?;
+    let field_s = t.elapsed().as_secs_f64();
+    let problem = Problem {
+        vehicle: &world.vehicle,
+        grid: &world.grid,
+        field: &field,
+        start: world.scenario.start,
+        goal: world.scenario.goal,
+    };
+    let result = plan(&problem, &world.scenario.planner.search);
+    let stats = match &result {
+        Ok(p) => &p.stats,
+        Err(f) => &f.stats,
+    };
+    let timings = Timings {
+        field: field_s,
+        heuristic: stats.heuristic_time.as_secs_f64(),
+        search: stats.search_time.as_secs_f64(),
+        total: t.elapsed().as_secs_f64(),
+    };
+    Ok(Outcome { field, result, timings })
+}
+
+/// A short machine-readable name for an outcome.
+#[must_use]
+pub fn status_name(result: &Result<Plan, PlanFailure>) -> &'static str {
+    match result {
+        Ok(_) => "found",
+        Err(f) => match f.kind {
+            FailureKind::InvalidConfig { .. } => "invalid_config",
+            FailureKind::StartOutsideMap { .. } => "start_outside_map",
+            FailureKind::GoalOutsideMap { .. } => "goal_outside_map",
+            FailureKind::StartInCollision { .. } => "start_in_collision",
+            FailureKind::GoalInCollision { .. } => "goal_in_collision",
+            FailureKind::Exhausted => "no_path",
+            FailureKind::ExpansionLimit(_) => "expansion_limit",
+            FailureKind::TimeLimit(_) => "time_limit",
+            _ => "failed",
+        },
+    }
+}
+
+/// One pose of `path` in `plan.json`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct JsonPose {
+    /// Rear-axle x, m, world frame.
+    pub x: Real,
+    /// Rear-axle y, m.
+    pub y: Real,
+    /// Heading, rad, in (−π, π].
+    pub theta: Real,
+    /// Driving in reverse on the way to this pose.
+    pub reverse: bool,
+}
+
+/// The vehicle in `plan.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct JsonVehicle {
+    /// Preset name or `custom`.
+    pub name: String,
+    /// Every parameter.
+    #[serde(flatten)]
+    pub spec: VehicleSpec,
+    /// Minimum turning radius, m.
+    pub min_turning_radius_m: Real,
+}
+
+/// Search statistics in `plan.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct JsonSearch {
+    /// Nodes expanded.
+    pub expanded: usize,
+    /// Successors generated.
+    pub generated: usize,
+    /// Analytic expansions tried.
+    pub analytic_attempts: usize,
+    /// Path cost under the paper's equation (2), when found.
+    pub cost: Option<Real>,
+    /// Path length, m, when found.
+    pub length_m: Option<Real>,
+    /// Indices into `path` where the direction changes.
+    pub cusps: Vec<usize>,
+}
+
+/// The whole `plan.json` document.
+#[derive(Clone, Debug, Serialize)]
+pub struct PlanJson {
+    /// Scenario name.
+    pub scenario: String,
+    /// The vehicle.
+    pub vehicle: JsonVehicle,
+    /// `found`, `no_path`, `start_in_collision`, … (see `docs/plan-format.md`).
+    pub status: &'static str,
+    /// A sentence for people.
+    pub message: String,
+    /// Wall time of each stage, s.
+    pub timings_s: Timings,
+    /// Search statistics.
+    pub search: JsonSearch,
+    /// The planned path; empty when none was found.
+    pub path: Vec<JsonPose>,
+}
+
+impl PlanJson {
+    /// The report of one run.
+    #[must_use]
+    pub fn new(world: &World, outcome: &Outcome) -> Self {
+        let stats: &SearchStats = match &outcome.result {
+            Ok(p) => &p.stats,
+            Err(f) => &f.stats,
+        };
+        let (path, cost, length_m, cusps, message) = match &outcome.result {
+            Ok(p) => (
+                p.poses
+                    .iter()
+                    .map(|q| JsonPose { x: q.pose.x(), y: q.pose.y(), theta: q.pose.theta(), reverse: q.reverse })
+                    .collect(),
+                Some(p.cost),
+                Some(p.length_m),
+                p.cusps.clone(),
+                format!("path found: {:.1} m, {} direction changes", p.length_m, p.cusps.len()),
+            ),
+            Err(f) => (Vec::new(), None, None, Vec::new(), f.kind.to_string()),
+        };
+        Self {
+            scenario: world.scenario.name.clone(),
+            vehicle: JsonVehicle {
+                name: world.vehicle.name().to_owned(),
+                spec: world.vehicle.spec().clone(),
+                min_turning_radius_m: world.vehicle.min_turning_radius_m(),
+            },
+            status: status_name(&outcome.result),
+            message,
+            timings_s: outcome.timings,
+            search: JsonSearch {
+                expanded: stats.expanded,
+                generated: stats.generated,
+                analytic_attempts: stats.analytic_attempts,
+                cost,
+                length_m,
+                cusps,
+            },
+            path,
+        }
+    }
+}

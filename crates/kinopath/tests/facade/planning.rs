@@ -1,0 +1,52 @@
+//! Planning on the committed scenes, every pose checked against the obstacles
+//! as given with parry, independently of the grid the planner used.
+
+use super::clearance;
+use kinopath::load::{self, LoadOptions};
+use kinopath::pipeline;
+use kinopath::vehicle_model::Footprint;
+
+/// Plans `source` and checks the path: found, collision-free by the exact
+/// polygon test, ending exactly at the goal, poses at most 0.1 m apart.
+/// Returns the number of cusps.
+fn plan_and_check(source: &str) -> usize {
+    let world = load::load_world(source, &LoadOptions::default()).unwrap();
+    let outcome = pipeline::run(&world).unwrap();
+    let plan = match &outcome.result {
+        Ok(p) => p,
+        Err(f) => panic!("{source}: {} after {} expansions", f.kind, f.stats.expanded),
+    };
+    let fp = Footprint::of(&world.vehicle);
+    for (i, p) in plan.poses.iter().enumerate() {
+        let c = clearance(&world.obstacles, &fp, &p.pose);
+        assert!(c > 0.0, "{source}: pose {i} {:?} touches an obstacle", p.pose);
+    }
+    for w in plan.poses.windows(2) {
+        assert!(w[0].pose.distance_to(&w[1].pose) <= 0.1 + 1e-9, "{source}: poses too far apart");
+    }
+    let end = plan.poses.last().unwrap().pose;
+    assert!(
+        end.distance_to(&world.scenario.goal) < 1e-6 && end.heading_error_to(&world.scenario.goal) < 1e-6,
+        "{source}: ends at {end:?}"
+    );
+    assert_eq!(plan.poses[0].pose, world.scenario.start);
+    plan.cusps.len()
+}
+
+#[test]
+fn parking_is_entered_in_reverse() {
+    let world = load::load_world("parking", &LoadOptions::default()).unwrap();
+    let outcome = pipeline::run(&world).unwrap();
+    let plan = outcome.result.as_ref().unwrap();
+    // The last stretch into the bay is driven in reverse.
+    assert!(plan.poses.last().unwrap().reverse, "the bus must back into the bay");
+    assert!(!plan.cusps.is_empty());
+    plan_and_check("parking");
+}
+
+#[test]
+fn random_scenes_are_solved_without_collision() {
+    for seed in [1, 2, 3] {
+        plan_and_check(&format!("random-100:{seed}"));
+    }
+}
