@@ -47,6 +47,18 @@ impl PartialOrd for Entry {
     }
 }
 
+/// The eight moves and their lengths in cells.
+const STEPS: [(i64, i64, Real); 8] = [
+    (1, 0, 1.0),
+    (-1, 0, 1.0),
+    (0, 1, 1.0),
+    (0, -1, 1.0),
+    (1, 1, std::f64::consts::SQRT_2),
+    (1, -1, std::f64::consts::SQRT_2),
+    (-1, 1, std::f64::consts::SQRT_2),
+    (-1, -1, std::f64::consts::SQRT_2),
+];
+
 /// Shortest 8-connected distances (in cells) from `source` to every cell of a
 /// `width × height` grid whose `blocked` cells cannot be entered; unreachable
 /// cells and blocked ones are infinite. A blocked source gives all infinite.
@@ -59,16 +71,6 @@ pub fn grid_distances(blocked: &[bool], width: usize, height: usize, source: usi
     let mut heap = BinaryHeap::new();
     dist[source] = 0.0;
     heap.push(Entry(0.0, source as u32));
-    const STEPS: [(i64, i64, Real); 8] = [
-        (1, 0, 1.0),
-        (-1, 0, 1.0),
-        (0, 1, 1.0),
-        (0, -1, 1.0),
-        (1, 1, std::f64::consts::SQRT_2),
-        (1, -1, std::f64::consts::SQRT_2),
-        (-1, 1, std::f64::consts::SQRT_2),
-        (-1, -1, std::f64::consts::SQRT_2),
-    ];
     let (w, h) = (width as i64, height as i64);
     while let Some(Entry(d, i)) = heap.pop() {
         let i = i as usize;

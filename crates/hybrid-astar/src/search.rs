@@ -265,7 +265,7 @@ struct Node {
 /// Closed-set cell: x, y, heading bin, direction.
 type Key = (i32, i32, u16, bool);
 
-/// A small, fast, deterministic hasher for closed-set keys (FxHash's mix).
+/// A small, fast, deterministic hasher for closed-set keys (the `FxHash` mix).
 #[derive(Default, Clone, Copy)]
 struct KeyHasher(u64);
 
@@ -377,13 +377,18 @@ struct Search<'a> {
     stats: SearchStats,
 }
 
-/// An analytic expansion's path to the goal, with its cost.
+/// An analytic path as motions: (reverse, curvature, length).
+type Segments = Vec<(bool, Real, Real)>;
+
+/// An analytic expansion's path to the goal.
 enum Shot {
     ReedsShepp(reeds_shepp::Path),
     Dubins(dubins::Path),
 }
 
 /// Plans a path from `problem.start` to exactly `problem.goal`.
+// A failure carries its statistics by design; it is returned once per query.
+#[allow(clippy::result_large_err)]
 pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFailure> {
     let fail = |kind, stats| PlanFailure { kind, stats };
     config.validate().map_err(|k| fail(k, SearchStats::default()))?;
@@ -450,7 +455,7 @@ impl Search<'_> {
         (cx, cy, bin, reverse)
     }
 
-    /// ρ_V where the vehicle is: at the middle of its body.
+    /// `ρ_V` where the vehicle is: at the middle of its body.
     fn field_at(&self, pose: &Pose2) -> Real {
         let fp = self.checker.footprint();
         let centre = pose.transform_point(Point2::new(0.5 * (fp.front_m() - fp.rear_m()), 0.0));
@@ -500,7 +505,7 @@ impl Search<'_> {
             if self.stats.expanded >= self.config.max_expansions {
                 return Err(FailureKind::ExpansionLimit(self.config.max_expansions));
             }
-            if self.stats.expanded % 64 == 0 && started.elapsed() > budget {
+            if self.stats.expanded.is_multiple_of(64) && started.elapsed() > budget {
                 return Err(FailureKind::TimeLimit(self.config.time_budget_s));
             }
             self.stats.expanded += 1;
@@ -597,7 +602,7 @@ impl Search<'_> {
                 .map(Shot::Dubins)
                 .collect(),
         };
-        let mut candidates: Vec<(Real, Vec<(bool, Real, Real)>, Shot)> =
+        let mut candidates: Vec<(Real, Segments, Shot)> =
             shots.into_iter().map(|shot| (0.0, shot_segments(&shot, r), shot)).collect();
         // The cost without the Voronoi term is a lower bound on the full cost:
         // rank by it, and compute full costs only while a candidate could
@@ -613,9 +618,7 @@ impl Search<'_> {
                 ranked.push((self.shot_cost(node, &candidates[next].1, true), next));
                 next += 1;
             }
-            let Some(best) = (0..ranked.len()).min_by(|&a, &b| ranked[a].0.total_cmp(&ranked[b].0)) else {
-                return None;
-            };
+            let best = (0..ranked.len()).min_by(|&a, &b| ranked[a].0.total_cmp(&ranked[b].0))?;
             let (_, i) = ranked.swap_remove(best);
             let mut pose = node.pose;
             let free = candidates[i].1.iter().all(|&(back, kappa, length)| {
@@ -703,7 +706,7 @@ fn dubins_curvatures(word: dubins::Word, r: Real) -> [Real; 3] {
     }
 }
 
-fn shot_segments(shot: &Shot, r: Real) -> Vec<(bool, Real, Real)> {
+fn shot_segments(shot: &Shot, r: Real) -> Segments {
     match shot {
         Shot::ReedsShepp(p) => p
             .segments
