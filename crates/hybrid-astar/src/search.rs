@@ -728,3 +728,102 @@ fn shot_segments(shot: &Shot, r: Real) -> Segments {
             .collect(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinopath_grid::{GridSpec, Outline};
+    use kinopath_voronoi_field::FieldConfig;
+
+    /// A 40 m × 30 m yard with a wall in the middle that leaves a gap at the top.
+    fn yard(closed: bool) -> OccupancyGrid {
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 400, 300).unwrap());
+        let top = if closed { 30.0 } else { 22.0 };
+        grid.fill_polygon(
+            &[Point2::new(19.0, 0.0), Point2::new(21.0, 0.0), Point2::new(21.0, top), Point2::new(19.0, top)],
+            Outline::Conservative,
+        )
+        .unwrap();
+        grid
+    }
+
+    fn solve(grid: &OccupancyGrid, start: Pose2, goal: Pose2, config: &SearchConfig) -> Result<Plan, PlanFailure> {
+        let field = VoronoiField::build(grid, &FieldConfig::default()).unwrap();
+        let car = VehicleParams::tpcap();
+        plan(&Problem { vehicle: &car, grid, field: &field, start, goal }, config)
+    }
+
+    #[test]
+    fn finds_a_detour_that_ends_exactly_at_the_goal() {
+        let grid = yard(false);
+        let goal = Pose2::new(33.0, 5.0, -1.0);
+        let p = solve(&grid, Pose2::new(6.0, 5.0, 0.3), goal, &SearchConfig::default()).unwrap();
+        let end = p.poses.last().unwrap().pose;
+        assert!(end.distance_to(&goal) < 1e-9 && end.heading_error_to(&goal) < 1e-9);
+        // Around the wall: the path climbs above its top.
+        assert!(p.poses.iter().any(|q| q.pose.y() > 22.0));
+        assert!(p.poses.windows(2).all(|w| w[0].pose.distance_to(&w[1].pose) <= 0.1 + 1e-9));
+        let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+        let car = VehicleParams::tpcap();
+        let check = CollisionChecker::new(&car, &grid, &field);
+        assert!(p.poses.iter().all(|q| check.pose_is_free(&q.pose)));
+        assert!(p.length_m > (goal.position() - Point2::new(6.0, 5.0)).norm());
+        assert!(p.cost >= p.length_m);
+    }
+
+    #[test]
+    fn forward_only_never_reverses() {
+        let grid = yard(false);
+        let config = SearchConfig { motion: Motion::ForwardOnly, ..SearchConfig::default() };
+        let p = solve(&grid, Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 8.0, 3.0), &config).unwrap();
+        assert!(p.poses.iter().all(|q| !q.reverse) && p.cusps.is_empty());
+        let end = p.poses.last().unwrap().pose;
+        assert!(end.distance_to(&Pose2::new(33.0, 8.0, 3.0)) < 1e-9);
+    }
+
+    #[test]
+    fn bad_poses_are_typed_outcomes() {
+        let grid = yard(false);
+        let kind = |start, goal| solve(&grid, start, goal, &SearchConfig::default()).unwrap_err().kind;
+        let free = Pose2::new(6.0, 5.0, 0.0);
+        assert!(matches!(kind(Pose2::new(18.0, 5.0, 0.0), free), FailureKind::StartInCollision { .. }));
+        assert!(matches!(kind(free, Pose2::new(20.0, 5.0, 1.0)), FailureKind::GoalInCollision { .. }));
+        assert!(matches!(kind(Pose2::new(0.5, 5.0, 0.0), free), FailureKind::StartOutsideMap { .. }));
+        assert!(matches!(kind(free, Pose2::new(45.0, 5.0, 0.0)), FailureKind::GoalOutsideMap { .. }));
+        assert!(matches!(kind(Pose2::new(f64::NAN, 5.0, 0.0), free), FailureKind::StartOutsideMap { .. }));
+    }
+
+    #[test]
+    fn a_walled_off_goal_is_reported_at_once() {
+        // The 2-D heuristic is infinite where the goal cannot be reached, so
+        // no successor is even queued: the search ends after the start.
+        let grid = yard(true);
+        let failure =
+            solve(&grid, Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 5.0, 0.0), &SearchConfig::default()).unwrap_err();
+        assert_eq!(failure.kind, FailureKind::Exhausted);
+        assert!(failure.stats.expanded <= 2, "{}", failure.stats.expanded);
+    }
+
+    #[test]
+    fn budgets_stop_the_search_with_its_statistics() {
+        let grid = yard(false);
+        let (start, goal) = (Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 5.0, 0.0));
+        let tight = SearchConfig { max_expansions: 5, ..SearchConfig::default() };
+        let failure = solve(&grid, start, goal, &tight).unwrap_err();
+        assert_eq!(failure.kind, FailureKind::ExpansionLimit(5));
+        assert_eq!(failure.stats.expanded, 5);
+        assert!(failure.stats.generated > 0 && failure.stats.explored.len() == 5);
+    }
+
+    #[test]
+    fn bad_config_names_the_field() {
+        let grid = yard(false);
+        let config = SearchConfig { heading_bins: 0, ..SearchConfig::default() };
+        let err = solve(&grid, Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 5.0, 0.0), &config).unwrap_err();
+        assert!(err.to_string().contains("heading_bins"), "{err}");
+        let config = SearchConfig { reverse_penalty: f64::NAN, ..SearchConfig::default() };
+        assert!(config.validate().unwrap_err().to_string().contains("reverse_penalty"));
+        let config = SearchConfig { heuristic_weight: 0.5, ..SearchConfig::default() };
+        assert!(config.validate().is_err());
+    }
+}
