@@ -9,7 +9,7 @@
 //!
 //! A motion is checked at samples close enough that no point of the body moves
 //! more than `s` between two of them, each sample with the rectangle grown by
-//! `s / 2`: any point of the swept body lies within `s / 2` of the same body
+//! `s / 2` (`s` is 0.1 m, or half a cell on coarser grids): any point of the swept body lies within `s / 2` of the same body
 //! point at the nearer sample, so the grown rectangles cover the whole sweep
 //! and nothing slips between samples.
 
@@ -26,23 +26,34 @@ pub struct CollisionChecker<'a> {
     cover: DiscCover,
     /// Largest displacement of any body point between two motion samples, m.
     sweep_step_m: Real,
+    /// Centres (vehicle frame) of discs of radius half the width that lie
+    /// inside the body: an obstacle cell centre in one of them is a certain hit.
+    inscribed: Vec<Point2>,
 }
 
 impl<'a> CollisionChecker<'a> {
-    /// A checker whose motion samples are at most half a cell apart (for every
-    /// point of the body), so motions are checked with rectangles grown by a
-    /// quarter cell.
+    /// A checker whose motion samples are at most [`Self::SWEEP_STEP_M`] or half
+    /// a cell apart, whichever is more, for every point of the body, so motions
+    /// are checked with rectangles grown by half that.
     #[must_use]
     pub fn new(vehicle: &VehicleParams, grid: &'a OccupancyGrid, field: &'a VoronoiField) -> Self {
         let footprint = Footprint::of(vehicle);
-        Self {
-            grid,
-            field,
-            cover: footprint.default_disc_cover(),
-            footprint,
-            sweep_step_m: 0.5 * grid.spec().resolution_m(),
-        }
+        let sweep_step_m = Self::SWEEP_STEP_M.max(0.5 * grid.spec().resolution_m());
+        let half_width = 0.5 * footprint.width_m();
+        let (first, last) = (-footprint.rear_m() + half_width, footprint.front_m() - half_width);
+        let n = ((last - first) / half_width).ceil().max(0.0) as usize + 1;
+        let inscribed = (0..n)
+            .map(|i| {
+                Point2::new(if n == 1 { first } else { first + (last - first) * i as Real / (n - 1) as Real }, 0.0)
+            })
+            .collect();
+        Self { grid, field, cover: footprint.default_disc_cover(), footprint, sweep_step_m, inscribed }
     }
+
+    /// The smallest sweep step, m: motions are checked with the body grown by
+    /// half of it (5 cm), a margin well inside the tightest TPCAP clearances
+    /// (0.15 m) that keeps fine grids from needing thousands of samples.
+    pub const SWEEP_STEP_M: Real = 0.1;
 
     /// The vehicle's footprint.
     #[must_use]
@@ -99,6 +110,18 @@ impl<'a> CollisionChecker<'a> {
             .fold(Real::INFINITY, Real::min)
     }
 
+    /// Whether the body at `pose` certainly overlaps an obstacle: the nearest
+    /// occupied cell centre to one of the inscribed discs' centres is inside
+    /// that disc. The map value is between cell centres, so the true distance
+    /// from the disc centre is at most the map value plus half a diagonal.
+    fn certainly_hits(&self, pose: &Pose2) -> bool {
+        let spec = self.grid.spec();
+        let reach = 0.5 * self.footprint.width_m() - 0.5 * spec.resolution_m() * std::f64::consts::SQRT_2;
+        self.inscribed.iter().any(|&c| {
+            spec.cell_of(pose.transform_point(c)).is_some_and(|cell| self.field.obstacle_distance_at(cell) < reach)
+        })
+    }
+
     fn grown_is_free(&self, pose: &Pose2, margin_m: Real) -> bool {
         if !pose.is_finite() {
             return false;
@@ -132,6 +155,14 @@ impl<'a> CollisionChecker<'a> {
             return false;
         }
         let sign = distance_m.signum();
+        // A coarse pass first: a certain hit anywhere ends the check cheaply.
+        let coarse = (length / (0.5 * self.footprint.width_m())).ceil() as usize;
+        if (0..=coarse).any(|i| {
+            let s = if coarse == 0 { 0.0 } else { length * i as Real / coarse as Real };
+            self.certainly_hits(&arc_pose(*start, kappa, sign * s))
+        }) {
+            return false;
+        }
         let margin = 0.5 * self.sweep_step_m;
         // Arc length per metre that any body point may move.
         let stretch = 1.0 + kappa.abs() * self.footprint.bounding_radius_m();

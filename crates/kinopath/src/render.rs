@@ -132,6 +132,8 @@ pub fn field_png(grid: &OccupancyGrid, field: &VoronoiField) -> Vec<u8> {
         let mut encoder = png::Encoder::new(&mut bytes, w.max(1) as u32, h.max(1) as u32);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
+        // Field pictures are large and smooth; fast compression is enough.
+        encoder.set_compression(png::Compression::Fast);
         let mut writer = encoder.write_header().expect("writing a PNG header to memory");
         if data.is_empty() {
             data = vec![0; 3];
