@@ -97,7 +97,7 @@ impl Default for SearchConfig {
             max_expansions: 200_000,
             time_budget_s: 2.0,
             path_spacing_m: 0.1,
-            heuristic_cell_m: 0.5,
+            heuristic_cell_m: 1.0,
             heuristic_weight: 1.5,
         }
     }
@@ -234,6 +234,9 @@ struct Open {
     f: Real,
     g: Real,
     node: u32,
+    /// Whether `f` includes the analytic (Reeds–Shepp or Dubins) heuristic;
+    /// entries are first queued on the cheap 2-D heuristic alone.
+    full: bool,
 }
 
 impl Eq for Open {}
@@ -462,24 +465,28 @@ impl Search<'_> {
         self.problem.field.voronoi_field(centre).value
     }
 
-    fn h(&self, pose: &Pose2) -> Real {
-        let holonomic = self.heuristic.distance_m(pose.position());
+    /// The analytic heuristic: the obstacle-free Reeds–Shepp (or Dubins) length.
+    fn h_analytic(&self, pose: &Pose2) -> Real {
         let analytic = match self.config.motion {
             Motion::ForwardAndReverse => reeds_shepp::distance_m(pose, &self.problem.goal, self.resolved.radius_m),
             Motion::ForwardOnly => dubins::distance_m(pose, &self.problem.goal, self.resolved.radius_m),
         };
-        holonomic.max(analytic.unwrap_or(0.0))
+        analytic.unwrap_or(0.0)
     }
 
+    /// Queues a node on the cheap 2-D heuristic; the analytic one is added
+    /// when the node reaches the front of the queue (lazy evaluation: most
+    /// queued nodes are never expanded, so most analytic lengths are never
+    /// needed). The order of expansions is that of the full heuristic.
     fn push(&mut self, node: Node) {
-        let f = node.g + self.config.heuristic_weight * self.h(&node.pose);
+        let f = node.g + self.config.heuristic_weight * self.heuristic.distance_m(node.pose.position());
         if !f.is_finite() {
             return;
         }
         let index = self.nodes.len() as u32;
         self.best.insert(node.key, index);
         self.nodes.push(node);
-        self.open.push(Open { f, g: node.g, node: index });
+        self.open.push(Open { f, g: node.g, node: index, full: false });
     }
 
     fn run(&mut self, started: Instant) -> Result<(u32, Shot), FailureKind> {
@@ -496,11 +503,18 @@ impl Search<'_> {
         }
         let budget = Duration::from_secs_f64(self.config.time_budget_s);
         let near_goal = 2.0 * self.resolved.radius_m;
-        while let Some(Open { g, node, .. }) = self.open.pop() {
+        while let Some(Open { f, g, node, full }) = self.open.pop() {
             let current = self.nodes[node as usize];
             // Skip entries superseded by a cheaper arrival in the same cell.
             if g > current.g || self.best.get(&current.key) != Some(&node) {
                 continue;
+            }
+            if !full {
+                let with_analytic = current.g + self.config.heuristic_weight * self.h_analytic(&current.pose);
+                if with_analytic > f {
+                    self.open.push(Open { f: with_analytic, g, node, full: true });
+                    continue;
+                }
             }
             if self.stats.expanded >= self.config.max_expansions {
                 return Err(FailureKind::ExpansionLimit(self.config.max_expansions));
@@ -567,8 +581,9 @@ impl Search<'_> {
                 cost += c.switch_penalty_m;
             }
             reverse = back;
-            // Voronoi cost sampled every half metre along the segment.
-            let pieces = (length / 0.5).ceil().max(1.0) as usize;
+            // Voronoi cost sampled every metre along the segment: the field
+            // varies over metres, and shots are long.
+            let pieces = length.ceil().max(1.0) as usize;
             let signed = if back { -length } else { length };
             let mut field_sum = 0.0;
             if with_field {
@@ -747,6 +762,7 @@ mod tests {
         grid
     }
 
+    #[allow(clippy::result_large_err)] // as `plan` itself
     fn solve(grid: &OccupancyGrid, start: Pose2, goal: Pose2, config: &SearchConfig) -> Result<Plan, PlanFailure> {
         let field = VoronoiField::build(grid, &FieldConfig::default()).unwrap();
         let car = VehicleParams::tpcap();
