@@ -3,6 +3,9 @@
 //! - `cargo xtask layers`: checks that every kinopath crate depends only on
 //!   crates below it in the pipeline (the layering invariant of
 //!   `docs/ARCHITECTURE.md`).
+//! - `cargo xtask sweep [FIRST LAST]`: plans `random-100:SEED` for every seed
+//!   from FIRST to LAST (default 0 to 99) and prints one line per seed and a
+//!   summary: how many were solved, the expansions, and why any failed.
 
 use anyhow::{Context, Result, bail};
 use std::process::Command;
@@ -78,11 +81,62 @@ fn layers() -> Result<()> {
     }
 }
 
+fn sweep(first: u64, last: u64) -> Result<()> {
+    let (mut found, mut expansions, mut times) = (0usize, Vec::new(), Vec::new());
+    let mut failures = Vec::new();
+    println!("seed  status            expanded  length_m  field_ms  heur_ms  search_ms");
+    for seed in first..=last {
+        let world = kinopath::load_world(&format!("random-100:{seed}"), &kinopath::LoadOptions::default())?;
+        let outcome = kinopath::pipeline::run(&world)?;
+        let report = kinopath::pipeline::PlanJson::new(&world, &outcome);
+        let t = outcome.timings;
+        println!(
+            "{seed:4}  {:16}  {:8}  {:8.1}  {:8.2}  {:7.2}  {:9.2}",
+            report.status,
+            report.search.expanded,
+            report.search.length_m.unwrap_or(f64::NAN),
+            t.field * 1e3,
+            t.heuristic * 1e3,
+            t.search * 1e3
+        );
+        if outcome.result.is_ok() {
+            found += 1;
+            expansions.push(report.search.expanded);
+            times.push(t.search);
+        } else {
+            failures.push(format!("seed {seed}: {}", report.message));
+        }
+    }
+    expansions.sort_unstable();
+    times.sort_by(f64::total_cmp);
+    let n = last - first + 1;
+    println!("solved {found} of {n}");
+    if let (Some(&med), Some(&max)) = (expansions.get(expansions.len() / 2), expansions.last()) {
+        println!("expansions: median {med}, max {max}");
+        println!(
+            "search time: median {:.2} ms, max {:.2} ms",
+            times[times.len() / 2] * 1e3,
+            times[times.len() - 1] * 1e3
+        );
+    }
+    for f in &failures {
+        println!("failed: {f}");
+    }
+    Ok(())
+}
+
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("layers") => layers(),
-        _ => bail!("usage: cargo xtask layers"),
+        Some("sweep") => {
+            let num = |i: usize, default: u64| -> Result<u64> {
+                args.get(i)
+                    .map_or(Ok(default), |a| a.parse().with_context(|| format!("seed `{a}` is not a whole number")))
+            };
+            sweep(num(1, 0)?, num(2, 99)?)
+        }
+        _ => bail!("usage: cargo xtask layers | cargo xtask sweep [FIRST LAST]"),
     }
 }
 

@@ -1,8 +1,12 @@
 //! The obstacle-aware 2-D heuristic: shortest 8-connected grid distances from
 //! the goal over a coarser copy of the occupancy grid, by Dijkstra.
 //!
-//! A coarse cell is blocked only when every fine cell in it is occupied, so no
-//! free route is ever cut off. Grid paths are octile (straight steps of one
+//! A fine cell is blocked when the reference point (the rear-axle centre)
+//! cannot be anywhere in it: when it is occupied, or when it lies closer to an
+//! obstacle than the radius of a disc about that point that fits inside the
+//! body (so the vehicle's width counts and gaps too narrow to pass are shut).
+//! A coarse cell is blocked only when every fine cell in it is, so no free
+//! route is ever cut off. Grid paths are octile (straight steps of one
 //! cell, diagonal steps of √2 cells), which can overstate a straight distance by
 //! up to `OCTILE_STRETCH` (at 22.5°); distances are divided by that and reduced
 //! by a coarse cell's diagonal (how far the vehicle and the goal may sit from
@@ -117,20 +121,36 @@ pub struct HolonomicHeuristic {
 
 impl HolonomicHeuristic {
     /// Distances to `goal` over the grid coarsened by `factor` fine cells per
-    /// coarse cell side (at least 1).
+    /// coarse cell side (at least 1). `clearance_m` is the radius of a disc
+    /// about the reference point that lies inside the body (0 ignores the
+    /// vehicle's size); `obstacle_distance_m` gives each fine cell's distance
+    /// to the nearest occupied cell centre, row-major.
     #[must_use]
-    pub fn new(grid: &OccupancyGrid, goal: Point2, factor: usize) -> Self {
+    pub fn new(
+        grid: &OccupancyGrid,
+        obstacle_distance_m: &[f32],
+        goal: Point2,
+        factor: usize,
+        clearance_m: Real,
+    ) -> Self {
         let spec = grid.spec();
         let factor = factor.max(1);
         let (width, height) = (spec.width().div_ceil(factor), spec.height().div_ceil(factor));
+        // A point of a cell is within half a diagonal of the centre, so a cell
+        // whose centre is nearer than this to an occupied centre has no room.
+        let too_close = clearance_m - 0.5 * spec.resolution_m() * std::f64::consts::SQRT_2;
         let mut blocked = vec![true; width * height];
         for iy in 0..spec.height() {
             let Some(row) = grid.row(iy) else { continue };
+            let distances = obstacle_distance_m.get(iy * spec.width()..(iy + 1) * spec.width());
             let cy = iy / factor;
-            // A coarse cell with any free fine cell is open.
+            // A coarse cell with any open fine cell is open.
             for cx in 0..width {
                 let (x0, x1) = (cx * factor, ((cx + 1) * factor).min(spec.width()) - 1);
-                if blocked[cy * width + cx] && (x0..=x1).any(|ix| !row.is_occupied(ix)) {
+                if blocked[cy * width + cx]
+                    && (x0..=x1)
+                        .any(|ix| !row.is_occupied(ix) && distances.is_none_or(|d| Real::from(d[ix]) >= too_close))
+                {
                     blocked[cy * width + cx] = false;
                 }
             }
@@ -203,7 +223,7 @@ mod tests {
         )
         .unwrap();
         let goal = Point2::new(35.0, 5.0);
-        let h = HolonomicHeuristic::new(&grid, goal, 5);
+        let h = HolonomicHeuristic::new(&grid, &[], goal, 5, 0.0);
         let start = Point2::new(5.0, 5.0);
         // The true shortest route rounds the wall's top corners.
         let detour = (Point2::new(19.0, 30.0) - start).norm() + 2.0 + (goal - Point2::new(21.0, 30.0)).norm();
@@ -213,5 +233,29 @@ mod tests {
         assert!(bound > (goal - start).norm());
         assert_eq!(h.distance_m(goal), 0.0);
         assert!(h.distance_m(Point2::new(-1.0, 0.0)).is_infinite());
+    }
+
+    #[test]
+    fn a_gap_narrower_than_the_vehicle_is_shut() {
+        // Two walls with a 1 m gap between them at y = 10..11.
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 400, 300).unwrap());
+        grid.fill_polygon(
+            &[Point2::new(19.0, 0.0), Point2::new(21.0, 0.0), Point2::new(21.0, 10.0), Point2::new(19.0, 10.0)],
+            Outline::Conservative,
+        )
+        .unwrap();
+        grid.fill_polygon(
+            &[Point2::new(19.0, 11.0), Point2::new(21.0, 11.0), Point2::new(21.0, 25.0), Point2::new(19.0, 25.0)],
+            Outline::Conservative,
+        )
+        .unwrap();
+        let field = kinopath_voronoi_field::VoronoiField::build(&grid, &kinopath_voronoi_field::FieldConfig::default())
+            .unwrap();
+        let (start, goal) = (Point2::new(5.0, 10.5), Point2::new(35.0, 10.5));
+        let thin = HolonomicHeuristic::new(&grid, field.obstacle_distances(), goal, 5, 0.0);
+        let wide = HolonomicHeuristic::new(&grid, field.obstacle_distances(), goal, 5, 0.9);
+        // A point passes the gap; a 1.8 m wide vehicle must go round the top.
+        assert!(thin.distance_m(start) < 32.0, "{}", thin.distance_m(start));
+        assert!(wide.distance_m(start) > 35.0, "{}", wide.distance_m(start));
     }
 }

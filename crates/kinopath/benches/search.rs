@@ -20,7 +20,17 @@ fn search(c: &mut Criterion) {
         let config = &world.scenario.planner.search;
         let factor = (config.heuristic_cell_m / world.grid.spec().resolution_m()).round().max(1.0) as usize;
         c.bench_function(&format!("heuristic/{name}"), |b| {
-            b.iter(|| black_box(HolonomicHeuristic::new(&world.grid, world.scenario.goal.position(), factor)));
+            let fp = kinopath::vehicle_model::Footprint::of(&world.vehicle);
+            let clearance = (0.5 * fp.width_m()).min(fp.rear_m()).min(fp.front_m());
+            b.iter(|| {
+                black_box(HolonomicHeuristic::new(
+                    &world.grid,
+                    field.obstacle_distances(),
+                    world.scenario.goal.position(),
+                    factor,
+                    clearance,
+                ))
+            });
         });
         let problem = Problem {
             vehicle: &world.vehicle,
