@@ -120,7 +120,8 @@ impl VehicleParams {
         let spec = VehicleSpec {
             wheelbase_m: 3.745,
             front_overhang_m: 1.2,
-            rear_overhang_m: 7.14 - 3.745 - 1.2,
+            // 7.14 m overall less the wheelbase and the front overhang.
+            rear_overhang_m: 2.195,
             width_m: 2.07,
             max_steer_rad: 35.0_f64.to_radians(),
             max_steer_rate_radps: 0.6,
