@@ -58,8 +58,9 @@ pub struct SearchConfig {
     pub steer_penalty: Real,
     /// Cost per radian of change in steering between motions, m.
     pub steer_change_penalty_m: Real,
-    /// Analytic expansions are tried every this many expansions far from the
-    /// goal, and at every expansion within two turning circles of it.
+    /// Analytic expansions are tried every this many expansions (times one
+    /// more for every ten turning radii of distance to the goal), and at every
+    /// expansion within two turning radii of it.
     pub analytic_interval: usize,
     /// Reeds–Shepp candidates with a segment shorter than this are rejected, m
     /// (0 keeps all).
@@ -528,8 +529,12 @@ impl Search<'_> {
             }
             self.stats.expanded += 1;
             self.stats.explored.push(current.pose.position());
-            let close = current.pose.distance_to(&self.problem.goal) < near_goal;
-            if (close || self.stats.expanded % self.config.analytic_interval == 1)
+            // Shots from far away rarely get through; try them less often the
+            // farther the node is (every `analytic_interval` expansions per
+            // ten turning circles of distance), and at every expansion near the goal.
+            let distance = current.pose.distance_to(&self.problem.goal);
+            let interval = self.config.analytic_interval * (1 + (distance / (10.0 * self.resolved.radius_m)) as usize);
+            if (distance < near_goal || self.stats.expanded % interval == 1)
                 && let Some(shot) = self.analytic(&current)
             {
                 return Ok((node, shot));
