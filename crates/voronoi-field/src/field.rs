@@ -70,17 +70,6 @@ pub(crate) fn check_size(grid: &OccupancyGrid) -> Result<(), FieldError> {
     Ok(())
 }
 
-/// Rows per parallel task of the GVD pass.
-const GVD_ROWS: usize = 32;
-
-/// The nearest obstacle's label for each cell of a row, from the row's
-/// features and the per-cell labels of the occupied cells.
-fn nearest_labels(cell_labels: &[u32], features: &[u32], out: &mut [u32]) {
-    for (o, &f) in out.iter_mut().zip(features) {
-        *o = if f == NONE { NONE } else { cell_labels[f as usize] };
-    }
-}
-
 impl VoronoiField {
     /// Builds the field on the current rayon pool (the global one unless called
     /// inside [`rayon::ThreadPool::install`]).
@@ -154,51 +143,30 @@ impl VoronoiField {
         self.gvd.clear();
         self.gvd.resize(words_per_row * h, 0);
         let (d_o, features, cell_labels) = (&self.obstacle_distance_m, &self.nearest_obstacle, &self.cell_labels);
-        // Bitwise `&`/`|` on booleans keep the per-cell test free of branches.
-        #[allow(clippy::needless_bitwise_bool)]
         if w > 0 {
-            self.gvd.par_chunks_mut(words_per_row * GVD_ROWS).enumerate().for_each(|(chunk, out)| {
-                let y0 = chunk * GVD_ROWS;
-                let rows = out.len() / words_per_row;
-                // Labels and distances of rows y − 1, y, y + 1, rolled upward,
-                // padded by one cell either side with "no obstacle" so every
-                // cell has four neighbours to compare without bounds tests.
-                let blank = || (vec![NONE; w + 2], vec![0f32; w + 2]);
-                let mut window = [blank(), blank(), blank()];
-                let fill = |y: usize, (labels_row, dist_row): &mut (Vec<u32>, Vec<f32>)| {
-                    nearest_labels(cell_labels, &features[y * w..(y + 1) * w], &mut labels_row[1..=w]);
-                    dist_row[1..=w].copy_from_slice(&d_o[y * w..(y + 1) * w]);
-                };
-                if y0 > 0 {
-                    fill(y0 - 1, &mut window[0]);
-                }
-                fill(y0, &mut window[1]);
-                for r in 0..rows {
-                    let y = y0 + r;
-                    if y + 1 < h {
-                        fill(y + 1, &mut window[2]);
-                    } else {
-                        window[2].0.fill(NONE);
+            self.gvd.par_chunks_mut(words_per_row).enumerate().for_each(|(y, out_row)| {
+                let row = |yy: usize| (&features[yy * w..(yy + 1) * w], &d_o[yy * w..(yy + 1) * w]);
+                let (f_here, d_here) = row(y);
+                let below = (y > 0).then(|| row(y - 1));
+                let above = (y + 1 < h).then(|| row(y + 1));
+                let label = |f: u32| cell_labels[f as usize];
+                for x in 0..w {
+                    let (f_mine, d_mine) = (f_here[x], d_here[x]);
+                    // Free cells with an obstacle somewhere: occupied cells are at distance 0.
+                    if f_mine == NONE || d_mine == 0.0 {
+                        continue;
                     }
-                    if y == 0 {
-                        window[0].0.fill(NONE);
+                    // A neighbour nearest to another obstacle, and no farther
+                    // from it. Neighbours nearest the same cell are the common
+                    // case and cost one comparison.
+                    let differs = |f: u32, d: f32| f != f_mine && f != NONE && d <= d_mine && label(f) != label(f_mine);
+                    let on_gvd = (x > 0 && differs(f_here[x - 1], d_here[x - 1]))
+                        || (x + 1 < w && differs(f_here[x + 1], d_here[x + 1]))
+                        || below.is_some_and(|(f, d)| differs(f[x], d[x]))
+                        || above.is_some_and(|(f, d)| differs(f[x], d[x]));
+                    if on_gvd {
+                        out_row[x / 64] |= 1 << (x % 64);
                     }
-                    let [(below, d_below), (here, d_here), (above, d_above)] = &window;
-                    let out_row = &mut out[r * words_per_row..(r + 1) * words_per_row];
-                    for x in 1..=w {
-                        let (mine, d_mine) = (here[x], d_here[x]);
-                        // A neighbour with another obstacle that is no farther from it.
-                        let differs = |l: u32, d: f32| (l != NONE) & (l != mine) & (d <= d_mine);
-                        let on_gvd = differs(here[x - 1], d_here[x - 1])
-                            | differs(here[x + 1], d_here[x + 1])
-                            | differs(below[x], d_below[x])
-                            | differs(above[x], d_above[x]);
-                        // Free cells only: occupied cells are at distance 0.
-                        if on_gvd & (mine != NONE) & (d_mine > 0.0) {
-                            out_row[(x - 1) / 64] |= 1 << ((x - 1) % 64);
-                        }
-                    }
-                    window.rotate_left(1);
                 }
             });
         }
