@@ -31,7 +31,7 @@ mod raster;
 mod spec;
 
 pub use bresenham::{BresenhamLine, bresenham_line};
-pub use occupancy::{OccupancyGrid, Row};
+pub use occupancy::{OccupancyGrid, Row, set_bits};
 pub use raster::Outline;
 pub use spec::{Cell, GridSpec};
 

@@ -3,6 +3,21 @@
 
 use crate::{Cell, GridError, GridSpec};
 
+/// The indices of the set bits of `words` (64 per word, least significant bit
+/// first), in increasing order.
+pub fn set_bits(words: &[u64]) -> impl Iterator<Item = usize> + '_ {
+    words.iter().enumerate().flat_map(|(wi, &w)| {
+        let mut rest = w;
+        std::iter::from_fn(move || {
+            (rest != 0).then(|| {
+                let bit = rest.trailing_zeros() as usize;
+                rest &= rest - 1;
+                wi * 64 + bit
+            })
+        })
+    })
+}
+
 /// Occupied (`true`) or free cells over a [`GridSpec`], one bit each.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OccupancyGrid {
@@ -56,16 +71,7 @@ impl Row<'_> {
 
     /// The columns of occupied cells, in order.
     pub fn occupied_columns(&self) -> impl Iterator<Item = usize> + '_ {
-        self.words.iter().enumerate().flat_map(|(wi, &w)| {
-            let mut rest = w;
-            std::iter::from_fn(move || {
-                (rest != 0).then(|| {
-                    let bit = rest.trailing_zeros() as usize;
-                    rest &= rest - 1;
-                    wi * 64 + bit
-                })
-            })
-        })
+        set_bits(self.words)
     }
 
     /// Maximal runs `[start, end]` (inclusive) of occupied columns, in order.

@@ -284,33 +284,7 @@ mod tests {
     use proptest::prelude::*;
     use std::f64::consts::PI;
 
-    const REFERENCE_CSV: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/reeds-shepp/ompl_reference.csv");
-
-    /// One row of the OMPL reference table.
-    struct Reference {
-        start: Pose2,
-        goal: Pose2,
-        radius_m: Real,
-        dubins_length_m: Real,
-    }
-
-    fn reference_rows() -> Vec<Reference> {
-        let text = std::fs::read_to_string(REFERENCE_CSV).expect("the OMPL reference table is readable");
-        let mut lines = text.lines();
-        assert_eq!(lines.next(), Some("x0,y0,theta0,x1,y1,theta1,radius,rs_length,dubins_length"));
-        lines
-            .map(|line| {
-                let v: Vec<Real> = line.split(',').map(|f| f.parse().expect("a number")).collect();
-                assert_eq!(v.len(), 9, "{line}");
-                Reference {
-                    start: Pose2::new(v[0], v[1], v[2]),
-                    goal: Pose2::new(v[3], v[4], v[5]),
-                    radius_m: v[6],
-                    dubins_length_m: v[8],
-                }
-            })
-            .collect()
-    }
+    use crate::reference::{Reference, reference_rows};
 
     fn reaches(path: &Path, start: &Pose2, goal: &Pose2, radius_m: Real) -> bool {
         let end = path.end_pose(start, radius_m);

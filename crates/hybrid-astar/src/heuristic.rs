@@ -15,9 +15,16 @@
 //! overstate a little, which costs optimality there, never completeness.
 
 use kinopath_grid::OccupancyGrid;
-use kinopath_vehicle_model::{Point2, Real};
+use kinopath_vehicle_model::{Footprint, Point2, Real};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
+
+/// The radius of the largest disc about the rear-axle centre that lies inside
+/// the body, m: the clearance the reference point needs from every obstacle.
+#[must_use]
+pub fn rear_axle_clearance_m(footprint: &Footprint) -> Real {
+    (0.5 * footprint.width_m()).min(footprint.rear_m()).min(footprint.front_m())
+}
 
 /// The largest ratio of octile to Euclidean distance: √(4 − 2√2).
 pub const OCTILE_STRETCH: Real = 1.082_392_200_292_393_9;

@@ -422,9 +422,7 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
     }
     let t = Instant::now();
     let factor = (config.heuristic_cell_m / problem.grid.spec().resolution_m()).round().max(1.0) as usize;
-    // A disc about the rear axle that fits inside the body.
-    let fp = checker.footprint();
-    let clearance = (0.5 * fp.width_m()).min(fp.rear_m()).min(fp.front_m());
+    let clearance = crate::heuristic::rear_axle_clearance_m(checker.footprint());
     let heuristic =
         HolonomicHeuristic::new(problem.grid, problem.field.obstacle_distances(), goal.position(), factor, clearance);
     let mut stats = SearchStats { heuristic_time: t.elapsed(), ..SearchStats::default() };

@@ -5,9 +5,10 @@
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use kinopath::generate;
-use kinopath::hybrid_astar::heuristic::HolonomicHeuristic;
-use kinopath::hybrid_astar::{Problem, plan};
+use kinopath::hybrid_astar::heuristic::{HolonomicHeuristic, rear_axle_clearance_m};
+use kinopath::hybrid_astar::plan;
+use kinopath::vehicle_model::Footprint;
+use kinopath::{generate, pipeline};
 use std::hint::black_box;
 use std::path::Path;
 
@@ -19,26 +20,14 @@ fn search(c: &mut Criterion) {
         let field = world.voronoi_field().expect("valid field settings");
         let config = &world.scenario.planner.search;
         let factor = (config.heuristic_cell_m / world.grid.spec().resolution_m()).round().max(1.0) as usize;
+        let clearance = rear_axle_clearance_m(&Footprint::of(&world.vehicle));
+        let goal = world.scenario.goal.position();
         c.bench_function(&format!("heuristic/{name}"), |b| {
-            let fp = kinopath::vehicle_model::Footprint::of(&world.vehicle);
-            let clearance = (0.5 * fp.width_m()).min(fp.rear_m()).min(fp.front_m());
             b.iter(|| {
-                black_box(HolonomicHeuristic::new(
-                    &world.grid,
-                    field.obstacle_distances(),
-                    world.scenario.goal.position(),
-                    factor,
-                    clearance,
-                ))
+                black_box(HolonomicHeuristic::new(&world.grid, field.obstacle_distances(), goal, factor, clearance))
             });
         });
-        let problem = Problem {
-            vehicle: &world.vehicle,
-            grid: &world.grid,
-            field: &field,
-            start: world.scenario.start,
-            goal: world.scenario.goal,
-        };
+        let problem = pipeline::problem(&world, &field);
         c.bench_function(&format!("search/{name}"), |b| {
             b.iter(|| black_box(plan(&problem, config).expect("the built-in scenes are solvable")));
         });

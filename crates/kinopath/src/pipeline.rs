@@ -33,19 +33,24 @@ pub struct Timings {
     pub total: Real,
 }
 
+/// The search problem of `world` over its Voronoi field.
+#[must_use]
+pub fn problem<'a>(world: &'a World, field: &'a VoronoiField) -> Problem<'a> {
+    Problem {
+        vehicle: &world.vehicle,
+        grid: &world.grid,
+        field,
+        start: world.scenario.start,
+        goal: world.scenario.goal,
+    }
+}
+
 /// Runs the pipeline on `world` with its scenario's settings.
 pub fn run(world: &World) -> Result<Outcome, FieldError> {
     let t = Instant::now();
     let field = world.voronoi_field()?;
     let field_s = t.elapsed().as_secs_f64();
-    let problem = Problem {
-        vehicle: &world.vehicle,
-        grid: &world.grid,
-        field: &field,
-        start: world.scenario.start,
-        goal: world.scenario.goal,
-    };
-    let result = plan(&problem, &world.scenario.planner.search);
+    let result = plan(&problem(world, &field), &world.scenario.planner.search);
     let stats = match &result {
         Ok(p) => &p.stats,
         Err(f) => &f.stats,

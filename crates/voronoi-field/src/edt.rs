@@ -41,16 +41,7 @@ pub(crate) struct Sites<'a> {
 impl Sites<'_> {
     /// The columns of the sites in row `y`, in order.
     fn columns(&self, y: usize) -> impl Iterator<Item = usize> + '_ {
-        self.bits[y * self.words_per_row..][..self.words_per_row].iter().enumerate().flat_map(|(wi, &word)| {
-            let mut rest = word;
-            std::iter::from_fn(move || {
-                (rest != 0).then(|| {
-                    let bit = rest.trailing_zeros() as usize;
-                    rest &= rest - 1;
-                    wi * 64 + bit
-                })
-            })
-        })
+        kinopath_grid::set_bits(&self.bits[y * self.words_per_row..][..self.words_per_row])
     }
 }
 
