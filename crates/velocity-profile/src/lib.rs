@@ -1,0 +1,384 @@
+//! Speeds along a path (the paper's step 5, equations 6 and 7) and the time
+//! parameterisation that follows from them.
+//!
+//! The path is split into segments at cusps (where the direction of travel
+//! changes); the vehicle is at rest at the start, at every cusp and at the goal.
+//! Within a segment the speed at each point is the least of
+//!
+//! - the global limit (the vehicle's forward or reverse limit, or a lower one
+//!   from [`ProfileConfig::speed_limit_mps`]);
+//! - the curvature limit of equation (6), `sqrt(a_lat,max / κ)`, with `κ` the
+//!   turn of the path at the point over the spacing, measured from the path's
+//!   geometry, so a raw polyline gets slow corners;
+//! - the deceleration limit of equation (7), `sqrt(v_next² + 2 a_dec Δs)`, run
+//!   backwards from the end of the segment;
+//! - the acceleration limit, the same run forwards from its start.
+//!
+//! Between points the acceleration is constant, which gives each point's time.
+//!
+//! ```
+//! use kinopath_velocity_profile::{PathPoint, ProfileConfig, profile};
+//! use kinopath_vehicle_model::{Pose2, VehicleParams};
+//!
+//! # fn main() -> Result<(), kinopath_velocity_profile::ProfileError> {
+//! let car = VehicleParams::tpcap();
+//! let path: Vec<PathPoint> = (0..=100).map(|i| PathPoint { pose: Pose2::new(0.1 * f64::from(i), 0.0, 0.0), reverse: false }).collect();
+//! let trajectory = profile(&path, &car, &ProfileConfig::default())?;
+//! let top = trajectory.points.iter().map(|p| p.v_mps).fold(0.0, f64::max);
+//! assert!(top <= car.max_forward_speed_mps() + 1e-12);
+//! assert_eq!(trajectory.points.last().map(|p| p.v_mps), Some(0.0));
+//! # Ok(())
+//! # }
+//! ```
+
+// Tests compare floats exactly where exactness is the property.
+#![cfg_attr(test, allow(clippy::float_cmp))]
+
+use kinopath_vehicle_model::{Pose2, Real, VehicleParams};
+
+/// One point of the input path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathPoint {
+    /// The rear-axle pose.
+    pub pose: Pose2,
+    /// Whether the vehicle drives in reverse on the way to this point.
+    pub reverse: bool,
+}
+
+/// Settings of the profile.
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct ProfileConfig {
+    /// A global speed limit below the vehicle's own, m/s (> 0); `None` keeps
+    /// the vehicle's forward and reverse limits.
+    pub speed_limit_mps: Option<Real>,
+}
+
+/// Why no profile could be made.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ProfileError {
+    /// The speed limit is not finite and positive.
+    #[error("profile config `speed_limit_mps` = {0} is invalid: must be finite and > 0")]
+    InvalidSpeedLimit(Real),
+    /// A path pose with a NaN or infinite component.
+    #[error("path pose {index} ({x}, {y}, {theta}) is not finite")]
+    NonFinitePose {
+        /// Its index.
+        index: usize,
+        /// x, m.
+        x: Real,
+        /// y, m.
+        y: Real,
+        /// Heading, rad.
+        theta: Real,
+    },
+}
+
+/// One point of the timed trajectory.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct TrajectoryPoint {
+    /// Time from the start, s.
+    pub t_s: Real,
+    /// Distance driven from the start, m (always increasing, reverse included).
+    pub s_m: Real,
+    /// Rear-axle x, m.
+    pub x: Real,
+    /// Rear-axle y, m.
+    pub y: Real,
+    /// Heading, rad.
+    pub theta: Real,
+    /// Unsigned curvature from the path's geometry (equation 6), 1/m.
+    pub kappa: Real,
+    /// Speed, m/s (a magnitude; `reverse` gives the direction).
+    pub v_mps: Real,
+    /// Rate of change of the speed on the way to this point, m/s².
+    pub a_mps2: Real,
+    /// Driving in reverse on the way to this point.
+    pub reverse: bool,
+}
+
+/// A timed trajectory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trajectory {
+    /// Points in order, one per input pose.
+    pub points: Vec<TrajectoryPoint>,
+    /// Indices of the cusps (where the direction changes; speed 0 there).
+    pub cusps: Vec<usize>,
+}
+
+impl Trajectory {
+    /// Total time, s.
+    #[must_use]
+    pub fn duration_s(&self) -> Real {
+        self.points.last().map_or(0.0, |p| p.t_s)
+    }
+
+    /// Total distance driven, m.
+    #[must_use]
+    pub fn length_m(&self) -> Real {
+        self.points.last().map_or(0.0, |p| p.s_m)
+    }
+
+    /// Mean speed over the whole trajectory, m/s (0 for an empty or instant one).
+    #[must_use]
+    pub fn average_speed_mps(&self) -> Real {
+        let t = self.duration_s();
+        if t > 0.0 { self.length_m() / t } else { 0.0 }
+    }
+}
+
+/// The curvature at point `i` from the path's geometry: the change of the
+/// direction of motion at `i` over the spacing (equation 6). 0 at the ends of
+/// a segment and where a step has no length.
+fn curvature(points: &[PathPoint], i: usize, lo: usize, hi: usize) -> Real {
+    if i <= lo || i >= hi {
+        return 0.0;
+    }
+    let (a, b, c) = (points[i - 1].pose, points[i].pose, points[i + 1].pose);
+    let (d1x, d1y) = (b.x() - a.x(), b.y() - a.y());
+    let (d2x, d2y) = (c.x() - b.x(), c.y() - b.y());
+    let (l1, l2) = (d1x.hypot(d1y), d2x.hypot(d2y));
+    if l1 == 0.0 || l2 == 0.0 {
+        return 0.0;
+    }
+    let turn = (d1x * d2y - d1y * d2x).atan2(d1x * d2x + d1y * d2y).abs();
+    turn / (0.5 * (l1 + l2))
+}
+
+/// The speed profile and timing of `path` for `vehicle`.
+pub fn profile(
+    path: &[PathPoint],
+    vehicle: &VehicleParams,
+    config: &ProfileConfig,
+) -> Result<Trajectory, ProfileError> {
+    if let Some(limit) = config.speed_limit_mps
+        && !(limit.is_finite() && limit > 0.0)
+    {
+        return Err(ProfileError::InvalidSpeedLimit(limit));
+    }
+    for (index, p) in path.iter().enumerate() {
+        if !p.pose.is_finite() {
+            return Err(ProfileError::NonFinitePose { index, x: p.pose.x(), y: p.pose.y(), theta: p.pose.theta() });
+        }
+    }
+    let n = path.len();
+    if n == 0 {
+        return Ok(Trajectory { points: Vec::new(), cusps: Vec::new() });
+    }
+    // Direction of the motion into each point; the first point moves as the second.
+    let reverse: Vec<bool> =
+        (0..n).map(|i| if i == 0 { path.get(1).is_some_and(|p| p.reverse) } else { path[i].reverse }).collect();
+    let cusps: Vec<usize> = (1..n.saturating_sub(1)).filter(|&i| reverse[i] != reverse[i + 1]).collect();
+    let step: Vec<Real> =
+        (0..n).map(|i| if i == 0 { 0.0 } else { path[i].pose.distance_to(&path[i - 1].pose) }).collect();
+
+    let mut kappa = vec![0.0; n];
+    let mut v = vec![0.0; n];
+    // Segments [lo, hi] between the start, the cusps and the goal.
+    let bounds: Vec<usize> =
+        std::iter::once(0).chain(cusps.iter().copied()).chain(std::iter::once(n.saturating_sub(1))).collect();
+    let (a_lat, a_acc, a_dec) = (vehicle.max_lat_accel_mps2(), vehicle.max_accel_mps2(), vehicle.max_decel_mps2());
+    for pair in bounds.windows(2) {
+        let (lo, hi) = (pair[0], pair[1]);
+        let backwards = reverse[(lo + 1).min(hi)];
+        let mut top = if backwards { vehicle.max_reverse_speed_mps() } else { vehicle.max_forward_speed_mps() };
+        if let Some(limit) = config.speed_limit_mps {
+            top = top.min(limit);
+        }
+        for i in lo..=hi {
+            kappa[i] = curvature(path, i, lo, hi);
+            v[i] = if kappa[i] > 0.0 { top.min((a_lat / kappa[i]).sqrt()) } else { top };
+        }
+        // At rest at both ends of the segment.
+        v[lo] = 0.0;
+        v[hi] = 0.0;
+        // Equation (7) backwards: slow down in time for what comes next.
+        for i in (lo..hi).rev() {
+            v[i] = v[i].min((v[i + 1] * v[i + 1] + 2.0 * a_dec * step[i + 1]).sqrt());
+        }
+        // And the acceleration limit forwards.
+        for i in lo + 1..=hi {
+            v[i] = v[i].min((v[i - 1] * v[i - 1] + 2.0 * a_acc * step[i]).sqrt());
+        }
+    }
+
+    let mut points = Vec::with_capacity(n);
+    let (mut t, mut s) = (0.0, 0.0);
+    for i in 0..n {
+        let mut a = 0.0;
+        if i > 0 && step[i] > 0.0 {
+            let (v0, v1) = (v[i - 1], v[i]);
+            let dt = if v0 + v1 > 0.0 {
+                2.0 * step[i] / (v0 + v1)
+            } else {
+                // A single step from rest to rest: accelerate, then brake.
+                let peak = (2.0 * step[i] * a_acc * a_dec / (a_acc + a_dec)).sqrt();
+                peak / a_acc + peak / a_dec
+            };
+            a = (v1 * v1 - v0 * v0) / (2.0 * step[i]);
+            t += dt;
+            s += step[i];
+        }
+        let p = path[i].pose;
+        points.push(TrajectoryPoint {
+            t_s: t,
+            s_m: s,
+            x: p.x(),
+            y: p.y(),
+            theta: p.theta(),
+            kappa: kappa[i],
+            v_mps: v[i],
+            a_mps2: a,
+            reverse: reverse[i],
+        });
+    }
+    Ok(Trajectory { points, cusps })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinopath_vehicle_model::arc_pose;
+    use proptest::prelude::*;
+
+    fn line(n: usize, spacing: Real, reverse: bool) -> Vec<PathPoint> {
+        let sign = if reverse { -1.0 } else { 1.0 };
+        (0..n).map(|i| PathPoint { pose: Pose2::new(sign * spacing * i as Real, 0.0, 0.0), reverse }).collect()
+    }
+
+    /// A path of arcs of random curvature and direction, 0.1 m apart.
+    fn wiggly() -> impl Strategy<Value = Vec<PathPoint>> {
+        proptest::collection::vec((-0.3..0.3_f64, 1..60_usize, any::<bool>()), 1..6).prop_map(|pieces| {
+            let mut pose = Pose2::new(0.0, 0.0, 0.0);
+            let mut out = vec![PathPoint { pose, reverse: pieces[0].2 }];
+            for (kappa, steps, reverse) in pieces {
+                for _ in 0..steps {
+                    pose = arc_pose(pose, kappa, if reverse { -0.1 } else { 0.1 });
+                    out.push(PathPoint { pose, reverse });
+                }
+            }
+            out
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn speeds_respect_every_limit(path in wiggly(), limit in prop::option::of(0.2..20.0_f64)) {
+            let bus = VehicleParams::gaz_a65r32();
+            let config = ProfileConfig { speed_limit_mps: limit };
+            let tr = profile(&path, &bus, &config).unwrap();
+            prop_assert_eq!(tr.points.len(), path.len());
+            let eps = 1e-9;
+            for (i, p) in tr.points.iter().enumerate() {
+                let top = if p.reverse { bus.max_reverse_speed_mps() } else { bus.max_forward_speed_mps() };
+                prop_assert!(p.v_mps >= 0.0 && p.v_mps <= top + eps);
+                if let Some(l) = limit {
+                    prop_assert!(p.v_mps <= l + eps);
+                }
+                if p.kappa > 0.0 {
+                    prop_assert!(p.v_mps * p.v_mps * p.kappa <= bus.max_lat_accel_mps2() + 1e-6, "lateral limit at {i}");
+                }
+                prop_assert!(p.a_mps2 <= bus.max_accel_mps2() + 1e-6 && p.a_mps2 >= -bus.max_decel_mps2() - 1e-6, "a = {} at {i}", p.a_mps2);
+                prop_assert!(p.v_mps.is_finite() && p.t_s.is_finite());
+                if i > 0 {
+                    prop_assert!(p.t_s >= tr.points[i - 1].t_s && p.s_m >= tr.points[i - 1].s_m);
+                }
+            }
+            prop_assert_eq!(tr.points[0].v_mps, 0.0);
+            prop_assert_eq!(tr.points.last().unwrap().v_mps, 0.0);
+            for &c in &tr.cusps {
+                prop_assert_eq!(tr.points[c].v_mps, 0.0);
+            }
+        }
+    }
+
+    #[test]
+    fn a_long_straight_reaches_the_limit_and_stops() {
+        let car = VehicleParams::tpcap();
+        let tr = profile(&line(1001, 0.1, false), &car, &ProfileConfig::default()).unwrap();
+        let top = tr.points.iter().map(|p| p.v_mps).fold(0.0, f64::max);
+        assert!((top - car.max_forward_speed_mps()).abs() < 1e-9);
+        // 100 m: 3.125 m speeding up at 1 m/s² to 2.5 m/s, the same slowing down.
+        let expected = 2.0 * 2.5 + (100.0 - 2.0 * 3.125) / 2.5;
+        assert!((tr.duration_s() - expected).abs() < 0.02, "{} vs {expected}", tr.duration_s());
+        assert!((tr.length_m() - 100.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn tight_corners_of_a_polyline_are_slow() {
+        let bus = VehicleParams::gaz_a65r32();
+        // 50 m east, a 90° corner, 50 m north, 1 m apart.
+        let mut path: Vec<PathPoint> =
+            (0..=50).map(|i| PathPoint { pose: Pose2::new(f64::from(i), 0.0, 0.0), reverse: false }).collect();
+        path.extend((1..=50).map(|i| PathPoint { pose: Pose2::new(50.0, f64::from(i), 1.57), reverse: false }));
+        let tr = profile(&path, &bus, &ProfileConfig::default()).unwrap();
+        let corner = &tr.points[50];
+        // κ = (π/2) / 1 m: sqrt(0.5 / 1.571) = 0.56 m/s.
+        assert!((corner.kappa - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
+        assert!((corner.v_mps - (0.5 / std::f64::consts::FRAC_PI_2).sqrt()).abs() < 1e-9);
+        assert!(tr.points[25].v_mps > 3.0 * corner.v_mps);
+    }
+
+    #[test]
+    fn cusps_stop_the_vehicle_and_reverse_uses_its_limit() {
+        let bus = VehicleParams::gaz_a65r32();
+        let mut path = line(101, 0.1, false);
+        let turn = path.last().unwrap().pose;
+        path.extend(
+            (1..=100).map(|i| PathPoint { pose: Pose2::new(turn.x() - 0.1 * f64::from(i), 0.0, 0.0), reverse: true }),
+        );
+        let tr = profile(&path, &bus, &ProfileConfig::default()).unwrap();
+        assert_eq!(tr.cusps, vec![100]);
+        assert_eq!(tr.points[100].v_mps, 0.0);
+        let back = tr.points[101..].iter().map(|p| p.v_mps).fold(0.0, f64::max);
+        assert!(back <= bus.max_reverse_speed_mps() + 1e-12 && back > 1.0);
+        assert!(tr.points[150].reverse && !tr.points[50].reverse);
+    }
+
+    #[test]
+    fn degenerate_paths_are_defined() {
+        let car = VehicleParams::tpcap();
+        let empty = profile(&[], &car, &ProfileConfig::default()).unwrap();
+        assert!(empty.points.is_empty() && empty.duration_s() == 0.0 && empty.average_speed_mps() == 0.0);
+        let one = profile(&line(1, 0.1, false), &car, &ProfileConfig::default()).unwrap();
+        assert_eq!(one.points.len(), 1);
+        assert_eq!((one.points[0].v_mps, one.points[0].t_s), (0.0, 0.0));
+        // Two poses: from rest to rest over one step, in a finite time.
+        let two = profile(&line(2, 0.5, false), &car, &ProfileConfig::default()).unwrap();
+        assert!(two.duration_s() > 0.0 && two.duration_s().is_finite());
+        // Duplicate points cost no time and no distance.
+        let mut dup = line(10, 0.1, false);
+        dup.insert(5, dup[5]);
+        let tr = profile(&dup, &car, &ProfileConfig::default()).unwrap();
+        assert!(tr.points.iter().all(|p| p.v_mps.is_finite() && p.a_mps2.is_finite()));
+        assert_eq!(tr.points[6].t_s, tr.points[5].t_s);
+        // Consecutive cusps: back and forth one step each.
+        let zig = vec![
+            PathPoint { pose: Pose2::new(0.0, 0.0, 0.0), reverse: false },
+            PathPoint { pose: Pose2::new(0.1, 0.0, 0.0), reverse: false },
+            PathPoint { pose: Pose2::new(0.0, 0.0, 0.0), reverse: true },
+            PathPoint { pose: Pose2::new(0.1, 0.0, 0.0), reverse: false },
+        ];
+        let tr = profile(&zig, &car, &ProfileConfig::default()).unwrap();
+        assert_eq!(tr.cusps, vec![1, 2]);
+        assert!(tr.points.iter().all(|p| p.v_mps == 0.0) && tr.duration_s() > 0.0);
+    }
+
+    #[test]
+    fn bad_input_is_named() {
+        let car = VehicleParams::tpcap();
+        for bad in [0.0, -1.0, f64::NAN] {
+            let err = profile(&line(3, 0.1, false), &car, &ProfileConfig { speed_limit_mps: Some(bad) }).unwrap_err();
+            assert!(err.to_string().contains("speed_limit_mps"), "{err}");
+        }
+        let mut path = line(3, 0.1, false);
+        path[1].pose = Pose2::new(f64::NAN, 0.0, 0.0);
+        assert!(matches!(
+            profile(&path, &car, &ProfileConfig::default()),
+            Err(ProfileError::NonFinitePose { index: 1, .. })
+        ));
+    }
+}
