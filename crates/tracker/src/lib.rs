@@ -1,0 +1,610 @@
+//! Closed-loop tracking of a timed trajectory by a simulated car: the
+//! kinematic bicycle of `kinopath-vehicle-model` at a fixed step, a steering
+//! actuator limited in angle and rate, the paper's PID on the cross-track
+//! error (equation 5) with a curvature feed-forward, and a PI speed loop.
+//!
+//! **Lateral control.** The error `e` is the signed distance of the rear-axle
+//! centre from the reference path, positive to the left of the direction of
+//! travel. The PID runs over distance travelled rather than time,
+//! `δ = atan(L κ_ref) − (K_p e + K_i ∫e ds + K_d de/ds)`, so its behaviour does
+//! not change with speed: near the path it is `e'' + (K_d e' + K_p e)/L = 0`,
+//! a second-order system with spatial natural frequency `ω = √(K_p / L)` and
+//! damping `ζ = K_d / (2 ω L)`. The gains are set from `ω` and `ζ` at every
+//! step: `ω = 0.5 /m` by default (a 12.6 m wavelength, a couple of bus
+//! lengths), lowered at speed so that `ω v` stays under 1 rad/s and the
+//! rate-limited steering can keep up (gain scheduling), and `ζ = 0.9`. `de/ds`
+//! is the sine of the heading error against the path's interpolated tangent.
+//! The integral term is small, runs only within 0.1 m of the path and is
+//! clamped (anti-windup). In reverse the rear axle leads and the
+//! steered wheels trail: in the frame of travel the model is the forward one
+//! with the steering angle negated, so the same law runs with `δ` flipped.
+//!
+//! **Longitudinal control.** A PI loop with the profile's acceleration as
+//! feed-forward follows the profile's speed within the acceleration limits,
+//! under a braking curve at 70 % of the deceleration limit, and creeps at the
+//! end of each segment until the vehicle is within the stop tolerance of the
+//! cusp or goal, braking there just as hard as stopping needs; it stops before
+//! changing direction.
+//!
+//! ```
+//! use kinopath_tracker::{TrackerConfig, track};
+//! use kinopath_velocity_profile::{PathPoint, ProfileConfig, profile};
+//! use kinopath_vehicle_model::{Pose2, VehicleParams};
+//!
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let car = VehicleParams::tpcap();
+//! let path: Vec<PathPoint> = (0..=300).map(|i| PathPoint { pose: Pose2::new(0.1 * f64::from(i), 0.0, 0.0), reverse: false }).collect();
+//! let trajectory = profile(&path, &car, &ProfileConfig::default())?;
+//! let drive = track(&trajectory, &car, &TrackerConfig::for_vehicle(&car))?;
+//! assert!(drive.metrics.goal_position_error_m < 0.05);
+//! # Ok(())
+//! # }
+//! ```
+
+// Tests compare floats exactly where exactness is the property.
+#![cfg_attr(test, allow(clippy::float_cmp))]
+
+use kinopath_vehicle_model::{BicycleInput, Pose2, Real, VehicleParams, normalize_angle, simulate_step};
+use kinopath_velocity_profile::Trajectory;
+
+/// Seeded disturbances, to judge tracking under imperfect sensing.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct Disturbance {
+    /// Seed of the noise.
+    pub seed: u64,
+    /// Standard deviation of the noise on the measured position, m.
+    pub position_noise_m: Real,
+    /// Standard deviation of the noise on the measured heading, rad.
+    pub heading_noise_rad: Real,
+    /// Delay between the steering command and the actuator, s.
+    pub steering_delay_s: Real,
+}
+
+impl Disturbance {
+    /// The default disturbances: 2 cm and 0.5° of measurement noise and a
+    /// 50 ms steering delay.
+    #[must_use]
+    pub fn default_noise(seed: u64) -> Self {
+        Self { seed, position_noise_m: 0.02, heading_noise_rad: 0.5_f64.to_radians(), steering_delay_s: 0.05 }
+    }
+}
+
+/// Settings of the simulation and the controllers.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct TrackerConfig {
+    /// Simulation step, s.
+    pub dt_s: Real,
+    /// Spatial natural frequency ω of the lateral loop at low speed, 1/m.
+    pub natural_frequency_per_m: Real,
+    /// Ceiling on the loop's natural frequency in time, rad/s: above
+    /// `max_rate / ω` m/s the spatial frequency is lowered to it, so the
+    /// steering never has to move faster than its actuator can.
+    pub max_natural_frequency_radps: Real,
+    /// Damping ratio ζ of the lateral loop.
+    pub damping: Real,
+    /// Integral gain as a fraction of the proportional gain, 1/m.
+    pub integral_ratio_per_m: Real,
+    /// The integral term is clamped to ± this, rad (anti-windup).
+    pub integral_limit_rad: Real,
+    /// Proportional gain of the speed loop, 1/s.
+    pub speed_kp_per_s: Real,
+    /// Integral gain of the speed loop, 1/s².
+    pub speed_ki_per_s2: Real,
+    /// Speed at which the vehicle creeps to a stop point, m/s.
+    pub creep_speed_mps: Real,
+    /// Distance to a cusp or the goal at which the vehicle stops, m.
+    pub stop_tolerance_m: Real,
+    /// A change of steering direction smaller than this is not counted as a
+    /// direction correction, rad.
+    pub correction_dead_band_rad: Real,
+    /// The simulation gives up after this long, s.
+    pub max_time_s: Real,
+    /// Record the driven pose every this many steps.
+    pub record_every: usize,
+    /// Optional disturbances.
+    pub disturbance: Option<Disturbance>,
+}
+
+impl TrackerConfig {
+    /// The default settings: spatial natural frequency 0.5 /m (at most 1 rad/s
+    /// in time), damping 0.9 (see the crate documentation). The gains follow
+    /// from these and the vehicle's wheelbase at every step.
+    #[must_use]
+    pub fn for_vehicle(vehicle: &VehicleParams) -> Self {
+        let _ = vehicle;
+        Self {
+            dt_s: 0.01,
+            natural_frequency_per_m: 0.5,
+            max_natural_frequency_radps: 1.0,
+            damping: 0.9,
+            integral_ratio_per_m: 0.02,
+            integral_limit_rad: 0.02,
+            speed_kp_per_s: 3.0,
+            speed_ki_per_s2: 0.3,
+            creep_speed_mps: 0.3,
+            stop_tolerance_m: 0.02,
+            correction_dead_band_rad: 0.01,
+            max_time_s: 600.0,
+            record_every: 10,
+            disturbance: None,
+        }
+    }
+}
+
+/// Why a simulation could not run.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TrackError {
+    /// A configuration value out of range.
+    #[error("tracker config `{field}` = {value} is invalid: must be finite and {requirement}")]
+    InvalidConfig {
+        /// The field.
+        field: &'static str,
+        /// The value.
+        value: Real,
+        /// What it must be.
+        requirement: &'static str,
+    },
+}
+
+/// How well the drive followed the path.
+#[derive(Clone, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Metrics {
+    /// Largest cross-track error, m.
+    pub max_cross_track_m: Real,
+    /// Mean absolute cross-track error, m.
+    pub mean_cross_track_m: Real,
+    /// Root-mean-square cross-track error, m.
+    pub rms_cross_track_m: Real,
+    /// Distance from the final rear-axle position to the goal's, m.
+    pub goal_position_error_m: Real,
+    /// Heading difference at the end, rad.
+    pub goal_heading_error_rad: Real,
+    /// Time to the final stop, s.
+    pub travel_time_s: Real,
+    /// Distance driven over travel time, m/s.
+    pub average_speed_mps: Real,
+    /// Times the steering command reversed its direction by more than the dead band.
+    pub direction_corrections: usize,
+    /// Whether the simulation ended at the goal (not by the time limit).
+    pub reached_goal: bool,
+}
+
+/// One recorded state of the drive.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct DrivenState {
+    /// Time, s.
+    pub t_s: Real,
+    /// True rear-axle pose.
+    pub pose: Pose2,
+    /// Signed speed, m/s (negative in reverse).
+    pub speed_mps: Real,
+    /// Front-wheel angle, rad.
+    pub steer_rad: Real,
+    /// Signed cross-track error, m.
+    pub cross_track_m: Real,
+}
+
+/// The simulated drive.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Drive {
+    /// Recorded states.
+    pub states: Vec<DrivenState>,
+    /// Summary.
+    pub metrics: Metrics,
+}
+
+/// Gaussian noise from a seeded `SplitMix64` (Box–Muller), the same on every platform.
+struct Noise(u64);
+
+impl Noise {
+    fn unit(&mut self) -> Real {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as Real / (1u64 << 53) as Real
+    }
+    fn gaussian(&mut self) -> Real {
+        let u = self.unit().max(1e-300);
+        let v = self.unit();
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+}
+
+/// The reference point nearest to `pose` on the polyline `points[lo..=hi]`,
+/// searched forward from `from`: (index of the segment start, fraction along
+/// it, signed lateral error to the left of travel, heading of travel there).
+fn nearest_on_segment(traj: &Trajectory, lo: usize, hi: usize, from: usize, pose: &Pose2) -> (usize, Real, Real, Real) {
+    let pts = &traj.points;
+    let mut best = (from, 0.0, Real::INFINITY, 0.0);
+    // A window ahead is enough: the vehicle moves a few centimetres per step.
+    let start = from.clamp(lo, hi - 1);
+    for i in start..(start + 200).min(hi) {
+        let (a, b) = (pts[i], pts[i + 1]);
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        let len2 = dx * dx + dy * dy;
+        // The first and last steps extend beyond their ends, so a vehicle
+        // slightly before the start or past the stop still gets a lateral error.
+        let (t_min, t_max) =
+            (if i == lo { Real::NEG_INFINITY } else { 0.0 }, if i + 1 == hi { Real::INFINITY } else { 1.0 });
+        let t =
+            if len2 > 0.0 { (((pose.x() - a.x) * dx + (pose.y() - a.y) * dy) / len2).clamp(t_min, t_max) } else { 0.0 };
+        let (px, py) = (a.x + t * dx, a.y + t * dy);
+        let d = (pose.x() - px).hypot(pose.y() - py);
+        if d < best.2.abs() {
+            // Side: against the step's direction. Heading of travel: the path's
+            // own tangent, interpolated, so it does not jump from step to step.
+            let chord = if len2 > 0.0 { dy.atan2(dx) } else { a.theta };
+            let cross = chord.cos() * (pose.y() - py) - chord.sin() * (pose.x() - px);
+            let tangent = a.theta + t.clamp(0.0, 1.0) * normalize_angle(b.theta - a.theta);
+            let heading = if b.reverse { tangent + std::f64::consts::PI } else { tangent };
+            best = (i, t, if cross >= 0.0 { d } else { -d }, heading);
+        }
+    }
+    if best.2.is_infinite() {
+        let p = pts[hi];
+        let heading = if p.reverse { p.theta + std::f64::consts::PI } else { p.theta };
+        best = (hi, 0.0, 0.0, heading);
+    }
+    best
+}
+
+fn check(field: &'static str, value: Real, positive: bool) -> Result<(), TrackError> {
+    let ok = value.is_finite() && if positive { value > 0.0 } else { value >= 0.0 };
+    if ok {
+        Ok(())
+    } else {
+        Err(TrackError::InvalidConfig { field, value, requirement: if positive { "> 0" } else { ">= 0" } })
+    }
+}
+
+/// Simulates the vehicle driving `trajectory` from its first pose.
+pub fn track(trajectory: &Trajectory, vehicle: &VehicleParams, config: &TrackerConfig) -> Result<Drive, TrackError> {
+    let start = trajectory.points.first().map(|p| Pose2::new(p.x, p.y, p.theta));
+    track_from(trajectory, vehicle, config, start)
+}
+
+/// Simulates the vehicle driving `trajectory` from `start` (the trajectory's
+/// first pose when `None`), such as a pose off the path, to see it converge.
+// One simulation loop whose stages (sense, steer, actuate, drive, measure)
+// read best in order; splitting it is left for when a second controller
+// (Stanley or pure pursuit) shares the loop.
+#[allow(clippy::too_many_lines)]
+pub fn track_from(
+    trajectory: &Trajectory,
+    vehicle: &VehicleParams,
+    config: &TrackerConfig,
+    start: Option<Pose2>,
+) -> Result<Drive, TrackError> {
+    check("dt_s", config.dt_s, true)?;
+    check("natural_frequency_per_m", config.natural_frequency_per_m, true)?;
+    check("max_natural_frequency_radps", config.max_natural_frequency_radps, true)?;
+    check("damping", config.damping, true)?;
+    check("integral_ratio_per_m", config.integral_ratio_per_m, false)?;
+    check("integral_limit_rad", config.integral_limit_rad, false)?;
+    check("speed_kp_per_s", config.speed_kp_per_s, false)?;
+    check("speed_ki_per_s2", config.speed_ki_per_s2, false)?;
+    check("creep_speed_mps", config.creep_speed_mps, true)?;
+    check("stop_tolerance_m", config.stop_tolerance_m, true)?;
+    check("correction_dead_band_rad", config.correction_dead_band_rad, false)?;
+    check("max_time_s", config.max_time_s, true)?;
+    if let Some(d) = &config.disturbance {
+        check("disturbance.position_noise_m", d.position_noise_m, false)?;
+        check("disturbance.heading_noise_rad", d.heading_noise_rad, false)?;
+        check("disturbance.steering_delay_s", d.steering_delay_s, false)?;
+    }
+    let pts = &trajectory.points;
+    let Some(first) = pts.first() else {
+        return Ok(Drive { states: Vec::new(), metrics: Metrics { reached_goal: true, ..Metrics::default() } });
+    };
+    let last = pts[pts.len() - 1];
+    let goal = Pose2::new(last.x, last.y, last.theta);
+    let bounds: Vec<usize> =
+        std::iter::once(0).chain(trajectory.cusps.iter().copied()).chain(std::iter::once(pts.len() - 1)).collect();
+    let mut noise = config.disturbance.as_ref().map(|d| Noise(d.seed));
+    let delay_steps = config.disturbance.as_ref().map_or(0, |d| (d.steering_delay_s / config.dt_s).round() as usize);
+    let mut pending: std::collections::VecDeque<Real> = std::iter::repeat_n(0.0, delay_steps).collect();
+
+    let mut pose = start.unwrap_or(Pose2::new(first.x, first.y, first.theta));
+    let (mut steer, mut speed) = (0.0_f64, 0.0_f64);
+    let (mut t, mut travelled) = (0.0, 0.0);
+    let mut states = Vec::new();
+    let (mut sum_e, mut sum_e2, mut max_e, mut samples) = (0.0, 0.0, 0.0_f64, 0usize);
+    let (mut corrections, mut trend, mut extreme) = (0usize, 0.0_f64, 0.0_f64);
+    let mut reached = true;
+    let mut step_count = 0usize;
+    for pair in bounds.windows(2) {
+        let (lo, hi) = (pair[0], pair[1]);
+        if hi == lo {
+            continue;
+        }
+        let reverse = pts[(lo + 1).min(hi)].reverse;
+        let sign = if reverse { -1.0 } else { 1.0 };
+        let (mut index, mut integral) = (lo, 0.0);
+        let mut speed_integral = 0.0;
+        let stop = Pose2::new(pts[hi].x, pts[hi].y, pts[hi].theta);
+        loop {
+            // What the controller sees.
+            let measured = match (&mut noise, &config.disturbance) {
+                (Some(n), Some(d)) => Pose2::new(
+                    pose.x() + d.position_noise_m * n.gaussian(),
+                    pose.y() + d.position_noise_m * n.gaussian(),
+                    pose.theta() + d.heading_noise_rad * n.gaussian(),
+                ),
+                _ => pose,
+            };
+            let (i, frac, e, path_heading) = nearest_on_segment(trajectory, lo, hi, index, &measured);
+            index = i;
+            let (_, _, true_e, _) = nearest_on_segment(trajectory, lo, hi, index.saturating_sub(2).max(lo), &pose);
+            let remaining: Real =
+                (pts[hi].s_m - (pts[i].s_m + frac * (pts[(i + 1).min(hi)].s_m - pts[i].s_m))).max(0.0);
+            let to_stop = pose.distance_to(&stop);
+            // Stopped at the end of the segment: on to the next one.
+            if (remaining <= config.stop_tolerance_m || to_stop <= config.stop_tolerance_m) && speed.abs() < 1e-3 {
+                break;
+            }
+            if t > config.max_time_s {
+                reached = false;
+                break;
+            }
+            // Lateral: PID over distance travelled, with curvature feed-forward.
+            // Gains from ω and ζ, with ω lowered at speed (gain scheduling).
+            let ds = speed.abs() * config.dt_s;
+            let omega = config.natural_frequency_per_m.min(config.max_natural_frequency_radps / speed.abs().max(1e-6));
+            let wheelbase = vehicle.wheelbase_m();
+            let (kp, kd) = (wheelbase * omega * omega, 2.0 * config.damping * omega * wheelbase);
+            // de/ds is the sine of the heading error in the frame of travel.
+            let travel_heading = if reverse { measured.theta() + std::f64::consts::PI } else { measured.theta() };
+            let de_ds = normalize_angle(travel_heading - path_heading).sin();
+            // Integrate only near the path, so joining it from afar winds nothing up.
+            if e.abs() < 0.1 {
+                integral = (integral + config.integral_ratio_per_m * kp * e * ds)
+                    .clamp(-config.integral_limit_rad, config.integral_limit_rad);
+            }
+            let kappa_ref = {
+                let (a, b) = (pts[i], pts[(i + 1).min(hi)]);
+                // Signed curvature of the reference from its heading change.
+                let ds_ref = (b.s_m - a.s_m).max(1e-9);
+                normalize_angle(b.theta - a.theta) / ds_ref
+            };
+            // In the frame of travel the heading turns by κ per metre either way.
+            let feed_forward = (vehicle.wheelbase_m() * kappa_ref).atan();
+            let travel_steer = feed_forward - (kp * e + integral + kd * de_ds);
+            let command = (sign * travel_steer).clamp(-vehicle.max_steer_rad(), vehicle.max_steer_rad());
+            // Direction corrections: reversals of the steering command's motion
+            // by more than the dead band, counted from the last turning point.
+            let moved = command - extreme;
+            if trend == 0.0 {
+                if moved.abs() > config.correction_dead_band_rad {
+                    trend = moved.signum();
+                    extreme = command;
+                }
+            } else if moved * trend > 0.0 {
+                extreme = command;
+            } else if moved.abs() > config.correction_dead_band_rad {
+                corrections += 1;
+                trend = -trend;
+                extreme = command;
+            }
+            // The actuator: delayed, rate-limited, held at its stops.
+            pending.push_back(command);
+            let target = pending.pop_front().unwrap_or(command);
+            let max_change = vehicle.max_steer_rate_radps() * config.dt_s;
+            steer = (steer + (target - steer).clamp(-max_change, max_change))
+                .clamp(-vehicle.max_steer_rad(), vehicle.max_steer_rad());
+
+            // Longitudinal: follow the profile, creep to the stop point, brake at it.
+            let v_profile = pts[i].v_mps + frac * (pts[(i + 1).min(hi)].v_mps - pts[i].v_mps);
+            let top = if reverse { vehicle.max_reverse_speed_mps() } else { vehicle.max_forward_speed_mps() };
+            // A braking curve at 70 % of the deceleration limit, leaving the rest
+            // for the speed loop to catch up with.
+            let braking = (2.0 * 0.7 * vehicle.max_decel_mps2() * remaining).sqrt();
+            let v_ref = if remaining <= config.stop_tolerance_m {
+                0.0
+            } else {
+                v_profile.max(config.creep_speed_mps).min(braking).min(top)
+            };
+            let err_v = v_ref - speed.abs();
+            speed_integral = (speed_integral + err_v * config.dt_s).clamp(-1.0, 1.0);
+            // The profile's own acceleration as feed-forward, so the speed does
+            // not lag behind it into the stop; only while both the profile and
+            // the vehicle are above creeping speed, or its braking could hold a
+            // slow vehicle short of the stop point.
+            let following = v_profile > config.creep_speed_mps && speed.abs() > config.creep_speed_mps;
+            let accel_ff = if following { pts[(i + 1).min(hi)].a_mps2 } else { 0.0 };
+            let mut accel = (accel_ff + config.speed_kp_per_s * err_v + config.speed_ki_per_s2 * speed_integral)
+                .clamp(-vehicle.max_decel_mps2(), vehicle.max_accel_mps2());
+            // At the stop point: brake fully, and forget the speed loop's history.
+            if v_ref == 0.0 {
+                accel = -vehicle.max_decel_mps2();
+                speed_integral = 0.0;
+            }
+            // Near the stop point, brake exactly as hard as stopping there needs.
+            let to_go = remaining.max(1e-3);
+            let needed = speed * speed / (2.0 * to_go);
+            if needed >= 0.8 * vehicle.max_decel_mps2() {
+                accel = accel.min(-needed.min(vehicle.max_decel_mps2()));
+            }
+            let magnitude = (speed.abs() + accel * config.dt_s).max(0.0);
+            speed =
+                sign * if v_ref == 0.0 && magnitude < vehicle.max_decel_mps2() * config.dt_s { 0.0 } else { magnitude };
+
+            pose = simulate_step(vehicle, pose, BicycleInput { steer_rad: steer, speed_mps: speed }, config.dt_s);
+            t += config.dt_s;
+            travelled += speed.abs() * config.dt_s;
+            sum_e += true_e.abs();
+            sum_e2 += true_e * true_e;
+            max_e = max_e.max(true_e.abs());
+            samples += 1;
+            if step_count.is_multiple_of(config.record_every.max(1)) {
+                states.push(DrivenState { t_s: t, pose, speed_mps: speed, steer_rad: steer, cross_track_m: true_e });
+            }
+            step_count += 1;
+        }
+        if !reached {
+            break;
+        }
+    }
+    states.push(DrivenState { t_s: t, pose, speed_mps: speed, steer_rad: steer, cross_track_m: 0.0 });
+    let n = samples.max(1) as Real;
+    let metrics = Metrics {
+        max_cross_track_m: max_e,
+        mean_cross_track_m: sum_e / n,
+        rms_cross_track_m: (sum_e2 / n).sqrt(),
+        goal_position_error_m: pose.distance_to(&goal),
+        goal_heading_error_rad: pose.heading_error_to(&goal),
+        travel_time_s: t,
+        average_speed_mps: if t > 0.0 { travelled / t } else { 0.0 },
+        direction_corrections: corrections,
+        reached_goal: reached,
+    };
+    Ok(Drive { states, metrics })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinopath_vehicle_model::arc_pose;
+    use kinopath_velocity_profile::{PathPoint, ProfileConfig, profile};
+
+    fn arc_path(kappa: Real, length: Real, reverse: bool) -> Vec<PathPoint> {
+        let n = (length / 0.1).round() as usize;
+        let mut pose = Pose2::new(0.0, 0.0, 0.3);
+        let mut out = vec![PathPoint { pose, reverse }];
+        for _ in 0..n {
+            pose = arc_pose(pose, kappa, if reverse { -0.1 } else { 0.1 });
+            out.push(PathPoint { pose, reverse });
+        }
+        out
+    }
+
+    fn run(path: &[PathPoint], vehicle: &VehicleParams, start: Option<Pose2>) -> Drive {
+        let traj = profile(path, vehicle, &ProfileConfig::default()).unwrap();
+        track_from(&traj, vehicle, &TrackerConfig::for_vehicle(vehicle), start).unwrap()
+    }
+
+    #[test]
+    fn a_straight_line_is_joined_from_an_offset_and_held() {
+        let bus = VehicleParams::gaz_a65r32();
+        let path = arc_path(0.0, 120.0, false);
+        let offset = Pose2::new(0.5 * (-0.3_f64).sin(), 0.5 * 0.3_f64.cos(), 0.3);
+        let drive = run(&path, &bus, Some(offset));
+        assert!(drive.metrics.reached_goal);
+        // The last half of the drive is on the line.
+        let late: Vec<&DrivenState> =
+            drive.states.iter().filter(|s| s.t_s > 0.5 * drive.metrics.travel_time_s).collect();
+        assert!(
+            late.iter().all(|s| s.cross_track_m.abs() < 0.01),
+            "{:?}",
+            late.iter().map(|s| s.cross_track_m).fold(0.0, f64::max)
+        );
+        assert!(drive.metrics.goal_position_error_m < 0.05, "{}", drive.metrics.goal_position_error_m);
+    }
+
+    #[test]
+    fn arcs_forward_and_reverse_are_tracked_closely() {
+        for vehicle in [VehicleParams::gaz_a65r32(), VehicleParams::tpcap()] {
+            for reverse in [false, true] {
+                let kappa = 0.5 * vehicle.kappa_max();
+                let drive = run(&arc_path(kappa, 40.0, reverse), &vehicle, None);
+                let m = &drive.metrics;
+                assert!(m.reached_goal);
+                assert!(
+                    m.max_cross_track_m < 0.05,
+                    "{} reverse={reverse}: max error {}",
+                    vehicle.name(),
+                    m.max_cross_track_m
+                );
+                assert!(
+                    m.goal_position_error_m < 0.05,
+                    "{} reverse={reverse}: goal error {}",
+                    vehicle.name(),
+                    m.goal_position_error_m
+                );
+                assert!(drive.states.iter().all(|s| s.steer_rad.abs() <= vehicle.max_steer_rad() + 1e-12));
+                if reverse {
+                    assert!(drive.states.iter().all(|s| s.speed_mps <= 0.0));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn steering_never_exceeds_its_angle_or_rate() {
+        let car = VehicleParams::tpcap();
+        // A kinked polyline: straight, sharp 60° corner, straight.
+        let mut path: Vec<PathPoint> =
+            (0..=100).map(|i| PathPoint { pose: Pose2::new(0.1 * f64::from(i), 0.0, 0.0), reverse: false }).collect();
+        let (c, s) = (1.047_f64.cos(), 1.047_f64.sin());
+        path.extend((1..=100).map(|i| PathPoint {
+            pose: Pose2::new(10.0 + 0.1 * f64::from(i) * c, 0.1 * f64::from(i) * s, 1.047),
+            reverse: false,
+        }));
+        let traj = profile(&path, &car, &ProfileConfig::default()).unwrap();
+        let config = TrackerConfig { record_every: 1, ..TrackerConfig::for_vehicle(&car) };
+        let drive = track(&traj, &car, &config).unwrap();
+        let rate = car.max_steer_rate_radps() * config.dt_s + 1e-12;
+        for w in drive.states.windows(2) {
+            assert!(w[1].steer_rad.abs() <= car.max_steer_rad() + 1e-12);
+            assert!((w[1].steer_rad - w[0].steer_rad).abs() <= rate, "{} -> {}", w[0].steer_rad, w[1].steer_rad);
+        }
+        assert!(drive.metrics.direction_corrections >= 1);
+        assert!(drive.metrics.reached_goal);
+    }
+
+    #[test]
+    fn cusps_stop_and_change_direction() {
+        let car = VehicleParams::tpcap();
+        let mut path = arc_path(0.1, 15.0, false);
+        let turn = path.last().unwrap().pose;
+        let mut pose = turn;
+        for _ in 0..150 {
+            pose = arc_pose(pose, -0.15, -0.1);
+            path.push(PathPoint { pose, reverse: true });
+        }
+        let drive = run(&path, &car, None);
+        assert!(drive.metrics.reached_goal);
+        assert!(drive.metrics.goal_position_error_m < 0.05, "{}", drive.metrics.goal_position_error_m);
+        assert!(drive.states.iter().any(|s| s.speed_mps > 0.5) && drive.states.iter().any(|s| s.speed_mps < -0.5));
+    }
+
+    #[test]
+    fn disturbances_are_seeded_and_bounded() {
+        let bus = VehicleParams::gaz_a65r32();
+        let traj = profile(&arc_path(0.05, 60.0, false), &bus, &ProfileConfig::default()).unwrap();
+        let config =
+            TrackerConfig { disturbance: Some(Disturbance::default_noise(7)), ..TrackerConfig::for_vehicle(&bus) };
+        let a = track(&traj, &bus, &config).unwrap();
+        let b = track(&traj, &bus, &config).unwrap();
+        assert_eq!(a, b);
+        assert!(a.metrics.max_cross_track_m < 0.3, "{}", a.metrics.max_cross_track_m);
+        assert!(a.metrics.reached_goal);
+    }
+
+    #[test]
+    fn degenerate_input_is_defined() {
+        let car = VehicleParams::tpcap();
+        let empty =
+            track(&profile(&[], &car, &ProfileConfig::default()).unwrap(), &car, &TrackerConfig::for_vehicle(&car))
+                .unwrap();
+        assert!(empty.states.is_empty() && empty.metrics.reached_goal);
+        let one = track(
+            &profile(&arc_path(0.0, 0.0, false), &car, &ProfileConfig::default()).unwrap(),
+            &car,
+            &TrackerConfig::for_vehicle(&car),
+        )
+        .unwrap();
+        assert!(one.metrics.goal_position_error_m == 0.0 && one.metrics.travel_time_s == 0.0);
+        let bad = TrackerConfig { dt_s: 0.0, ..TrackerConfig::for_vehicle(&car) };
+        let err = track(&profile(&arc_path(0.0, 1.0, false), &car, &ProfileConfig::default()).unwrap(), &car, &bad)
+            .unwrap_err();
+        assert!(err.to_string().contains("dt_s"));
+    }
+}
