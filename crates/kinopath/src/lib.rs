@@ -20,7 +20,9 @@
 
 pub use kinopath_grid as grid;
 pub use kinopath_hybrid_astar as hybrid_astar;
+pub use kinopath_tracker as tracker;
 pub use kinopath_vehicle_model as vehicle_model;
+pub use kinopath_velocity_profile as velocity_profile;
 pub use kinopath_voronoi_field as voronoi_field;
 
 pub mod generate;
