@@ -166,8 +166,8 @@ fn field(scenario: &ScenarioArgs, out: &Path, threads: Option<usize>) -> Result<
     Ok(())
 }
 
-/// How a run ended, for the exit code: 0 found, 1 no path, 2 bad input (the
-/// default for errors), 3 internal.
+/// How a run ended, for the exit code: 0 done (a path found), 1 no path;
+/// every error (bad input, a file that cannot be written) exits with 2.
 enum Ended {
     Done,
     NoPath,
