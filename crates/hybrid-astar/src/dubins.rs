@@ -284,7 +284,7 @@ mod tests {
     use proptest::prelude::*;
     use std::f64::consts::PI;
 
-    use crate::reference::{Reference, reference_rows};
+    use crate::test_support::{Reference, nearby, pose, radius, reference_rows};
 
     fn reaches(path: &Path, start: &Pose2, goal: &Pose2, radius_m: Real) -> bool {
         let end = path.end_pose(start, radius_m);
@@ -420,23 +420,6 @@ mod tests {
         let path = shortest_path(&a, &b, 1.0).expect("valid input");
         assert_eq!(path.end_pose(&a, 0.0), a);
         assert_eq!(path.sample(&a, Real::NAN, 0.1), vec![a]);
-    }
-
-    fn pose() -> impl Strategy<Value = Pose2> {
-        (-20.0..20.0_f64, -20.0..20.0_f64, -PI..PI).prop_map(|(x, y, t)| Pose2::new(x, y, t))
-    }
-
-    fn radius() -> impl Strategy<Value = Real> {
-        0.5..10.0_f64
-    }
-
-    /// A goal close to `start`: from a centimetre down to 1e-13 m, near rounding level,
-    /// where the formulas cancel the most.
-    fn nearby(start: Pose2) -> impl Strategy<Value = Pose2> {
-        (-13..-2_i32, -1.0..1.0_f64, -1.0..1.0_f64, -1.0..1.0_f64).prop_map(move |(exp, dx, dy, dt)| {
-            let scale = 10.0_f64.powi(exp);
-            Pose2::new(start.x() + scale * dx, start.y() + scale * dy, start.theta() + scale * dt)
-        })
     }
 
     proptest! {

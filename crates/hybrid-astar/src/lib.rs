@@ -36,8 +36,8 @@ pub mod collision;
 pub mod dubins;
 pub mod heuristic;
 pub mod reeds_shepp;
-#[cfg(test)]
-mod reference;
 mod search;
+#[cfg(test)]
+mod test_support;
 
 pub use search::{FailureKind, Motion, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchStats, plan};

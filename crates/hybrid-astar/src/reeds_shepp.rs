@@ -601,7 +601,7 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    use crate::reference::reference_rows;
+    use crate::test_support::{nearby, pose, radius, reference_rows};
 
     fn assert_reaches(path: &Path, start: &Pose2, goal: &Pose2, radius_m: Real) {
         let end = path.end_pose(start, radius_m);
@@ -790,23 +790,6 @@ mod tests {
         for path in all_paths(&a, &b, 1.0) {
             assert!(path.segments.iter().all(|s| s.length_m.is_finite()));
         }
-    }
-
-    fn pose() -> impl Strategy<Value = Pose2> {
-        (-20.0..20.0_f64, -20.0..20.0_f64, -PI..PI).prop_map(|(x, y, t)| Pose2::new(x, y, t))
-    }
-
-    fn radius() -> impl Strategy<Value = Real> {
-        0.5..10.0_f64
-    }
-
-    /// A goal close to `start`: from a centimetre down to 1e-13 m, near rounding level,
-    /// where the formulas cancel the most.
-    fn nearby(start: Pose2) -> impl Strategy<Value = Pose2> {
-        (-13..-2_i32, -1.0..1.0_f64, -1.0..1.0_f64, -1.0..1.0_f64).prop_map(move |(exp, dx, dy, dt)| {
-            let scale = 10.0_f64.powi(exp);
-            Pose2::new(start.x() + scale * dx, start.y() + scale * dy, start.theta() + scale * dt)
-        })
     }
 
     proptest! {

@@ -1,7 +1,28 @@
-//! The OMPL reference table (`fixtures/reeds-shepp/ompl_reference.csv`) for the
-//! Reeds–Shepp and Dubins tests.
+//! What the Reeds–Shepp and Dubins tests share: the OMPL reference table
+//! (`fixtures/reeds-shepp/ompl_reference.csv`) and proptest strategies.
 
 use kinopath_vehicle_model::{Pose2, Real};
+use proptest::prelude::*;
+use std::f64::consts::PI;
+
+/// Poses in a 40 m square, any heading.
+pub(crate) fn pose() -> impl Strategy<Value = Pose2> {
+    (-20.0..20.0_f64, -20.0..20.0_f64, -PI..PI).prop_map(|(x, y, t)| Pose2::new(x, y, t))
+}
+
+/// Turning radii, m.
+pub(crate) fn radius() -> impl Strategy<Value = Real> {
+    0.5..10.0_f64
+}
+
+/// A goal close to `start`: from a centimetre down to 1e-13 m, near rounding level,
+/// where the formulas cancel the most.
+pub(crate) fn nearby(start: Pose2) -> impl Strategy<Value = Pose2> {
+    (-13..-2_i32, -1.0..1.0_f64, -1.0..1.0_f64, -1.0..1.0_f64).prop_map(move |(exp, dx, dy, dt)| {
+        let scale = 10.0_f64.powi(exp);
+        Pose2::new(start.x() + scale * dx, start.y() + scale * dy, start.theta() + scale * dt)
+    })
+}
 
 const REFERENCE_CSV: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/reeds-shepp/ompl_reference.csv");
 
