@@ -11,6 +11,7 @@
 //! a hair to the side of, behind, or turned from the start needs about a full loop, and
 //! that is what this module returns, so every path ends exactly at its goal.
 
+use crate::reeds_shepp::{piece_count, valid_radius};
 use kinopath_vehicle_model::{Pose2, Real, arc_pose};
 use std::f64::consts::TAU;
 
@@ -21,10 +22,6 @@ const FULL_TURN_SNAP_RAD: Real = 1e-11;
 /// How far a squared tangent length may fall below zero and still count as a tangent
 /// of length zero; rounding leaves this much residue when two circles just touch.
 const TANGENT_SQ_TOLERANCE: Real = 1e-11;
-
-/// [`Path::sample`] cuts one segment into at most this many pieces, which bounds the memory
-/// a very small step can ask for.
-const MAX_PIECES_PER_SEGMENT: usize = 1 << 18;
 
 /// The six Dubins words, by the turn of each of the three segments.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -149,27 +146,6 @@ pub fn all_paths(start: &Pose2, goal: &Pose2, radius_m: Real) -> Vec<Path> {
 #[must_use]
 pub fn distance_m(start: &Pose2, goal: &Pose2, radius_m: Real) -> Option<Real> {
     shortest_path(start, goal, radius_m).map(|p| p.length_m())
-}
-
-/// Whether a radius can be driven: finite and positive.
-fn valid_radius(radius_m: Real) -> bool {
-    radius_m.is_finite() && radius_m > 0.0
-}
-
-/// The number of equal pieces a segment of `length_m` is cut into for spacing `step_m`.
-fn piece_count(length_m: Real, step_m: Real) -> usize {
-    if length_m == 0.0 {
-        return 0;
-    }
-    let pieces = (length_m / step_m).ceil();
-    if pieces >= MAX_PIECES_PER_SEGMENT as Real {
-        MAX_PIECES_PER_SEGMENT
-    } else if pieces >= 1.0 {
-        pieces as usize
-    } else {
-        // Also catches a NaN length, which then becomes a single piece.
-        1
-    }
 }
 
 /// The paths of every word that reaches the goal, in search order; `None` for invalid
@@ -397,7 +373,7 @@ mod tests {
             assert_eq!(path.sample(&start, 1.0, bad_step), vec![start, path.end_pose(&start, 1.0)]);
         }
         let tiny = path.sample(&start, 1.0, 1e-300);
-        assert_eq!(tiny.len(), 1 + 2 * MAX_PIECES_PER_SEGMENT);
+        assert_eq!(tiny.len(), 1 + 2 * crate::reeds_shepp::MAX_PIECES_PER_SEGMENT);
     }
 
     #[test]

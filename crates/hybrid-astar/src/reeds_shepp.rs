@@ -29,7 +29,7 @@ const DROP_BELOW: Real = 1e-12;
 
 /// [`Path::sample`] cuts one segment into at most this many pieces, which bounds the memory
 /// a very small step can ask for.
-const MAX_PIECES_PER_SEGMENT: usize = 1 << 18;
+pub(crate) const MAX_PIECES_PER_SEGMENT: usize = 1 << 18;
 
 /// Which turning circle a segment follows, or none.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -248,12 +248,12 @@ pub fn distance_m(start: &Pose2, goal: &Pose2, radius_m: Real) -> Option<Real> {
 }
 
 /// Whether a radius can be driven: finite and positive.
-fn valid_radius(radius_m: Real) -> bool {
+pub(crate) fn valid_radius(radius_m: Real) -> bool {
     radius_m.is_finite() && radius_m > 0.0
 }
 
 /// The number of equal pieces a segment of `length_m` is cut into for spacing `step_m`.
-fn piece_count(length_m: Real, step_m: Real) -> usize {
+pub(crate) fn piece_count(length_m: Real, step_m: Real) -> usize {
     if length_m == 0.0 {
         return 0;
     }
