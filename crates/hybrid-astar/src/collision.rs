@@ -84,7 +84,13 @@ impl<'a> CollisionChecker<'a> {
             .map(|c| pose.transform_point(c))
     }
 
-    /// Whether the footprint grown by `margin_m` is on the grid.
+    /// Whether the footprint at `pose` lies wholly on the grid (finite poses only).
+    #[must_use]
+    pub fn footprint_on_grid(&self, pose: &Pose2) -> bool {
+        pose.is_finite() && self.on_grid(&self.footprint.corners_at(pose))
+    }
+
+    /// Whether all four corners lie on the grid.
     fn on_grid(&self, corners: &[Point2; 4]) -> bool {
         let spec = self.grid.spec();
         let origin = spec.origin();

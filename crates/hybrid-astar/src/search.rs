@@ -398,16 +398,7 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
     config.validate().map_err(|k| fail(k, SearchStats::default()))?;
     let checker = CollisionChecker::new(problem.vehicle, problem.grid, problem.field);
     let (start, goal) = (problem.start, problem.goal);
-    let off_map = |p: &Pose2| {
-        let spec = problem.grid.spec();
-        let o = spec.origin();
-        !p.is_finite()
-            || checker
-                .footprint()
-                .corners_at(p)
-                .iter()
-                .any(|c| c.x < o.x || c.y < o.y || c.x > o.x + spec.width_m() || c.y > o.y + spec.height_m())
-    };
+    let off_map = |p: &Pose2| !checker.footprint_on_grid(p);
     if off_map(&start) {
         return Err(fail(FailureKind::StartOutsideMap { x: start.x(), y: start.y() }, SearchStats::default()));
     }
