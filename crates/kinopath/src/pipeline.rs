@@ -51,10 +51,7 @@ pub fn run(world: &World) -> Result<Outcome, FieldError> {
     let field = world.voronoi_field()?;
     let field_s = t.elapsed().as_secs_f64();
     let result = plan(&problem(world, &field), &world.scenario.planner.search);
-    let stats = match &result {
-        Ok(p) => &p.stats,
-        Err(f) => &f.stats,
-    };
+    let stats = stats_of(&result);
     let timings = Timings {
         field: field_s,
         heuristic: stats.heuristic_time.as_secs_f64(),
@@ -62,6 +59,15 @@ pub fn run(world: &World) -> Result<Outcome, FieldError> {
         total: t.elapsed().as_secs_f64(),
     };
     Ok(Outcome { field, result, timings })
+}
+
+/// The search statistics of a result, found or not.
+#[must_use]
+pub fn stats_of(result: &Result<Plan, PlanFailure>) -> &SearchStats {
+    match result {
+        Ok(p) => &p.stats,
+        Err(f) => &f.stats,
+    }
 }
 
 /// A short machine-readable name for an outcome.
@@ -148,10 +154,7 @@ impl PlanJson {
     /// The report of one run.
     #[must_use]
     pub fn new(world: &World, outcome: &Outcome) -> Self {
-        let stats: &SearchStats = match &outcome.result {
-            Ok(p) => &p.stats,
-            Err(f) => &f.stats,
-        };
+        let stats = stats_of(&outcome.result);
         let (path, cost, length_m, cusps, message) = match &outcome.result {
             Ok(p) => (
                 p.poses

@@ -339,10 +339,7 @@ const BODY: &str = "#613583";
 pub fn render_plan(world: &World, outcome: &crate::pipeline::Outcome) -> String {
     let footprint = Footprint::of(&world.vehicle);
     let overlay = |out: &mut String, frame: &Frame| {
-        let stats = match &outcome.result {
-            Ok(p) => &p.stats,
-            Err(f) => &f.stats,
-        };
+        let stats = crate::pipeline::stats_of(&outcome.result);
         // At most a few thousand dots, evenly thinned.
         let every = stats.explored.len().div_ceil(4000).max(1);
         let _ = write!(out, r#"<g fill="{EXPLORED}" fill-opacity="0.6">"#);
