@@ -13,7 +13,9 @@ use crate::collision::CollisionChecker;
 use crate::heuristic::HolonomicHeuristic;
 use crate::{dubins, reeds_shepp};
 use kinopath_grid::OccupancyGrid;
-use kinopath_vehicle_model::{Point2, Pose2, Real, VehicleParams, arc_pose};
+use kinopath_vehicle_model::{
+    Point2, Pose2, Real, VehicleParams, arc_pose, curvature_from_steer, steer_from_curvature,
+};
 use kinopath_voronoi_field::VoronoiField;
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
@@ -362,7 +364,7 @@ impl SearchConfig {
         let step_m = self.step_m.unwrap_or(cell_m * std::f64::consts::SQRT_2 * 1.05);
         let n = self.steering_steps as i64;
         let steers: Vec<Real> = (-n..=n).map(|i| vehicle.max_steer_rad() * i as Real / n as Real).collect();
-        let kappas = steers.iter().map(|&s| s.tan() / vehicle.wheelbase_m()).collect();
+        let kappas = steers.iter().map(|&s| curvature_from_steer(vehicle.wheelbase_m(), s)).collect();
         Resolved { cell_m, step_m, kappas, steers, radius_m: vehicle.min_turning_radius_m() }
     }
 }
@@ -589,7 +591,7 @@ impl Search<'_> {
                     field_sum += self.field_at(&arc_pose(pose, kappa, signed * j as Real / pieces as Real));
                 }
             }
-            let steer = (kappa * self.problem.vehicle.wheelbase_m()).atan().abs();
+            let steer = steer_from_curvature(self.problem.vehicle.wheelbase_m(), kappa).abs();
             cost += length * (1.0 + if back { c.reverse_penalty } else { 0.0 } + c.steer_penalty * steer)
                 + c.voronoi_penalty * field_sum * length / pieces as Real;
             pose = arc_pose(pose, kappa, signed);
@@ -663,7 +665,7 @@ impl Search<'_> {
         // Each node was reached by one arc from its parent: redraw it finely.
         for pair in chain.windows(2) {
             let (from, to) = (self.nodes[pair[0] as usize], self.nodes[pair[1] as usize]);
-            let kappa = to.steer.tan() / self.problem.vehicle.wheelbase_m();
+            let kappa = curvature_from_steer(self.problem.vehicle.wheelbase_m(), to.steer);
             let step = self.resolved.step_m;
             let signed = if to.reverse { -step } else { step };
             let pieces = (step / c.path_spacing_m).ceil().max(1.0) as usize;
