@@ -44,7 +44,9 @@
 // Tests compare floats exactly where exactness is the property.
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
-use kinopath_vehicle_model::{BicycleInput, Pose2, Real, VehicleParams, normalize_angle, simulate_step};
+use kinopath_vehicle_model::{
+    BicycleInput, Pose2, Real, VehicleParams, normalize_angle, simulate_step, steer_from_curvature,
+};
 use kinopath_velocity_profile::Trajectory;
 
 /// Seeded disturbances, to judge tracking under imperfect sensing.
@@ -375,7 +377,7 @@ pub fn track_from(
                 normalize_angle(b.theta - a.theta) / ds_ref
             };
             // In the frame of travel the heading turns by κ per metre either way.
-            let feed_forward = (vehicle.wheelbase_m() * kappa_ref).atan();
+            let feed_forward = steer_from_curvature(vehicle.wheelbase_m(), kappa_ref);
             let travel_steer = feed_forward - (kp * e + integral + kd * de_ds);
             let command = (sign * travel_steer).clamp(-vehicle.max_steer_rad(), vehicle.max_steer_rad());
             // Direction corrections: reversals of the steering command's motion
