@@ -1,0 +1,183 @@
+//! A symmetric positive-definite banded system solved with faer's sparse
+//! Cholesky factorisation.
+//!
+//! The smoother's normal equations couple each vertex with the two before and
+//! the two after it (its residuals span three consecutive vertices), so with
+//! the unknowns ordered `x₁, y₁, x₂, y₂, …` the matrix has a half-bandwidth of
+//! five. The upper band is stored column by column (CSC; faer's analysis
+//! without reordering reads the upper triangle), its pattern is analysed once
+//! per path segment with no reordering (a band has no fill outside itself), and every iteration refactorises the values in place,
+//! sequentially: the systems are small and many, so threads would only cost.
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut, Par, Side, Spec};
+
+/// Half-bandwidth of the normal equations: a vertex's two coordinates and the
+/// four of the next two vertices.
+pub const HALF_BANDWIDTH: usize = 5;
+
+/// Why a banded solve failed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SolveFailure {
+    /// faer could not analyse or allocate the factorisation.
+    Setup,
+    /// The matrix is not numerically positive definite.
+    NotPositiveDefinite,
+}
+
+/// A reusable SPD band system `A x = b` of a fixed size.
+pub struct BandedSpd {
+    n: usize,
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    values: Vec<f64>,
+    symbolic: SymbolicCholesky<usize>,
+    factor: Vec<f64>,
+    scratch: MemBuffer,
+}
+
+impl std::fmt::Debug for BandedSpd {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("BandedSpd").field("n", &self.n).finish_non_exhaustive()
+    }
+}
+
+impl BandedSpd {
+    /// An all-zero `n × n` system with the band pattern analysed.
+    pub fn new(n: usize) -> Result<Self, SolveFailure> {
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::new();
+        col_ptr.push(0);
+        for c in 0..n {
+            row_idx.extend(c.saturating_sub(HALF_BANDWIDTH)..=c);
+            col_ptr.push(row_idx.len());
+        }
+        let values = vec![0.0; row_idx.len()];
+        let pattern = SymbolicSparseColMatRef::new_checked(n, n, &col_ptr, None, &row_idx);
+        let symbolic = factorize_symbolic_cholesky(
+            pattern,
+            Side::Upper,
+            SymmetricOrdering::Identity,
+            CholeskySymbolicParams::default(),
+        )
+        .map_err(|_| SolveFailure::Setup)?;
+        let factor = vec![0.0; symbolic.len_val()];
+        let req = StackReq::any_of(&[
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Spec::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+        ]);
+        let scratch = MemBuffer::try_new(req).map_err(|_| SolveFailure::Setup)?;
+        Ok(Self { n, col_ptr, row_idx, values, symbolic, factor, scratch })
+    }
+
+    /// The order of the system.
+    #[cfg(test)]
+    pub fn order(&self) -> usize {
+        self.n
+    }
+
+    /// Sets every entry to zero.
+    pub fn clear(&mut self) {
+        self.values.fill(0.0);
+    }
+
+    /// Adds `value` to entry `(row, col)` of the lower band and so to its
+    /// mirror (`row ≥ col`, `row − col ≤` [`HALF_BANDWIDTH`]).
+    pub fn add(&mut self, row: usize, col: usize, value: f64) {
+        debug_assert!(row >= col && row - col <= HALF_BANDWIDTH && row < self.n);
+        // Stored as (col, row) of the upper band: column `row` from row `row − 5`.
+        self.values[self.col_ptr[row] + col - row.saturating_sub(HALF_BANDWIDTH)] += value;
+    }
+
+    /// Entry `(i, i)`.
+    pub fn diagonal(&self, i: usize) -> f64 {
+        self.values[self.col_ptr[i + 1] - 1]
+    }
+
+    /// Adds `value` to entry `(i, i)`.
+    pub fn add_diagonal(&mut self, i: usize, value: f64) {
+        self.values[self.col_ptr[i + 1] - 1] += value;
+    }
+
+    /// Solves `A x = b` in place of `rhs` (`rhs.len()` is the order).
+    pub fn solve(&mut self, rhs: &mut [f64]) -> Result<(), SolveFailure> {
+        assert_eq!(rhs.len(), self.n, "right-hand side of the wrong length");
+        let pattern = SymbolicSparseColMatRef::new_checked(self.n, self.n, &self.col_ptr, None, &self.row_idx);
+        let matrix = SparseColMatRef::new(pattern, &self.values);
+        let stack = MemStack::new(&mut self.scratch);
+        self.symbolic
+            .factorize_numeric_llt::<f64>(
+                &mut self.factor,
+                matrix,
+                Side::Upper,
+                LltRegularization::default(),
+                Par::Seq,
+                stack,
+                Spec::default(),
+            )
+            .map_err(|_| SolveFailure::NotPositiveDefinite)?;
+        let llt = LltRef::new(&self.symbolic, &self.factor);
+        let n = self.n;
+        llt.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.scratch),
+        );
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A dense copy of the band, for checking against a direct product.
+    fn dense(a: &BandedSpd) -> Vec<Vec<f64>> {
+        let n = a.order();
+        let mut m = vec![vec![0.0; n]; n];
+        for c in 0..n {
+            for k in a.col_ptr[c]..a.col_ptr[c + 1] {
+                let r = a.row_idx[k];
+                m[r][c] = a.values[k];
+                m[c][r] = a.values[k];
+            }
+        }
+        m
+    }
+
+    #[test]
+    fn solves_a_pentadiagonal_system() {
+        for n in [1, 2, 5, 6, 7, 40] {
+            let mut a = BandedSpd::new(n).unwrap();
+            for i in 0..n {
+                a.add_diagonal(i, 12.0 + i as f64 * 0.1);
+                for d in 1..=HALF_BANDWIDTH.min(n - 1 - i) {
+                    a.add(i + d, i, -1.0 / d as f64);
+                }
+            }
+            let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin() + 0.3).collect();
+            let m = dense(&a);
+            let mut b: Vec<f64> = (0..n).map(|r| (0..n).map(|c| m[r][c] * x[c]).sum()).collect();
+            a.solve(&mut b).unwrap();
+            for (got, want) in b.iter().zip(&x) {
+                assert!((got - want).abs() < 1e-12, "n = {n}: {got} vs {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn refuses_an_indefinite_matrix() {
+        let mut a = BandedSpd::new(3).unwrap();
+        a.add_diagonal(0, 1.0);
+        a.add_diagonal(1, -1.0);
+        a.add_diagonal(2, 1.0);
+        let mut b = vec![1.0; 3];
+        assert_eq!(a.solve(&mut b), Err(SolveFailure::NotPositiveDefinite));
+    }
+}

@@ -1,0 +1,264 @@
+//! From optimised vertices back to poses: a C² cubic spline through the
+//! vertices, clamped to the direction of travel wherever a vertex is pinned
+//! to the input (the ends, cusps and any stretch pulled back by the safety
+//! check), with the input's own poses between two neighbouring pinned
+//! vertices; then resampled at a uniform spacing.
+//!
+//! The spline is parameterised by chord length, so its parameter is close to
+//! arc length; pinned vertices split it into runs, each a clamped spline
+//! (first derivatives solved from the usual tridiagonal system). Heading is
+//! the tangent's direction (turned by π in reverse), and curvature the
+//! tangent's turn per metre, signed as the vehicle model's: positive when the
+//! steering is to the left, in either direction of travel.
+
+use crate::objective::P;
+use kinopath_vehicle_model::{Pose2, Real, normalize_angle};
+
+/// A pose along the curve with its curvature and the vertex interval it lies in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// The rear-axle pose.
+    pub pose: Pose2,
+    /// Signed curvature of the vehicle's motion, 1/m.
+    pub kappa: Real,
+    /// Index `j` of the vertex interval `[j, j + 1]` the sample lies in.
+    pub interval: usize,
+}
+
+/// One segment of the path, as the curve builder needs it.
+pub struct SegmentCurve<'a> {
+    /// The input poses of the segment, first to last.
+    pub raw: &'a [Pose2],
+    /// Signed curvature of the input between each raw pose and the next.
+    pub raw_kappa: &'a [Real],
+    /// Index into `raw` of each vertex.
+    pub vertex_raw: &'a [usize],
+    /// Whether the segment is driven in reverse.
+    pub reverse: bool,
+}
+
+impl SegmentCurve<'_> {
+    /// Unit direction of travel at raw pose `k`.
+    fn travel(&self, k: usize) -> P {
+        let t = self.raw[k].theta();
+        if self.reverse { [-t.cos(), -t.sin()] } else { [t.cos(), t.sin()] }
+    }
+
+    /// A pose from a position and a direction of travel.
+    fn pose(&self, at: P, travel: P) -> Pose2 {
+        let phi = travel[1].atan2(travel[0]);
+        Pose2::new(at[0], at[1], if self.reverse { normalize_angle(phi + std::f64::consts::PI) } else { phi })
+    }
+
+    /// Dense samples of the curve through `vertices` (the segment's vertices,
+    /// no ghosts) where `pinned[i]` says vertex `i` is at its input pose, at
+    /// most `step_m` apart. `None` when a run has a zero-length chord.
+    pub fn dense(&self, vertices: &[P], pinned: &[bool], step_m: Real) -> Option<Vec<Sample>> {
+        let n = vertices.len() - 1;
+        let mut out = Vec::new();
+        let mut a = 0;
+        let mut end_kappa = 0.0;
+        while a < n {
+            let b = (a + 1..=n).find(|&i| pinned[i]).unwrap_or(n);
+            if b == a + 1 && pinned[a] {
+                for k in self.vertex_raw[a]..self.vertex_raw[b] {
+                    out.push(Sample { pose: self.raw[k], kappa: self.raw_kappa[k], interval: a });
+                }
+                end_kappa = self.raw_kappa[self.vertex_raw[b] - 1];
+            } else {
+                end_kappa = self.spline_run(&vertices[a..=b], a, step_m, &mut out)?;
+            }
+            a = b;
+        }
+        let last = self.vertex_raw[n];
+        out.push(Sample { pose: self.raw[last], kappa: end_kappa, interval: n.max(1) - 1 });
+        Some(out)
+    }
+
+    /// Samples of the clamped spline through `pts` (vertices `first ..`), the
+    /// last point excluded; returns the curvature at that last point.
+    fn spline_run(&self, pts: &[P], first: usize, step_m: Real, out: &mut Vec<Sample>) -> Option<Real> {
+        let k = pts.len() - 1;
+        let h: Vec<Real> = pts.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).collect();
+        if h.iter().any(|&l| l.is_nan() || l <= 1e-9) {
+            return None;
+        }
+        let t0 = self.travel(self.vertex_raw[first]);
+        let t1 = self.travel(self.vertex_raw[first + k]);
+        let m = clamped_derivatives(pts, &h, t0, t1);
+        let signed = |d1: P, d2: P| {
+            let speed = d1[0].hypot(d1[1]);
+            let curvature = (d1[0] * d2[1] - d1[1] * d2[0]) / (speed * speed * speed);
+            (speed > 0.0 && curvature.is_finite()).then_some(if self.reverse { -curvature } else { curvature })
+        };
+        for i in 0..k {
+            let (p0, p1, m0, m1, hi) = (pts[i], pts[i + 1], m[i], m[i + 1], h[i]);
+            let pieces = (hi / step_m).ceil().max(2.0) as usize;
+            for j in 0..pieces {
+                let s = j as Real / pieces as Real;
+                let (at, d1, d2) = hermite(p0, p1, m0, m1, hi, s);
+                out.push(Sample { pose: self.pose(at, d1), kappa: signed(d1, d2)?, interval: first + i });
+            }
+        }
+        let (_, d1, d2) = hermite(pts[k - 1], pts[k], m[k - 1], m[k], h[k - 1], 1.0);
+        signed(d1, d2)
+    }
+}
+
+/// First derivatives (per unit chord length) at the knots of the C² cubic
+/// spline through `pts` with chord lengths `h`, clamped to `t0` and `t1` at
+/// the ends: `hᵢ mᵢ₋₁ + 2(hᵢ₋₁ + hᵢ) mᵢ + hᵢ₋₁ mᵢ₊₁ = 3(hᵢ Δᵢ₋₁ + hᵢ₋₁ Δᵢ)` with
+/// `Δᵢ` the chord slopes, by the Thomas algorithm.
+fn clamped_derivatives(pts: &[P], h: &[Real], t0: P, t1: P) -> Vec<P> {
+    let k = pts.len() - 1;
+    let mut m = vec![[0.0; 2]; k + 1];
+    m[0] = t0;
+    m[k] = t1;
+    if k < 2 {
+        return m;
+    }
+    let slope = |i: usize| [(pts[i + 1][0] - pts[i][0]) / h[i], (pts[i + 1][1] - pts[i][1]) / h[i]];
+    // Unknowns m₁ … m_{k−1}; a tridiagonal system (sub, diag, sup, rhs).
+    let count = k - 1;
+    let mut diag = vec![0.0; count];
+    let mut sup = vec![0.0; count];
+    let mut sub = vec![0.0; count];
+    let mut rhs = vec![[0.0; 2]; count];
+    for r in 0..count {
+        let i = r + 1;
+        let (hp, hn) = (h[i - 1], h[i]);
+        let (dp, dn) = (slope(i - 1), slope(i));
+        sub[r] = hn;
+        diag[r] = 2.0 * (hp + hn);
+        sup[r] = hp;
+        rhs[r] = [3.0 * (hn * dp[0] + hp * dn[0]), 3.0 * (hn * dp[1] + hp * dn[1])];
+    }
+    for c in 0..2 {
+        rhs[0][c] -= sub[0] * t0[c];
+        rhs[count - 1][c] -= sup[count - 1] * t1[c];
+    }
+    for r in 1..count {
+        let w = sub[r] / diag[r - 1];
+        diag[r] -= w * sup[r - 1];
+        for c in 0..2 {
+            rhs[r][c] -= w * rhs[r - 1][c];
+        }
+    }
+    for r in (0..count).rev() {
+        for c in 0..2 {
+            let next = if r + 1 < count { sup[r] * m[r + 2][c] } else { 0.0 };
+            m[r + 1][c] = (rhs[r][c] - next) / diag[r];
+        }
+    }
+    m
+}
+
+/// Position, first and second derivative (per unit chord length) of the
+/// cubic Hermite piece from `p0` to `p1` with derivatives `m0`, `m1`, over a
+/// chord of `h`, at `s ∈ [0, 1]`.
+fn hermite(p0: P, p1: P, m0: P, m1: P, h: Real, s: Real) -> (P, P, P) {
+    let (s2, s3) = (s * s, s * s * s);
+    let (h00, h10, h01, h11) = (2.0 * s3 - 3.0 * s2 + 1.0, s3 - 2.0 * s2 + s, -2.0 * s3 + 3.0 * s2, s3 - s2);
+    let (d00, d10, d01, d11) = (6.0 * s2 - 6.0 * s, 3.0 * s2 - 4.0 * s + 1.0, -6.0 * s2 + 6.0 * s, 3.0 * s2 - 2.0 * s);
+    let (e00, e10, e01, e11) = (12.0 * s - 6.0, 6.0 * s - 4.0, -12.0 * s + 6.0, 6.0 * s - 2.0);
+    let mut out = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    for c in 0..2 {
+        out.0[c] = h00 * p0[c] + h10 * h * m0[c] + h01 * p1[c] + h11 * h * m1[c];
+        out.1[c] = (d00 * p0[c] + d01 * p1[c]) / h + d10 * m0[c] + d11 * m1[c];
+        out.2[c] = ((e00 * p0[c] + e01 * p1[c]) / h + e10 * m0[c] + e11 * m1[c]) / h;
+    }
+    out
+}
+
+/// Resamples dense samples at a uniform spacing of at most `spacing_m` by
+/// arc length (chord sums): positions and curvature linearly, heading along
+/// the shorter turn. The first and last samples are kept exactly.
+pub fn resample(dense: &[Sample], spacing_m: Real) -> Vec<Sample> {
+    let Some(last) = dense.last() else { return Vec::new() };
+    let mut s = Vec::with_capacity(dense.len());
+    s.push(0.0);
+    for w in dense.windows(2) {
+        s.push(s.last().copied().unwrap_or(0.0) + w[0].pose.distance_to(&w[1].pose));
+    }
+    let total = s[s.len() - 1];
+    if total.is_nan() || total <= 0.0 {
+        return vec![*last];
+    }
+    let count = (total / spacing_m - 1e-9).ceil().max(1.0) as usize;
+    let mut out = Vec::with_capacity(count + 1);
+    let mut j = 0;
+    for q in 0..count {
+        let at = total * q as Real / count as Real;
+        while j + 2 < s.len() && s[j + 1] <= at {
+            j += 1;
+        }
+        let (a, b) = (&dense[j], &dense[j + 1]);
+        let span = s[j + 1] - s[j];
+        let f = if span > 0.0 { ((at - s[j]) / span).clamp(0.0, 1.0) } else { 0.0 };
+        let (ta, tb) = (a.pose.theta(), b.pose.theta());
+        let theta = ta + f * normalize_angle(tb - ta);
+        out.push(Sample {
+            pose: Pose2::new(
+                a.pose.x() + f * (b.pose.x() - a.pose.x()),
+                a.pose.y() + f * (b.pose.y() - a.pose.y()),
+                theta,
+            ),
+            kappa: a.kappa + f * (b.kappa - a.kappa),
+            interval: a.interval,
+        });
+    }
+    out[0] = dense[0];
+    out.push(*last);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinopath_vehicle_model::arc_pose;
+
+    #[test]
+    fn a_clamped_spline_through_arc_vertices_has_the_arc_curvature() {
+        let kappa = 0.2;
+        let raw: Vec<Pose2> =
+            (0..=40).map(|i| arc_pose(Pose2::new(1.0, 2.0, 0.3), kappa, 0.1 * Real::from(i))).collect();
+        let raw_kappa = vec![kappa; raw.len()];
+        let vertex_raw: Vec<usize> = (0..=8).map(|i| i * 5).collect();
+        let curve = SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: false };
+        let vertices: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
+        let mut pinned = vec![false; vertices.len()];
+        pinned[0] = true;
+        pinned[8] = true;
+        let dense = curve.dense(&vertices, &pinned, 0.02).unwrap();
+        for s in &dense {
+            assert!((s.kappa - kappa).abs() < 2e-3, "kappa {}", s.kappa);
+        }
+        let out = resample(&dense, 0.1);
+        assert_eq!(out.len(), 41);
+        assert_eq!(out[40].pose, raw[40]);
+        for (o, r) in out.iter().zip(&raw) {
+            assert!(o.pose.distance_to(r) < 1e-4 && o.pose.heading_error_to(r).abs() < 1e-3);
+        }
+    }
+
+    #[test]
+    fn pinned_neighbours_give_back_the_input_in_reverse() {
+        let kappa = -0.15;
+        let raw: Vec<Pose2> =
+            (0..=20).map(|i| arc_pose(Pose2::new(0.0, 0.0, 1.0), kappa, -0.1 * Real::from(i))).collect();
+        let raw_kappa = vec![kappa; raw.len()];
+        let vertex_raw = [0, 10, 20];
+        let curve = SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: true };
+        let vertices: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
+        let dense = curve.dense(&vertices, &[true, true, true], 0.02).unwrap();
+        assert_eq!(dense.len(), raw.len());
+        assert!(dense.iter().zip(&raw).all(|(d, r)| d.pose == *r));
+        // The spline (middle vertex free) also bends the vehicle's way.
+        let dense = curve.dense(&vertices, &[true, false, true], 0.02).unwrap();
+        assert!(
+            dense.iter().all(|s| (s.kappa - kappa).abs() < 5e-3),
+            "{:?}",
+            dense.iter().map(|s| s.kappa).collect::<Vec<_>>()
+        );
+    }
+}

@@ -1,0 +1,572 @@
+//! Smoothing of Hybrid A* paths (Dolgov et al. 2008, eq. 2; Sinodkin et al.
+//! 2021, eq. 4).
+//!
+//! A Hybrid A* path is a chain of short arcs with curvature jumps wherever the
+//! search changed its steering. [`smooth`] moves the path's vertices to lower
+//! a four-term objective — the Voronoi field, an obstacle term within
+//! `d_max`, a curvature term above the vehicle's `κ_max` and a smoothness
+//! term — with the start, the goal and every cusp fixed, position and heading
+//! (see [`objective`](crate#the-objective)). Then it checks the result with the
+//! search's own exact footprint test and gives the input back wherever the
+//! smoothed path would collide or turn tighter than the vehicle can.
+//!
+//! # The method
+//!
+//! 1. The path is split at its cusps into segments of one direction of
+//!    travel; each is smoothed on its own, between its fixed end poses.
+//! 2. Vertices are chosen from the input poses about
+//!    [`SmootherConfig::vertex_spacing_m`] apart.
+//! 3. The objective is minimised over the free vertices by
+//!    [`Method::GradientDescent`] (the paper's method, with a backtracking line
+//!    search) or [`Method::LevenbergMarquardt`] (Gauss–Newton on the squared
+//!    terms, whose normal equations are banded and factorised by faer's sparse
+//!    Cholesky; the Voronoi term contributes its gradient). Every accepted step
+//!    lowers the objective.
+//! 4. A C² cubic spline through the vertices, clamped to the fixed headings,
+//!    is resampled at [`SmootherConfig::output_spacing_m`] with heading and
+//!    signed curvature.
+//! 5. Safety: the motion between every two output poses is checked with
+//!    [`CollisionChecker::arc_is_free`] — the check the search uses — and its
+//!    curvature against `κ_max` (or the input's own curvature there, if that
+//!    was already higher). The vertices about each failing stretch are
+//!    pinned back to their input poses (the input's own poses are used
+//!    between two pinned neighbours, and the spline is clamped to the input's
+//!    heading at each pinned vertex), the rest is optimised again around
+//!    them, and the segment is checked again; a segment that still fails
+//!    after a few rounds, or whose objective came out higher, is returned as
+//!    it was given.
+//!
+//! # The objective
+//!
+//! For a segment with vertices `Pᵢ` at spacing `h`:
+//!
+//! ```text
+//! J = w_ρ·h·Σ ρ_V(Pᵢ) + w_o·h·Σ (d_max − d_O(Pᵢ))₊² + w_κ·h·Σ (κᵢ − κ_t)₊² + w_s·h·Σ |Pᵢ₊₁ − 2Pᵢ + Pᵢ₋₁|²/h⁴
+//! ```
+//!
+//! the paper's equation (4) with each sum scaled by the spacing, so that the
+//! terms approximate integrals along the path (`∫ρ ds`, `∫(d_max − d_O)₊² ds`,
+//! `∫(κ − κ_t)₊² ds`, `∫|r''|² ds`) and the weights keep their meaning at any
+//! spacing. `κ_t` is [`SmootherConfig::curvature_margin`] × `κ_max`, a little
+//! under the vehicle's limit, so the penalty (which only pushes back once
+//! crossed) leaves the spline inside the limit.
+
+// Tests compare floats exactly where exactness is the property.
+#![cfg_attr(test, allow(clippy::float_cmp))]
+// Loops over the two coordinates of a point index several arrays at once.
+#![allow(clippy::needless_range_loop)]
+
+mod banded;
+mod curve;
+mod objective;
+mod solve;
+
+use crate::curve::{Sample, SegmentCurve};
+use crate::objective::{Objective, P, Terms};
+use kinopath_grid::OccupancyGrid;
+use kinopath_hybrid_astar::PathPose;
+use kinopath_hybrid_astar::collision::CollisionChecker;
+use kinopath_vehicle_model::{Footprint, Point2, Pose2, Real, VehicleParams, normalize_angle};
+use kinopath_voronoi_field::VoronoiField;
+use std::time::{Duration, Instant};
+
+/// Which minimiser the smoother runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Method {
+    /// Gradient descent with a backtracking line search, as in the paper.
+    GradientDescent,
+    /// Levenberg–Marquardt over banded normal equations (faer sparse Cholesky).
+    LevenbergMarquardt,
+}
+
+/// Settings of the smoother. Weights are per metre of path (see the crate
+/// documentation for the objective they weigh).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct SmootherConfig {
+    /// The minimiser.
+    pub method: Method,
+    /// Iteration cap per segment and round; `None` means 5000 for gradient
+    /// descent and 500 for Levenberg–Marquardt.
+    pub max_iterations: Option<usize>,
+    /// Stop when an iteration improves the objective by less than this
+    /// fraction of it.
+    pub tolerance: Real,
+    /// Spacing of the optimised vertices along the input, m.
+    pub vertex_spacing_m: Real,
+    /// Spacing of the output poses, m.
+    pub output_spacing_m: Real,
+    /// `w_ρ`: weight of the Voronoi field term, 1/m.
+    pub voronoi_weight: Real,
+    /// `w_o`: weight of the obstacle term, 1/m³.
+    pub obstacle_weight: Real,
+    /// `w_κ`: weight of the curvature term, m.
+    pub curvature_weight: Real,
+    /// `w_s`: weight of the smoothness term, m.
+    pub smoothness_weight: Real,
+    /// `d_max`: obstacles nearer the rear axle than this push the path away,
+    /// m; `None` means half the vehicle's width plus 0.5 m.
+    pub obstacle_distance_m: Option<Real>,
+    /// The curvature term acts above this fraction of `κ_max`, in (0, 1].
+    pub curvature_margin: Real,
+}
+
+impl Default for SmootherConfig {
+    fn default() -> Self {
+        Self {
+            method: Method::LevenbergMarquardt,
+            max_iterations: None,
+            tolerance: 1e-6,
+            vertex_spacing_m: 0.5,
+            output_spacing_m: 0.1,
+            voronoi_weight: 1.0,
+            obstacle_weight: 2.0,
+            curvature_weight: 100.0,
+            smoothness_weight: 2.0,
+            obstacle_distance_m: None,
+            curvature_margin: 0.9,
+        }
+    }
+}
+
+impl SmootherConfig {
+    /// The iteration cap for the configured method.
+    #[must_use]
+    pub fn iteration_cap(&self) -> usize {
+        self.max_iterations.unwrap_or(match self.method {
+            Method::GradientDescent => 5000,
+            Method::LevenbergMarquardt => 500,
+        })
+    }
+
+    /// Checks every value; the error names the first bad field.
+    pub fn validate(&self) -> Result<(), SmoothError> {
+        let bad = |field: &'static str, value: Real, requirement: &'static str| {
+            Err(SmoothError::InvalidConfig { field, value, requirement })
+        };
+        for (field, value) in [("vertex_spacing_m", self.vertex_spacing_m), ("output_spacing_m", self.output_spacing_m)]
+        {
+            if !(value.is_finite() && value > 0.0) {
+                return bad(field, value, "a finite length above 0");
+            }
+        }
+        for (field, value) in [
+            ("tolerance", self.tolerance),
+            ("voronoi_weight", self.voronoi_weight),
+            ("obstacle_weight", self.obstacle_weight),
+            ("curvature_weight", self.curvature_weight),
+            ("smoothness_weight", self.smoothness_weight),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return bad(field, value, "a finite number, 0 or more");
+            }
+        }
+        if let Some(d) = self.obstacle_distance_m
+            && !(d.is_finite() && d >= 0.0)
+        {
+            return bad("obstacle_distance_m", d, "a finite distance, 0 or more");
+        }
+        if !(self.curvature_margin > 0.0 && self.curvature_margin <= 1.0) {
+            return bad("curvature_margin", self.curvature_margin, "a fraction in (0, 1]");
+        }
+        Ok(())
+    }
+}
+
+/// Why the smoother refused its input.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SmoothError {
+    /// A configuration value out of range.
+    #[error("smoother config `{field}` = {value} is invalid: {requirement}")]
+    InvalidConfig {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: Real,
+        /// What it must be.
+        requirement: &'static str,
+    },
+    /// A pose of the input path is not finite.
+    #[error("path pose {index} is not finite: ({x}, {y}, {theta})")]
+    NonFinitePose {
+        /// Index into the path.
+        index: usize,
+        /// Its x, m.
+        x: Real,
+        /// Its y, m.
+        y: Real,
+        /// Its heading, rad.
+        theta: Real,
+    },
+}
+
+/// What the smoother works on.
+#[derive(Clone, Copy, Debug)]
+pub struct Problem<'a> {
+    /// The vehicle.
+    pub vehicle: &'a VehicleParams,
+    /// The occupancy grid the output is checked against.
+    pub grid: &'a OccupancyGrid,
+    /// The Voronoi field of that grid.
+    pub field: &'a VoronoiField,
+    /// The path, as the search gives it: poses with the direction driven on
+    /// the way to each; cusps where that direction changes.
+    pub path: &'a [PathPose],
+}
+
+/// One pose of the smoothed path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SmoothedPose {
+    /// The rear-axle pose.
+    pub pose: Pose2,
+    /// Whether the vehicle drives in reverse on the way to this pose (the
+    /// first pose: as on the way to the second).
+    pub reverse: bool,
+    /// Signed curvature of the motion, 1/m: `dθ/dσ` with `σ` the signed
+    /// distance driven, so positive means steering left in either direction.
+    pub kappa: Real,
+}
+
+/// Length, curvature and clearance of a path.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct PathMetrics {
+    /// Length driven, m.
+    pub length_m: Real,
+    /// Largest |κ|, 1/m.
+    pub max_curvature: Real,
+    /// Least distance from the footprint's outline to an occupied cell centre
+    /// over the path's poses, m (from the distance map, sampled along the
+    /// outline every half cell; 0 where the outline reaches an occupied cell).
+    pub min_clearance_m: Real,
+}
+
+/// Counts, objective values and times of one smoothing.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SmoothStats {
+    /// Segments between cusps.
+    pub segments: usize,
+    /// Optimised vertices (free, summed over segments).
+    pub free_vertices: usize,
+    /// Iterations, summed over segments.
+    pub iterations: usize,
+    /// The objective at the input vertices.
+    pub objective_before: Real,
+    /// The objective at the output vertices (after any fallback).
+    pub objective_after: Real,
+    /// Vertices the safety check moved back towards their input.
+    pub pulled_back_vertices: usize,
+    /// Segments returned as given.
+    pub unchanged_segments: usize,
+    /// The input path.
+    pub before: PathMetrics,
+    /// The output path.
+    pub after: PathMetrics,
+    /// Wall time, metrics included.
+    pub time: Duration,
+}
+
+/// A smoothed path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Smoothed {
+    /// Poses from start to goal.
+    pub poses: Vec<SmoothedPose>,
+    /// Indices of the poses where the direction of travel changes.
+    pub cusps: Vec<usize>,
+    /// Counts, objective values and times.
+    pub stats: SmoothStats,
+}
+
+/// Rounds of pinning failing stretches back to the input and re-optimising.
+const MAX_PIN_ROUNDS: usize = 8;
+/// Vertices either side of a failing interval that are pinned with it.
+const PIN_REACH: usize = 1;
+
+/// One direction-of-travel segment of the input.
+struct Segment {
+    raw: Vec<Pose2>,
+    raw_kappa: Vec<Real>,
+    reverse: bool,
+}
+
+/// What smoothing one segment gave.
+struct SegmentResult {
+    samples: Vec<Sample>,
+    iterations: usize,
+    free: usize,
+    before: Real,
+    after: Real,
+    pulled_back: usize,
+    unchanged: bool,
+}
+
+/// Smooths `problem.path`. The output starts and ends at the input's first
+/// and last poses exactly, keeps every cusp pose, and is collision-free by
+/// the search's check wherever it differs from the input.
+pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed, SmoothError> {
+    let started = Instant::now();
+    config.validate()?;
+    for (index, p) in problem.path.iter().enumerate() {
+        if !p.pose.is_finite() {
+            let q = p.pose;
+            return Err(SmoothError::NonFinitePose { index, x: q.x(), y: q.y(), theta: q.theta() });
+        }
+    }
+    let checker = CollisionChecker::new(problem.vehicle, problem.grid, problem.field);
+    let segments = split(problem.path);
+    let footprint = Footprint::of(problem.vehicle);
+    let d_max = config.obstacle_distance_m.unwrap_or(0.5 * problem.vehicle.width_m() + 0.5);
+    let mut stats = SmoothStats { segments: segments.len(), ..SmoothStats::default() };
+    let mut poses: Vec<SmoothedPose> = Vec::with_capacity(problem.path.len());
+    let mut cusps = Vec::new();
+    let mut input_samples: Vec<(Pose2, Real)> = Vec::with_capacity(problem.path.len());
+    for (i, segment) in segments.iter().enumerate() {
+        let result = smooth_segment(segment, problem, &checker, config, d_max);
+        stats.iterations += result.iterations;
+        stats.free_vertices += result.free;
+        stats.objective_before += result.before;
+        stats.objective_after += result.after;
+        stats.pulled_back_vertices += result.pulled_back;
+        stats.unchanged_segments += usize::from(result.unchanged);
+        if i > 0 {
+            cusps.push(poses.len() - 1);
+        }
+        let skip = usize::from(i > 0);
+        poses.extend(result.samples.iter().skip(skip).map(|s| SmoothedPose {
+            pose: s.pose,
+            reverse: segment.reverse,
+            kappa: s.kappa,
+        }));
+        input_samples.extend(segment.raw.iter().zip(&segment.raw_kappa).skip(skip).map(|(p, k)| (*p, *k)));
+    }
+    if let (Some(first), Some(given)) = (poses.first_mut(), problem.path.first()) {
+        first.reverse = given.reverse;
+    }
+    stats.before = metrics(&input_samples, &footprint, problem.field);
+    let output: Vec<(Pose2, Real)> = poses.iter().map(|p| (p.pose, p.kappa)).collect();
+    stats.after = metrics(&output, &footprint, problem.field);
+    stats.time = started.elapsed();
+    Ok(Smoothed { poses, cusps, stats })
+}
+
+/// Splits a path at its cusps; the cusp pose ends one segment and starts the next.
+fn split(path: &[PathPose]) -> Vec<Segment> {
+    let n = path.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let bounds: Vec<usize> = std::iter::once(0)
+        .chain((1..n.saturating_sub(1)).filter(|&k| path[k].reverse != path[k + 1].reverse))
+        .chain(std::iter::once(n - 1))
+        .collect();
+    if n == 1 {
+        return vec![Segment { raw: vec![path[0].pose], raw_kappa: vec![0.0], reverse: path[0].reverse }];
+    }
+    bounds
+        .windows(2)
+        .map(|w| {
+            let (lo, hi) = (w[0], w[1]);
+            let reverse = path[(lo + 1).min(hi)].reverse;
+            let raw: Vec<Pose2> = path[lo..=hi].iter().map(|p| p.pose).collect();
+            let mut raw_kappa: Vec<Real> = raw.windows(2).map(|w| arc_curvature(&w[0], &w[1], reverse)).collect();
+            raw_kappa.push(raw_kappa.last().copied().unwrap_or(0.0));
+            Segment { raw, raw_kappa, reverse }
+        })
+        .collect()
+}
+
+/// The signed curvature of the arc that joins two poses (tangent at both).
+fn arc_curvature(a: &Pose2, b: &Pose2, reverse: bool) -> Real {
+    let chord = a.distance_to(b);
+    let turn = normalize_angle(b.theta() - a.theta());
+    if chord == 0.0 {
+        return 0.0;
+    }
+    let half = 0.5 * turn;
+    let length = if half.abs() < 1e-9 { chord } else { chord * half / half.sin() };
+    let kappa = turn / length;
+    if reverse { -kappa } else { kappa }
+}
+
+/// Smooths one segment and checks it; the input back on failure.
+fn smooth_segment(
+    segment: &Segment,
+    problem: &Problem<'_>,
+    checker: &CollisionChecker<'_>,
+    config: &SmootherConfig,
+    d_max: Real,
+) -> SegmentResult {
+    let raw = &segment.raw;
+    let m = raw.len();
+    let length: Real = raw.windows(2).map(|w| w[0].distance_to(&w[1])).sum();
+    let intervals = ((length / config.vertex_spacing_m).round() as usize).clamp(1, m.saturating_sub(1).max(1));
+    let unchanged = |before: Real, iterations: usize, free: usize, pulled_back: usize| SegmentResult {
+        samples: raw
+            .iter()
+            .zip(&segment.raw_kappa)
+            .enumerate()
+            .map(|(k, (p, kappa))| Sample { pose: *p, kappa: *kappa, interval: k })
+            .collect(),
+        iterations,
+        free,
+        before,
+        after: before,
+        pulled_back,
+        unchanged: true,
+    };
+    if m < 3 || intervals < 2 {
+        return unchanged(0.0, 0, 0, 0);
+    }
+    let vertex_raw: Vec<usize> = (0..=intervals).map(|i| (i * (m - 1) + intervals / 2) / intervals).collect();
+    let input: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
+    let h = length / intervals as Real;
+    let curve = SegmentCurve { raw, raw_kappa: &segment.raw_kappa, vertex_raw: &vertex_raw, reverse: segment.reverse };
+    let ghost = |at: P, next: P, k: usize, sign: Real| {
+        let t = raw[k].theta();
+        let (c, s) = if segment.reverse { (-t.cos(), -t.sin()) } else { (t.cos(), t.sin()) };
+        let reach = (next[0] - at[0]).hypot(next[1] - at[1]);
+        let reach = if reach > 0.0 { reach } else { h };
+        [at[0] + sign * reach * c, at[1] + sign * reach * s]
+    };
+    let mut pts = Vec::with_capacity(intervals + 3);
+    pts.push(ghost(input[0], input[1], 0, -1.0));
+    pts.extend_from_slice(&input);
+    pts.push(ghost(input[intervals], input[intervals - 1], m - 1, 1.0));
+    let terms = Terms::new(
+        [config.voronoi_weight, config.obstacle_weight, config.curvature_weight, config.smoothness_weight],
+        h,
+        d_max,
+        config.curvature_margin * problem.vehicle.kappa_max(),
+    );
+    // Per point of `pts` (ghost, vertices, ghost): pinned, and the direction of travel there.
+    let mut pinned = vec![false; intervals + 3];
+    for p in [0, 1, intervals + 1, intervals + 2] {
+        pinned[p] = true;
+    }
+    let tangents: Vec<P> = (0..intervals + 3)
+        .map(|p| {
+            let t = raw[vertex_raw[p.saturating_sub(1).min(intervals)]].theta();
+            if segment.reverse { [-t.cos(), -t.sin()] } else { [t.cos(), t.sin()] }
+        })
+        .collect();
+    let before = Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents }.value(&pts);
+    let cap = config.iteration_cap();
+    let free = intervals - 1;
+    // The curvature each interval may reach: κ_max, or the input's own if higher.
+    let limit: Vec<Real> = (0..intervals)
+        .map(|j| {
+            let lo = vertex_raw[j.saturating_sub(1)];
+            let hi = vertex_raw[(j + 2).min(intervals)];
+            segment.raw_kappa[lo..=hi].iter().fold(problem.vehicle.kappa_max(), |a, k| a.max(k.abs())) * (1.0 + 1e-9)
+        })
+        .collect();
+    let mut iterations = 0;
+    for _ in 0..=MAX_PIN_ROUNDS {
+        let objective = Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents };
+        iterations += match config.method {
+            Method::GradientDescent => solve::gradient_descent(&objective, &mut pts, cap, config.tolerance),
+            // Not positive definite cannot happen (JᵀJ plus the pinned
+            // identity rows, with fixed ends); should faer fail to set up,
+            // the vertices stay where they are and the checks decide.
+            Method::LevenbergMarquardt => {
+                solve::levenberg_marquardt(&objective, &mut pts, cap, config.tolerance).unwrap_or(0)
+            }
+        };
+        let vertices = &pts[1..=intervals + 1];
+        let samples = curve
+            .dense(vertices, &pinned[1..=intervals + 1], 0.25 * config.output_spacing_m)
+            .map(|dense| curve::resample(&dense, config.output_spacing_m));
+        let bad = samples
+            .as_ref()
+            .map_or_else(|| (0..intervals).collect(), |samples| failing_intervals(samples, segment, checker, &limit));
+        if let (true, Some(samples)) = (bad.is_empty(), samples) {
+            let after = objective.value(&pts);
+            let pulled_back = pinned[2..=intervals].iter().filter(|&&p| p).count();
+            if after > before {
+                return unchanged(before, iterations, free, pulled_back);
+            }
+            return SegmentResult { samples, iterations, free, before, after, pulled_back, unchanged: false };
+        }
+        // Pin the vertices about each failing interval back to their input.
+        let mut changed = false;
+        for j in bad {
+            for i in j.saturating_sub(PIN_REACH)..=(j + 1 + PIN_REACH).min(intervals) {
+                if !pinned[i + 1] {
+                    pinned[i + 1] = true;
+                    pts[i + 1] = input[i];
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    unchanged(before, iterations, free, free)
+}
+
+/// The vertex intervals where the motion between two output samples collides
+/// or turns tighter than allowed.
+fn failing_intervals(
+    samples: &[Sample],
+    segment: &Segment,
+    checker: &CollisionChecker<'_>,
+    limit: &[Real],
+) -> Vec<usize> {
+    let mut bad: Vec<usize> = Vec::new();
+    for w in samples.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let step = a.pose.distance_to(&b.pose);
+        let ok = a.pose.is_finite()
+            && a.kappa.abs() <= limit[a.interval]
+            && b.kappa.abs() <= limit[b.interval]
+            && checker.arc_is_free(&a.pose, a.kappa, if segment.reverse { -step } else { step });
+        if !ok && bad.last() != Some(&a.interval) {
+            bad.push(a.interval);
+        }
+    }
+    bad
+}
+
+/// Length, largest curvature and least clearance of poses with curvatures.
+fn metrics(path: &[(Pose2, Real)], footprint: &Footprint, field: &VoronoiField) -> PathMetrics {
+    let length_m = path.windows(2).map(|w| w[0].0.distance_to(&w[1].0)).sum();
+    let max_curvature = path.iter().fold(0.0, |m: Real, (_, k)| m.max(k.abs()));
+    PathMetrics { length_m, max_curvature, min_clearance_m: min_clearance_m(path, footprint, field) }
+}
+
+/// The least distance from the footprint's outline to an occupied cell centre
+/// over `path`, from the distance map sampled along the outline every half
+/// cell. Poses whose disc cover is already farther than the best so far are
+/// skipped.
+fn min_clearance_m(path: &[(Pose2, Real)], footprint: &Footprint, field: &VoronoiField) -> Real {
+    let cover = footprint.default_disc_cover();
+    let res = field.spec().resolution_m();
+    let corners = footprint.corners_in_vehicle();
+    let mut outline: Vec<Point2> = Vec::new();
+    for i in 0..4 {
+        let (a, b) = (corners[i], corners[(i + 1) % 4]);
+        let n = ((b - a).norm() / (0.5 * res)).ceil().max(1.0) as usize;
+        outline.extend((0..n).map(|k| a + (b - a) * (k as Real / n as Real)));
+    }
+    let mut best = Real::INFINITY;
+    for (pose, _) in path {
+        let bound = cover
+            .centres_at(pose)
+            .map(|c| field.obstacle_distance(c).value - cover.radius_m - res)
+            .fold(Real::INFINITY, Real::min);
+        if bound >= best {
+            continue;
+        }
+        for &p in &outline {
+            best = best.min(field.obstacle_distance(pose.transform_point(p)).value);
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,350 @@
+//! The four-term objective of one path segment, its gradient and its
+//! Gauss–Newton normal equations.
+//!
+//! A segment's vertices are `P₀ … Pₙ`; `P₀` and `Pₙ` are fixed (the start, the
+//! goal or a cusp), and two fixed *ghost* points extend it, `P₋₁ = P₀ − h₀·t₀`
+//! and `Pₙ₊₁ = Pₙ + hₙ·tₙ` with `t` the direction of travel at the ends, so the
+//! smoothness and curvature terms at the ends pull the first and last chords
+//! onto the fixed headings. The objective is equation (4) with every sum
+//! multiplied by the vertex spacing `h`, so that it approximates integrals
+//! along the path and its weights do not depend on the spacing:
+//!
+//! ```text
+//! J = w_ρ·h·Σ ρ_V(Pᵢ) + w_o·h·Σ (d_max − d_O(Pᵢ))₊² + w_κ·h·Σ (κᵢ − κ_t)₊² + w_s·h·Σ |Pᵢ₊₁ − 2Pᵢ + Pᵢ₋₁|² / h⁴
+//! ```
+//!
+//! with `κᵢ = Δφᵢ / ½(|ΔXᵢ| + |ΔXᵢ₊₁|)` the turn at a vertex over its mean
+//! adjoining chord (the paper divides by one chord; the mean is symmetric). The
+//! last three terms are sums of squared residuals; the first, linear in `ρ_V`, is
+//! not, and contributes its gradient only.
+
+use crate::banded::BandedSpd;
+use kinopath_vehicle_model::Point2;
+use kinopath_voronoi_field::VoronoiField;
+
+/// A point as plain coordinates.
+pub type P = [f64; 2];
+
+/// The weights and bounds of the objective of one segment.
+#[derive(Clone, Copy, Debug)]
+pub struct Terms {
+    /// `w_ρ·h`.
+    pub voronoi: f64,
+    /// `√(w_o·h)`.
+    pub obstacle: f64,
+    /// `√(w_κ·h)`.
+    pub curvature: f64,
+    /// `√(w_s·h) / h²`.
+    pub smoothness: f64,
+    /// `d_max`, m.
+    pub obstacle_distance_m: f64,
+    /// `κ_t`, the curvature above which the curvature term acts, 1/m.
+    pub kappa_target: f64,
+}
+
+impl Terms {
+    /// The terms for weights `w_*` at vertex spacing `h`.
+    pub fn new(w: [f64; 4], h: f64, obstacle_distance_m: f64, kappa_target: f64) -> Self {
+        let [wv, wo, wk, ws] = w;
+        Self {
+            voronoi: wv * h,
+            obstacle: (wo * h).sqrt(),
+            curvature: (wk * h).sqrt(),
+            smoothness: (ws * h).sqrt() / (h * h),
+            obstacle_distance_m,
+            kappa_target,
+        }
+    }
+}
+
+/// The objective of one segment over its field. `pts` always holds the ghost,
+/// the vertices and the ghost: index `p` is vertex `p − 1`, and the unknowns
+/// are the inner vertices `p = 2 ..= len − 3`, two each, `x` then `y`. An
+/// inner vertex may be *pinned* (held at its input pose by the safety check):
+/// its unknowns then never move, and two more residuals hold its neighbours
+/// on its heading's line, as the ghosts do at the ends.
+#[derive(Clone, Copy, Debug)]
+pub struct Objective<'a> {
+    /// The field queried for `ρ_V` and `d_O`.
+    pub field: &'a VoronoiField,
+    /// Weights and bounds.
+    pub terms: Terms,
+    /// Per point of `pts`: whether it is held fixed (ghosts and ends always).
+    pub pinned: &'a [bool],
+    /// Per point of `pts`: the unit direction of travel, used where pinned.
+    pub tangents: &'a [P],
+}
+
+/// Where the evaluation puts its derivatives.
+struct Sink<'s> {
+    gradient: Option<&'s mut [f64]>,
+    hessian: Option<&'s mut BandedSpd>,
+}
+
+/// The unknown index of coordinate `c` of inner point `p`.
+fn unknown(p: usize, c: usize, len: usize) -> Option<usize> {
+    (2..=len.saturating_sub(3)).contains(&p).then(|| 2 * (p - 2) + c)
+}
+
+/// The number of unknowns of a segment whose `pts` (ghosts included) has `len` points.
+pub fn unknowns(len: usize) -> usize {
+    2 * len.saturating_sub(4)
+}
+
+impl Sink<'_> {
+    /// Adds a squared residual `r²` whose derivatives are `jac` (unknown
+    /// index, ∂r/∂z; fixed points already left out).
+    fn residual(&mut self, r: f64, jac: &[(usize, f64)]) {
+        if let Some(g) = self.gradient.as_deref_mut() {
+            for &(i, d) in jac {
+                g[i] += 2.0 * r * d;
+            }
+        }
+        if let Some(h) = self.hessian.as_deref_mut() {
+            for &(i, di) in jac {
+                for &(j, dj) in jac {
+                    if i >= j {
+                        h.add(i, j, 2.0 * di * dj);
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl Objective<'_> {
+    /// `J` at `pts`.
+    pub fn value(&self, pts: &[P]) -> f64 {
+        self.evaluate(pts, Sink { gradient: None, hessian: None })
+    }
+
+    /// `J` at `pts`, with its gradient written to `gradient`.
+    pub fn value_and_gradient(&self, pts: &[P], gradient: &mut [f64]) -> f64 {
+        gradient.fill(0.0);
+        self.evaluate(pts, Sink { gradient: Some(gradient), hessian: None })
+    }
+
+    /// `J`, its gradient and the Gauss–Newton matrix `2·JᵣᵀJᵣ` of its
+    /// squared residuals; a pinned vertex's rows are the identity, with a zero
+    /// gradient, so its step is zero.
+    pub fn normal_equations(&self, pts: &[P], gradient: &mut [f64], hessian: &mut BandedSpd) -> f64 {
+        gradient.fill(0.0);
+        hessian.clear();
+        let value = self.evaluate(pts, Sink { gradient: Some(&mut *gradient), hessian: Some(&mut *hessian) });
+        for p in 2..pts.len().saturating_sub(2) {
+            if self.pinned[p] {
+                hessian.add_diagonal(2 * (p - 2), 1.0);
+                hessian.add_diagonal(2 * (p - 2) + 1, 1.0);
+            }
+        }
+        value
+    }
+
+    /// The unknown index of coordinate `c` of point `p`, if it may move.
+    fn free(&self, p: usize, c: usize, len: usize) -> Option<usize> {
+        if self.pinned[p] { None } else { unknown(p, c, len) }
+    }
+
+    fn evaluate(&self, pts: &[P], mut sink: Sink<'_>) -> f64 {
+        let len = pts.len();
+        let t = &self.terms;
+        let mut total = 0.0;
+        let mut jac: Vec<(usize, f64)> = Vec::with_capacity(6);
+        // A pinned inner vertex holds its neighbours on its heading's line.
+        for p in 2..len.saturating_sub(2) {
+            if !self.pinned[p] {
+                continue;
+            }
+            let d = self.tangents[p];
+            for q in [p - 1, p + 1] {
+                let v = [pts[q][0] - pts[p][0], pts[q][1] - pts[p][1]];
+                let r = t.smoothness * (d[0] * v[1] - d[1] * v[0]);
+                total += r * r;
+                jac.clear();
+                jac.extend(self.free(q, 0, len).map(|i| (i, -t.smoothness * d[1])));
+                jac.extend(self.free(q, 1, len).map(|i| (i, t.smoothness * d[0])));
+                sink.residual(r, &jac);
+            }
+        }
+        // Smoothness and curvature at every vertex, ends included (the ghosts
+        // give them neighbours).
+        for p in 1..len - 1 {
+            let (a, b, c) = (pts[p - 1], pts[p], pts[p + 1]);
+            let weights = [(p - 1, 1.0), (p, -2.0), (p + 1, 1.0)];
+            for k in 0..2 {
+                let r = t.smoothness * (a[k] - 2.0 * b[k] + c[k]);
+                total += r * r;
+                jac.clear();
+                jac.extend(weights.iter().filter_map(|&(q, w)| self.free(q, k, len).map(|i| (i, t.smoothness * w))));
+                sink.residual(r, &jac);
+            }
+            if t.curvature > 0.0
+                && let Some((kappa, d_prev, d_here, d_next)) = turn_curvature(a, b, c)
+                && kappa > t.kappa_target
+            {
+                let r = t.curvature * (kappa - t.kappa_target);
+                total += r * r;
+                jac.clear();
+                for (q, d) in [(p - 1, d_prev), (p, d_here), (p + 1, d_next)] {
+                    for k in 0..2 {
+                        if let Some(i) = self.free(q, k, len) {
+                            jac.push((i, t.curvature * d[k]));
+                        }
+                    }
+                }
+                sink.residual(r, &jac);
+            }
+        }
+        // The field terms at the free vertices.
+        for p in 2..len.saturating_sub(2) {
+            if self.pinned[p] {
+                continue;
+            }
+            let at = Point2::new(pts[p][0], pts[p][1]);
+            if t.voronoi > 0.0 {
+                let rho = self.field.voronoi_field(at);
+                total += t.voronoi * rho.value;
+                if let Some(g) = sink.gradient.as_deref_mut() {
+                    let i = 2 * (p - 2);
+                    g[i] += t.voronoi * rho.gradient.x;
+                    g[i + 1] += t.voronoi * rho.gradient.y;
+                }
+            }
+            if t.obstacle > 0.0 {
+                let d = self.field.obstacle_distance(at);
+                let gap = t.obstacle_distance_m - d.value.min(t.obstacle_distance_m);
+                if gap > 0.0 {
+                    let r = t.obstacle * gap;
+                    total += r * r;
+                    let i = 2 * (p - 2);
+                    sink.residual(r, &[(i, -t.obstacle * d.gradient.x), (i + 1, -t.obstacle * d.gradient.y)]);
+                }
+            }
+        }
+        total
+    }
+}
+
+/// The discrete curvature at `b` between chords `a → b` and `b → c`, with its
+/// derivatives with respect to `a`, `b` and `c`; `None` for a zero chord.
+pub fn turn_curvature(a: P, b: P, c: P) -> Option<(f64, P, P, P)> {
+    let u = [b[0] - a[0], b[1] - a[1]];
+    let v = [c[0] - b[0], c[1] - b[1]];
+    let (lu2, lv2) = (u[0] * u[0] + u[1] * u[1], v[0] * v[0] + v[1] * v[1]);
+    if lu2 <= 0.0 || lv2 <= 0.0 {
+        return None;
+    }
+    let (lu, lv) = (lu2.sqrt(), lv2.sqrt());
+    let turn = (u[0] * v[1] - u[1] * v[0]).atan2(u[0] * v[0] + u[1] * v[1]);
+    let mean = 0.5 * (lu + lv);
+    let kappa = turn.abs() / mean;
+    let sign = if turn < 0.0 { -1.0 } else { 1.0 };
+    // ∂(angle of u)/∂u = (−u_y, u_x)/|u|², and the turn is angle(v) − angle(u).
+    let dturn_du = [u[1] / lu2, -u[0] / lu2];
+    let dturn_dv = [-v[1] / lv2, v[0] / lv2];
+    let dk_du =
+        [(sign * dturn_du[0] - kappa * 0.5 * u[0] / lu) / mean, (sign * dturn_du[1] - kappa * 0.5 * u[1] / lu) / mean];
+    let dk_dv =
+        [(sign * dturn_dv[0] - kappa * 0.5 * v[0] / lv) / mean, (sign * dturn_dv[1] - kappa * 0.5 * v[1] / lv) / mean];
+    // u = b − a and v = c − b.
+    Some((kappa, [-dk_du[0], -dk_du[1]], [dk_du[0] - dk_dv[0], dk_du[1] - dk_dv[1]], dk_dv))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
+    use kinopath_voronoi_field::FieldConfig;
+
+    fn field() -> VoronoiField {
+        let spec = GridSpec::new(Point2::new(0.0, 0.0), 0.2, 100, 60).unwrap();
+        let mut grid = OccupancyGrid::new_free(spec);
+        for x in 0..100 {
+            grid.set(Cell { ix: x, iy: 0 }, true);
+            grid.set(Cell { ix: x, iy: 59 }, true);
+        }
+        for y in 20..40 {
+            grid.set(Cell { ix: 50, iy: y }, true);
+        }
+        VoronoiField::build(&grid, &FieldConfig::default()).unwrap()
+    }
+
+    fn wavy(n: usize) -> Vec<P> {
+        (0..n + 3)
+            .map(|p| {
+                // Off the cell edges, where bilinear interpolation has kinks.
+                let x = 1.037 + 0.5 * p as f64;
+                [x, 3.013 + 1.2 * (0.9 * x).sin() + if p % 3 == 0 { 0.17 } else { 0.0 }]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn gradient_matches_finite_differences() {
+        let field = field();
+        let pts = wavy(24);
+        let mut pinned = vec![false; pts.len()];
+        for p in [0, 1, 9, pts.len() - 2, pts.len() - 1] {
+            pinned[p] = true;
+        }
+        let tangents = vec![[0.6, 0.8]; pts.len()];
+        let objective = Objective {
+            field: &field,
+            terms: Terms::new([1.0, 3.0, 20.0, 2.0], 0.5, 2.5, 0.1),
+            pinned: &pinned,
+            tangents: &tangents,
+        };
+        let m = unknowns(pts.len());
+        let mut g = vec![0.0; m];
+        objective.value_and_gradient(&pts, &mut g);
+        let eps = 1e-6;
+        for i in 0..m {
+            let (p, k) = (2 + i / 2, i % 2);
+            if pinned[p] {
+                assert_eq!(g[i], 0.0);
+                continue;
+            }
+            let mut plus = pts.clone();
+            plus[p][k] += eps;
+            let mut minus = pts.clone();
+            minus[p][k] -= eps;
+            let fd = (objective.value(&plus) - objective.value(&minus)) / (2.0 * eps);
+            // Bilinear interpolation has kinks at cell edges; a central
+            // difference across one is off by a little.
+            assert!((fd - g[i]).abs() < 1e-3 * (1.0 + fd.abs()), "unknown {i}: {fd} vs {}", g[i]);
+        }
+    }
+
+    #[test]
+    fn curvature_of_points_on_a_circle() {
+        let r = 5.0;
+        let at = |a: f64| [r * a.cos(), r * a.sin()];
+        let (k, ..) = turn_curvature(at(0.0), at(0.1), at(0.2)).unwrap();
+        // The turn is 0.1 rad over chords of 2r·sin(0.05).
+        assert!((k - 0.1 / (2.0 * r * 0.05_f64.sin())).abs() < 1e-12);
+        assert!(turn_curvature([0.0, 0.0], [0.0, 0.0], [1.0, 0.0]).is_none());
+    }
+
+    #[test]
+    fn normal_equations_are_positive_definite_with_fixed_ends() {
+        let field = field();
+        let pts = wavy(10);
+        let mut pinned = vec![false; pts.len()];
+        for p in [0, 1, 5, pts.len() - 2, pts.len() - 1] {
+            pinned[p] = true;
+        }
+        let tangents = vec![[1.0, 0.0]; pts.len()];
+        let objective = Objective {
+            field: &field,
+            terms: Terms::new([1.0, 3.0, 20.0, 2.0], 0.5, 2.5, 0.1),
+            pinned: &pinned,
+            tangents: &tangents,
+        };
+        let m = unknowns(pts.len());
+        let mut a = BandedSpd::new(m).unwrap();
+        let mut g = vec![0.0; m];
+        objective.normal_equations(&pts, &mut g, &mut a);
+        a.solve(&mut g).unwrap();
+        assert!(g.iter().all(|v| v.is_finite()));
+    }
+}

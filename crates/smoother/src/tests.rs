@@ -1,0 +1,282 @@
+//! Properties of [`smooth`] on worlds built here: perturbed straight and
+//! curved paths, with and without cusps, among obstacles; and degenerate input.
+
+use super::*;
+use kinopath_grid::{GridSpec, Outline};
+use kinopath_vehicle_model::arc_pose;
+use kinopath_voronoi_field::FieldConfig;
+use proptest::prelude::*;
+
+struct World {
+    vehicle: VehicleParams,
+    grid: OccupancyGrid,
+    field: VoronoiField,
+}
+
+/// A 60 m × 30 m yard at 0.2 m with walls and the given boxes (x0, y0, x1, y1).
+fn world(boxes: &[(Real, Real, Real, Real)]) -> World {
+    let spec = GridSpec::new(Point2::new(0.0, 0.0), 0.2, 300, 150).unwrap();
+    let mut grid = OccupancyGrid::new_free(spec);
+    let mut rect = |x0: Real, y0: Real, x1: Real, y1: Real| {
+        let corners = [Point2::new(x0, y0), Point2::new(x1, y0), Point2::new(x1, y1), Point2::new(x0, y1)];
+        grid.fill_polygon(&corners, Outline::Conservative).unwrap();
+    };
+    rect(0.0, 0.0, 60.0, 0.5);
+    rect(0.0, 29.5, 60.0, 30.0);
+    for &(x0, y0, x1, y1) in boxes {
+        rect(x0, y0, x1, y1);
+    }
+    let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+    World { vehicle: VehicleParams::tpcap(), grid, field }
+}
+
+/// Poses along consecutive arcs (curvature, length; negative length reverses)
+/// from `start`, 0.1 m apart, as the search gives them.
+fn arcs(start: Pose2, pieces: &[(Real, Real)]) -> Vec<PathPose> {
+    let mut out = vec![PathPose { pose: start, reverse: pieces.first().is_some_and(|p| p.1 < 0.0) }];
+    let mut pose = start;
+    for &(kappa, length) in pieces {
+        let steps = (length.abs() / 0.1).ceil().max(1.0) as usize;
+        let d = length / steps as Real;
+        for _ in 0..steps {
+            pose = arc_pose(pose, kappa, d);
+            out.push(PathPose { pose, reverse: length < 0.0 });
+        }
+    }
+    out
+}
+
+/// Adds a lateral wiggle of `amplitude` and `wavelength` to every pose but
+/// the ends and the cusps, as a kinked search path would have.
+fn wiggle(path: &[PathPose], amplitude: Real, wavelength: Real, seed: u64) -> Vec<PathPose> {
+    let n = path.len();
+    let fixed = |k: usize| k == 0 || k + 1 >= n || path[k].reverse != path[k + 1].reverse;
+    let mut s = 0.0;
+    let moved: Vec<PathPose> = path
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            if k > 0 {
+                s += p.pose.distance_to(&path[k - 1].pose);
+            }
+            if fixed(k) {
+                return *p;
+            }
+            let phase = (seed % 97) as Real * 0.1;
+            let off =
+                amplitude * (std::f64::consts::TAU * s / wavelength + phase).sin() * (0.6 + 0.4 * (s * 0.7).sin());
+            let t = p.pose.theta();
+            PathPose { pose: Pose2::new(p.pose.x() - off * t.sin(), p.pose.y() + off * t.cos(), t), reverse: p.reverse }
+        })
+        .collect();
+    // Headings along the moved positions, as a path's must be.
+    (0..n)
+        .map(|k| {
+            if fixed(k) || moved[k - 1].pose.distance_to(&moved[k + 1].pose) == 0.0 {
+                return moved[k];
+            }
+            let (a, b) = (moved[k - 1].pose, moved[k + 1].pose);
+            let phi = (b.y() - a.y()).atan2(b.x() - a.x());
+            let theta = if moved[k].reverse { phi + std::f64::consts::PI } else { phi };
+            PathPose { pose: Pose2::new(moved[k].pose.x(), moved[k].pose.y(), theta), reverse: moved[k].reverse }
+        })
+        .collect()
+}
+
+fn problem<'a>(w: &'a World, path: &'a [PathPose]) -> Problem<'a> {
+    Problem { vehicle: &w.vehicle, grid: &w.grid, field: &w.field, path }
+}
+
+fn is_free(w: &World, path: &[PathPose]) -> bool {
+    let checker = CollisionChecker::new(&w.vehicle, &w.grid, &w.field);
+    path.iter().all(|p| checker.pose_is_free(&p.pose))
+}
+
+/// Every motion between two output poses is free by the search's check.
+fn motions_free(w: &World, out: &Smoothed) -> bool {
+    let checker = CollisionChecker::new(&w.vehicle, &w.grid, &w.field);
+    out.poses.windows(2).all(|p| {
+        let d = p[0].pose.distance_to(&p[1].pose);
+        checker.arc_is_free(&p[0].pose, p[0].kappa, if p[1].reverse { -d } else { d })
+    })
+}
+
+fn input_cusps(path: &[PathPose]) -> Vec<usize> {
+    (1..path.len().saturating_sub(1)).filter(|&k| path[k].reverse != path[k + 1].reverse).collect()
+}
+
+fn config(method: Method) -> SmootherConfig {
+    SmootherConfig { method, ..SmootherConfig::default() }
+}
+
+/// The properties every smoothing must have.
+fn check(w: &World, path: &[PathPose], out: &Smoothed) -> Result<(), TestCaseError> {
+    let (first, last) = (path[0].pose, path[path.len() - 1].pose);
+    prop_assert_eq!(out.poses[0].pose, first);
+    prop_assert_eq!(out.poses[out.poses.len() - 1].pose, last);
+    let cusps = input_cusps(path);
+    prop_assert_eq!(out.cusps.len(), cusps.len());
+    for (&o, &i) in out.cusps.iter().zip(&cusps) {
+        prop_assert_eq!(out.poses[o].pose, path[i].pose, "cusp moved");
+        prop_assert!(out.poses[o].reverse != out.poses[o + 1].reverse);
+    }
+    prop_assert!(out.poses.iter().all(|p| p.pose.is_finite() && p.kappa.is_finite()));
+    prop_assert!(out.stats.objective_after <= out.stats.objective_before);
+    let input_max = out.stats.before.max_curvature.max(w.vehicle.kappa_max());
+    prop_assert!(
+        out.stats.after.max_curvature <= input_max * (1.0 + 1e-9),
+        "curvature {}",
+        out.stats.after.max_curvature
+    );
+    prop_assert!(motions_free(w, out), "the output collides");
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// Straight, curved and cusped paths with random wiggles, among boxes.
+    #[test]
+    fn smoothing_keeps_every_promise(
+        kind in 0..3_usize,
+        share in 0.0..1.0_f64,
+        wavelength in 2.0..8.0_f64,
+        seed in 0..1000_u64,
+        box_x in 15.0..45.0_f64,
+        box_above in proptest::bool::ANY,
+    ) {
+        let kmax = VehicleParams::tpcap().kappa_max();
+        let base = match kind {
+            0 => arcs(Pose2::new(5.0, 15.0, 0.0), &[(0.0, 50.0)]),
+            1 => arcs(Pose2::new(5.0, 8.0, 0.2), &[(0.4 * kmax, 8.0), (0.0, 20.0), (-0.5 * kmax, 9.0), (0.0, 12.0)]),
+            _ => arcs(Pose2::new(8.0, 12.0, 0.0), &[(0.0, 15.0), (kmax, 4.0), (-0.6 * kmax, -8.0), (0.0, -6.0), (0.3 * kmax, 14.0)]),
+        };
+        let (y0, y1) = if box_above { (20.0, 29.0) } else { (1.0, 6.5) };
+        let w = world(&[(box_x, y0, box_x + 3.0, y1)]);
+        // Wiggles a car could drive: curvature up to about κ_max more than
+        // the path's own, as the steering flips of a search path give.
+        let amplitude = share * kmax * (wavelength / std::f64::consts::TAU).powi(2);
+        let path = wiggle(&base, amplitude, wavelength, seed);
+        prop_assume!(is_free(&w, &path));
+        let lm = smooth(&problem(&w, &path), &config(Method::LevenbergMarquardt)).unwrap();
+        check(&w, &path, &lm)?;
+        let gd = smooth(&problem(&w, &path), &config(Method::GradientDescent)).unwrap();
+        check(&w, &path, &gd)?;
+        // Both reach the same objective, within 2 % of where they started
+        // (plus 0.01, a millimetre-scale change of ∫ρ ds: on nearly straight
+        // paths far from obstacles gradient descent creeps for thousands of
+        // iterations over differences no vehicle would notice).
+        prop_assert!(
+            (gd.stats.objective_after - lm.stats.objective_after).abs() <= 0.02 * lm.stats.objective_before + 0.01,
+            "GD {} vs LM {} (from {})", gd.stats.objective_after, lm.stats.objective_after, lm.stats.objective_before
+        );
+    }
+}
+
+#[test]
+fn a_wiggled_straight_line_comes_out_straight() {
+    let w = world(&[]);
+    let base = arcs(Pose2::new(5.0, 15.0, 0.0), &[(0.0, 40.0)]);
+    let path = wiggle(&base, 0.3, 3.0, 1);
+    let out = smooth(&problem(&w, &path), &SmootherConfig::default()).unwrap();
+    check(&w, &path, &out).unwrap();
+    let worst = out.poses.iter().map(|p| (p.pose.y() - 15.0).abs()).fold(0.0, Real::max);
+    assert!(worst < 0.05, "lateral deviation {worst}");
+    assert!(out.stats.after.max_curvature < 0.1 * out.stats.before.max_curvature);
+    // Uniform spacing of at most 0.1 m.
+    let steps: Vec<Real> = out.poses.windows(2).map(|p| p[0].pose.distance_to(&p[1].pose)).collect();
+    let (lo, hi) = steps.iter().fold((Real::INFINITY, 0.0_f64), |(a, b), &s| (a.min(s), b.max(s)));
+    assert!(hi <= 0.1 + 1e-9 && hi - lo < 1e-3, "spacing {lo} to {hi}");
+}
+
+#[test]
+fn a_path_beside_a_wall_moves_towards_the_middle() {
+    // A straight run 3 m from the bottom wall of a 30 m yard: the Voronoi
+    // field pulls it up towards the centre line, within its fixed ends.
+    let w = world(&[]);
+    let path = arcs(Pose2::new(5.0, 3.5, 0.0), &[(0.0, 50.0)]);
+    let out = smooth(&problem(&w, &path), &SmootherConfig::default()).unwrap();
+    check(&w, &path, &out).unwrap();
+    let middle = out.poses[out.poses.len() / 2].pose;
+    assert!(middle.y() > 4.0, "middle of the path at y = {}", middle.y());
+    // Turning away from the wall swings the rear overhang towards it a
+    // little near the fixed ends, but never close.
+    assert!(out.stats.after.min_clearance_m > 1.0, "clearance {}", out.stats.after.min_clearance_m);
+}
+
+#[test]
+fn levenberg_marquardt_needs_far_fewer_iterations() {
+    let w = world(&[(30.0, 1.0, 33.0, 6.5)]);
+    let base = arcs(Pose2::new(5.0, 8.0, 0.0), &[(0.0, 20.0), (0.1, 10.0), (0.0, 15.0)]);
+    let path = wiggle(&base, 0.25, 2.5, 3);
+    let lm = smooth(&problem(&w, &path), &config(Method::LevenbergMarquardt)).unwrap();
+    let gd = smooth(&problem(&w, &path), &config(Method::GradientDescent)).unwrap();
+    assert!(lm.stats.iterations * 10 < gd.stats.iterations, "LM {} vs GD {}", lm.stats.iterations, gd.stats.iterations);
+}
+
+#[test]
+fn invalid_config_names_the_field() {
+    let w = world(&[]);
+    let path = arcs(Pose2::new(5.0, 15.0, 0.0), &[(0.0, 10.0)]);
+    let bad = SmootherConfig { output_spacing_m: -0.1, ..SmootherConfig::default() };
+    let err = smooth(&problem(&w, &path), &bad).unwrap_err();
+    assert!(err.to_string().contains("output_spacing_m") && err.to_string().contains("-0.1"), "{err}");
+    let bad = SmootherConfig { curvature_margin: 1.5, ..SmootherConfig::default() };
+    assert!(matches!(
+        smooth(&problem(&w, &path), &bad),
+        Err(SmoothError::InvalidConfig { field: "curvature_margin", .. })
+    ));
+    let mut nan = path.clone();
+    nan[3].pose = Pose2::new(Real::NAN, 1.0, 0.0);
+    assert!(matches!(
+        smooth(&problem(&w, &nan), &SmootherConfig::default()),
+        Err(SmoothError::NonFinitePose { index: 3, .. })
+    ));
+}
+
+#[test]
+fn degenerate_paths_have_defined_results() {
+    let w = world(&[]);
+    let p = |x: Real, reverse: bool| PathPose { pose: Pose2::new(x, 15.0, 0.0), reverse };
+    for method in [Method::LevenbergMarquardt, Method::GradientDescent] {
+        let c = config(method);
+        assert!(smooth(&problem(&w, &[]), &c).unwrap().poses.is_empty());
+        let one = smooth(&problem(&w, &[p(5.0, false)]), &c).unwrap();
+        assert_eq!(one.poses.len(), 1);
+        let two = smooth(&problem(&w, &[p(5.0, false), p(5.1, false)]), &c).unwrap();
+        assert_eq!(two.poses.iter().map(|q| q.pose).collect::<Vec<_>>(), vec![p(5.0, false).pose, p(5.1, false).pose]);
+        // Duplicate poses, in a run and in the middle of a path.
+        let mut dup = arcs(Pose2::new(5.0, 15.0, 0.0), &[(0.0, 6.0)]);
+        for k in [0, 10, 10, 10, 30] {
+            dup.insert(k, dup[k]);
+        }
+        let out = smooth(&problem(&w, &dup), &c).unwrap();
+        check(&w, &dup, &out).unwrap();
+        let same = vec![p(5.0, false); 12];
+        let out = smooth(&problem(&w, &same), &c).unwrap();
+        assert!(out.poses.iter().all(|q| q.pose == same[0].pose && q.kappa.is_finite()));
+        // Consecutive cusps: forward, one step in reverse, forward.
+        let cusped = arcs(Pose2::new(5.0, 15.0, 0.0), &[(0.0, 5.0), (0.0, -0.1), (0.2, 5.0), (0.0, -0.1), (0.0, 3.0)]);
+        assert_eq!(input_cusps(&cusped).len(), 4);
+        let out = smooth(&problem(&w, &cusped), &c).unwrap();
+        check(&w, &cusped, &out).unwrap();
+    }
+}
+
+#[test]
+fn a_path_through_a_narrow_gap_is_never_pushed_into_its_sides() {
+    // A gap only a little wider than the car; the obstacle and Voronoi terms
+    // would like more room than there is, and the safety check must hold.
+    // Conservative rasterising takes up to a cell from each side.
+    let half = 0.5 * VehicleParams::tpcap().width_m() + 0.5;
+    let w = world(&[(28.0, 0.5, 32.0, 15.0 - half), (28.0, 15.0 + half, 32.0, 29.5)]);
+    let base = arcs(Pose2::new(5.0, 15.0, 0.0), &[(0.0, 50.0)]);
+    let path = wiggle(&base, 0.02, 4.0, 5);
+    let checker = CollisionChecker::new(&w.vehicle, &w.grid, &w.field);
+    let hit: Vec<_> = path.iter().filter(|p| !checker.pose_is_free(&p.pose)).map(|p| p.pose).take(3).collect();
+    assert!(hit.is_empty(), "the test's input must be free: {hit:?}");
+    for method in [Method::LevenbergMarquardt, Method::GradientDescent] {
+        let out = smooth(&problem(&w, &path), &config(method)).unwrap();
+        check(&w, &path, &out).unwrap();
+    }
+}
