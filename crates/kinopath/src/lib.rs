@@ -20,6 +20,7 @@
 
 pub use kinopath_grid as grid;
 pub use kinopath_hybrid_astar as hybrid_astar;
+pub use kinopath_smoother as smoother;
 pub use kinopath_tracker as tracker;
 pub use kinopath_vehicle_model as vehicle_model;
 pub use kinopath_velocity_profile as velocity_profile;

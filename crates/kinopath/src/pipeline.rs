@@ -1,9 +1,10 @@
-//! The pipeline over a [`World`]: Voronoi field, then Hybrid A*, with the wall
-//! time of each stage, and the report `kinopath plan` writes as `plan.json`
-//! (its schema is `docs/plan-format.md`).
+//! The pipeline over a [`World`]: Voronoi field, Hybrid A*, then smoothing,
+//! with the wall time of each stage, and the report `kinopath plan` writes as
+//! `plan.json` (its schema is `docs/plan-format.md`).
 
 use crate::scenario::World;
 use kinopath_hybrid_astar::{FailureKind, Plan, PlanFailure, Problem, SearchStats, plan};
+use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, smooth};
 use kinopath_vehicle_model::{Real, VehicleSpec};
 use kinopath_voronoi_field::{FieldError, VoronoiField};
 use serde::Serialize;
@@ -16,8 +17,22 @@ pub struct Outcome {
     pub field: VoronoiField,
     /// The path, or why there is none.
     pub result: Result<Plan, PlanFailure>,
+    /// The smoothed path, when a path was found.
+    pub smoothed: Option<Smoothed>,
     /// Wall time of each stage.
     pub timings: Timings,
+}
+
+/// Why the pipeline could not run (as opposed to finding no path).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PipelineError {
+    /// The Voronoi field could not be built.
+    #[error("voronoi field: {0}")]
+    Field(#[from] FieldError),
+    /// The smoother refused the search's path.
+    #[error("smoother: {0}")]
+    Smoothing(#[from] SmoothError),
 }
 
 /// Wall time of each stage, s.
@@ -29,6 +44,8 @@ pub struct Timings {
     pub heuristic: Real,
     /// The search proper, analytic expansions included.
     pub search: Real,
+    /// Smoothing the path, its safety check included (0 without a path).
+    pub smoothing: Real,
     /// The whole run.
     pub total: Real,
 }
@@ -45,20 +62,35 @@ pub fn problem<'a>(world: &'a World, field: &'a VoronoiField) -> Problem<'a> {
     }
 }
 
+/// The smoothing problem of `world`'s path over its Voronoi field.
+#[must_use]
+pub fn smoothing_problem<'a>(
+    world: &'a World,
+    field: &'a VoronoiField,
+    path: &'a [kinopath_hybrid_astar::PathPose],
+) -> kinopath_smoother::Problem<'a> {
+    kinopath_smoother::Problem { vehicle: &world.vehicle, grid: &world.grid, field, path }
+}
+
 /// Runs the pipeline on `world` with its scenario's settings.
-pub fn run(world: &World) -> Result<Outcome, FieldError> {
+pub fn run(world: &World) -> Result<Outcome, PipelineError> {
     let t = Instant::now();
     let field = world.voronoi_field()?;
     let field_s = t.elapsed().as_secs_f64();
     let result = plan(&problem(world, &field), &world.scenario.planner.search);
+    let smoothed = match &result {
+        Ok(p) => Some(smooth(&smoothing_problem(world, &field, &p.poses), &world.scenario.planner.smoother)?),
+        Err(_) => None,
+    };
     let stats = stats_of(&result);
     let timings = Timings {
         field: field_s,
         heuristic: stats.heuristic_time.as_secs_f64(),
         search: stats.search_time.as_secs_f64(),
+        smoothing: smoothed.as_ref().map_or(0.0, |s| s.stats.time.as_secs_f64()),
         total: t.elapsed().as_secs_f64(),
     };
-    Ok(Outcome { field, result, timings })
+    Ok(Outcome { field, result, smoothed, timings })
 }
 
 /// The search statistics of a result, found or not.
@@ -100,6 +132,44 @@ pub struct JsonPose {
     pub theta: Real,
     /// Driving in reverse on the way to this pose.
     pub reverse: bool,
+}
+
+/// One pose of `smoothed` in `plan.json`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct JsonSmoothedPose {
+    /// Rear-axle x, m, world frame.
+    pub x: Real,
+    /// Rear-axle y, m.
+    pub y: Real,
+    /// Heading, rad, in (−π, π].
+    pub theta: Real,
+    /// Driving in reverse on the way to this pose.
+    pub reverse: bool,
+    /// Signed curvature, 1/m (positive: steering left, either direction).
+    pub kappa: Real,
+}
+
+/// Smoothing statistics in `plan.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct JsonSmoothing {
+    /// `GradientDescent` or `LevenbergMarquardt`.
+    pub method: Method,
+    /// Iterations, summed over segments.
+    pub iterations: usize,
+    /// The objective (paper eq. 4) at the input and at the output.
+    pub objective_before: Real,
+    /// The objective at the output.
+    pub objective_after: Real,
+    /// Vertices the safety check pinned back to the input.
+    pub pulled_back_vertices: usize,
+    /// Segments between cusps returned as given.
+    pub unchanged_segments: usize,
+    /// Length, largest |curvature| and least footprint clearance of the raw path.
+    pub before: PathMetrics,
+    /// The same of the smoothed path.
+    pub after: PathMetrics,
+    /// Indices into `smoothed` where the direction changes.
+    pub cusps: Vec<usize>,
 }
 
 /// The vehicle in `plan.json`.
@@ -148,6 +218,11 @@ pub struct PlanJson {
     pub search: JsonSearch,
     /// The planned path; empty when none was found.
     pub path: Vec<JsonPose>,
+    /// Smoothing statistics, when a path was found.
+    pub smoothing: Option<JsonSmoothing>,
+    /// The smoothed path, every 0.1 m (the smoother's output spacing); empty
+    /// when no path was found.
+    pub smoothed: Vec<JsonSmoothedPose>,
 }
 
 impl PlanJson {
@@ -187,6 +262,29 @@ impl PlanJson {
                 cusps,
             },
             path,
+            smoothing: outcome.smoothed.as_ref().map(|s| JsonSmoothing {
+                method: world.scenario.planner.smoother.method,
+                iterations: s.stats.iterations,
+                objective_before: s.stats.objective_before,
+                objective_after: s.stats.objective_after,
+                pulled_back_vertices: s.stats.pulled_back_vertices,
+                unchanged_segments: s.stats.unchanged_segments,
+                before: s.stats.before,
+                after: s.stats.after,
+                cusps: s.cusps.clone(),
+            }),
+            smoothed: outcome.smoothed.as_ref().map_or_else(Vec::new, |s| {
+                s.poses
+                    .iter()
+                    .map(|q| JsonSmoothedPose {
+                        x: q.pose.x(),
+                        y: q.pose.y(),
+                        theta: q.pose.theta(),
+                        reverse: q.reverse,
+                        kappa: q.kappa,
+                    })
+                    .collect()
+            }),
         }
     }
 }

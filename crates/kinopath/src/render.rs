@@ -332,9 +332,29 @@ const REVERSE: &str = "#e66100";
 const EXPLORED: &str = "#9a9996";
 const BODY: &str = "#613583";
 
+/// One polyline per run of the same direction, forward and reverse in their colours.
+fn path_runs(out: &mut String, frame: &Frame, poses: &[(Pose2, bool)], style: &str) {
+    let mut start = 0;
+    while start + 1 < poses.len() {
+        let reverse = poses[start + 1].1;
+        let mut end = start + 1;
+        while end + 1 < poses.len() && poses[end + 1].1 == reverse {
+            end += 1;
+        }
+        let colour = if reverse { REVERSE } else { FORWARD };
+        let _ = writeln!(
+            out,
+            r#"<polyline points="{}" fill="none" stroke="{colour}" {style} stroke-linejoin="round"/>"#,
+            frame.points(poses[start..=end].iter().map(|p| p.0.position()))
+        );
+        start = end;
+    }
+}
+
 /// A planning run as an SVG document: the Voronoi field as background, the
-/// expanded nodes, the path (forward and reverse in their own colours, cusps
-/// ringed), and the footprint every few metres.
+/// expanded nodes, the smoothed path (forward and reverse in their own
+/// colours, cusps ringed) over the raw search path (dashed), and the
+/// footprint every few metres.
 #[must_use]
 pub fn render_plan(world: &World, outcome: &crate::pipeline::Outcome) -> String {
     let footprint = Footprint::of(&world.vehicle);
@@ -349,38 +369,33 @@ pub fn render_plan(world: &World, outcome: &crate::pipeline::Outcome) -> String 
         }
         out.push_str("</g>\n");
         let Ok(plan) = &outcome.result else { return };
+        // The smoothed path when there is one, else the raw one, drives the
+        // footprints and the solid lines; the raw path is then dashed.
+        let raw: Vec<(Pose2, bool)> = plan.poses.iter().map(|p| (p.pose, p.reverse)).collect();
+        let (main, main_cusps): (Vec<(Pose2, bool)>, &[usize]) = match &outcome.smoothed {
+            Some(s) => (s.poses.iter().map(|p| (p.pose, p.reverse)).collect(), &s.cusps),
+            None => (raw.clone(), &plan.cusps),
+        };
         // Footprints every 3 m of travel, and at each cusp.
         let mut travelled = 0.0;
         let mut next_body = 0.0;
-        for (i, w) in plan.poses.windows(2).enumerate() {
-            travelled += w[0].pose.distance_to(&w[1].pose);
-            if travelled >= next_body || plan.cusps.contains(&(i + 1)) {
+        for (i, w) in main.windows(2).enumerate() {
+            travelled += w[0].0.distance_to(&w[1].0);
+            if travelled >= next_body || main_cusps.contains(&(i + 1)) {
                 let _ = writeln!(
                     out,
                     r#"<polygon points="{}" fill="none" stroke="{BODY}" stroke-opacity="0.45" stroke-width="0.8"/>"#,
-                    frame.points(footprint.corners_at(&w[1].pose))
+                    frame.points(footprint.corners_at(&w[1].0))
                 );
                 next_body = travelled + 3.0;
             }
         }
-        // The path, one polyline per run of the same direction.
-        let mut start = 0;
-        while start + 1 < plan.poses.len() {
-            let reverse = plan.poses[start + 1].reverse;
-            let mut end = start + 1;
-            while end + 1 < plan.poses.len() && plan.poses[end + 1].reverse == reverse {
-                end += 1;
-            }
-            let colour = if reverse { REVERSE } else { FORWARD };
-            let _ = writeln!(
-                out,
-                r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2.5" stroke-linejoin="round"/>"#,
-                frame.points(plan.poses[start..=end].iter().map(|p| p.pose.position()))
-            );
-            start = end;
+        if outcome.smoothed.is_some() {
+            path_runs(out, frame, &raw, r#"stroke-width="1.5" stroke-dasharray="6 4" stroke-opacity="0.9""#);
         }
-        for &c in &plan.cusps {
-            let (x, y) = frame.px(plan.poses[c].pose.position());
+        path_runs(out, frame, &main, r#"stroke-width="2.5""#);
+        for &c in main_cusps {
+            let (x, y) = frame.px(main[c].0.position());
             let _ = writeln!(
                 out,
                 r#"<circle cx="{x:.1}" cy="{y:.1}" r="5" fill="none" stroke="black" stroke-width="1.5"/>"#
@@ -389,12 +404,13 @@ pub fn render_plan(world: &World, outcome: &crate::pipeline::Outcome) -> String 
     };
     let subtitle = match &outcome.result {
         Ok(p) => format!(
-            "found: {:.1} m, {} cusp(s); field {:.1} ms, heuristic {:.1} ms, search {:.1} ms",
+            "found: {:.1} m, {} cusp(s); field {:.1} ms, heuristic {:.1} ms, search {:.1} ms, smoothing {:.1} ms",
             p.length_m,
             p.cusps.len(),
             outcome.timings.field * 1e3,
             outcome.timings.heuristic * 1e3,
-            outcome.timings.search * 1e3
+            outcome.timings.search * 1e3,
+            outcome.timings.smoothing * 1e3
         ),
         Err(f) => format!("{}", f.kind),
     };
@@ -402,8 +418,9 @@ pub fn render_plan(world: &World, outcome: &crate::pipeline::Outcome) -> String 
         background_png: Some(field_png(&world.grid, &outcome.field)),
         overlay: Some(&overlay),
         legend: vec![
-            (FORWARD, "path, forward".into()),
-            (REVERSE, "path, reverse".into()),
+            (FORWARD, "smoothed path, forward".into()),
+            (REVERSE, "smoothed path, reverse".into()),
+            (FORWARD, "dashed: raw Hybrid A* path".into()),
             (EXPLORED, "expanded node".into()),
             (BODY, "footprint every 3 m".into()),
             ("#fde725", "Voronoi field near 1".into()),

@@ -9,6 +9,7 @@
 use crate::load::{LoadError, rosmap};
 use kinopath_grid::{GridError, GridSpec, OccupancyGrid, Outline};
 use kinopath_hybrid_astar::{FailureKind, SearchConfig};
+use kinopath_smoother::{SmoothError, SmootherConfig};
 use kinopath_vehicle_model::{Point2, Pose2, Real, VehicleError, VehicleParams, VehicleSpec};
 use kinopath_voronoi_field::{FieldConfig, FieldError, VoronoiField};
 use serde::{Deserialize, Serialize};
@@ -134,6 +135,8 @@ pub struct PlannerSettings {
     pub field: FieldConfig,
     /// The Hybrid A* search: cells, steering, penalties, budgets.
     pub search: SearchConfig,
+    /// The smoother: method, weights, spacings.
+    pub smoother: SmootherConfig,
 }
 
 impl Default for PlannerSettings {
@@ -143,6 +146,7 @@ impl Default for PlannerSettings {
             outline: Outline::Conservative,
             field: FieldConfig::default(),
             search: SearchConfig::default(),
+            smoother: SmootherConfig::default(),
         }
     }
 }
@@ -173,6 +177,9 @@ pub enum ScenarioError {
     /// The search settings are invalid.
     #[error("scenario field `planner.search`: {0}")]
     Search(#[from] FailureKind),
+    /// The smoother settings are invalid.
+    #[error("scenario field `planner.smoother`: {0}")]
+    Smoother(#[from] SmoothError),
     /// The ROS map the scenario names could not be read.
     #[error("scenario map: {0}")]
     Map(#[from] Box<LoadError>),
@@ -310,6 +317,7 @@ impl Scenario {
         }
         self.planner.field.validate()?;
         self.planner.search.validate()?;
+        self.planner.smoother.validate()?;
         if let Some(offset) = self.source_offset_m {
             finite_point("source_offset_m", offset)?;
         }

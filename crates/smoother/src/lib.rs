@@ -20,7 +20,8 @@
 //!    [`Method::GradientDescent`] (the paper's method, with a backtracking line
 //!    search) or [`Method::LevenbergMarquardt`] (Gauss–Newton on the squared
 //!    terms, whose normal equations are banded and factorised by faer's sparse
-//!    Cholesky; the Voronoi term contributes its gradient). Every accepted step
+//!    Cholesky; the Voronoi term enters as the square of `√(ρ_V + ε)`). Every
+//!    accepted step
 //!    lowers the objective.
 //! 4. A C² cubic spline through the vertices, clamped to the fixed headings,
 //!    is resampled at [`SmootherConfig::output_spacing_m`] with heading and
@@ -94,7 +95,8 @@ pub struct SmootherConfig {
     /// Stop when an iteration improves the objective by less than this
     /// fraction of it.
     pub tolerance: Real,
-    /// Spacing of the optimised vertices along the input, m.
+    /// Spacing of the optimised vertices along the input, m. A metre keeps
+    /// about ten vertices per quarter turn at the bus's 5.3 m radius.
     pub vertex_spacing_m: Real,
     /// Spacing of the output poses, m.
     pub output_spacing_m: Real,
@@ -118,8 +120,8 @@ impl Default for SmootherConfig {
         Self {
             method: Method::LevenbergMarquardt,
             max_iterations: None,
-            tolerance: 1e-6,
-            vertex_spacing_m: 0.5,
+            tolerance: 1e-4,
+            vertex_spacing_m: 1.0,
             output_spacing_m: 0.1,
             voronoi_weight: 1.0,
             obstacle_weight: 2.0,
@@ -265,8 +267,11 @@ pub struct SmoothStats {
     pub before: PathMetrics,
     /// The output path.
     pub after: PathMetrics,
-    /// Wall time, metrics included.
+    /// Wall time of the smoothing: optimisation, curves and safety checks.
     pub time: Duration,
+    /// Wall time of measuring `before` and `after` (their clearances), not
+    /// included in `time`.
+    pub metrics_time: Duration,
 }
 
 /// A smoothed path.
@@ -345,10 +350,12 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     if let (Some(first), Some(given)) = (poses.first_mut(), problem.path.first()) {
         first.reverse = given.reverse;
     }
+    stats.time = started.elapsed();
+    let measuring = Instant::now();
     stats.before = metrics(&input_samples, &footprint, problem.field);
     let output: Vec<(Pose2, Real)> = poses.iter().map(|p| (p.pose, p.kappa)).collect();
     stats.after = metrics(&output, &footprint, problem.field);
-    stats.time = started.elapsed();
+    stats.metrics_time = measuring.elapsed();
     Ok(Smoothed { poses, cusps, stats })
 }
 
@@ -455,14 +462,7 @@ fn smooth_segment(
     let before = Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents }.value(&pts);
     let cap = config.iteration_cap();
     let free = intervals - 1;
-    // The curvature each interval may reach: κ_max, or the input's own if higher.
-    let limit: Vec<Real> = (0..intervals)
-        .map(|j| {
-            let lo = vertex_raw[j.saturating_sub(1)];
-            let hi = vertex_raw[(j + 2).min(intervals)];
-            segment.raw_kappa[lo..=hi].iter().fold(problem.vehicle.kappa_max(), |a, k| a.max(k.abs())) * (1.0 + 1e-9)
-        })
-        .collect();
+    let limit = curvature_limits(segment, &vertex_raw, problem.vehicle.kappa_max());
     let mut iterations = 0;
     for _ in 0..=MAX_PIN_ROUNDS {
         let objective = Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents };
@@ -508,6 +508,19 @@ fn smooth_segment(
     unchanged(before, iterations, free, free)
 }
 
+/// The curvature each vertex interval may reach: `kappa_max`, or the input's
+/// own about that interval if higher.
+fn curvature_limits(segment: &Segment, vertex_raw: &[usize], kappa_max: Real) -> Vec<Real> {
+    let intervals = vertex_raw.len() - 1;
+    (0..intervals)
+        .map(|j| {
+            let lo = vertex_raw[j.saturating_sub(1)];
+            let hi = vertex_raw[(j + 2).min(intervals)];
+            segment.raw_kappa[lo..=hi].iter().fold(kappa_max, |a, k| a.max(k.abs())) * (1.0 + 1e-9)
+        })
+        .collect()
+}
+
 /// The vertex intervals where the motion between two output samples collides
 /// or turns tighter than allowed.
 fn failing_intervals(
@@ -546,23 +559,53 @@ fn min_clearance_m(path: &[(Pose2, Real)], footprint: &Footprint, field: &Vorono
     let cover = footprint.default_disc_cover();
     let res = field.spec().resolution_m();
     let corners = footprint.corners_in_vehicle();
-    let mut outline: Vec<Point2> = Vec::new();
-    for i in 0..4 {
-        let (a, b) = (corners[i], corners[(i + 1) % 4]);
-        let n = ((b - a).norm() / (0.5 * res)).ceil().max(1.0) as usize;
-        outline.extend((0..n).map(|k| a + (b - a) * (k as Real / n as Real)));
-    }
+    // Points around the outline at most half a cell apart.
+    let perimeter: Real = (0..4).map(|i| (corners[(i + 1) % 4] - corners[i]).norm()).sum();
+    let count = (perimeter / (0.5 * res)).ceil().max(4.0) as usize;
+    let step = perimeter / count as Real;
+    let outline: Vec<Point2> = (0..count)
+        .map(|k| {
+            let mut s = k as Real * step;
+            let mut i = 0;
+            while i < 3 && s > (corners[i + 1] - corners[i]).norm() {
+                s -= (corners[i + 1] - corners[i]).norm();
+                i += 1;
+            }
+            let (a, b) = (corners[i], corners[(i + 1) % 4]);
+            a + (b - a) * (s / (b - a).norm())
+        })
+        .collect();
+    // Lower bounds from the disc cover, then the outline of the poses in
+    // order of their bounds until no bound can beat the best found.
+    let mut bounds: Vec<(Real, usize)> = path
+        .iter()
+        .enumerate()
+        .map(|(i, (pose, _))| {
+            let b = cover
+                .centres_at(pose)
+                .map(|c| field.obstacle_distance(c).value - cover.radius_m - res)
+                .fold(Real::INFINITY, Real::min);
+            (b, i)
+        })
+        .collect();
+    bounds.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut best = Real::INFINITY;
-    for (pose, _) in path {
-        let bound = cover
-            .centres_at(pose)
-            .map(|c| field.obstacle_distance(c).value - cover.radius_m - res)
-            .fold(Real::INFINITY, Real::min);
+    for (bound, i) in bounds {
         if bound >= best {
-            continue;
+            break;
         }
-        for &p in &outline {
-            best = best.min(field.obstacle_distance(pose.transform_point(p)).value);
+        // Every 8th outline point first; d_O changes by at most the distance
+        // moved, so only runs that could hold a nearer point are refined.
+        let pose = &path[i].0;
+        let at = |k: usize| field.obstacle_distance(pose.transform_point(outline[k % outline.len()])).value;
+        for start in (0..outline.len()).step_by(8) {
+            let (a, b) = (at(start), at(start + 8));
+            best = best.min(a).min(b);
+            if a.min(b) - 4.0 * step < best {
+                for k in start + 1..start + 8 {
+                    best = best.min(at(k));
+                }
+            }
         }
     }
     best

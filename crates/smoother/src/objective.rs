@@ -16,11 +16,15 @@
 //! with `κᵢ = Δφᵢ / ½(|ΔXᵢ| + |ΔXᵢ₊₁|)` the turn at a vertex over its mean
 //! adjoining chord (the paper divides by one chord; the mean is symmetric). The
 //! last three terms are sums of squared residuals; the first, linear in `ρ_V`, is
-//! not, and contributes its gradient only.
+//! not: its exact gradient is used, and for Levenberg–Marquardt the
+//! Gauss–Newton curvature of `w_ρ·h·(ρ_V + ε)` written as a square.
 
 use crate::banded::BandedSpd;
 use kinopath_vehicle_model::Point2;
 use kinopath_voronoi_field::VoronoiField;
+
+/// The floor under `ρ_V` in the Voronoi term's Gauss–Newton curvature.
+const RHO_EPSILON: f64 = 1e-3;
 
 /// A point as plain coordinates.
 pub type P = [f64; 2];
@@ -201,22 +205,30 @@ impl Objective<'_> {
                 continue;
             }
             let at = Point2::new(pts[p][0], pts[p][1]);
+            let (d, rho) = self.field.obstacle_distance_and_field(at);
+            let i = 2 * (p - 2);
             if t.voronoi > 0.0 {
-                let rho = self.field.voronoi_field(at);
                 total += t.voronoi * rho.value;
+                let (gx, gy) = (rho.gradient.x, rho.gradient.y);
                 if let Some(g) = sink.gradient.as_deref_mut() {
-                    let i = 2 * (p - 2);
-                    g[i] += t.voronoi * rho.gradient.x;
-                    g[i + 1] += t.voronoi * rho.gradient.y;
+                    g[i] += t.voronoi * gx;
+                    g[i + 1] += t.voronoi * gy;
+                }
+                // Gauss–Newton for w·(ρ + ε) = r² with r = √(w·(ρ + ε)):
+                // 2·JJᵀ = w·∇ρ∇ρᵀ / (2(ρ + ε)). ε keeps it finite on the GVD,
+                // where ρ has a kink; it does not change the gradient.
+                if let Some(h) = sink.hessian.as_deref_mut() {
+                    let c = t.voronoi / (2.0 * (rho.value.max(0.0) + RHO_EPSILON));
+                    h.add(i, i, c * gx * gx);
+                    h.add(i + 1, i, c * gx * gy);
+                    h.add(i + 1, i + 1, c * gy * gy);
                 }
             }
             if t.obstacle > 0.0 {
-                let d = self.field.obstacle_distance(at);
                 let gap = t.obstacle_distance_m - d.value.min(t.obstacle_distance_m);
                 if gap > 0.0 {
                     let r = t.obstacle * gap;
                     total += r * r;
-                    let i = 2 * (p - 2);
                     sink.residual(r, &[(i, -t.obstacle * d.gradient.x), (i + 1, -t.obstacle * d.gradient.y)]);
                 }
             }

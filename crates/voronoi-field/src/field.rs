@@ -70,6 +70,17 @@ pub(crate) fn check_size(grid: &OccupancyGrid) -> Result<(), FieldError> {
     Ok(())
 }
 
+/// The four cell indices about a point and its fractions between them.
+#[derive(Clone, Copy, Debug)]
+struct Stencil {
+    i00: usize,
+    i10: usize,
+    i01: usize,
+    i11: usize,
+    tx: Real,
+    ty: Real,
+}
+
 impl VoronoiField {
     /// Builds the field on the current rayon pool (the global one unless called
     /// inside [`rayon::ThreadPool::install`]).
@@ -294,34 +305,59 @@ impl VoronoiField {
         self.spec.index_of(cell).map_or(1.0, |i| Real::from(self.field[i]))
     }
 
-    /// Bilinear interpolation of per-cell values between cell centres. Points
-    /// off the grid get `outside` with a zero gradient; within the half cell
-    /// along the border the nearest centres are used. An infinite corner value
-    /// makes the sample infinite with a zero gradient.
-    fn interpolate(&self, values: &[f32], point_in_world: Point2, outside: Real) -> Sample {
-        let zero = Vector2::zeros();
-        if self.spec.cell_of(point_in_world).is_none() {
-            return Sample { value: outside, gradient: zero };
-        }
+    /// The four cell centres about a world point and the point's place
+    /// between them, for bilinear interpolation; `None` off the grid. Within
+    /// the half cell along the border the nearest centres are used.
+    fn stencil(&self, point_in_world: Point2) -> Option<Stencil> {
+        self.spec.cell_of(point_in_world)?;
         let (u, v) = self.spec.world_to_cell_units(point_in_world);
         let (w, h) = (self.spec.width(), self.spec.height());
         let (u, v) = (u - 0.5, v - 0.5);
         let (fu, fv) = (u.floor(), v.floor());
-        let (tx, ty) = (u - fu, v - fv);
         let clamp = |i: Real, n: usize| (i.max(0.0) as usize).min(n - 1);
         let (x0, y0) = (clamp(fu, w), clamp(fv, h));
         let (x1, y1) = (clamp(fu + 1.0, w), clamp(fv + 1.0, h));
-        let at = |x: usize, y: usize| Real::from(values[y * w + x]);
-        let (v00, v10, v01, v11) = (at(x0, y0), at(x1, y0), at(x0, y1), at(x1, y1));
+        Some(Stencil { i00: y0 * w + x0, i10: y0 * w + x1, i01: y1 * w + x0, i11: y1 * w + x1, tx: u - fu, ty: v - fv })
+    }
+
+    /// Bilinear interpolation of per-cell values over a stencil. An infinite
+    /// corner value makes the sample infinite with a zero gradient.
+    fn interpolate_at(&self, values: &[f32], s: &Stencil) -> Sample {
+        let (v00, v10, v01, v11) = (
+            Real::from(values[s.i00]),
+            Real::from(values[s.i10]),
+            Real::from(values[s.i01]),
+            Real::from(values[s.i11]),
+        );
         if !(v00.is_finite() && v10.is_finite() && v01.is_finite() && v11.is_finite()) {
-            return Sample { value: Real::INFINITY, gradient: zero };
+            return Sample { value: Real::INFINITY, gradient: Vector2::zeros() };
         }
+        let (tx, ty) = (s.tx, s.ty);
         let value = (1.0 - ty) * ((1.0 - tx) * v00 + tx * v10) + ty * ((1.0 - tx) * v01 + tx * v11);
         // Along a clamped axis the two samples coincide and the slope is 0.
         let du = (1.0 - ty) * (v10 - v00) + ty * (v11 - v01);
         let dv = (1.0 - tx) * (v01 - v00) + tx * (v11 - v10);
         let res = self.spec.resolution_m();
         Sample { value, gradient: Vector2::new(du / res, dv / res) }
+    }
+
+    /// Bilinear interpolation of per-cell values between cell centres; points
+    /// off the grid get `outside` with a zero gradient.
+    fn interpolate(&self, values: &[f32], point_in_world: Point2, outside: Real) -> Sample {
+        self.stencil(point_in_world)
+            .map_or(Sample { value: outside, gradient: Vector2::zeros() }, |s| self.interpolate_at(values, &s))
+    }
+
+    /// `d_O` and `ρ_V` with their gradients at one point, as
+    /// [`Self::obstacle_distance`] and [`Self::voronoi_field`] give them, for
+    /// the price of one lookup.
+    #[must_use]
+    pub fn obstacle_distance_and_field(&self, point_in_world: Point2) -> (Sample, Sample) {
+        let zero = Vector2::zeros();
+        self.stencil(point_in_world)
+            .map_or((Sample { value: 0.0, gradient: zero }, Sample { value: 1.0, gradient: zero }), |s| {
+                (self.interpolate_at(&self.obstacle_distance_m, &s), self.interpolate_at(&self.field, &s))
+            })
     }
 
     /// `d_O` and its gradient at any world point, m and m/m. Off the grid counts

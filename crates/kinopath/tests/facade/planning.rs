@@ -30,7 +30,43 @@ fn plan_and_check(source: &str) -> usize {
         "{source}: ends at {end:?}"
     );
     assert_eq!(plan.poses[0].pose, world.scenario.start);
+    check_smoothed(source, &world, &outcome);
     plan.cusps.len()
+}
+
+/// The smoothed path: every pose clear of the obstacles as given (parry),
+/// the ends and every cusp exactly where the search put them, no curvature
+/// beyond the vehicle's, and the objective not raised.
+fn check_smoothed(source: &str, world: &kinopath::World, outcome: &pipeline::Outcome) {
+    let plan = outcome.result.as_ref().unwrap();
+    let smoothed = outcome.smoothed.as_ref().expect("a found path is smoothed");
+    let fp = Footprint::of(&world.vehicle);
+    for (i, p) in smoothed.poses.iter().enumerate() {
+        let c = clearance(&world.obstacles, &fp, &p.pose);
+        assert!(c > 0.0, "{source}: smoothed pose {i} {:?} touches an obstacle", p.pose);
+        assert!(p.kappa.abs() <= world.vehicle.kappa_max() * (1.0 + 1e-9), "{source}: pose {i} curvature {}", p.kappa);
+    }
+    assert_eq!(smoothed.poses[0].pose, plan.poses[0].pose);
+    assert_eq!(smoothed.poses.last().unwrap().pose, plan.poses.last().unwrap().pose);
+    assert_eq!(smoothed.cusps.len(), plan.cusps.len(), "{source}: cusps");
+    for (&s, &r) in smoothed.cusps.iter().zip(&plan.cusps) {
+        assert_eq!(smoothed.poses[s].pose, plan.poses[r].pose, "{source}: a cusp moved");
+    }
+    let stats = &smoothed.stats;
+    assert!(stats.objective_after <= stats.objective_before, "{source}: objective rose");
+    assert!(stats.after.max_curvature <= stats.before.max_curvature.max(world.vehicle.kappa_max()) * (1.0 + 1e-9));
+}
+
+#[test]
+fn smoothing_moves_random_scenes_away_from_obstacles() {
+    // The paper's point: the smoothed path keeps to the middle of free space
+    // and bends less than the search's chain of arcs.
+    let world = load::load_world("random-100:1", &LoadOptions::default()).unwrap();
+    let outcome = pipeline::run(&world).unwrap();
+    let stats = &outcome.smoothed.as_ref().unwrap().stats;
+    assert!(stats.after.min_clearance_m > 2.0 * stats.before.min_clearance_m, "{stats:?}");
+    assert!(stats.after.max_curvature < 0.8 * stats.before.max_curvature, "{stats:?}");
+    assert!(stats.objective_after < 0.1 * stats.objective_before, "{stats:?}");
 }
 
 #[test]
