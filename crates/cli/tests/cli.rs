@@ -163,8 +163,26 @@ fn plan_writes_json_and_svg_and_exits_by_outcome() {
     ] {
         assert!(json.contains(key), "plan.json lacks {key}");
     }
+    // The smoothed path: from the raw path's first pose to its last, with a
+    // curvature at every pose, and its time reported.
+    let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let (raw, smoothed) = (doc["path"].as_array().unwrap(), doc["smoothed"].as_array().unwrap());
+    assert!(!smoothed.is_empty());
+    for (a, b) in [(&raw[0], &smoothed[0]), (raw.last().unwrap(), smoothed.last().unwrap())] {
+        for key in ["x", "y", "theta", "reverse"] {
+            assert_eq!(a[key], b[key], "smoothed end differs in {key}");
+        }
+    }
+    assert!(smoothed.iter().all(|p| p["kappa"].is_f64()));
+    assert!(doc["timings_s"]["smoothing"].as_f64().unwrap() > 0.0);
+    let stats = &doc["smoothing"];
+    assert!(stats["objective_after"].as_f64().unwrap() <= stats["objective_before"].as_f64().unwrap());
     let svg = std::fs::read_to_string(dir.join("plan.svg")).unwrap();
-    assert!(svg.contains("path, reverse") && svg.contains("<polyline"));
+    assert!(
+        svg.contains("smoothed path, reverse")
+            && svg.contains("raw Hybrid A* path")
+            && svg.contains("stroke-dasharray")
+    );
 
     // A goal inside a parked bus: a typed outcome, exit code 1, files still written.
     let blocked = out_dir("plan-blocked");
