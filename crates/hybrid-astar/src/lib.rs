@@ -40,4 +40,4 @@ mod search;
 #[cfg(test)]
 mod test_support;
 
-pub use search::{FailureKind, Motion, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchStats, plan};
+pub use search::{FailureKind, Motion, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchStats, cusps, plan};

@@ -147,6 +147,13 @@ pub struct PathPose {
     pub reverse: bool,
 }
 
+/// Indices of the poses of `poses` where the direction of travel changes:
+/// `k` such that the motion into pose `k` and the motion out of it differ.
+#[must_use]
+pub fn cusps(poses: &[PathPose]) -> Vec<usize> {
+    (1..poses.len().saturating_sub(1)).filter(|&k| poses[k].reverse != poses[k + 1].reverse).collect()
+}
+
 /// A found path.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
@@ -702,7 +709,7 @@ impl Search<'_> {
         if poses.len() > 1 {
             poses[0].reverse = poses[1].reverse;
         }
-        let cusps = (1..poses.len().saturating_sub(1)).filter(|&k| poses[k].reverse != poses[k + 1].reverse).collect();
+        let cusps = cusps(&poses);
         let cost =
             self.nodes[last as usize].g + self.shot_cost(&self.nodes[last as usize], &shot_segments(shot, r), true);
         Plan { poses, cusps, cost, length_m: length, stats }

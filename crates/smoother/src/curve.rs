@@ -39,7 +39,7 @@ pub struct SegmentCurve<'a> {
 
 impl SegmentCurve<'_> {
     /// Unit direction of travel at raw pose `k`.
-    fn travel(&self, k: usize) -> P {
+    pub fn travel(&self, k: usize) -> P {
         let t = self.raw[k].theta();
         if self.reverse { [-t.cos(), -t.sin()] } else { [t.cos(), t.sin()] }
     }

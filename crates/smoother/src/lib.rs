@@ -65,8 +65,8 @@ mod solve;
 use crate::curve::{Sample, SegmentCurve};
 use crate::objective::{Objective, P, Terms};
 use kinopath_grid::OccupancyGrid;
-use kinopath_hybrid_astar::PathPose;
 use kinopath_hybrid_astar::collision::CollisionChecker;
+use kinopath_hybrid_astar::{PathPose, cusps};
 use kinopath_vehicle_model::{Footprint, Point2, Pose2, Real, VehicleParams, normalize_angle};
 use kinopath_voronoi_field::VoronoiField;
 use std::time::{Duration, Instant};
@@ -361,17 +361,12 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
 
 /// Splits a path at its cusps; the cusp pose ends one segment and starts the next.
 fn split(path: &[PathPose]) -> Vec<Segment> {
-    let n = path.len();
-    if n == 0 {
-        return Vec::new();
+    match path {
+        [] => return Vec::new(),
+        [only] => return vec![Segment { raw: vec![only.pose], raw_kappa: vec![0.0], reverse: only.reverse }],
+        _ => {}
     }
-    let bounds: Vec<usize> = std::iter::once(0)
-        .chain((1..n.saturating_sub(1)).filter(|&k| path[k].reverse != path[k + 1].reverse))
-        .chain(std::iter::once(n - 1))
-        .collect();
-    if n == 1 {
-        return vec![Segment { raw: vec![path[0].pose], raw_kappa: vec![0.0], reverse: path[0].reverse }];
-    }
+    let bounds: Vec<usize> = std::iter::once(0).chain(cusps(path)).chain(std::iter::once(path.len() - 1)).collect();
     bounds
         .windows(2)
         .map(|w| {
@@ -432,8 +427,7 @@ fn smooth_segment(
     let h = length / intervals as Real;
     let curve = SegmentCurve { raw, raw_kappa: &segment.raw_kappa, vertex_raw: &vertex_raw, reverse: segment.reverse };
     let ghost = |at: P, next: P, k: usize, sign: Real| {
-        let t = raw[k].theta();
-        let (c, s) = if segment.reverse { (-t.cos(), -t.sin()) } else { (t.cos(), t.sin()) };
+        let [c, s] = curve.travel(k);
         let reach = (next[0] - at[0]).hypot(next[1] - at[1]);
         let reach = if reach > 0.0 { reach } else { h };
         [at[0] + sign * reach * c, at[1] + sign * reach * s]
@@ -453,12 +447,8 @@ fn smooth_segment(
     for p in [0, 1, intervals + 1, intervals + 2] {
         pinned[p] = true;
     }
-    let tangents: Vec<P> = (0..intervals + 3)
-        .map(|p| {
-            let t = raw[vertex_raw[p.saturating_sub(1).min(intervals)]].theta();
-            if segment.reverse { [-t.cos(), -t.sin()] } else { [t.cos(), t.sin()] }
-        })
-        .collect();
+    let tangents: Vec<P> =
+        (0..intervals + 3).map(|p| curve.travel(vertex_raw[p.saturating_sub(1).min(intervals)])).collect();
     let before = Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents }.value(&pts);
     let cap = config.iteration_cap();
     let free = intervals - 1;

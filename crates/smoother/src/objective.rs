@@ -291,21 +291,25 @@ mod tests {
             .collect()
     }
 
+    /// Ghosts and ends pinned, and inner point `inner`, all with direction `tangent`.
+    fn pinned_at(len: usize, inner: usize, tangent: P) -> (Vec<bool>, Vec<P>) {
+        let mut pinned = vec![false; len];
+        for p in [0, 1, inner, len - 2, len - 1] {
+            pinned[p] = true;
+        }
+        (pinned, vec![tangent; len])
+    }
+
+    fn test_objective<'a>(field: &'a VoronoiField, pinned: &'a [bool], tangents: &'a [P]) -> Objective<'a> {
+        Objective { field, terms: Terms::new([1.0, 3.0, 20.0, 2.0], 0.5, 2.5, 0.1), pinned, tangents }
+    }
+
     #[test]
     fn gradient_matches_finite_differences() {
         let field = field();
         let pts = wavy(24);
-        let mut pinned = vec![false; pts.len()];
-        for p in [0, 1, 9, pts.len() - 2, pts.len() - 1] {
-            pinned[p] = true;
-        }
-        let tangents = vec![[0.6, 0.8]; pts.len()];
-        let objective = Objective {
-            field: &field,
-            terms: Terms::new([1.0, 3.0, 20.0, 2.0], 0.5, 2.5, 0.1),
-            pinned: &pinned,
-            tangents: &tangents,
-        };
+        let (pinned, tangents) = pinned_at(pts.len(), 9, [0.6, 0.8]);
+        let objective = test_objective(&field, &pinned, &tangents);
         let m = unknowns(pts.len());
         let mut g = vec![0.0; m];
         objective.value_and_gradient(&pts, &mut g);
@@ -341,17 +345,8 @@ mod tests {
     fn normal_equations_are_positive_definite_with_fixed_ends() {
         let field = field();
         let pts = wavy(10);
-        let mut pinned = vec![false; pts.len()];
-        for p in [0, 1, 5, pts.len() - 2, pts.len() - 1] {
-            pinned[p] = true;
-        }
-        let tangents = vec![[1.0, 0.0]; pts.len()];
-        let objective = Objective {
-            field: &field,
-            terms: Terms::new([1.0, 3.0, 20.0, 2.0], 0.5, 2.5, 0.1),
-            pinned: &pinned,
-            tangents: &tangents,
-        };
+        let (pinned, tangents) = pinned_at(pts.len(), 5, [1.0, 0.0]);
+        let objective = test_objective(&field, &pinned, &tangents);
         let m = unknowns(pts.len());
         let mut a = BandedSpd::new(m).unwrap();
         let mut g = vec![0.0; m];

@@ -101,10 +101,6 @@ fn motions_free(w: &World, out: &Smoothed) -> bool {
     })
 }
 
-fn input_cusps(path: &[PathPose]) -> Vec<usize> {
-    (1..path.len().saturating_sub(1)).filter(|&k| path[k].reverse != path[k + 1].reverse).collect()
-}
-
 fn config(method: Method) -> SmootherConfig {
     SmootherConfig { method, ..SmootherConfig::default() }
 }
@@ -114,9 +110,9 @@ fn check(w: &World, path: &[PathPose], out: &Smoothed) -> Result<(), TestCaseErr
     let (first, last) = (path[0].pose, path[path.len() - 1].pose);
     prop_assert_eq!(out.poses[0].pose, first);
     prop_assert_eq!(out.poses[out.poses.len() - 1].pose, last);
-    let cusps = input_cusps(path);
-    prop_assert_eq!(out.cusps.len(), cusps.len());
-    for (&o, &i) in out.cusps.iter().zip(&cusps) {
+    let given = cusps(path);
+    prop_assert_eq!(out.cusps.len(), given.len());
+    for (&o, &i) in out.cusps.iter().zip(&given) {
         prop_assert_eq!(out.poses[o].pose, path[i].pose, "cusp moved");
         prop_assert!(out.poses[o].reverse != out.poses[o + 1].reverse);
     }
@@ -257,7 +253,7 @@ fn degenerate_paths_have_defined_results() {
         assert!(out.poses.iter().all(|q| q.pose == same[0].pose && q.kappa.is_finite()));
         // Consecutive cusps: forward, one step in reverse, forward.
         let cusped = arcs(Pose2::new(5.0, 15.0, 0.0), &[(0.0, 5.0), (0.0, -0.1), (0.2, 5.0), (0.0, -0.1), (0.0, 3.0)]);
-        assert_eq!(input_cusps(&cusped).len(), 4);
+        assert_eq!(cusps(&cusped).len(), 4);
         let out = smooth(&problem(&w, &cusped), &c).unwrap();
         check(&w, &cusped, &out).unwrap();
     }
