@@ -24,7 +24,9 @@
 //! under a braking curve at 70 % of the deceleration limit, and creeps at the
 //! end of each segment until the vehicle is within the stop tolerance of the
 //! cusp or goal, braking there just as hard as stopping needs; it stops before
-//! changing direction.
+//! changing direction, and before moving off it turns the wheels at rest to
+//! the curvature the segment begins with
+//! ([`TrackerConfig::align_at_rest_rad`]).
 //!
 //! ```
 //! use kinopath_tracker::{TrackerConfig, track};
@@ -48,6 +50,10 @@ use kinopath_vehicle_model::{
     BicycleInput, Pose2, Real, VehicleParams, normalize_angle, simulate_step, steer_from_curvature,
 };
 use kinopath_velocity_profile::Trajectory;
+
+/// Within this distance of leaving or reaching a stop the vehicle may creep
+/// faster than the profile (which is 0 there), m.
+const CREEP_ZONE_M: Real = 0.3;
 
 /// Seeded disturbances, to judge tracking under imperfect sensing.
 #[derive(Clone, Debug, PartialEq)]
@@ -100,9 +106,20 @@ pub struct TrackerConfig {
     pub creep_speed_mps: Real,
     /// Distance to a cusp or the goal at which the vehicle stops, m.
     pub stop_tolerance_m: Real,
+    /// Before moving off from rest (at the start and at every cusp) the
+    /// vehicle turns its wheels to within this of the steering command, rad,
+    /// so a segment that begins on a curve is not entered with the wheels
+    /// still on the last one's; `None` moves off at once.
+    pub align_at_rest_rad: Option<Real>,
     /// A change of steering direction smaller than this is not counted as a
     /// direction correction, rad.
     pub correction_dead_band_rad: Real,
+    /// Time constant of the pose estimate, s: each step the estimate is
+    /// predicted by the vehicle model from the wheels' angle and the speed,
+    /// then moved `dt / τ` of the way to the measured pose (a complementary
+    /// filter). Without noise the prediction is exact and the estimate is the
+    /// true pose; with noise it passes `≈ √(dt / 2τ)` of it (16 % at the defaults).
+    pub pose_filter_time_constant_s: Real,
     /// The simulation gives up after this long, s.
     pub max_time_s: Real,
     /// Record the driven pose every this many steps.
@@ -129,7 +146,9 @@ impl TrackerConfig {
             speed_ki_per_s2: 0.3,
             creep_speed_mps: 0.3,
             stop_tolerance_m: 0.02,
+            align_at_rest_rad: Some(0.02),
             correction_dead_band_rad: 0.01,
+            pose_filter_time_constant_s: 0.2,
             max_time_s: 600.0,
             record_every: 10,
             disturbance: None,
@@ -171,7 +190,8 @@ pub struct Metrics {
     pub travel_time_s: Real,
     /// Distance driven over travel time, m/s.
     pub average_speed_mps: Real,
-    /// Times the steering command reversed its direction by more than the dead band.
+    /// Times the wheels (the steering actuator) reversed their direction of
+    /// motion by more than the dead band.
     pub direction_corrections: usize,
     /// Whether the simulation ended at the goal (not by the time limit).
     pub reached_goal: bool,
@@ -295,7 +315,11 @@ pub fn track_from(
     check("speed_ki_per_s2", config.speed_ki_per_s2, false)?;
     check("creep_speed_mps", config.creep_speed_mps, true)?;
     check("stop_tolerance_m", config.stop_tolerance_m, true)?;
+    if let Some(tolerance) = config.align_at_rest_rad {
+        check("align_at_rest_rad", tolerance, true)?;
+    }
     check("correction_dead_band_rad", config.correction_dead_band_rad, false)?;
+    check("pose_filter_time_constant_s", config.pose_filter_time_constant_s, true)?;
     check("max_time_s", config.max_time_s, true)?;
     if let Some(d) = &config.disturbance {
         check("disturbance.position_noise_m", d.position_noise_m, false)?;
@@ -315,6 +339,8 @@ pub fn track_from(
     let mut pending: std::collections::VecDeque<Real> = std::iter::repeat_n(0.0, delay_steps).collect();
 
     let mut pose = start.unwrap_or(Pose2::new(first.x, first.y, first.theta));
+    let mut estimate = pose;
+    let gain = (config.dt_s / config.pose_filter_time_constant_s).min(1.0);
     let (mut steer, mut speed) = (0.0_f64, 0.0_f64);
     let (mut t, mut travelled) = (0.0, 0.0);
     let mut states = Vec::new();
@@ -331,15 +357,26 @@ pub fn track_from(
         let sign = if reverse { -1.0 } else { 1.0 };
         let (mut index, mut integral) = (lo, 0.0);
         let mut speed_integral = 0.0;
+        let mut aligning = config.align_at_rest_rad.is_some();
         let stop = Pose2::new(pts[hi].x, pts[hi].y, pts[hi].theta);
         loop {
             // What the controller sees.
+            // What the controller sees: the pose estimate, corrected towards
+            // the (noisy) measurement.
             let measured = match (&mut noise, &config.disturbance) {
-                (Some(n), Some(d)) => Pose2::new(
-                    pose.x() + d.position_noise_m * n.gaussian(),
-                    pose.y() + d.position_noise_m * n.gaussian(),
-                    pose.theta() + d.heading_noise_rad * n.gaussian(),
-                ),
+                (Some(n), Some(d)) => {
+                    let z = Pose2::new(
+                        pose.x() + d.position_noise_m * n.gaussian(),
+                        pose.y() + d.position_noise_m * n.gaussian(),
+                        pose.theta() + d.heading_noise_rad * n.gaussian(),
+                    );
+                    estimate = Pose2::new(
+                        estimate.x() + gain * (z.x() - estimate.x()),
+                        estimate.y() + gain * (z.y() - estimate.y()),
+                        estimate.theta() + gain * normalize_angle(z.theta() - estimate.theta()),
+                    );
+                    estimate
+                }
                 _ => pose,
             };
             let (i, frac, e, path_heading) = nearest_on_segment(trajectory, lo, hi, index, &measured);
@@ -370,37 +407,41 @@ pub fn track_from(
                 integral = (integral + config.integral_ratio_per_m * kp * e * ds)
                     .clamp(-config.integral_limit_rad, config.integral_limit_rad);
             }
-            let kappa_ref = {
-                let (a, b) = (pts[i], pts[(i + 1).min(hi)]);
-                // Signed curvature of the reference from its heading change.
-                let ds_ref = (b.s_m - a.s_m).max(1e-9);
-                normalize_angle(b.theta - a.theta) / ds_ref
-            };
-            // In the frame of travel the heading turns by κ per metre either way.
-            let feed_forward = steer_from_curvature(vehicle.wheelbase_m(), kappa_ref);
+            // The profile's curvature (signed per signed distance), interpolated
+            // along the step, so the wheels turn as the profile timed them; the
+            // segment's first point takes the segment's own (a cusp carries
+            // the one of the motion into it).
+            let kappa_at = |k: usize| pts[if k == lo { (lo + 1).min(hi) } else { k }].kappa;
+            let kappa_ref = kappa_at(i) + frac.clamp(0.0, 1.0) * (kappa_at((i + 1).min(hi)) - kappa_at(i));
+            // In the frame of travel the heading turns by `sign·κ` per metre.
+            let feed_forward = sign * steer_from_curvature(vehicle.wheelbase_m(), kappa_ref);
             let travel_steer = feed_forward - (kp * e + integral + kd * de_ds);
             let command = (sign * travel_steer).clamp(-vehicle.max_steer_rad(), vehicle.max_steer_rad());
-            // Direction corrections: reversals of the steering command's motion
-            // by more than the dead band, counted from the last turning point.
-            let moved = command - extreme;
-            if trend == 0.0 {
-                if moved.abs() > config.correction_dead_band_rad {
-                    trend = moved.signum();
-                    extreme = command;
-                }
-            } else if moved * trend > 0.0 {
-                extreme = command;
-            } else if moved.abs() > config.correction_dead_band_rad {
-                corrections += 1;
-                trend = -trend;
-                extreme = command;
-            }
             // The actuator: delayed, rate-limited, held at its stops.
             pending.push_back(command);
             let target = pending.pop_front().unwrap_or(command);
             let max_change = vehicle.max_steer_rate_radps() * config.dt_s;
             steer = (steer + (target - steer).clamp(-max_change, max_change))
                 .clamp(-vehicle.max_steer_rad(), vehicle.max_steer_rad());
+            // Direction corrections: reversals of the wheels' motion
+            // by more than the dead band, counted from the last turning point.
+            let moved = steer - extreme;
+            if trend == 0.0 {
+                if moved.abs() > config.correction_dead_band_rad {
+                    trend = moved.signum();
+                    extreme = steer;
+                }
+            } else if moved * trend > 0.0 {
+                extreme = steer;
+            } else if moved.abs() > config.correction_dead_band_rad {
+                corrections += 1;
+                trend = -trend;
+                extreme = steer;
+            }
+            // At rest before the segment: steer in place until the wheels are there.
+            if aligning {
+                aligning = config.align_at_rest_rad.is_some_and(|tolerance| (command - steer).abs() > tolerance);
+            }
 
             // Longitudinal: follow the profile, creep to the stop point, brake at it.
             let v_profile = pts[i].v_mps + frac * (pts[(i + 1).min(hi)].v_mps - pts[i].v_mps);
@@ -408,11 +449,17 @@ pub fn track_from(
             // A braking curve at 70 % of the deceleration limit, leaving the rest
             // for the speed loop to catch up with.
             let braking = (2.0 * 0.7 * vehicle.max_decel_mps2() * remaining).sqrt();
-            let v_ref = if remaining <= config.stop_tolerance_m {
-                0.0
+            // Creeping only to leave a stop and to reach one: in between the
+            // profile's own low speeds (a steering-rate limit at a kink) hold,
+            // above a floor that keeps the vehicle from stalling.
+            let progress = (pts[i].s_m + frac * (pts[(i + 1).min(hi)].s_m - pts[i].s_m) - pts[lo].s_m).max(0.0);
+            let floor = if progress.min(remaining) < CREEP_ZONE_M {
+                config.creep_speed_mps
             } else {
-                v_profile.max(config.creep_speed_mps).min(braking).min(top)
+                0.1 * config.creep_speed_mps
             };
+            let v_ref =
+                if remaining <= config.stop_tolerance_m { 0.0 } else { v_profile.max(floor).min(braking).min(top) };
             let err_v = v_ref - speed.abs();
             speed_integral = (speed_integral + err_v * config.dt_s).clamp(-1.0, 1.0);
             // The profile's own acceleration as feed-forward, so the speed does
@@ -435,10 +482,16 @@ pub fn track_from(
                 accel = accel.min(-needed.min(vehicle.max_decel_mps2()));
             }
             let magnitude = (speed.abs() + accel * config.dt_s).max(0.0);
-            speed =
-                sign * if v_ref == 0.0 && magnitude < vehicle.max_decel_mps2() * config.dt_s { 0.0 } else { magnitude };
+            speed = if aligning {
+                speed_integral = 0.0;
+                0.0
+            } else {
+                sign * if v_ref == 0.0 && magnitude < vehicle.max_decel_mps2() * config.dt_s { 0.0 } else { magnitude }
+            };
 
-            pose = simulate_step(vehicle, pose, BicycleInput { steer_rad: steer, speed_mps: speed }, config.dt_s);
+            let input = BicycleInput { steer_rad: steer, speed_mps: speed };
+            pose = simulate_step(vehicle, pose, input, config.dt_s);
+            estimate = simulate_step(vehicle, estimate, input, config.dt_s);
             t += config.dt_s;
             travelled += speed.abs() * config.dt_s;
             sum_e += true_e.abs();

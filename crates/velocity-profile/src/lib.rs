@@ -12,7 +12,16 @@
 //!   geometry, so a raw polyline gets slow corners;
 //! - the deceleration limit of equation (7), `sqrt(v_next² + 2 a_dec Δs)`, run
 //!   backwards from the end of the segment;
-//! - the acceleration limit, the same run forwards from its start.
+//! - the acceleration limit, the same run forwards from its start;
+//! - (beyond the paper, on by default) the steering-rate limit: between two
+//!   points the front wheels turn by `Δδ = |atan(L κ₂) − atan(L κ₁)|` (signed
+//!   curvatures, `L` the wheelbase) while the vehicle covers `Δs`, so both
+//!   points' speeds are held to `δ̇_max Δs / Δδ`, and a vehicle steering no
+//!   faster than its actuator allows still follows the path's curvature. A
+//!   kink of a raw polyline (the steering jumps within one step) is crossed at
+//!   a crawl; a smooth path is not slowed. The first and last points of a
+//!   segment take their neighbour's curvature here, because the vehicle sets
+//!   its steering while at rest there.
 //!
 //! Between points the acceleration is constant, which gives each point's time.
 //!
@@ -46,13 +55,23 @@ pub struct PathPoint {
 }
 
 /// Settings of the profile.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct ProfileConfig {
     /// A global speed limit below the vehicle's own, m/s (> 0); `None` keeps
     /// the vehicle's forward and reverse limits.
     pub speed_limit_mps: Option<Real>,
+    /// Hold the speed so the steering never has to turn faster than the
+    /// vehicle's `max_steer_rate_radps` (see the crate documentation).
+    /// Default `true`; `false` gives the paper's three limits alone.
+    pub limit_steering_rate: bool,
+}
+
+impl Default for ProfileConfig {
+    fn default() -> Self {
+        Self { speed_limit_mps: None, limit_steering_rate: true }
+    }
 }
 
 /// Why no profile could be made.
@@ -90,7 +109,10 @@ pub struct TrajectoryPoint {
     pub y: Real,
     /// Heading, rad.
     pub theta: Real,
-    /// Unsigned curvature from the path's geometry (equation 6), 1/m.
+    /// Curvature from the path's geometry (equation 6), 1/m, signed as
+    /// `dθ/dσ` with `σ` the signed distance driven: positive means steering
+    /// left in either direction. Equation 6 uses its magnitude. The first and
+    /// last point of a segment carry their neighbour's.
     pub kappa: Real,
     /// Speed, m/s (a magnitude; `reverse` gives the direction).
     pub v_mps: Real,
@@ -131,21 +153,46 @@ impl Trajectory {
 }
 
 /// The curvature at point `i` from the path's geometry: the change of the
-/// direction of motion at `i` over the spacing (equation 6). 0 at the ends of
-/// a segment and where a step has no length.
-fn curvature(points: &[PathPoint], i: usize, lo: usize, hi: usize) -> Real {
+/// direction of motion at `i` over the spacing (equation 6), signed (positive
+/// turning left as the points run). Repeated points are looked past, to the
+/// nearest distinct point either side within `lo..=hi`; 0 at the ends of a
+/// segment and where there is no such point.
+fn signed_curvature(points: &[PathPoint], i: usize, lo: usize, hi: usize) -> Real {
     if i <= lo || i >= hi {
         return 0.0;
     }
-    let (a, b, c) = (points[i - 1].pose, points[i].pose, points[i + 1].pose);
+    let b = points[i].pose;
+    let distinct = |k: &usize| points[*k].pose.distance_to(&b) > 0.0;
+    let (Some(before), Some(after)) = ((lo..i).rev().find(distinct), (i + 1..=hi).find(distinct)) else {
+        return 0.0;
+    };
+    let (a, c) = (points[before].pose, points[after].pose);
     let (d1x, d1y) = (b.x() - a.x(), b.y() - a.y());
     let (d2x, d2y) = (c.x() - b.x(), c.y() - b.y());
     let (l1, l2) = (d1x.hypot(d1y), d2x.hypot(d2y));
-    if l1 == 0.0 || l2 == 0.0 {
-        return 0.0;
-    }
-    let turn = (d1x * d2y - d1y * d2x).atan2(d1x * d2x + d1y * d2y).abs();
+    let turn = (d1x * d2y - d1y * d2x).atan2(d1x * d2x + d1y * d2y);
     turn / (0.5 * (l1 + l2))
+}
+
+/// The steering-rate limit on the speeds of `v[lo..=hi]`: over each step the
+/// wheels turn by `Δδ` in the time `2 Δs / (v₀ + v₁)`, so both ends are held
+/// to `δ̇_max Δs / Δδ`. Steps of no length are left out (they take no time).
+fn limit_steering_rate(signed: &[Real], step: &[Real], v: &mut [Real], lo: usize, hi: usize, vehicle: &VehicleParams) {
+    if hi < lo + 2 {
+        return;
+    }
+    let wheelbase = vehicle.wheelbase_m();
+    // The vehicle sets its steering at rest at `lo`: its first step starts on
+    // the segment's own curvature.
+    let steer = |i: usize| (wheelbase * signed[i.max(lo + 1)]).atan();
+    for i in lo..hi {
+        let turn = (steer(i + 1) - steer(i)).abs();
+        if turn > 0.0 && step[i + 1] > 0.0 {
+            let bound = vehicle.max_steer_rate_radps() * step[i + 1] / turn;
+            v[i] = v[i].min(bound);
+            v[i + 1] = v[i + 1].min(bound);
+        }
+    }
 }
 
 /// The speed profile and timing of `path` for `vehicle`.
@@ -175,7 +222,7 @@ pub fn profile(
     let step: Vec<Real> =
         (0..n).map(|i| if i == 0 { 0.0 } else { path[i].pose.distance_to(&path[i - 1].pose) }).collect();
 
-    let mut kappa = vec![0.0; n];
+    let mut signed = vec![0.0; n];
     let mut v = vec![0.0; n];
     // Segments [lo, hi] between the start, the cusps and the goal.
     let bounds: Vec<usize> =
@@ -188,9 +235,18 @@ pub fn profile(
         if let Some(limit) = config.speed_limit_mps {
             top = top.min(limit);
         }
+        // The ends carry their neighbour's curvature; a cusp keeps the one of
+        // the motion into it, as its other fields do.
         for i in lo..=hi {
-            kappa[i] = curvature(path, i, lo, hi);
-            v[i] = if kappa[i] > 0.0 { top.min((a_lat / kappa[i]).sqrt()) } else { top };
+            let at = if hi >= lo + 2 { i.clamp(lo + 1, hi - 1) } else { i };
+            let kappa = signed_curvature(path, at, lo, hi);
+            if i > lo || lo == 0 {
+                signed[i] = kappa;
+            }
+            v[i] = if kappa == 0.0 { top } else { top.min((a_lat / kappa.abs()).sqrt()) };
+        }
+        if config.limit_steering_rate {
+            limit_steering_rate(&signed, &step, &mut v, lo, hi, vehicle);
         }
         // At rest at both ends of the segment.
         v[lo] = 0.0;
@@ -229,7 +285,7 @@ pub fn profile(
             x: p.x(),
             y: p.y(),
             theta: p.theta(),
-            kappa: kappa[i],
+            kappa: if reverse[i] { -signed[i] } else { signed[i] },
             v_mps: v[i],
             a_mps2: a,
             reverse: reverse[i],
@@ -266,9 +322,13 @@ mod tests {
 
     proptest! {
         #[test]
-        fn speeds_respect_every_limit(path in wiggly(), limit in prop::option::of(0.2..20.0_f64)) {
+        fn speeds_respect_every_limit(
+            path in wiggly(),
+            limit in prop::option::of(0.2..20.0_f64),
+            limit_steering_rate in any::<bool>(),
+        ) {
             let bus = VehicleParams::gaz_a65r32();
-            let config = ProfileConfig { speed_limit_mps: limit };
+            let config = ProfileConfig { speed_limit_mps: limit, limit_steering_rate };
             let tr = profile(&path, &bus, &config).unwrap();
             prop_assert_eq!(tr.points.len(), path.len());
             let eps = 1e-9;
@@ -278,8 +338,8 @@ mod tests {
                 if let Some(l) = limit {
                     prop_assert!(p.v_mps <= l + eps);
                 }
-                if p.kappa > 0.0 {
-                    prop_assert!(p.v_mps * p.v_mps * p.kappa <= bus.max_lat_accel_mps2() + 1e-6, "lateral limit at {i}");
+                if p.kappa != 0.0 {
+                    prop_assert!(p.v_mps * p.v_mps * p.kappa.abs() <= bus.max_lat_accel_mps2() + 1e-6, "lateral limit at {i}");
                 }
                 prop_assert!(p.a_mps2 <= bus.max_accel_mps2() + 1e-6 && p.a_mps2 >= -bus.max_decel_mps2() - 1e-6, "a = {} at {i}", p.a_mps2);
                 prop_assert!(p.v_mps.is_finite() && p.t_s.is_finite());
@@ -292,6 +352,55 @@ mod tests {
             for &c in &tr.cusps {
                 prop_assert_eq!(tr.points[c].v_mps, 0.0);
             }
+            if limit_steering_rate {
+                // The wheels follow the path's curvature, steering no faster
+                // than the actuator over the time each step takes.
+                let bounds: Vec<usize> = std::iter::once(0).chain(tr.cusps.iter().copied()).chain(std::iter::once(path.len() - 1)).collect();
+                for w in bounds.windows(2) {
+                    let (lo, hi) = (w[0], w[1]);
+                    if hi < lo + 2 {
+                        continue;
+                    }
+                    let steer = |i: usize| (bus.wheelbase_m() * tr.points[i.max(lo + 1)].kappa).atan();
+                    for i in lo..hi {
+                        let (a, b) = (&tr.points[i], &tr.points[i + 1]);
+                        let dt = b.t_s - a.t_s;
+                        let turn = (steer(i + 1) - steer(i)).abs();
+                        prop_assert!(turn <= bus.max_steer_rate_radps() * dt * (1.0 + 1e-9) + 1e-12, "steering {turn} rad in {dt} s at {i}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_kink_is_crossed_at_a_crawl_and_a_gentle_curve_is_not_slowed() {
+        let bus = VehicleParams::gaz_a65r32();
+        // 20 m straight, then 20 m of an arc at the full steering angle.
+        let mut path = line(201, 0.1, false);
+        let mut pose = path.last().unwrap().pose;
+        for _ in 0..200 {
+            pose = arc_pose(pose, bus.kappa_max(), 0.1);
+            path.push(PathPoint { pose, reverse: false });
+        }
+        let limited = profile(&path, &bus, &ProfileConfig::default()).unwrap();
+        let free =
+            profile(&path, &bus, &ProfileConfig { limit_steering_rate: false, ..ProfileConfig::default() }).unwrap();
+        // At the kink the wheels turn by the full angle within two steps (the
+        // geometric curvature at the joint is half the arc's).
+        let crawl = bus.max_steer_rate_radps() * 2.0 * 0.1 / bus.max_steer_rad();
+        assert!(limited.points[200].v_mps <= crawl * 1.01, "{}", limited.points[200].v_mps);
+        assert!(free.points[200].v_mps > 5.0 * crawl);
+        assert!(limited.duration_s() > free.duration_s());
+        // A gentle constant arc: the steering does not move, nothing changes.
+        let mut arc = vec![PathPoint { pose: Pose2::new(0.0, 0.0, 0.0), reverse: false }];
+        for _ in 0..300 {
+            arc.push(PathPoint { pose: arc_pose(arc.last().unwrap().pose, 0.02, 0.1), reverse: false });
+        }
+        let a = profile(&arc, &bus, &ProfileConfig::default()).unwrap();
+        let b = profile(&arc, &bus, &ProfileConfig { limit_steering_rate: false, ..ProfileConfig::default() }).unwrap();
+        for (p, q) in a.points.iter().zip(&b.points) {
+            assert!((p.v_mps - q.v_mps).abs() <= 1e-6 * q.v_mps.max(1.0));
         }
     }
 
@@ -314,12 +423,16 @@ mod tests {
         let mut path: Vec<PathPoint> =
             (0..=50).map(|i| PathPoint { pose: Pose2::new(f64::from(i), 0.0, 0.0), reverse: false }).collect();
         path.extend((1..=50).map(|i| PathPoint { pose: Pose2::new(50.0, f64::from(i), 1.57), reverse: false }));
-        let tr = profile(&path, &bus, &ProfileConfig::default()).unwrap();
+        let paper = ProfileConfig { limit_steering_rate: false, ..ProfileConfig::default() };
+        let tr = profile(&path, &bus, &paper).unwrap();
         let corner = &tr.points[50];
         // κ = (π/2) / 1 m: sqrt(0.5 / 1.571) = 0.56 m/s.
         assert!((corner.kappa - std::f64::consts::FRAC_PI_2).abs() < 1e-9);
         assert!((corner.v_mps - (0.5 / std::f64::consts::FRAC_PI_2).sqrt()).abs() < 1e-9);
         assert!(tr.points[25].v_mps > 3.0 * corner.v_mps);
+        // The steering swings to its stop and back within 2 m: slower still.
+        let limited = profile(&path, &bus, &ProfileConfig::default()).unwrap();
+        assert!(limited.points[50].v_mps < corner.v_mps && limited.duration_s() > tr.duration_s());
     }
 
     #[test]
@@ -371,7 +484,12 @@ mod tests {
     fn bad_input_is_named() {
         let car = VehicleParams::tpcap();
         for bad in [0.0, -1.0, f64::NAN] {
-            let err = profile(&line(3, 0.1, false), &car, &ProfileConfig { speed_limit_mps: Some(bad) }).unwrap_err();
+            let err = profile(
+                &line(3, 0.1, false),
+                &car,
+                &ProfileConfig { speed_limit_mps: Some(bad), ..ProfileConfig::default() },
+            )
+            .unwrap_err();
             assert!(err.to_string().contains("speed_limit_mps"), "{err}");
         }
         let mut path = line(3, 0.1, false);
