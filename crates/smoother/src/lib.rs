@@ -4,7 +4,7 @@
 //! A Hybrid A* path is a chain of short arcs with curvature jumps wherever the
 //! search changed its steering. [`smooth`] moves the path's vertices to lower
 //! a four-term objective — the Voronoi field, an obstacle term within
-//! `d_max`, a curvature term above the vehicle's `κ_max` and a smoothness
+//! `d_max` of the body, a curvature term above the vehicle's `κ_max` and a smoothness
 //! term — with the start, the goal and every cusp fixed, position and heading
 //! (see [`objective`](crate#the-objective)). Then it checks the result with the
 //! search's own exact footprint test and gives the input back wherever the
@@ -42,7 +42,7 @@
 //! For a segment with vertices `Pᵢ` at spacing `h`:
 //!
 //! ```text
-//! J = w_ρ·h·Σ ρ_V(Pᵢ) + w_o·h·Σ (d_max − d_O(Pᵢ))₊² + w_κ·h·Σ (κᵢ − κ_t)₊² + w_s·h·Σ |Pᵢ₊₁ − 2Pᵢ + Pᵢ₋₁|²/h⁴
+//! J = w_ρ·h·Σ ρ_V(Pᵢ) + w_o·h·Σ Σₖ (d_max − d_O(Pᵢ + aₖĥᵢ))₊² + w_κ·h·Σ (κᵢ − κ_t)₊² + w_s·h·Σ |Pᵢ₊₁ − 2Pᵢ + Pᵢ₋₁|²/h⁴
 //! ```
 //!
 //! the paper's equation (4) with each sum scaled by the spacing, so that the
@@ -50,7 +50,12 @@
 //! `∫(κ − κ_t)₊² ds`, `∫|r''|² ds`) and the weights keep their meaning at any
 //! spacing. `κ_t` is [`SmootherConfig::curvature_margin`] × `κ_max`, a little
 //! under the vehicle's limit, so the penalty (which only pushes back once
-//! crossed) leaves the spline inside the limit.
+//! crossed) leaves the spline inside the limit. The obstacle term is taken at
+//! the centres `Pᵢ + aₖĥᵢ` of the discs covering the body
+//! ([`Footprint::default_disc_cover`], `ĥᵢ` the heading along the chord
+//! `Pᵢ₊₁ − Pᵢ₋₁`), not at the rear axle alone as in the paper, so the whole
+//! body keeps its distance. At the fixed ends the turn against the fixed
+//! heading counts twice: a circle leaves its tangent at half the angle it turns.
 
 // Tests compare floats exactly where exactness is the property.
 #![cfg_attr(test, allow(clippy::float_cmp))]
@@ -63,7 +68,7 @@ mod objective;
 mod solve;
 
 use crate::curve::{Sample, SegmentCurve};
-use crate::objective::{Objective, P, Terms};
+use crate::objective::{Body, Objective, P, Terms};
 use kinopath_grid::OccupancyGrid;
 use kinopath_hybrid_astar::collision::CollisionChecker;
 use kinopath_hybrid_astar::{PathPose, cusps};
@@ -108,8 +113,9 @@ pub struct SmootherConfig {
     pub curvature_weight: Real,
     /// `w_s`: weight of the smoothness term, m.
     pub smoothness_weight: Real,
-    /// `d_max`: obstacles nearer the rear axle than this push the path away,
-    /// m; `None` means half the vehicle's width plus 0.5 m.
+    /// `d_max`: obstacles nearer than this to the centre of any of the discs
+    /// covering the body (on its axis) push the path away, m; `None` means
+    /// half the vehicle's width plus 0.5 m, so the sides keep about 0.5 m.
     pub obstacle_distance_m: Option<Real>,
     /// The curvature term acts above this fraction of `κ_max`, in (0, 1].
     pub curvature_margin: Real,
@@ -287,6 +293,12 @@ pub struct Smoothed {
 
 /// Rounds of pinning failing stretches back to the input and re-optimising.
 const MAX_PIN_ROUNDS: usize = 8;
+/// Times the curvature weight may be raised, by [`STIFFENING`] each, for a
+/// segment that turns too tightly but collides nowhere.
+const MAX_STIFFENINGS: usize = 3;
+/// The factor on the curvature weight per stiffening.
+const STIFFENING: Real = 10.0;
+
 /// Vertices either side of a failing interval that are pinned with it.
 const PIN_REACH: usize = 1;
 
@@ -324,12 +336,13 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     let segments = split(problem.path);
     let footprint = Footprint::of(problem.vehicle);
     let d_max = config.obstacle_distance_m.unwrap_or(0.5 * problem.vehicle.width_m() + 0.5);
+    let body_offsets: Vec<Real> = footprint.default_disc_cover().centres_in_vehicle.iter().map(|c| c.x).collect();
     let mut stats = SmoothStats { segments: segments.len(), ..SmoothStats::default() };
     let mut poses: Vec<SmoothedPose> = Vec::with_capacity(problem.path.len());
     let mut cusps = Vec::new();
     let mut input_samples: Vec<(Pose2, Real)> = Vec::with_capacity(problem.path.len());
     for (i, segment) in segments.iter().enumerate() {
-        let result = smooth_segment(segment, problem, &checker, config, d_max);
+        let result = smooth_segment(segment, problem, &checker, config, d_max, &body_offsets);
         stats.iterations += result.iterations;
         stats.free_vertices += result.free;
         stats.objective_before += result.before;
@@ -400,6 +413,7 @@ fn smooth_segment(
     checker: &CollisionChecker<'_>,
     config: &SmootherConfig,
     d_max: Real,
+    body_offsets: &[Real],
 ) -> SegmentResult {
     let raw = &segment.raw;
     let m = raw.len();
@@ -449,13 +463,17 @@ fn smooth_segment(
     }
     let tangents: Vec<P> =
         (0..intervals + 3).map(|p| curve.travel(vertex_raw[p.saturating_sub(1).min(intervals)])).collect();
-    let before = Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents }.value(&pts);
+    let body = Body { offsets_m: body_offsets, reverse: segment.reverse };
+    let before = Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents, body }.value(&pts);
     let cap = config.iteration_cap();
     let free = intervals - 1;
     let limit = curvature_limits(segment, &vertex_raw, problem.vehicle.kappa_max());
     let mut iterations = 0;
-    for _ in 0..=MAX_PIN_ROUNDS {
-        let objective = Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents };
+    // The terms the solver minimises: the configured ones, with the curvature
+    // weight raised when the result turns too tightly (judged always by `terms`).
+    let (mut solving, mut stiffenings) = (terms, 0);
+    for _ in 0..=MAX_PIN_ROUNDS + MAX_STIFFENINGS {
+        let objective = Objective { field: problem.field, terms: solving, pinned: &pinned, tangents: &tangents, body };
         iterations += match config.method {
             Method::GradientDescent => solve::gradient_descent(&objective, &mut pts, cap, config.tolerance),
             // Not positive definite cannot happen (JᵀJ plus the pinned
@@ -469,20 +487,29 @@ fn smooth_segment(
         let samples = curve
             .dense(vertices, &pinned[1..=intervals + 1], 0.25 * config.output_spacing_m)
             .map(|dense| curve::resample(&dense, config.output_spacing_m));
-        let bad = samples
-            .as_ref()
-            .map_or_else(|| (0..intervals).collect(), |samples| failing_intervals(samples, segment, checker, &limit));
+        let bad = samples.as_ref().map_or_else(
+            || (0..intervals).map(|j| Failure { interval: j, collides: true }).collect(),
+            |samples| failing_intervals(samples, segment, checker, &limit),
+        );
         if let (true, Some(samples)) = (bad.is_empty(), samples) {
-            let after = objective.value(&pts);
+            let after =
+                Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents, body }.value(&pts);
             let pulled_back = pinned[2..=intervals].iter().filter(|&&p| p).count();
             if after > before {
                 return unchanged(before, iterations, free, pulled_back);
             }
             return SegmentResult { samples, iterations, free, before, after, pulled_back, unchanged: false };
         }
+        // Only too tight, nowhere colliding: stiffen the curvature term and
+        // try again, before giving any vertex up.
+        if stiffenings < MAX_STIFFENINGS && bad.iter().all(|f| !f.collides) {
+            stiffenings += 1;
+            solving.curvature *= STIFFENING.sqrt();
+            continue;
+        }
         // Pin the vertices about each failing interval back to their input.
         let mut changed = false;
-        for j in bad {
+        for j in bad.iter().map(|f| f.interval) {
             for i in j.saturating_sub(PIN_REACH)..=(j + 1 + PIN_REACH).min(intervals) {
                 if !pinned[i + 1] {
                     pinned[i + 1] = true;
@@ -511,6 +538,13 @@ fn curvature_limits(segment: &Segment, vertex_raw: &[usize], kappa_max: Real) ->
         .collect()
 }
 
+/// A vertex interval where the smoothed path fails its check.
+struct Failure {
+    interval: usize,
+    /// It collides (rather than only turning too tightly).
+    collides: bool,
+}
+
 /// The vertex intervals where the motion between two output samples collides
 /// or turns tighter than allowed.
 fn failing_intervals(
@@ -518,17 +552,19 @@ fn failing_intervals(
     segment: &Segment,
     checker: &CollisionChecker<'_>,
     limit: &[Real],
-) -> Vec<usize> {
-    let mut bad: Vec<usize> = Vec::new();
+) -> Vec<Failure> {
+    let mut bad: Vec<Failure> = Vec::new();
     for w in samples.windows(2) {
         let (a, b) = (&w[0], &w[1]);
         let step = a.pose.distance_to(&b.pose);
-        let ok = a.pose.is_finite()
-            && a.kappa.abs() <= limit[a.interval]
-            && b.kappa.abs() <= limit[b.interval]
-            && checker.arc_is_free(&a.pose, a.kappa, if segment.reverse { -step } else { step });
-        if !ok && bad.last() != Some(&a.interval) {
-            bad.push(a.interval);
+        let tight = !(a.kappa.abs() <= limit[a.interval] && b.kappa.abs() <= limit[b.interval]);
+        let collides =
+            !(a.pose.is_finite() && checker.arc_is_free(&a.pose, a.kappa, if segment.reverse { -step } else { step }));
+        if tight || collides {
+            match bad.last_mut() {
+                Some(last) if last.interval == a.interval => last.collides |= collides,
+                _ => bad.push(Failure { interval: a.interval, collides }),
+            }
         }
     }
     bad

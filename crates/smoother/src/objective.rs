@@ -10,8 +10,13 @@
 //! along the path and its weights do not depend on the spacing:
 //!
 //! ```text
-//! J = w_ρ·h·Σ ρ_V(Pᵢ) + w_o·h·Σ (d_max − d_O(Pᵢ))₊² + w_κ·h·Σ (κᵢ − κ_t)₊² + w_s·h·Σ |Pᵢ₊₁ − 2Pᵢ + Pᵢ₋₁|² / h⁴
+//! J = w_ρ·h·Σ ρ_V(Pᵢ) + w_o·h·Σ Σₖ (d_max − d_O(Pᵢ + aₖ·ĥᵢ))₊² + w_κ·h·Σ (κᵢ − κ_t)₊² + w_s·h·Σ |Pᵢ₊₁ − 2Pᵢ + Pᵢ₋₁|² / h⁴
 //! ```
+//!
+//! The obstacle term is the paper's, taken at the centres of the discs that
+//! cover the body (`aₖ` along the heading `ĥᵢ` from the rear axle) rather
+//! than at the rear axle alone: a bus is 12 m long, and a path centred at its
+//! rear axle can still put its front into a kerb.
 //!
 //! with `κᵢ = Δφᵢ / ½(|ΔXᵢ| + |ΔXᵢ₊₁|)` the turn at a vertex over its mean
 //! adjoining chord (the paper divides by one chord; the mean is symmetric). The
@@ -61,6 +66,17 @@ impl Terms {
     }
 }
 
+/// The vehicle's body as the obstacle term sees it: the centres of the discs
+/// covering it, at `offsets_m` along its heading from the rear axle, and the
+/// direction of travel.
+#[derive(Clone, Copy, Debug)]
+pub struct Body<'a> {
+    /// Disc centres ahead of the rear axle along the heading, m (negative behind).
+    pub offsets_m: &'a [f64],
+    /// The segment is driven in reverse (the heading is against the travel).
+    pub reverse: bool,
+}
+
 /// The objective of one segment over its field. `pts` always holds the ghost,
 /// the vertices and the ghost: index `p` is vertex `p − 1`, and the unknowns
 /// are the inner vertices `p = 2 ..= len − 3`, two each, `x` then `y`. An
@@ -77,6 +93,8 @@ pub struct Objective<'a> {
     pub pinned: &'a [bool],
     /// Per point of `pts`: the unit direction of travel, used where pinned.
     pub tangents: &'a [P],
+    /// Where the obstacle term looks.
+    pub body: Body<'a>,
 }
 
 /// Where the evaluation puts its derivatives.
@@ -149,6 +167,47 @@ impl Objective<'_> {
         if self.pinned[p] { None } else { unknown(p, c, len) }
     }
 
+    /// The obstacle term of vertex `p`: `w_o·h·(d_max − d_O(c))₊²` at each
+    /// body disc centre `c = Pₚ + a·ĥ`, with the heading `ĥ = ±u`, `u` the
+    /// unit chord `Pₚ₊₁ − Pₚ₋₁` (so the centres move with the neighbours too).
+    fn body_term(&self, pts: &[P], p: usize, jac: &mut Vec<(usize, f64)>, sink: &mut Sink<'_>) -> f64 {
+        let t = &self.terms;
+        let len = pts.len();
+        let v = [pts[p + 1][0] - pts[p - 1][0], pts[p + 1][1] - pts[p - 1][1]];
+        let lv = v[0].hypot(v[1]);
+        if lv <= 0.0 {
+            return 0.0;
+        }
+        let u = [v[0] / lv, v[1] / lv];
+        let heading = if self.body.reverse { -1.0 } else { 1.0 };
+        let mut total = 0.0;
+        for &a in self.body.offsets_m {
+            let along = heading * a;
+            let centre = Point2::new(pts[p][0] + along * u[0], pts[p][1] + along * u[1]);
+            let d = self.field.obstacle_distance(centre);
+            let gap = t.obstacle_distance_m - d.value.min(t.obstacle_distance_m);
+            if gap <= 0.0 {
+                continue;
+            }
+            let r = t.obstacle * gap;
+            total += r * r;
+            let g = [d.gradient.x, d.gradient.y];
+            // ∂c/∂Pₚ₊₁ = along·(I − uuᵀ)/|v| = −∂c/∂Pₚ₋₁.
+            let g_u = g[0] * u[0] + g[1] * u[1];
+            let across = [along * (g[0] - g_u * u[0]) / lv, along * (g[1] - g_u * u[1]) / lv];
+            jac.clear();
+            for k in 0..2 {
+                for (q, w) in [(p, g[k]), (p + 1, across[k]), (p - 1, -across[k])] {
+                    if let Some(i) = self.free(q, k, len) {
+                        jac.push((i, -t.obstacle * w));
+                    }
+                }
+            }
+            sink.residual(r, jac);
+        }
+        total
+    }
+
     fn evaluate(&self, pts: &[P], mut sink: Sink<'_>) -> f64 {
         let len = pts.len();
         let t = &self.terms;
@@ -182,32 +241,36 @@ impl Objective<'_> {
                 jac.extend(weights.iter().filter_map(|&(q, w)| self.free(q, k, len).map(|i| (i, t.smoothness * w))));
                 sink.residual(r, &jac);
             }
+            // At an end the ghost's chord is the fixed tangent, not a chord: a
+            // circle leaves its tangent at half the angle it turns over the
+            // next chord, so the turn there stands for twice the curvature.
+            let scale = if p == 1 || p == len - 2 { 2.0 } else { 1.0 };
             if t.curvature > 0.0
                 && let Some((kappa, d_prev, d_here, d_next)) = turn_curvature(a, b, c)
-                && kappa > t.kappa_target
+                && scale * kappa > t.kappa_target
             {
-                let r = t.curvature * (kappa - t.kappa_target);
+                let r = t.curvature * (scale * kappa - t.kappa_target);
                 total += r * r;
                 jac.clear();
                 for (q, d) in [(p - 1, d_prev), (p, d_here), (p + 1, d_next)] {
                     for k in 0..2 {
                         if let Some(i) = self.free(q, k, len) {
-                            jac.push((i, t.curvature * d[k]));
+                            jac.push((i, t.curvature * scale * d[k]));
                         }
                     }
                 }
                 sink.residual(r, &jac);
             }
         }
-        // The field terms at the free vertices.
+        // The field terms at the free vertices: the Voronoi term at the rear
+        // axle, the obstacle term at each body disc's centre.
         for p in 2..len.saturating_sub(2) {
             if self.pinned[p] {
                 continue;
             }
-            let at = Point2::new(pts[p][0], pts[p][1]);
-            let (d, rho) = self.field.obstacle_distance_and_field(at);
             let i = 2 * (p - 2);
             if t.voronoi > 0.0 {
+                let rho = self.field.voronoi_field(Point2::new(pts[p][0], pts[p][1]));
                 total += t.voronoi * rho.value;
                 let (gx, gy) = (rho.gradient.x, rho.gradient.y);
                 if let Some(g) = sink.gradient.as_deref_mut() {
@@ -225,12 +288,7 @@ impl Objective<'_> {
                 }
             }
             if t.obstacle > 0.0 {
-                let gap = t.obstacle_distance_m - d.value.min(t.obstacle_distance_m);
-                if gap > 0.0 {
-                    let r = t.obstacle * gap;
-                    total += r * r;
-                    sink.residual(r, &[(i, -t.obstacle * d.gradient.x), (i + 1, -t.obstacle * d.gradient.y)]);
-                }
+                total += self.body_term(pts, p, &mut jac, &mut sink);
             }
         }
         total
@@ -301,15 +359,23 @@ mod tests {
     }
 
     fn test_objective<'a>(field: &'a VoronoiField, pinned: &'a [bool], tangents: &'a [P]) -> Objective<'a> {
-        Objective { field, terms: Terms::new([1.0, 3.0, 20.0, 2.0], 0.5, 2.5, 0.1), pinned, tangents }
+        let body = Body { offsets_m: &[-0.6, 0.8, 2.7], reverse: false };
+        Objective { field, terms: Terms::new([1.0, 3.0, 20.0, 2.0], 0.5, 2.5, 0.1), pinned, tangents, body }
     }
 
     #[test]
     fn gradient_matches_finite_differences() {
+        for reverse in [false, true] {
+            gradient_matches_finite_differences_in(reverse);
+        }
+    }
+
+    fn gradient_matches_finite_differences_in(reverse: bool) {
         let field = field();
         let pts = wavy(24);
         let (pinned, tangents) = pinned_at(pts.len(), 9, [0.6, 0.8]);
-        let objective = test_objective(&field, &pinned, &tangents);
+        let mut objective = test_objective(&field, &pinned, &tangents);
+        objective.body.reverse = reverse;
         let m = unknowns(pts.len());
         let mut g = vec![0.0; m];
         objective.value_and_gradient(&pts, &mut g);
@@ -339,6 +405,64 @@ mod tests {
         // The turn is 0.1 rad over chords of 2r·sin(0.05).
         assert!((k - 0.1 / (2.0 * r * 0.05_f64.sin())).abs() < 1e-12);
         assert!(turn_curvature([0.0, 0.0], [0.0, 0.0], [1.0, 0.0]).is_none());
+    }
+
+    #[test]
+    fn the_obstacle_term_sees_the_front_of_the_body() {
+        let field = field();
+        // Along y = 6 m towards the wall whose cell centres are at x = 10.1 m:
+        // the last free vertex (x = 6 m) is 4.1 m from it, beyond d_max =
+        // 2.5 m, but a disc centre 3 m ahead of it is 1.1 m from it.
+        let pts: Vec<P> = (0..7).map(|i| [2.0 + f64::from(i), 6.0]).collect();
+        let (pinned, tangents) = pinned_at(pts.len(), 1, [1.0, 0.0]);
+        let terms = Terms::new([0.0, 3.0, 0.0, 0.0], 1.0, 2.5, 0.1);
+        let rear_axle_only = Objective {
+            field: &field,
+            terms,
+            pinned: &pinned,
+            tangents: &tangents,
+            body: Body { offsets_m: &[0.0], reverse: false },
+        };
+        assert_eq!(rear_axle_only.value(&pts), 0.0);
+        let body = Body { offsets_m: &[0.0, 3.0], reverse: false };
+        let objective = Objective { field: &field, terms, pinned: &pinned, tangents: &tangents, body };
+        let mut g = vec![0.0; unknowns(pts.len())];
+        let value = objective.value_and_gradient(&pts, &mut g);
+        // 3·(2.5 − 1.1)² from the front disc of the vertex at x = 6 m, and
+        // 3·(2.5 − 2.1)² from that of the vertex at x = 5 m.
+        assert!((value - 3.0 * (1.4 * 1.4 + 0.4 * 0.4)).abs() < 1e-5, "{value}");
+        // Moving the vertex towards the wall raises J; descent moves it back.
+        assert!(g[2 * (4 - 2)] > 0.0);
+        // Driven in reverse the same offset points backwards, away from the wall.
+        let reversed = Objective { body: Body { reverse: true, ..body }, ..objective };
+        assert_eq!(reversed.value(&pts), 0.0);
+    }
+
+    #[test]
+    fn the_ends_count_the_curvature_of_a_circle() {
+        // Vertices on a circle of radius 5, 0.2 rad apart, ghosts on the tangents.
+        let field = field();
+        let r = 5.0;
+        let at = |a: f64| [14.0 + r * a.sin(), 6.0 - r * a.cos()];
+        let h = 2.0 * r * 0.1_f64.sin();
+        let mut pts: Vec<P> = vec![[at(0.0)[0] - h, at(0.0)[1]]];
+        pts.extend((0..8).map(|i| at(0.2 * f64::from(i))));
+        let end = 1.4_f64;
+        pts.push([at(end)[0] + h * end.cos(), at(end)[1] + h * end.sin()]);
+        let (pinned, tangents) = pinned_at(pts.len(), 1, [1.0, 0.0]);
+        let terms = Terms::new([0.0, 0.0, 1.0, 0.0], 1.0, 2.5, 0.15);
+        let objective = Objective {
+            field: &field,
+            terms,
+            pinned: &pinned,
+            tangents: &tangents,
+            body: Body { offsets_m: &[], reverse: false },
+        };
+        // Every vertex, the two ends included, reads about 1/r = 0.2 /m.
+        let inner = 0.2 / h;
+        let expected = 6.0 * (inner - 0.15).powi(2) + 2.0 * (2.0 * 0.1 / h - 0.15).powi(2);
+        assert!((objective.value(&pts) - expected).abs() < 1e-9, "{} vs {expected}", objective.value(&pts));
+        assert!((2.0 * 0.1 / h - 0.2).abs() < 1e-3);
     }
 
     #[test]
