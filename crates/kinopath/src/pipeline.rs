@@ -1,11 +1,14 @@
 //! The pipeline over a [`World`]: Voronoi field, Hybrid A*, then smoothing,
 //! with the wall time of each stage, and the report `kinopath plan` writes as
-//! `plan.json` (its schema is `docs/plan-format.md`).
+//! `plan.json` (its schema is `docs/plan-format.md`); and [`drive`], the speed
+//! profile and a simulated drive of a path.
 
 use crate::scenario::World;
 use kinopath_hybrid_astar::{FailureKind, Plan, PlanFailure, Problem, SearchStats, plan};
 use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, smooth};
+use kinopath_tracker::{Drive, TrackError, TrackerConfig, track};
 use kinopath_vehicle_model::{Real, VehicleSpec};
+use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, profile};
 use kinopath_voronoi_field::{FieldError, VoronoiField};
 use serde::Serialize;
 use std::time::Instant;
@@ -33,6 +36,12 @@ pub enum PipelineError {
     /// The smoother refused the search's path.
     #[error("smoother: {0}")]
     Smoothing(#[from] SmoothError),
+    /// No speed profile could be made.
+    #[error("velocity profile: {0}")]
+    Profile(#[from] ProfileError),
+    /// The drive could not be simulated.
+    #[error("tracker: {0}")]
+    Tracking(#[from] TrackError),
 }
 
 /// Wall time of each stage, s.
@@ -91,6 +100,39 @@ pub fn run(world: &World) -> Result<Outcome, PipelineError> {
         total: t.elapsed().as_secs_f64(),
     };
     Ok(Outcome { field, result, smoothed, timings })
+}
+
+/// A path driven: its speed profile and the simulated drive along it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Driven {
+    /// The speed profile.
+    pub trajectory: Trajectory,
+    /// The simulated drive.
+    pub drive: Drive,
+}
+
+/// The search's own path, the polyline of arcs, as profile input.
+#[must_use]
+pub fn polyline_points(plan: &Plan) -> Vec<PathPoint> {
+    plan.poses.iter().map(|p| PathPoint { pose: p.pose, reverse: p.reverse }).collect()
+}
+
+/// The smoothed path as profile input.
+#[must_use]
+pub fn smoothed_points(smoothed: &Smoothed) -> Vec<PathPoint> {
+    smoothed.poses.iter().map(|p| PathPoint { pose: p.pose, reverse: p.reverse }).collect()
+}
+
+/// Profiles `path` for `world`'s vehicle and simulates driving it.
+pub fn drive(
+    world: &World,
+    path: &[PathPoint],
+    profile_config: &ProfileConfig,
+    tracker: &TrackerConfig,
+) -> Result<Driven, PipelineError> {
+    let trajectory = profile(path, &world.vehicle, profile_config)?;
+    let drive = track(&trajectory, &world.vehicle, tracker)?;
+    Ok(Driven { trajectory, drive })
 }
 
 /// The search statistics of a result, found or not.

@@ -51,10 +51,9 @@
 //! spacing. `κ_t` is [`SmootherConfig::curvature_margin`] × `κ_max`, a little
 //! under the vehicle's limit, so the penalty (which only pushes back once
 //! crossed) leaves the spline inside the limit. The obstacle term is taken at
-//! the centres `Pᵢ + aₖĥᵢ` of the discs covering the body
-//! ([`Footprint::default_disc_cover`], `ĥᵢ` the heading along the chord
-//! `Pᵢ₊₁ − Pᵢ₋₁`), not at the rear axle alone as in the paper, so the whole
-//! body keeps its distance. At the fixed ends the turn against the fixed
+//! points `Pᵢ + aₖĥᵢ` along the body's axis, bumper to bumper and at most half
+//! the width apart (`ĥᵢ` the heading along the chord `Pᵢ₊₁ − Pᵢ₋₁`), not at
+//! the rear axle alone as in the paper, so the whole body keeps its distance. At the fixed ends the turn against the fixed
 //! heading counts twice: a circle leaves its tangent at half the angle it turns.
 
 // Tests compare floats exactly where exactness is the property.
@@ -72,7 +71,7 @@ use crate::objective::{Body, Objective, P, Terms};
 use kinopath_grid::OccupancyGrid;
 use kinopath_hybrid_astar::collision::CollisionChecker;
 use kinopath_hybrid_astar::{PathPose, cusps};
-use kinopath_vehicle_model::{Footprint, Point2, Pose2, Real, VehicleParams, normalize_angle};
+use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams, normalize_angle};
 use kinopath_voronoi_field::VoronoiField;
 use std::time::{Duration, Instant};
 
@@ -113,12 +112,17 @@ pub struct SmootherConfig {
     pub curvature_weight: Real,
     /// `w_s`: weight of the smoothness term, m.
     pub smoothness_weight: Real,
-    /// `d_max`: obstacles nearer than this to the centre of any of the discs
-    /// covering the body (on its axis) push the path away, m; `None` means
-    /// half the vehicle's width plus 0.5 m, so the sides keep about 0.5 m.
+    /// `d_max`: obstacles nearer than this to any of the points along the
+    /// body's axis (bumper to bumper, at most half the width apart) push the
+    /// path away, m; `None` means half the vehicle's width plus 0.5 m, so the
+    /// sides keep about 0.5 m and the corners about 0.38 m.
     pub obstacle_distance_m: Option<Real>,
     /// The curvature term acts above this fraction of `κ_max`, in (0, 1].
     pub curvature_margin: Real,
+    /// The safety check also holds the body this far from obstacles, m, or as
+    /// far as the input was where it came nearer: smoothing never brings the
+    /// path closer to an obstacle than this or than the input did.
+    pub clearance_floor_m: Real,
 }
 
 impl Default for SmootherConfig {
@@ -135,6 +139,7 @@ impl Default for SmootherConfig {
             smoothness_weight: 2.0,
             obstacle_distance_m: None,
             curvature_margin: 0.9,
+            clearance_floor_m: 0.5,
         }
     }
 }
@@ -162,6 +167,7 @@ impl SmootherConfig {
         }
         for (field, value) in [
             ("tolerance", self.tolerance),
+            ("clearance_floor_m", self.clearance_floor_m),
             ("voronoi_weight", self.voronoi_weight),
             ("obstacle_weight", self.obstacle_weight),
             ("curvature_weight", self.curvature_weight),
@@ -336,13 +342,15 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     let segments = split(problem.path);
     let footprint = Footprint::of(problem.vehicle);
     let d_max = config.obstacle_distance_m.unwrap_or(0.5 * problem.vehicle.width_m() + 0.5);
-    let body_offsets: Vec<Real> = footprint.default_disc_cover().centres_in_vehicle.iter().map(|c| c.x).collect();
+    let body_offsets = axis_points(&footprint);
+    let gauge = ClearanceGauge::new(&footprint, problem.field);
+    let check = Check { collision: &checker, clearance: &gauge, floor_m: config.clearance_floor_m };
     let mut stats = SmoothStats { segments: segments.len(), ..SmoothStats::default() };
     let mut poses: Vec<SmoothedPose> = Vec::with_capacity(problem.path.len());
     let mut cusps = Vec::new();
     let mut input_samples: Vec<(Pose2, Real)> = Vec::with_capacity(problem.path.len());
     for (i, segment) in segments.iter().enumerate() {
-        let result = smooth_segment(segment, problem, &checker, config, d_max, &body_offsets);
+        let result = smooth_segment(segment, problem, &check, config, d_max, &body_offsets);
         stats.iterations += result.iterations;
         stats.free_vertices += result.free;
         stats.objective_before += result.before;
@@ -365,11 +373,22 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     }
     stats.time = started.elapsed();
     let measuring = Instant::now();
-    stats.before = metrics(&input_samples, &footprint, problem.field);
+    stats.before = metrics(&input_samples, &gauge);
     let output: Vec<(Pose2, Real)> = poses.iter().map(|p| (p.pose, p.kappa)).collect();
-    stats.after = metrics(&output, &footprint, problem.field);
+    stats.after = metrics(&output, &gauge);
     stats.metrics_time = measuring.elapsed();
     Ok(Smoothed { poses, cusps, stats })
+}
+
+/// Where the obstacle term looks, along the body's axis from the rear axle, m:
+/// bumper to bumper, at most half the width apart, so every point of the body
+/// is within `√(1 + ¼)·w/2 ≈ 1.12·w/2` of one of them and `d_max` = w/2 + 0.5 m
+/// keeps the whole outline about 0.38 m or more from obstacles.
+fn axis_points(footprint: &Footprint) -> Vec<Real> {
+    let half_width = 0.5 * footprint.width_m();
+    let gaps = (footprint.length_m() / half_width).ceil().max(1.0) as usize;
+    let step = footprint.length_m() / gaps as Real;
+    (0..=gaps).map(|i| -footprint.rear_m() + i as Real * step).collect()
 }
 
 /// Splits a path at its cusps; the cusp pose ends one segment and starts the next.
@@ -410,7 +429,7 @@ fn arc_curvature(a: &Pose2, b: &Pose2, reverse: bool) -> Real {
 fn smooth_segment(
     segment: &Segment,
     problem: &Problem<'_>,
-    checker: &CollisionChecker<'_>,
+    check: &Check<'_>,
     config: &SmootherConfig,
     d_max: Real,
     body_offsets: &[Real],
@@ -467,7 +486,10 @@ fn smooth_segment(
     let before = Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents, body }.value(&pts);
     let cap = config.iteration_cap();
     let free = intervals - 1;
-    let limit = curvature_limits(segment, &vertex_raw, problem.vehicle.kappa_max());
+    let limit = Limits {
+        curvature: curvature_limits(segment, &vertex_raw, problem.vehicle.kappa_max()),
+        clearance: clearance_limits(segment, &vertex_raw, check),
+    };
     let mut iterations = 0;
     // The terms the solver minimises: the configured ones, with the curvature
     // weight raised when the result turns too tightly (judged always by `terms`).
@@ -489,7 +511,7 @@ fn smooth_segment(
             .map(|dense| curve::resample(&dense, config.output_spacing_m));
         let bad = samples.as_ref().map_or_else(
             || (0..intervals).map(|j| Failure { interval: j, collides: true }).collect(),
-            |samples| failing_intervals(samples, segment, checker, &limit),
+            |samples| failing_intervals(samples, segment, check, &limit),
         );
         if let (true, Some(samples)) = (bad.is_empty(), samples) {
             let after =
@@ -507,22 +529,28 @@ fn smooth_segment(
             solving.curvature *= STIFFENING.sqrt();
             continue;
         }
-        // Pin the vertices about each failing interval back to their input.
-        let mut changed = false;
-        for j in bad.iter().map(|f| f.interval) {
-            for i in j.saturating_sub(PIN_REACH)..=(j + 1 + PIN_REACH).min(intervals) {
-                if !pinned[i + 1] {
-                    pinned[i + 1] = true;
-                    pts[i + 1] = input[i];
-                    changed = true;
-                }
-            }
-        }
-        if !changed {
+        if !pin_about(&bad, &mut pinned, &mut pts, &input) {
             break;
         }
     }
     unchanged(before, iterations, free, free)
+}
+
+/// Pins the vertices about each failing interval back to their input
+/// positions (`pts` and `pinned` hold the ghosts too); whether any moved.
+fn pin_about(bad: &[Failure], pinned: &mut [bool], pts: &mut [P], input: &[P]) -> bool {
+    let intervals = input.len() - 1;
+    let mut changed = false;
+    for j in bad.iter().map(|f| f.interval) {
+        for i in j.saturating_sub(PIN_REACH)..=(j + 1 + PIN_REACH).min(intervals) {
+            if !pinned[i + 1] {
+                pinned[i + 1] = true;
+                pts[i + 1] = input[i];
+                changed = true;
+            }
+        }
+    }
+    changed
 }
 
 /// The curvature each vertex interval may reach: `kappa_max`, or the input's
@@ -545,21 +573,52 @@ struct Failure {
     collides: bool,
 }
 
-/// The vertex intervals where the motion between two output samples collides
-/// or turns tighter than allowed.
-fn failing_intervals(
-    samples: &[Sample],
-    segment: &Segment,
-    checker: &CollisionChecker<'_>,
-    limit: &[Real],
-) -> Vec<Failure> {
+/// What the safety check uses.
+struct Check<'a> {
+    collision: &'a CollisionChecker<'a>,
+    clearance: &'a ClearanceGauge<'a>,
+    floor_m: Real,
+}
+
+/// What each vertex interval of the output may reach.
+struct Limits {
+    /// Largest curvature, 1/m.
+    curvature: Vec<Real>,
+    /// Least clearance, m.
+    clearance: Vec<Real>,
+}
+
+/// The clearance each vertex interval must keep: the floor, or the input's
+/// own least clearance about that interval if lower (less a centimetre, so
+/// an output pose beside an input pose is not failed by sampling alone).
+fn clearance_limits(segment: &Segment, vertex_raw: &[usize], check: &Check<'_>) -> Vec<Real> {
+    let intervals = vertex_raw.len() - 1;
+    let input: Vec<Real> = segment.raw.iter().map(|p| check.clearance.below(p, check.floor_m)).collect();
+    (0..intervals)
+        .map(|j| {
+            let lo = vertex_raw[j.saturating_sub(1)];
+            let hi = vertex_raw[(j + 2).min(intervals)];
+            input[lo..=hi].iter().fold(check.floor_m, |a, &c| a.min(c)) - CLEARANCE_SLACK_M
+        })
+        .collect()
+}
+
+/// How much nearer than the input an output pose may come where the input
+/// was under the floor, m.
+const CLEARANCE_SLACK_M: Real = 0.01;
+
+/// The vertex intervals where the motion between two output samples collides,
+/// comes nearer to an obstacle than allowed, or turns tighter than allowed.
+fn failing_intervals(samples: &[Sample], segment: &Segment, check: &Check<'_>, limit: &Limits) -> Vec<Failure> {
     let mut bad: Vec<Failure> = Vec::new();
     for w in samples.windows(2) {
         let (a, b) = (&w[0], &w[1]);
         let step = a.pose.distance_to(&b.pose);
-        let tight = !(a.kappa.abs() <= limit[a.interval] && b.kappa.abs() <= limit[b.interval]);
-        let collides =
-            !(a.pose.is_finite() && checker.arc_is_free(&a.pose, a.kappa, if segment.reverse { -step } else { step }));
+        let tight = !(a.kappa.abs() <= limit.curvature[a.interval] && b.kappa.abs() <= limit.curvature[b.interval]);
+        let need = limit.clearance[a.interval];
+        let collides = !(a.pose.is_finite()
+            && check.collision.arc_is_free(&a.pose, a.kappa, if segment.reverse { -step } else { step })
+            && (need <= 0.0 || check.clearance.below(&a.pose, need) >= need));
         if tight || collides {
             match bad.last_mut() {
                 Some(last) if last.interval == a.interval => last.collides |= collides,
@@ -571,70 +630,96 @@ fn failing_intervals(
 }
 
 /// Length, largest curvature and least clearance of poses with curvatures.
-fn metrics(path: &[(Pose2, Real)], footprint: &Footprint, field: &VoronoiField) -> PathMetrics {
+fn metrics(path: &[(Pose2, Real)], gauge: &ClearanceGauge<'_>) -> PathMetrics {
     let length_m = path.windows(2).map(|w| w[0].0.distance_to(&w[1].0)).sum();
     let max_curvature = path.iter().fold(0.0, |m: Real, (_, k)| m.max(k.abs()));
-    PathMetrics { length_m, max_curvature, min_clearance_m: min_clearance_m(path, footprint, field) }
+    PathMetrics { length_m, max_curvature, min_clearance_m: gauge.least(path) }
 }
 
-/// The least distance from the footprint's outline to an occupied cell centre
-/// over `path`, from the distance map sampled along the outline every half
-/// cell. Poses whose disc cover is already farther than the best so far are
-/// skipped.
-fn min_clearance_m(path: &[(Pose2, Real)], footprint: &Footprint, field: &VoronoiField) -> Real {
-    let cover = footprint.default_disc_cover();
-    let res = field.spec().resolution_m();
-    let corners = footprint.corners_in_vehicle();
-    // Points around the outline at most half a cell apart.
-    let perimeter: Real = (0..4).map(|i| (corners[(i + 1) % 4] - corners[i]).norm()).sum();
-    let count = (perimeter / (0.5 * res)).ceil().max(4.0) as usize;
-    let step = perimeter / count as Real;
-    let outline: Vec<Point2> = (0..count)
-        .map(|k| {
-            let mut s = k as Real * step;
-            let mut i = 0;
-            while i < 3 && s > (corners[i + 1] - corners[i]).norm() {
-                s -= (corners[i + 1] - corners[i]).norm();
-                i += 1;
-            }
-            let (a, b) = (corners[i], corners[(i + 1) % 4]);
-            a + (b - a) * (s / (b - a).norm())
-        })
-        .collect();
-    // Lower bounds from the disc cover, then the outline of the poses in
-    // order of their bounds until no bound can beat the best found.
-    let mut bounds: Vec<(Real, usize)> = path
-        .iter()
-        .enumerate()
-        .map(|(i, (pose, _))| {
-            let b = cover
-                .centres_at(pose)
-                .map(|c| field.obstacle_distance(c).value - cover.radius_m - res)
-                .fold(Real::INFINITY, Real::min);
-            (b, i)
-        })
-        .collect();
-    bounds.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut best = Real::INFINITY;
-    for (bound, i) in bounds {
-        if bound >= best {
-            break;
+/// Clearance of the footprint: the distance from its outline to the nearest
+/// occupied cell centre, from the distance map sampled along the outline every
+/// half cell, with a cheap lower bound from the disc cover to skip poses far
+/// from everything.
+struct ClearanceGauge<'a> {
+    field: &'a VoronoiField,
+    cover: DiscCover,
+    /// Outline points in the vehicle frame, at most half a cell apart.
+    outline: Vec<Point2>,
+    /// Their spacing, m.
+    step: Real,
+}
+
+/// Outline points are looked at every this many first; `d_O` changes by at
+/// most the distance moved, so only runs that could hold a nearer point are
+/// refined.
+const COARSE: usize = 8;
+
+impl<'a> ClearanceGauge<'a> {
+    fn new(footprint: &Footprint, field: &'a VoronoiField) -> Self {
+        let res = field.spec().resolution_m();
+        let corners = footprint.corners_in_vehicle();
+        let perimeter: Real = (0..4).map(|i| (corners[(i + 1) % 4] - corners[i]).norm()).sum();
+        let count = (perimeter / (0.5 * res)).ceil().max(4.0) as usize;
+        let step = perimeter / count as Real;
+        let outline = (0..count)
+            .map(|k| {
+                let mut s = k as Real * step;
+                let mut i = 0;
+                while i < 3 && s > (corners[i + 1] - corners[i]).norm() {
+                    s -= (corners[i + 1] - corners[i]).norm();
+                    i += 1;
+                }
+                let (a, b) = (corners[i], corners[(i + 1) % 4]);
+                a + (b - a) * (s / (b - a).norm())
+            })
+            .collect();
+        Self { field, cover: footprint.default_disc_cover(), outline, step }
+    }
+
+    /// A lower bound on the clearance at `pose`.
+    fn lower_bound(&self, pose: &Pose2) -> Real {
+        let res = self.field.spec().resolution_m();
+        self.cover
+            .centres_at(pose)
+            .map(|c| self.field.obstacle_distance(c).value - self.cover.radius_m - res)
+            .fold(Real::INFINITY, Real::min)
+    }
+
+    /// The clearance at `pose` if it is below `cap`, else some value of at least `cap`.
+    fn below(&self, pose: &Pose2, cap: Real) -> Real {
+        if self.lower_bound(pose) >= cap {
+            return cap;
         }
-        // Every 8th outline point first; d_O changes by at most the distance
-        // moved, so only runs that could hold a nearer point are refined.
-        let pose = &path[i].0;
-        let at = |k: usize| field.obstacle_distance(pose.transform_point(outline[k % outline.len()])).value;
-        for start in (0..outline.len()).step_by(8) {
-            let (a, b) = (at(start), at(start + 8));
+        let at =
+            |k: usize| self.field.obstacle_distance(pose.transform_point(self.outline[k % self.outline.len()])).value;
+        let mut best = cap;
+        for start in (0..self.outline.len()).step_by(COARSE) {
+            let (a, b) = (at(start), at(start + COARSE));
             best = best.min(a).min(b);
-            if a.min(b) - 4.0 * step < best {
-                for k in start + 1..start + 8 {
+            if a.min(b) - 0.5 * COARSE as Real * self.step < best {
+                for k in start + 1..start + COARSE {
                     best = best.min(at(k));
                 }
             }
         }
+        best
     }
-    best
+
+    /// The least clearance over `path`: poses in order of their lower
+    /// bounds, until no bound can beat the best found.
+    fn least(&self, path: &[(Pose2, Real)]) -> Real {
+        let mut bounds: Vec<(Real, usize)> =
+            path.iter().enumerate().map(|(i, (pose, _))| (self.lower_bound(pose), i)).collect();
+        bounds.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut best = Real::INFINITY;
+        for (bound, i) in bounds {
+            if bound >= best {
+                break;
+            }
+            best = best.min(self.below(&path[i].0, best));
+        }
+        best
+    }
 }
 
 #[cfg(test)]

@@ -13,16 +13,16 @@
 //! J = w_ρ·h·Σ ρ_V(Pᵢ) + w_o·h·Σ Σₖ (d_max − d_O(Pᵢ + aₖ·ĥᵢ))₊² + w_κ·h·Σ (κᵢ − κ_t)₊² + w_s·h·Σ |Pᵢ₊₁ − 2Pᵢ + Pᵢ₋₁|² / h⁴
 //! ```
 //!
-//! The obstacle term is the paper's, taken at the centres of the discs that
-//! cover the body (`aₖ` along the heading `ĥᵢ` from the rear axle) rather
-//! than at the rear axle alone: a bus is 12 m long, and a path centred at its
-//! rear axle can still put its front into a kerb.
-//!
 //! with `κᵢ = Δφᵢ / ½(|ΔXᵢ| + |ΔXᵢ₊₁|)` the turn at a vertex over its mean
 //! adjoining chord (the paper divides by one chord; the mean is symmetric). The
 //! last three terms are sums of squared residuals; the first, linear in `ρ_V`, is
 //! not: its exact gradient is used, and for Levenberg–Marquardt the
 //! Gauss–Newton curvature of `w_ρ·h·(ρ_V + ε)` written as a square.
+//!
+//! The obstacle term is the paper's, taken at points along the body's axis
+//! (`aₖ` along the heading `ĥᵢ` from the rear axle) rather than at the rear
+//! axle alone: a bus is 7 m long, and a path centred at its rear axle can
+//! still put its front into a kerb.
 
 use crate::banded::BandedSpd;
 use kinopath_vehicle_model::Point2;
@@ -66,12 +66,11 @@ impl Terms {
     }
 }
 
-/// The vehicle's body as the obstacle term sees it: the centres of the discs
-/// covering it, at `offsets_m` along its heading from the rear axle, and the
-/// direction of travel.
+/// The vehicle's body as the obstacle term sees it: points along its axis,
+/// `offsets_m` along its heading from the rear axle, and the direction of travel.
 #[derive(Clone, Copy, Debug)]
 pub struct Body<'a> {
-    /// Disc centres ahead of the rear axle along the heading, m (negative behind).
+    /// Points ahead of the rear axle along the heading, m (negative behind).
     pub offsets_m: &'a [f64],
     /// The segment is driven in reverse (the heading is against the travel).
     pub reverse: bool,
@@ -168,7 +167,7 @@ impl Objective<'_> {
     }
 
     /// The obstacle term of vertex `p`: `w_o·h·(d_max − d_O(c))₊²` at each
-    /// body disc centre `c = Pₚ + a·ĥ`, with the heading `ĥ = ±u`, `u` the
+    /// body point `c = Pₚ + a·ĥ`, with the heading `ĥ = ±u`, `u` the
     /// unit chord `Pₚ₊₁ − Pₚ₋₁` (so the centres move with the neighbours too).
     fn body_term(&self, pts: &[P], p: usize, jac: &mut Vec<(usize, f64)>, sink: &mut Sink<'_>) -> f64 {
         let t = &self.terms;
@@ -263,7 +262,7 @@ impl Objective<'_> {
             }
         }
         // The field terms at the free vertices: the Voronoi term at the rear
-        // axle, the obstacle term at each body disc's centre.
+        // axle, the obstacle term at each point along the body.
         for p in 2..len.saturating_sub(2) {
             if self.pinned[p] {
                 continue;
@@ -412,7 +411,7 @@ mod tests {
         let field = field();
         // Along y = 6 m towards the wall whose cell centres are at x = 10.1 m:
         // the last free vertex (x = 6 m) is 4.1 m from it, beyond d_max =
-        // 2.5 m, but a disc centre 3 m ahead of it is 1.1 m from it.
+        // 2.5 m, but a body point 3 m ahead of it is 1.1 m from it.
         let pts: Vec<P> = (0..7).map(|i| [2.0 + f64::from(i), 6.0]).collect();
         let (pinned, tangents) = pinned_at(pts.len(), 1, [1.0, 0.0]);
         let terms = Terms::new([0.0, 3.0, 0.0, 0.0], 1.0, 2.5, 0.1);
@@ -428,7 +427,7 @@ mod tests {
         let objective = Objective { field: &field, terms, pinned: &pinned, tangents: &tangents, body };
         let mut g = vec![0.0; unknowns(pts.len())];
         let value = objective.value_and_gradient(&pts, &mut g);
-        // 3·(2.5 − 1.1)² from the front disc of the vertex at x = 6 m, and
+        // 3·(2.5 − 1.1)² from the front point of the vertex at x = 6 m, and
         // 3·(2.5 − 2.1)² from that of the vertex at x = 5 m.
         assert!((value - 3.0 * (1.4 * 1.4 + 0.4 * 0.4)).abs() < 1e-5, "{value}");
         // Moving the vertex towards the wall raises J; descent moves it back.

@@ -125,6 +125,14 @@ fn check(w: &World, path: &[PathPose], out: &Smoothed) -> Result<(), TestCaseErr
         out.stats.after.max_curvature
     );
     prop_assert!(motions_free(w, out), "the output collides");
+    // Never nearer to an obstacle than the floor, or than the input was.
+    let floor = SmootherConfig::default().clearance_floor_m.min(out.stats.before.min_clearance_m);
+    prop_assert!(
+        out.stats.after.min_clearance_m >= floor - 0.01 - 1e-9,
+        "clearance {} from {}",
+        out.stats.after.min_clearance_m,
+        out.stats.before.min_clearance_m
+    );
     Ok(())
 }
 

@@ -491,7 +491,9 @@ pub fn track_from(
 
             let input = BicycleInput { steer_rad: steer, speed_mps: speed };
             pose = simulate_step(vehicle, pose, input, config.dt_s);
-            estimate = simulate_step(vehicle, estimate, input, config.dt_s);
+            if noise.is_some() {
+                estimate = simulate_step(vehicle, estimate, input, config.dt_s);
+            }
             t += config.dt_s;
             travelled += speed.abs() * config.dt_s;
             sum_e += true_e.abs();
@@ -543,6 +545,95 @@ mod tests {
     fn run(path: &[PathPoint], vehicle: &VehicleParams, start: Option<Pose2>) -> Drive {
         let traj = profile(path, vehicle, &ProfileConfig::default()).unwrap();
         track_from(&traj, vehicle, &TrackerConfig::for_vehicle(vehicle), start).unwrap()
+    }
+
+    fn arc_from(start: Pose2, kappa: Real, length: Real, reverse: bool) -> Vec<PathPoint> {
+        let n = (length / 0.1).round() as usize;
+        let mut pose = start;
+        let mut out = vec![PathPoint { pose, reverse }];
+        for _ in 0..n {
+            pose = arc_pose(pose, kappa, if reverse { -0.1 } else { 0.1 });
+            out.push(PathPoint { pose, reverse });
+        }
+        out
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(32))]
+        /// A straight line or a constant-radius arc, forwards or in reverse,
+        /// joined from a pose off it: the error dies away, the goal is
+        /// reached, and the wheels never pass their angle or rate.
+        #[test]
+        fn lines_and_arcs_are_joined_and_held(
+            tpcap in proptest::bool::ANY,
+            reverse in proptest::bool::ANY,
+            fraction in -0.7..0.7_f64,
+            straight in proptest::bool::ANY,
+            lateral in -0.3..0.3_f64,
+            heading in -0.05..0.05_f64,
+        ) {
+            let vehicle = if tpcap { VehicleParams::tpcap() } else { VehicleParams::gaz_a65r32() };
+            let kappa = if straight { 0.0 } else { fraction * vehicle.kappa_max() };
+            let start = Pose2::new(1.0, 2.0, 0.4);
+            let path = arc_from(start, kappa, 100.0, reverse);
+            let traj = profile(&path, &vehicle, &ProfileConfig::default()).unwrap();
+            let config = TrackerConfig { record_every: 1, ..TrackerConfig::for_vehicle(&vehicle) };
+            let off = Pose2::new(start.x() - lateral * start.theta().sin(), start.y() + lateral * start.theta().cos(), start.theta() + heading);
+            let drive = track_from(&traj, &vehicle, &config, Some(off)).unwrap();
+            let m = &drive.metrics;
+            proptest::prop_assert!(m.reached_goal);
+            proptest::prop_assert!(m.goal_position_error_m < 0.05, "goal error {}", m.goal_position_error_m);
+            // At speed the loop is slowed (ω·v ≤ 1 rad/s), so the error dies
+            // away over tens of metres; by the last stretch it is gone.
+            let late = drive.states.iter().filter(|s| s.t_s > 0.85 * m.travel_time_s);
+            let worst_late = late.map(|s| s.cross_track_m.abs()).fold(0.0, f64::max);
+            proptest::prop_assert!(worst_late < 0.01, "late error {worst_late}");
+            let rate = vehicle.max_steer_rate_radps() * config.dt_s * (1.0 + 1e-9);
+            for w in drive.states.windows(2) {
+                proptest::prop_assert!(w[1].steer_rad.abs() <= vehicle.max_steer_rad() + 1e-12);
+                proptest::prop_assert!((w[1].steer_rad - w[0].steer_rad).abs() <= rate);
+            }
+        }
+    }
+
+    #[test]
+    fn the_wheels_are_set_at_rest_before_moving_off() {
+        // An arc at 90 % of the full steering angle from the start: moving off
+        // with the wheels straight leaves the vehicle behind the curve.
+        let bus = VehicleParams::gaz_a65r32();
+        let path = arc_path(0.9 * bus.kappa_max(), 30.0, false);
+        let traj = profile(&path, &bus, &ProfileConfig::default()).unwrap();
+        let aligned = track(&traj, &bus, &TrackerConfig::for_vehicle(&bus)).unwrap();
+        let at_once =
+            track(&traj, &bus, &TrackerConfig { align_at_rest_rad: None, ..TrackerConfig::for_vehicle(&bus) }).unwrap();
+        assert!(aligned.metrics.max_cross_track_m < 0.005, "{}", aligned.metrics.max_cross_track_m);
+        assert!(at_once.metrics.max_cross_track_m > 3.0 * aligned.metrics.max_cross_track_m);
+        // The wheels turned while the bus stood still.
+        let first_move = aligned.states.iter().find(|s| s.speed_mps != 0.0).unwrap();
+        assert!(first_move.steer_rad > 0.5 * bus.max_steer_rad());
+    }
+
+    #[test]
+    fn the_pose_filter_keeps_noise_out_of_the_wheels() {
+        let bus = VehicleParams::gaz_a65r32();
+        let traj = profile(&arc_path(0.05, 60.0, false), &bus, &ProfileConfig::default()).unwrap();
+        let noisy =
+            TrackerConfig { disturbance: Some(Disturbance::default_noise(3)), ..TrackerConfig::for_vehicle(&bus) };
+        let filtered = track(&traj, &bus, &noisy).unwrap();
+        // A time constant of one step: the raw measurement.
+        let raw =
+            track(&traj, &bus, &TrackerConfig { pose_filter_time_constant_s: noisy.dt_s, ..noisy.clone() }).unwrap();
+        assert!(
+            5 * filtered.metrics.direction_corrections < raw.metrics.direction_corrections,
+            "{} vs {}",
+            filtered.metrics.direction_corrections,
+            raw.metrics.direction_corrections
+        );
+        assert!(filtered.metrics.max_cross_track_m < 0.1, "{}", filtered.metrics.max_cross_track_m);
+        // Without noise the filter changes nothing.
+        let clean = TrackerConfig::for_vehicle(&bus);
+        let slow = TrackerConfig { pose_filter_time_constant_s: 5.0, ..clean.clone() };
+        assert_eq!(track(&traj, &bus, &clean).unwrap(), track(&traj, &bus, &slow).unwrap());
     }
 
     #[test]

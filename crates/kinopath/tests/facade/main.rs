@@ -1,6 +1,7 @@
-//! The facade's integration tests, one binary: loaders and fixtures, and
-//! planning checked by an independent exact geometry test.
+//! The facade's integration tests, one binary: loaders and fixtures,
+//! planning checked by an independent exact geometry test, and driving.
 
+mod driving;
 mod loaders;
 mod planning;
 

@@ -54,6 +54,8 @@ fn check_smoothed(source: &str, world: &kinopath::World, outcome: &pipeline::Out
     }
     let stats = &smoothed.stats;
     assert!(stats.objective_after <= stats.objective_before, "{source}: objective rose");
+    let floor = world.scenario.planner.smoother.clearance_floor_m.min(stats.before.min_clearance_m);
+    assert!(stats.after.min_clearance_m >= floor - 0.01, "{source}: nearer to obstacles: {stats:?}");
     assert!(stats.after.max_curvature <= stats.before.max_curvature.max(world.vehicle.kappa_max()) * (1.0 + 1e-9));
 }
 

@@ -1,0 +1,98 @@
+//! The paper's Table 2 in spirit: the smoothed path and the search's raw
+//! polyline of the same plan, each profiled and driven by the tracker, on
+//! random-100 (seed 1) and parking; and the tracking accuracy targets.
+//!
+//! Two profiles: ours (the default, which also limits the speed by the
+//! steering rate, so a polyline's kinks are crossed at a crawl and it is
+//! tracked closely but slowly) and the paper's three limits alone (under
+//! which a polyline's kinks are taken too fast to follow).
+
+use kinopath::load::{self, LoadOptions};
+use kinopath::pipeline::{self, Driven};
+use kinopath::tracker::{Disturbance, Metrics, TrackerConfig};
+use kinopath::velocity_profile::ProfileConfig;
+
+/// The drives of one scene: `[smoothed, polyline]` for each case.
+struct Table {
+    /// Our profile, no disturbances.
+    ours: [Driven; 2],
+    /// Our profile, the default measurement noise and steering delay.
+    noisy: [Driven; 2],
+    /// The paper's profile, no disturbances.
+    paper: [Driven; 2],
+}
+
+fn drive_both(source: &str) -> Table {
+    let world = load::load_world(source, &LoadOptions::default()).unwrap();
+    let outcome = pipeline::run(&world).unwrap();
+    let smoothed = pipeline::smoothed_points(outcome.smoothed.as_ref().unwrap());
+    let polyline = pipeline::polyline_points(outcome.result.as_ref().unwrap());
+    let clean = TrackerConfig::for_vehicle(&world.vehicle);
+    let noisy = TrackerConfig { disturbance: Some(Disturbance::default_noise(1)), ..clean.clone() };
+    let ours = ProfileConfig::default();
+    let paper = ProfileConfig { limit_steering_rate: false, ..ProfileConfig::default() };
+    let both = |profile: &ProfileConfig, tracker: &TrackerConfig| {
+        [&smoothed, &polyline].map(|path| pipeline::drive(&world, path, profile, tracker).unwrap())
+    };
+    let table = Table { ours: both(&ours, &clean), noisy: both(&ours, &noisy), paper: both(&paper, &clean) };
+    for (case, drives) in [("ours", &table.ours), ("ours, noise", &table.noisy), ("paper's profile", &table.paper)] {
+        for (path, d) in ["smoothed", "polyline"].iter().zip(drives) {
+            let m = &d.drive.metrics;
+            eprintln!(
+                "{source:>12} {case:<15} {path:<8} time {:6.1} s  speed {:5.2} m/s  corrections {:3}  max error {:6.3} m  goal {:6.3} m",
+                m.travel_time_s,
+                m.average_speed_mps,
+                m.direction_corrections,
+                m.max_cross_track_m,
+                m.goal_position_error_m
+            );
+        }
+    }
+    table
+}
+
+fn metrics(d: &[Driven; 2]) -> (&Metrics, &Metrics) {
+    (&d[0].drive.metrics, &d[1].drive.metrics)
+}
+
+/// Every drive reaches the goal; the smoothed path is driven faster and at a
+/// higher average speed under either profile, and more accurately under the
+/// paper's.
+fn check_common(source: &str, table: &Table) {
+    for d in table.ours.iter().chain(&table.noisy).chain(&table.paper) {
+        assert!(d.drive.metrics.reached_goal, "{source}");
+    }
+    for (case, drives) in [("ours", &table.ours), ("noisy", &table.noisy), ("paper", &table.paper)] {
+        let (s, p) = metrics(drives);
+        assert!(s.travel_time_s <= p.travel_time_s, "{source} {case}: {} s vs {} s", s.travel_time_s, p.travel_time_s);
+        assert!(s.average_speed_mps >= p.average_speed_mps, "{source} {case}");
+    }
+    let (s, p) = metrics(&table.paper);
+    assert!(s.max_cross_track_m < p.max_cross_track_m, "{source}: {s:?} vs {p:?}");
+}
+
+#[test]
+fn random_scene_smoothed_against_polyline() {
+    let table = drive_both("random-100:1");
+    check_common("random-100:1", &table);
+    let (s, p) = metrics(&table.ours);
+    assert!(s.max_cross_track_m < 0.1 && s.goal_position_error_m < 0.05, "{s:?}");
+    // Half the time: the smoothed path is taken at speed.
+    assert!(2.0 * s.travel_time_s < 1.05 * p.travel_time_s, "{s:?} vs {p:?}");
+    assert!(s.direction_corrections <= p.direction_corrections, "{s:?} vs {p:?}");
+    // Fewer corrections than the polyline under noise, and under the paper's profile.
+    for drives in [&table.noisy, &table.paper] {
+        let (s, p) = metrics(drives);
+        assert!(s.direction_corrections < p.direction_corrections, "{s:?} vs {p:?}");
+    }
+}
+
+#[test]
+fn parking_smoothed_against_polyline() {
+    let table = drive_both("parking");
+    check_common("parking", &table);
+    let (s, _) = metrics(&table.ours);
+    assert!(s.max_cross_track_m < 0.05 && s.goal_position_error_m < 0.05, "{s:?}");
+    // In reverse into the bay as accurately: within a degree of the goal heading.
+    assert!(s.goal_heading_error_rad < 1_f64.to_radians(), "{s:?}");
+}
