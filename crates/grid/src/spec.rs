@@ -113,6 +113,7 @@ impl GridSpec {
 
     /// The world point in continuous cell units: cell `(i, j)` spans `[i, i+1) × [j, j+1)`.
     #[must_use]
+    #[inline]
     pub fn world_to_cell_units(&self, point_in_world: Point2) -> (Real, Real) {
         (
             (point_in_world.x - self.origin_x_m) / self.resolution_m,
@@ -122,11 +123,13 @@ impl GridSpec {
 
     /// The cell containing a world point, or `None` outside the grid (or for NaN).
     #[must_use]
+    #[inline]
     pub fn cell_of(&self, point_in_world: Point2) -> Option<Cell> {
         let (u, v) = self.world_to_cell_units(point_in_world);
-        let (fu, fv) = (u.floor(), v.floor());
-        if fu >= 0.0 && fv >= 0.0 && fu < self.width as Real && fv < self.height as Real {
-            Some(Cell { ix: fu as usize, iy: fv as usize })
+        // `⌊u⌋ ≥ 0 ⇔ u ≥ 0` and `⌊u⌋ < w ⇔ u < w` for a whole `w`; in range,
+        // truncation is the floor (and cheaper than a call to `floor`).
+        if u >= 0.0 && v >= 0.0 && u < self.width as Real && v < self.height as Real {
+            Some(Cell { ix: u as usize, iy: v as usize })
         } else {
             None
         }

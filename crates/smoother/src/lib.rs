@@ -96,9 +96,11 @@ pub struct SmootherConfig {
     /// Iteration cap per segment and round; `None` means 5000 for gradient
     /// descent and 500 for Levenberg–Marquardt.
     pub max_iterations: Option<usize>,
-    /// Stop when an iteration improves the objective by less than this
-    /// fraction of it.
-    pub tolerance: Real,
+    /// Stop when an accepted Levenberg–Marquardt step, or the last 50
+    /// gradient-descent iterations, improve the objective by less than this
+    /// fraction of it; `None` means 1e-3 for Levenberg–Marquardt (whose last
+    /// steps, across the field's kinks, gain little) and 1e-4 for gradient descent.
+    pub tolerance: Option<Real>,
     /// Spacing of the optimised vertices along the input, m. A metre keeps
     /// about ten vertices per quarter turn at the bus's 5.3 m radius.
     pub vertex_spacing_m: Real,
@@ -130,7 +132,7 @@ impl Default for SmootherConfig {
         Self {
             method: Method::LevenbergMarquardt,
             max_iterations: None,
-            tolerance: 1e-4,
+            tolerance: None,
             vertex_spacing_m: 1.0,
             output_spacing_m: 0.1,
             voronoi_weight: 1.0,
@@ -154,6 +156,15 @@ impl SmootherConfig {
         })
     }
 
+    /// The stopping tolerance for the configured method.
+    #[must_use]
+    pub fn stopping_tolerance(&self) -> Real {
+        self.tolerance.unwrap_or(match self.method {
+            Method::GradientDescent => 1e-4,
+            Method::LevenbergMarquardt => 1e-3,
+        })
+    }
+
     /// Checks every value; the error names the first bad field.
     pub fn validate(&self) -> Result<(), SmoothError> {
         let bad = |field: &'static str, value: Real, requirement: &'static str| {
@@ -166,7 +177,7 @@ impl SmootherConfig {
             }
         }
         for (field, value) in [
-            ("tolerance", self.tolerance),
+            ("tolerance", self.stopping_tolerance()),
             ("clearance_floor_m", self.clearance_floor_m),
             ("voronoi_weight", self.voronoi_weight),
             ("obstacle_weight", self.obstacle_weight),
@@ -497,12 +508,12 @@ fn smooth_segment(
     for _ in 0..=MAX_PIN_ROUNDS + MAX_STIFFENINGS {
         let objective = Objective { field: problem.field, terms: solving, pinned: &pinned, tangents: &tangents, body };
         iterations += match config.method {
-            Method::GradientDescent => solve::gradient_descent(&objective, &mut pts, cap, config.tolerance),
+            Method::GradientDescent => solve::gradient_descent(&objective, &mut pts, cap, config.stopping_tolerance()),
             // Not positive definite cannot happen (JᵀJ plus the pinned
             // identity rows, with fixed ends); should faer fail to set up,
             // the vertices stay where they are and the checks decide.
             Method::LevenbergMarquardt => {
-                solve::levenberg_marquardt(&objective, &mut pts, cap, config.tolerance).unwrap_or(0)
+                solve::levenberg_marquardt(&objective, &mut pts, cap, config.stopping_tolerance()).unwrap_or(0)
             }
         };
         let vertices = &pts[1..=intervals + 1];
@@ -618,7 +629,7 @@ fn failing_intervals(samples: &[Sample], segment: &Segment, check: &Check<'_>, l
         let need = limit.clearance[a.interval];
         let collides = !(a.pose.is_finite()
             && check.collision.arc_is_free(&a.pose, a.kappa, if segment.reverse { -step } else { step })
-            && (need <= 0.0 || check.clearance.below(&a.pose, need) >= need));
+            && (need <= 0.0 || check.clearance.clear_of(&a.pose, need)));
         if tight || collides {
             match bad.last_mut() {
                 Some(last) if last.interval == a.interval => last.collides |= collides,
@@ -673,33 +684,60 @@ impl<'a> ClearanceGauge<'a> {
                 a + (b - a) * (s / (b - a).norm())
             })
             .collect();
-        Self { field, cover: footprint.default_disc_cover(), outline, step }
+        // Twice as many discs as the default cover: smaller discs, a tighter bound.
+        let discs = 2 * (footprint.length_m() / footprint.width_m()).ceil() as usize;
+        Self { field, cover: footprint.disc_cover(discs), outline, step }
     }
 
     /// A lower bound on the clearance at `pose`.
     fn lower_bound(&self, pose: &Pose2) -> Real {
         let res = self.field.spec().resolution_m();
-        self.cover
-            .centres_at(pose)
-            .map(|c| self.field.obstacle_distance(c).value - self.cover.radius_m - res)
-            .fold(Real::INFINITY, Real::min)
+        // The centres lie on the axis: one sine and cosine for all of them.
+        let (sin, cos) = pose.theta().sin_cos();
+        let nearest = self.cover.centres_in_vehicle.iter().fold(Real::INFINITY, |m, c| {
+            let at = Point2::new(pose.x() + cos * c.x - sin * c.y, pose.y() + sin * c.x + cos * c.y);
+            m.min(self.field.obstacle_distance(at).value)
+        });
+        nearest - self.cover.radius_m - res
     }
 
     /// The clearance at `pose` if it is below `cap`, else some value of at least `cap`.
     fn below(&self, pose: &Pose2, cap: Real) -> Real {
+        self.scan(pose, cap, false)
+    }
+
+    /// Whether the clearance at `pose` is at least `need`.
+    fn clear_of(&self, pose: &Pose2, need: Real) -> bool {
+        self.scan(pose, need, true) >= need
+    }
+
+    /// The least outline distance under `cap` (or `cap`), giving up at the
+    /// first point under it when `first` is set.
+    fn scan(&self, pose: &Pose2, cap: Real, first: bool) -> Real {
         if self.lower_bound(pose) >= cap {
             return cap;
         }
-        let at =
-            |k: usize| self.field.obstacle_distance(pose.transform_point(self.outline[k % self.outline.len()])).value;
+        let (sin, cos) = pose.theta().sin_cos();
+        let (x, y) = (pose.x(), pose.y());
+        let n = self.outline.len();
+        let at = |k: usize| {
+            let q = self.outline[k % n];
+            self.field.obstacle_distance(Point2::new(x + cos * q.x - sin * q.y, y + sin * q.x + cos * q.y)).value
+        };
+        let slack = 0.5 * COARSE as Real * self.step;
         let mut best = cap;
-        for start in (0..self.outline.len()).step_by(COARSE) {
-            let (a, b) = (at(start), at(start + COARSE));
+        let mut next = at(0);
+        for start in (0..n).step_by(COARSE) {
+            let (a, b) = (next, at(start + COARSE));
+            next = b;
             best = best.min(a).min(b);
-            if a.min(b) - 0.5 * COARSE as Real * self.step < best {
+            if a.min(b) - slack < best {
                 for k in start + 1..start + COARSE {
                     best = best.min(at(k));
                 }
+            }
+            if first && best < cap {
+                break;
             }
         }
         best

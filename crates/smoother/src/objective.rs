@@ -179,32 +179,63 @@ impl Objective<'_> {
         }
         let u = [v[0] / lv, v[1] / lv];
         let heading = if self.body.reverse { -1.0 } else { 1.0 };
+        let at = |a: f64| Point2::new(pts[p][0] + heading * a * u[0], pts[p][1] + heading * a * u[1]);
         let mut total = 0.0;
-        for &a in self.body.offsets_m {
-            let along = heading * a;
-            let centre = Point2::new(pts[p][0] + along * u[0], pts[p][1] + along * u[1]);
-            let d = self.field.obstacle_distance(centre);
-            let gap = t.obstacle_distance_m - d.value.min(t.obstacle_distance_m);
-            if gap <= 0.0 {
+        // The points in threes: the middle one's distance bounds the others'
+        // (bilinear d_O changes by at most √2 per metre, and off the grid,
+        // where it drops to 0, none of them is), so where it is far enough,
+        // their terms are 0 and they need not be looked up.
+        let spec = self.field.spec();
+        for group in self.body.offsets_m.chunks(3) {
+            let m = group.len() / 2;
+            let reach = group.iter().map(|a| (a - group[m]).abs()).fold(0.0, f64::max);
+            let near = self.field.obstacle_distance(at(group[m]));
+            let on_grid = spec.cell_of(at(group[0])).is_some() && spec.cell_of(at(group[group.len() - 1])).is_some();
+            if on_grid && near.value >= t.obstacle_distance_m + std::f64::consts::SQRT_2 * reach {
                 continue;
             }
-            let r = t.obstacle * gap;
-            total += r * r;
-            let g = [d.gradient.x, d.gradient.y];
-            // ∂c/∂Pₚ₊₁ = along·(I − uuᵀ)/|v| = −∂c/∂Pₚ₋₁.
-            let g_u = g[0] * u[0] + g[1] * u[1];
-            let across = [along * (g[0] - g_u * u[0]) / lv, along * (g[1] - g_u * u[1]) / lv];
-            jac.clear();
-            for k in 0..2 {
-                for (q, w) in [(p, g[k]), (p + 1, across[k]), (p - 1, -across[k])] {
-                    if let Some(i) = self.free(q, k, len) {
-                        jac.push((i, -t.obstacle * w));
-                    }
-                }
+            for (k, &a) in group.iter().enumerate() {
+                let d = if k == m { near } else { self.field.obstacle_distance(at(a)) };
+                total += self.body_residual(d, heading * a, u, lv, p, len, jac, sink);
             }
-            sink.residual(r, jac);
         }
         total
+    }
+
+    /// One point's obstacle residual, `along` ahead of `Pₚ` on the unit chord
+    /// `u` of length `lv`, with distance sample `d` there.
+    #[allow(clippy::too_many_arguments)]
+    fn body_residual(
+        &self,
+        d: kinopath_voronoi_field::Sample,
+        along: f64,
+        u: [f64; 2],
+        lv: f64,
+        p: usize,
+        len: usize,
+        jac: &mut Vec<(usize, f64)>,
+        sink: &mut Sink<'_>,
+    ) -> f64 {
+        let t = &self.terms;
+        let gap = t.obstacle_distance_m - d.value.min(t.obstacle_distance_m);
+        if gap <= 0.0 {
+            return 0.0;
+        }
+        let r = t.obstacle * gap;
+        let g = [d.gradient.x, d.gradient.y];
+        // ∂c/∂Pₚ₊₁ = along·(I − uuᵀ)/|v| = −∂c/∂Pₚ₋₁.
+        let g_u = g[0] * u[0] + g[1] * u[1];
+        let across = [along * (g[0] - g_u * u[0]) / lv, along * (g[1] - g_u * u[1]) / lv];
+        jac.clear();
+        for k in 0..2 {
+            for (q, w) in [(p, g[k]), (p + 1, across[k]), (p - 1, -across[k])] {
+                if let Some(i) = self.free(q, k, len) {
+                    jac.push((i, -t.obstacle * w));
+                }
+            }
+        }
+        sink.residual(r, jac);
+        r * r
     }
 
     fn evaluate(&self, pts: &[P], mut sink: Sink<'_>) -> f64 {
@@ -435,6 +466,30 @@ mod tests {
         // Driven in reverse the same offset points backwards, away from the wall.
         let reversed = Objective { body: Body { reverse: true, ..body }, ..objective };
         assert_eq!(reversed.value(&pts), 0.0);
+    }
+
+    #[test]
+    fn points_skipped_by_the_distance_bound_add_nothing() {
+        // Far from the walls and near them: the term over a body of three
+        // points is the sum over each point alone.
+        let field = field();
+        let pts = wavy(24);
+        let (pinned, tangents) = pinned_at(pts.len(), 9, [0.6, 0.8]);
+        let terms = Terms::new([0.0, 3.0, 0.0, 0.0], 0.5, 2.5, 0.1);
+        let offsets = [-0.4, 0.1, 0.6];
+        let with = |offsets: &[f64]| {
+            Objective {
+                field: &field,
+                terms,
+                pinned: &pinned,
+                tangents: &tangents,
+                body: Body { offsets_m: offsets, reverse: false },
+            }
+            .value(&pts)
+        };
+        let alone: f64 = offsets.iter().map(|a| with(std::slice::from_ref(a))).sum();
+        assert!(alone > 0.0);
+        assert!((with(&offsets) - alone).abs() <= 1e-12 * alone, "{} vs {alone}", with(&offsets));
     }
 
     #[test]

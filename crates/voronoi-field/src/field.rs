@@ -44,6 +44,8 @@ pub struct VoronoiField {
     field: Vec<f32>,
     gvd_words_per_row: usize,
     gvd: Vec<u64>,
+    /// `1 / resolution`, for the gradients of the queries.
+    inverse_resolution: Real,
     /// Scratch for the build: each occupied cell's obstacle label. Kept so
     /// that [`VoronoiField::rebuild`] allocates nothing.
     cell_labels: Vec<u32>,
@@ -94,6 +96,7 @@ impl VoronoiField {
             field: Vec::new(),
             gvd_words_per_row: 0,
             gvd: Vec::new(),
+            inverse_resolution: 1.0 / grid.spec().resolution_m(),
             cell_labels: Vec::new(),
             obstacle_count: 0,
             timings: FieldTimings::default(),
@@ -206,6 +209,7 @@ impl VoronoiField {
         timings.field = t.elapsed();
 
         self.spec = spec;
+        self.inverse_resolution = 1.0 / spec.resolution_m();
         self.config = *config;
         self.gvd_words_per_row = words_per_row;
         self.obstacle_count = labels.count;
@@ -308,12 +312,18 @@ impl VoronoiField {
     /// The four cell centres about a world point and the point's place
     /// between them, for bilinear interpolation; `None` off the grid. Within
     /// the half cell along the border the nearest centres are used.
+    #[inline]
     fn stencil(&self, point_in_world: Point2) -> Option<Stencil> {
-        self.spec.cell_of(point_in_world)?;
         let (u, v) = self.spec.world_to_cell_units(point_in_world);
         let (w, h) = (self.spec.width(), self.spec.height());
+        // On the grid (NaN is not): as `GridSpec::cell_of`.
+        if !(u >= 0.0 && v >= 0.0 && u < w as Real && v < h as Real) {
+            return None;
+        }
         let (u, v) = (u - 0.5, v - 0.5);
-        let (fu, fv) = (u.floor(), v.floor());
+        // The floor of a number in [−0.5, n): −1 below 0, else truncation.
+        let floor = |x: Real| if x < 0.0 { -1.0 } else { (x as usize) as Real };
+        let (fu, fv) = (floor(u), floor(v));
         let clamp = |i: Real, n: usize| (i.max(0.0) as usize).min(n - 1);
         let (x0, y0) = (clamp(fu, w), clamp(fv, h));
         let (x1, y1) = (clamp(fu + 1.0, w), clamp(fv + 1.0, h));
@@ -322,6 +332,7 @@ impl VoronoiField {
 
     /// Bilinear interpolation of per-cell values over a stencil. An infinite
     /// corner value makes the sample infinite with a zero gradient.
+    #[inline]
     fn interpolate_at(&self, values: &[f32], s: &Stencil) -> Sample {
         let (v00, v10, v01, v11) = (
             Real::from(values[s.i00]),
@@ -329,7 +340,8 @@ impl VoronoiField {
             Real::from(values[s.i01]),
             Real::from(values[s.i11]),
         );
-        if !(v00.is_finite() && v10.is_finite() && v01.is_finite() && v11.is_finite()) {
+        // The values are never negative or NaN: the sum is finite when all are.
+        if !(v00 + v10 + v01 + v11).is_finite() {
             return Sample { value: Real::INFINITY, gradient: Vector2::zeros() };
         }
         let (tx, ty) = (s.tx, s.ty);
@@ -337,12 +349,12 @@ impl VoronoiField {
         // Along a clamped axis the two samples coincide and the slope is 0.
         let du = (1.0 - ty) * (v10 - v00) + ty * (v11 - v01);
         let dv = (1.0 - tx) * (v01 - v00) + tx * (v11 - v10);
-        let res = self.spec.resolution_m();
-        Sample { value, gradient: Vector2::new(du / res, dv / res) }
+        Sample { value, gradient: Vector2::new(du * self.inverse_resolution, dv * self.inverse_resolution) }
     }
 
     /// Bilinear interpolation of per-cell values between cell centres; points
     /// off the grid get `outside` with a zero gradient.
+    #[inline]
     fn interpolate(&self, values: &[f32], point_in_world: Point2, outside: Real) -> Sample {
         self.stencil(point_in_world)
             .map_or(Sample { value: outside, gradient: Vector2::zeros() }, |s| self.interpolate_at(values, &s))
@@ -352,6 +364,7 @@ impl VoronoiField {
     /// [`Self::obstacle_distance`] and [`Self::voronoi_field`] give them, for
     /// the price of one lookup.
     #[must_use]
+    #[inline]
     pub fn obstacle_distance_and_field(&self, point_in_world: Point2) -> (Sample, Sample) {
         let zero = Vector2::zeros();
         self.stencil(point_in_world)
@@ -363,6 +376,7 @@ impl VoronoiField {
     /// `d_O` and its gradient at any world point, m and m/m. Off the grid counts
     /// as occupied: 0 with a zero gradient.
     #[must_use]
+    #[inline]
     pub fn obstacle_distance(&self, point_in_world: Point2) -> Sample {
         self.interpolate(&self.obstacle_distance_m, point_in_world, 0.0)
     }
@@ -370,6 +384,7 @@ impl VoronoiField {
     /// `ρ_V` and its gradient at any world point, 1/m. Off the grid counts as
     /// occupied: 1 with a zero gradient.
     #[must_use]
+    #[inline]
     pub fn voronoi_field(&self, point_in_world: Point2) -> Sample {
         self.interpolate(&self.field, point_in_world, 1.0)
     }
