@@ -12,12 +12,13 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-/// Global motion planning for car-like vehicles among obstacles.
+/// Global motion planning for car-like vehicles among obstacles. Without a
+/// command, plans the built-in `parking` scene into `./out`.
 #[derive(Parser, Debug)]
 #[command(name = "kinopath", version, about, long_about = None)]
 struct Cli {
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -31,10 +32,12 @@ enum Command {
         #[arg(long, value_name = "FILE.svg")]
         out: PathBuf,
     },
-    /// Plan a path with Hybrid A* and write `DIR/plan.json` (schema in
-    /// docs/plan-format.md) and `DIR/plan.svg` (the field, the expanded nodes,
-    /// the path with reverse in orange, footprints). Exits with 1 when no path
-    /// is found, 2 on bad input.
+    /// Plan, smooth, profile and drive a scenario and write `DIR/plan.json`
+    /// (schema in docs/plan-format.md), `DIR/plan.svg` (the field, the expanded
+    /// nodes, the raw and smoothed paths with reverse in orange, the simulated
+    /// drive, footprints, cusps) and `DIR/profile.svg` (speed, steering angle
+    /// and cross-track error against time). Exits with 1 when no path is
+    /// found, 2 on bad input. `RUST_LOG=kinopath=debug` logs each stage's time.
     Plan {
         #[command(flatten)]
         scenario: ScenarioArgs,
@@ -179,22 +182,66 @@ fn plan(scenario: &ScenarioArgs, out: &Path) -> Result<Ended> {
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the folder", out.display()))?;
     let report = pipeline::PlanJson::new(&world, &outcome);
     let json = serde_json::to_string_pretty(&report).context("encoding plan.json")?;
-    write(&out.join("plan.json"), json.as_bytes())?;
-    write(&out.join("plan.svg"), kinopath::render::render_plan(&world, &outcome).as_bytes())?;
-    let t = outcome.timings;
-    println!("{}: {}", world.scenario.name, report.message);
-    println!("  status       {}", report.status);
-    if let (Some(len), Ok(p)) = (report.search.length_m, &outcome.result) {
-        println!("  length       {len:8.2} m");
-        println!("  cusps        {:8}", p.cusps.len());
+    let mut written = vec![out.join("plan.json"), out.join("plan.svg")];
+    write(&written[0], json.as_bytes())?;
+    write(&written[1], kinopath::render::render_plan(&world, &outcome).as_bytes())?;
+    if let Some(svg) = kinopath::render::render_profile(&world, &outcome) {
+        written.push(out.join("profile.svg"));
+        write(&written[2], svg.as_bytes())?;
     }
-    println!("  expanded     {:8} nodes ({} generated)", report.search.expanded, report.search.generated);
-    println!("  field        {}", ms(Duration::from_secs_f64(t.field)));
-    println!("  heuristic    {}", ms(Duration::from_secs_f64(t.heuristic)));
-    println!("  search       {}", ms(Duration::from_secs_f64(t.search)));
-    println!("  total        {}", ms(Duration::from_secs_f64(t.total)));
-    println!("wrote {} and {}", out.join("plan.json").display(), out.join("plan.svg").display());
+    print!("{}", summary(&world, &outcome, &report));
+    let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+    println!("wrote {}", names.join(", "));
     Ok(if outcome.result.is_ok() { Ended::Done } else { Ended::NoPath })
+}
+
+/// The terminal summary: one short table.
+fn summary(world: &kinopath::World, outcome: &pipeline::Outcome, report: &pipeline::PlanJson) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(s, "{}: {}", world.scenario.name, report.message);
+    let row = |s: &mut String, key: &str, value: String| {
+        let _ = writeln!(s, "  {key:<22} {value}");
+    };
+    row(&mut s, "status", report.status.to_owned());
+    if let (Ok(p), Some(sm)) = (&outcome.result, &outcome.smoothed) {
+        let (b, a) = (&sm.stats.before, &sm.stats.after);
+        row(&mut s, "length", format!("{:8.2} m   (raw {:.2} m)", a.length_m, p.length_m));
+        row(&mut s, "cusps", format!("{:8}", p.cusps.len()));
+        row(&mut s, "max curvature", format!("{:8.3} 1/m (raw {:.3})", a.max_curvature, b.max_curvature));
+        row(&mut s, "min clearance", format!("{:8.3} m   (raw {:.3})", a.min_clearance_m, b.min_clearance_m));
+    }
+    row(&mut s, "expanded", format!("{:8} nodes", report.search.expanded));
+    let t = outcome.timings;
+    for (name, secs) in [
+        ("field", t.field),
+        ("heuristic", t.heuristic),
+        ("search", t.search),
+        ("smoothing", t.smoothing),
+        ("profile", t.profile),
+        ("tracking", t.tracking),
+        ("total", t.total),
+    ] {
+        row(&mut s, &format!("time: {name}"), ms(Duration::from_secs_f64(secs)));
+    }
+    for (name, driven) in [("drive", &outcome.driven), ("drive, raw polyline", &outcome.polyline_driven)] {
+        if let Some(d) = driven {
+            let m = &d.drive.metrics;
+            row(
+                &mut s,
+                name,
+                format!(
+                    "{:8.1} s, max cross-track {:.0} mm, goal {:.0} mm / {:.2}°, {} corrections",
+                    m.travel_time_s,
+                    m.max_cross_track_m * 1e3,
+                    m.goal_position_error_m * 1e3,
+                    m.goal_heading_error_rad.to_degrees(),
+                    m.direction_corrections
+                ),
+            );
+        }
+    }
+    s
 }
 
 fn reeds_shepp(radius: f64, poses: &[f64]) -> Result<()> {
@@ -245,7 +292,11 @@ fn reeds_shepp(radius: f64, poses: &[f64]) -> Result<()> {
 }
 
 fn run(cli: Cli) -> Result<Ended> {
-    match cli.command {
+    let command = cli.command.unwrap_or_else(|| Command::Plan {
+        scenario: ScenarioArgs { source: "parking".into(), start: None, goal: None, vehicle: None },
+        out: PathBuf::from("out"),
+    });
+    match command {
         Command::Plan { scenario, out } => plan(&scenario, &out),
         Command::ReedsShepp { radius, poses } => reeds_shepp(radius, &poses).map(|()| Ended::Done),
         Command::Field { scenario, out, threads } => field(&scenario, &out, threads).map(|()| Ended::Done),
@@ -269,6 +320,12 @@ fn run(cli: Cli) -> Result<Ended> {
 }
 
 fn main() -> ExitCode {
+    // `RUST_LOG=kinopath=debug` shows each stage's span and time on stderr.
+    tracing_subscriber::fmt()
+        .with_env_filter(tracing_subscriber::EnvFilter::from_default_env())
+        .with_span_events(tracing_subscriber::fmt::format::FmtSpan::CLOSE)
+        .with_writer(std::io::stderr)
+        .init();
     match run(Cli::parse()) {
         Ok(Ended::Done) => ExitCode::SUCCESS,
         Ok(Ended::NoPath) => ExitCode::from(1),

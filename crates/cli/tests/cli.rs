@@ -182,7 +182,31 @@ fn plan_writes_json_and_svg_and_exits_by_outcome() {
         svg.contains("smoothed path, reverse")
             && svg.contains("raw Hybrid A* path")
             && svg.contains("stroke-dasharray")
+            && svg.contains("simulated drive")
     );
+    // The profile and both drives: time increasing, speeds at rest at the
+    // ends, the drive ending near the goal; every stage timed.
+    let trajectory = doc["trajectory"].as_array().unwrap();
+    assert_eq!(trajectory.len(), smoothed.len());
+    assert!(trajectory.windows(2).all(|w| w[1]["t"].as_f64().unwrap() >= w[0]["t"].as_f64().unwrap()));
+    assert_eq!(trajectory[0]["v"].as_f64(), Some(0.0));
+    assert_eq!(trajectory.last().unwrap()["v"].as_f64(), Some(0.0));
+    for key in ["t", "s", "x", "y", "theta", "kappa", "v", "reverse"] {
+        assert!(!trajectory[1][key].is_null(), "trajectory lacks {key}");
+    }
+    for drive in ["tracking", "polyline_tracking"] {
+        let metrics = &doc[drive]["metrics"];
+        assert_eq!(metrics["reached_goal"].as_bool(), Some(true), "{drive}");
+        assert!(metrics["goal_position_error_m"].as_f64().unwrap() < 0.05, "{drive}");
+        assert!(doc[drive]["driven"].as_array().unwrap().len() > 10, "{drive}");
+    }
+    for stage in ["field", "heuristic", "search", "smoothing", "profile", "tracking", "total"] {
+        assert!(doc["timings_s"][stage].as_f64().unwrap() > 0.0, "timings_s.{stage}");
+    }
+    let profile = std::fs::read_to_string(dir.join("profile.svg")).unwrap();
+    assert!(profile.starts_with("<svg") && profile.contains("speed, m/s") && profile.contains("cross-track error, mm"));
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(stdout.contains("time: tracking") && stdout.contains("max cross-track"), "{stdout}");
 
     // A goal inside a parked bus: a typed outcome, exit code 1, files still written.
     let blocked = out_dir("plan-blocked");
@@ -190,6 +214,7 @@ fn plan_writes_json_and_svg_and_exits_by_outcome() {
     assert_eq!(output.status.code(), Some(1), "{}", String::from_utf8_lossy(&output.stderr));
     let json = std::fs::read_to_string(blocked.join("plan.json")).unwrap();
     assert!(json.contains("\"status\": \"goal_in_collision\"") && json.contains("\"path\": []"), "{json}");
+    assert!(json.contains("\"tracking\": null") && !blocked.join("profile.svg").exists(), "{json}");
 
     // Bad input: exit code 2.
     let output = kinopath(&["plan", "no-such-scene", "--out", &blocked.to_string_lossy()]);
@@ -222,4 +247,14 @@ fn reeds_shepp_prints_words_and_reads_pairs_from_stdin() {
 
     let output = kinopath(&["reeds-shepp", "--radius", "-1", "0", "0", "0", "1", "1", "1"]);
     assert_eq!(output.status.code(), Some(2));
+}
+
+#[test]
+fn without_arguments_it_plans_parking_into_out() {
+    let dir = out_dir("default-run");
+    let output = Command::new(env!("CARGO_BIN_EXE_kinopath")).current_dir(&dir).output().unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json = std::fs::read_to_string(dir.join("out/plan.json")).unwrap();
+    assert!(json.contains("\"scenario\": \"parking\"") && json.contains("\"status\": \"found\""));
+    assert!(dir.join("out/plan.svg").exists() && dir.join("out/profile.svg").exists());
 }

@@ -1,27 +1,43 @@
-//! The pipeline over a [`World`]: Voronoi field, Hybrid A*, then smoothing,
-//! with the wall time of each stage, and the report `kinopath plan` writes as
-//! `plan.json` (its schema is `docs/plan-format.md`); and [`drive`], the speed
-//! profile and a simulated drive of a path.
+//! The pipeline over a [`World`]: Voronoi field, Hybrid A*, smoothing, the
+//! speed profile and a simulated drive of the smoothed path and of the raw
+//! polyline, with the wall time of each stage; and the report `kinopath plan`
+//! writes as `plan.json` (its schema is `docs/plan-format.md`).
+//!
+//! [`run`] does it all once. A [`Planner`] keeps the field of its world, so
+//! planning again on the same map to another start or goal redoes only the
+//! heuristic, the search and what follows them. Each stage runs in a
+//! `tracing` span at debug level (`RUST_LOG=kinopath=debug kinopath plan …`).
 
 use crate::scenario::World;
 use kinopath_hybrid_astar::{FailureKind, Plan, PlanFailure, Problem, SearchStats, plan};
 use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, smooth};
-use kinopath_tracker::{Drive, TrackError, TrackerConfig, track};
-use kinopath_vehicle_model::{Real, VehicleSpec};
-use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, profile};
+use kinopath_tracker::{Drive, DrivenState, Metrics, TrackError, TrackerConfig, track};
+use kinopath_vehicle_model::{Pose2, Real, VehicleSpec};
+use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, TrajectoryPoint, profile};
 use kinopath_voronoi_field::{FieldError, VoronoiField};
 use serde::Serialize;
+use std::sync::Arc;
 use std::time::Instant;
+use tracing::{debug, debug_span};
 
 /// Everything one planning run produced.
 #[derive(Debug)]
 pub struct Outcome {
-    /// The Voronoi field the search used.
-    pub field: VoronoiField,
+    /// The Voronoi field the search used (shared with the [`Planner`]).
+    pub field: Arc<VoronoiField>,
+    /// The start and goal planned between.
+    pub start: Pose2,
+    /// The goal.
+    pub goal: Pose2,
     /// The path, or why there is none.
     pub result: Result<Plan, PlanFailure>,
     /// The smoothed path, when a path was found.
     pub smoothed: Option<Smoothed>,
+    /// The smoothed path profiled and driven, when a path was found.
+    pub driven: Option<Driven>,
+    /// The search's raw polyline profiled and driven (the paper's Table 2
+    /// compares the two), when a path was found.
+    pub polyline_driven: Option<Driven>,
     /// Wall time of each stage.
     pub timings: Timings,
 }
@@ -47,7 +63,8 @@ pub enum PipelineError {
 /// Wall time of each stage, s.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Timings {
-    /// Building the Voronoi field (labels, distances, GVD, field).
+    /// Building the Voronoi field (labels, distances, GVD, field); 0 when a
+    /// [`Planner`] reused its field.
     pub field: Real,
     /// Building the obstacle-aware 2-D heuristic.
     pub heuristic: Real,
@@ -55,6 +72,10 @@ pub struct Timings {
     pub search: Real,
     /// Smoothing the path, its safety check included (0 without a path).
     pub smoothing: Real,
+    /// The speed profiles of the smoothed path and of the polyline.
+    pub profile: Real,
+    /// Simulating both drives.
+    pub tracking: Real,
     /// The whole run.
     pub total: Real,
 }
@@ -81,25 +102,87 @@ pub fn smoothing_problem<'a>(
     kinopath_smoother::Problem { vehicle: &world.vehicle, grid: &world.grid, field, path }
 }
 
-/// Runs the pipeline on `world` with its scenario's settings.
+/// Runs the whole pipeline on `world` with its scenario's settings, from its
+/// start to its goal.
 pub fn run(world: &World) -> Result<Outcome, PipelineError> {
     let t = Instant::now();
-    let field = world.voronoi_field()?;
-    let field_s = t.elapsed().as_secs_f64();
-    let result = plan(&problem(world, &field), &world.scenario.planner.search);
-    let smoothed = match &result {
-        Ok(p) => Some(smooth(&smoothing_problem(world, &field, &p.poses), &world.scenario.planner.smoother)?),
-        Err(_) => None,
-    };
-    let stats = stats_of(&result);
-    let timings = Timings {
-        field: field_s,
-        heuristic: stats.heuristic_time.as_secs_f64(),
-        search: stats.search_time.as_secs_f64(),
-        smoothing: smoothed.as_ref().map_or(0.0, |s| s.stats.time.as_secs_f64()),
-        total: t.elapsed().as_secs_f64(),
-    };
-    Ok(Outcome { field, result, smoothed, timings })
+    let planner = Planner::new(world)?;
+    let mut outcome = planner.plan(world.scenario.start, world.scenario.goal)?;
+    outcome.timings.field = planner.field_time_s;
+    outcome.timings.total = t.elapsed().as_secs_f64();
+    Ok(outcome)
+}
+
+/// A world with its field built once, for planning repeatedly on one map.
+#[derive(Debug)]
+pub struct Planner<'w> {
+    world: &'w World,
+    field: Arc<VoronoiField>,
+    field_time_s: Real,
+}
+
+impl<'w> Planner<'w> {
+    /// Builds the Voronoi field of `world`.
+    pub fn new(world: &'w World) -> Result<Self, PipelineError> {
+        let _span = debug_span!("field").entered();
+        let t = Instant::now();
+        let field = Arc::new(world.voronoi_field()?);
+        let field_time_s = t.elapsed().as_secs_f64();
+        debug!(ms = field_time_s * 1e3, obstacles = field.obstacle_count(), "field built");
+        Ok(Self { world, field, field_time_s })
+    }
+
+    /// The field, shared with every outcome.
+    #[must_use]
+    pub fn field(&self) -> &VoronoiField {
+        &self.field
+    }
+
+    /// Searches, smooths, profiles and drives from `start` to `goal` on the
+    /// kept field; `timings.field` is 0.
+    pub fn plan(&self, start: Pose2, goal: Pose2) -> Result<Outcome, PipelineError> {
+        let world = self.world;
+        let settings = &world.scenario.planner;
+        let t = Instant::now();
+        let problem = Problem { vehicle: &world.vehicle, grid: &world.grid, field: &self.field, start, goal };
+        let result = {
+            let _span = debug_span!("search").entered();
+            plan(&problem, &settings.search)
+        };
+        let stats = stats_of(&result);
+        debug!(
+            heuristic_ms = stats.heuristic_time.as_secs_f64() * 1e3,
+            search_ms = stats.search_time.as_secs_f64() * 1e3,
+            expanded = stats.expanded,
+            status = status_name(&result),
+            "searched"
+        );
+        let mut timings = Timings {
+            heuristic: stats.heuristic_time.as_secs_f64(),
+            search: stats.search_time.as_secs_f64(),
+            ..Timings::default()
+        };
+        let (mut smoothed, mut driven, mut polyline_driven) = (None, None, None);
+        if let Ok(found) = &result {
+            let done = {
+                let _span = debug_span!("smoothing").entered();
+                smooth(&smoothing_problem(world, &self.field, &found.poses), &settings.smoother)?
+            };
+            timings.smoothing = done.stats.time.as_secs_f64();
+            debug!(ms = timings.smoothing * 1e3, iterations = done.stats.iterations, "smoothed");
+            let paths = [smoothed_points(&done), polyline_points(found)];
+            let [a, b] = paths.map(|path| drive_timed(world, &path, &settings.profile, &settings.tracker));
+            let (a, b) = (a?, b?);
+            timings.profile = a.1 + b.1;
+            timings.tracking = a.2 + b.2;
+            debug!(profile_ms = timings.profile * 1e3, tracking_ms = timings.tracking * 1e3, "profiled and driven");
+            smoothed = Some(done);
+            driven = Some(a.0);
+            polyline_driven = Some(b.0);
+        }
+        timings.total = t.elapsed().as_secs_f64();
+        Ok(Outcome { field: Arc::clone(&self.field), start, goal, result, smoothed, driven, polyline_driven, timings })
+    }
 }
 
 /// A path driven: its speed profile and the simulated drive along it.
@@ -130,9 +213,28 @@ pub fn drive(
     profile_config: &ProfileConfig,
     tracker: &TrackerConfig,
 ) -> Result<Driven, PipelineError> {
-    let trajectory = profile(path, &world.vehicle, profile_config)?;
-    let drive = track(&trajectory, &world.vehicle, tracker)?;
-    Ok(Driven { trajectory, drive })
+    drive_timed(world, path, profile_config, tracker).map(|(d, ..)| d)
+}
+
+/// [`drive`] with the time of the profile and of the drive, s.
+fn drive_timed(
+    world: &World,
+    path: &[PathPoint],
+    profile_config: &ProfileConfig,
+    tracker: &TrackerConfig,
+) -> Result<(Driven, Real, Real), PipelineError> {
+    let t = Instant::now();
+    let trajectory = {
+        let _span = debug_span!("profile").entered();
+        profile(path, &world.vehicle, profile_config)?
+    };
+    let profiled = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let drive = {
+        let _span = debug_span!("tracking").entered();
+        track(&trajectory, &world.vehicle, tracker)?
+    };
+    Ok((Driven { trajectory, drive }, profiled, t.elapsed().as_secs_f64()))
 }
 
 /// The search statistics of a result, found or not.
@@ -243,6 +345,81 @@ pub struct JsonSearch {
     pub cusps: Vec<usize>,
 }
 
+/// One point of `trajectory` in `plan.json`: the speed profile of the smoothed path.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct JsonTrajectoryPoint {
+    /// Time from the start, s.
+    pub t: Real,
+    /// Distance driven from the start, m.
+    pub s: Real,
+    /// Rear-axle x, m.
+    pub x: Real,
+    /// Rear-axle y, m.
+    pub y: Real,
+    /// Heading, rad.
+    pub theta: Real,
+    /// Signed curvature from the path's geometry, 1/m.
+    pub kappa: Real,
+    /// Speed, m/s (a magnitude).
+    pub v: Real,
+    /// Driving in reverse on the way to this point.
+    pub reverse: bool,
+}
+
+impl From<&TrajectoryPoint> for JsonTrajectoryPoint {
+    fn from(p: &TrajectoryPoint) -> Self {
+        Self { t: p.t_s, s: p.s_m, x: p.x, y: p.y, theta: p.theta, kappa: p.kappa, v: p.v_mps, reverse: p.reverse }
+    }
+}
+
+/// One recorded state of a simulated drive in `plan.json`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct JsonDrivenState {
+    /// Time, s.
+    pub t: Real,
+    /// True rear-axle x, m.
+    pub x: Real,
+    /// True rear-axle y, m.
+    pub y: Real,
+    /// Heading, rad.
+    pub theta: Real,
+    /// Signed speed, m/s (negative in reverse).
+    pub v: Real,
+    /// Front-wheel angle, rad (positive: left).
+    pub steer: Real,
+    /// Signed cross-track error, m (positive: left of the direction of travel).
+    pub cross_track: Real,
+}
+
+impl From<&DrivenState> for JsonDrivenState {
+    fn from(d: &DrivenState) -> Self {
+        Self {
+            t: d.t_s,
+            x: d.pose.x(),
+            y: d.pose.y(),
+            theta: d.pose.theta(),
+            v: d.speed_mps,
+            steer: d.steer_rad,
+            cross_track: d.cross_track_m,
+        }
+    }
+}
+
+/// A simulated drive in `plan.json`: its metrics and the driven states.
+#[derive(Clone, Debug, Serialize)]
+pub struct JsonTracking {
+    /// Accuracy, time, speed and direction corrections.
+    pub metrics: Metrics,
+    /// The states, every `planner.tracker.record_every` steps.
+    pub driven: Vec<JsonDrivenState>,
+}
+
+impl From<&Driven> for JsonTracking {
+    fn from(d: &Driven) -> Self {
+        Self { metrics: d.drive.metrics.clone(), driven: d.drive.states.iter().map(JsonDrivenState::from).collect() }
+    }
+}
+
 /// The whole `plan.json` document.
 #[derive(Clone, Debug, Serialize)]
 pub struct PlanJson {
@@ -265,6 +442,12 @@ pub struct PlanJson {
     /// The smoothed path, every 0.1 m (the smoother's output spacing); empty
     /// when no path was found.
     pub smoothed: Vec<JsonSmoothedPose>,
+    /// The speed profile of the smoothed path; empty when no path was found.
+    pub trajectory: Vec<JsonTrajectoryPoint>,
+    /// The simulated drive along the smoothed path, when a path was found.
+    pub tracking: Option<JsonTracking>,
+    /// The simulated drive along the raw polyline, for comparison.
+    pub polyline_tracking: Option<JsonTracking>,
 }
 
 impl PlanJson {
@@ -327,6 +510,12 @@ impl PlanJson {
                     })
                     .collect()
             }),
+            trajectory: outcome
+                .driven
+                .as_ref()
+                .map_or_else(Vec::new, |d| d.trajectory.points.iter().map(JsonTrajectoryPoint::from).collect()),
+            tracking: outcome.driven.as_ref().map(JsonTracking::from),
+            polyline_tracking: outcome.polyline_driven.as_ref().map(JsonTracking::from),
         }
     }
 }

@@ -10,7 +10,9 @@ use crate::load::{LoadError, rosmap};
 use kinopath_grid::{GridError, GridSpec, OccupancyGrid, Outline};
 use kinopath_hybrid_astar::{FailureKind, SearchConfig};
 use kinopath_smoother::{SmoothError, SmootherConfig};
+use kinopath_tracker::{TrackError, TrackerConfig};
 use kinopath_vehicle_model::{Point2, Pose2, Real, VehicleError, VehicleParams, VehicleSpec};
+use kinopath_velocity_profile::{ProfileConfig, ProfileError};
 use kinopath_voronoi_field::{FieldConfig, FieldError, VoronoiField};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -137,6 +139,10 @@ pub struct PlannerSettings {
     pub search: SearchConfig,
     /// The smoother: method, weights, spacings.
     pub smoother: SmootherConfig,
+    /// The speed profile: an optional global speed limit, the steering-rate limit.
+    pub profile: ProfileConfig,
+    /// The simulated drive: step, controller gains, optional disturbances.
+    pub tracker: TrackerConfig,
 }
 
 impl Default for PlannerSettings {
@@ -147,6 +153,8 @@ impl Default for PlannerSettings {
             field: FieldConfig::default(),
             search: SearchConfig::default(),
             smoother: SmootherConfig::default(),
+            profile: ProfileConfig::default(),
+            tracker: TrackerConfig::default(),
         }
     }
 }
@@ -180,6 +188,12 @@ pub enum ScenarioError {
     /// The smoother settings are invalid.
     #[error("scenario field `planner.smoother`: {0}")]
     Smoother(#[from] SmoothError),
+    /// The speed profile settings are invalid.
+    #[error("scenario field `planner.profile`: {0}")]
+    Profile(#[from] ProfileError),
+    /// The tracker settings are invalid.
+    #[error("scenario field `planner.tracker`: {0}")]
+    Tracker(#[from] TrackError),
     /// The ROS map the scenario names could not be read.
     #[error("scenario map: {0}")]
     Map(#[from] Box<LoadError>),
@@ -318,6 +332,8 @@ impl Scenario {
         self.planner.field.validate()?;
         self.planner.search.validate()?;
         self.planner.smoother.validate()?;
+        self.planner.profile.validate()?;
+        self.planner.tracker.validate()?;
         if let Some(offset) = self.source_offset_m {
             finite_point("source_offset_m", offset)?;
         }

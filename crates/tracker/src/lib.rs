@@ -82,7 +82,7 @@ impl Disturbance {
 /// Settings of the simulation and the controllers.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct TrackerConfig {
     /// Simulation step, s.
     pub dt_s: Real,
@@ -129,12 +129,46 @@ pub struct TrackerConfig {
 }
 
 impl TrackerConfig {
-    /// The default settings: spatial natural frequency 0.5 /m (at most 1 rad/s
-    /// in time), damping 0.9 (see the crate documentation). The gains follow
-    /// from these and the vehicle's wheelbase at every step.
+    /// The default settings for `vehicle` (see [`TrackerConfig::default`]):
+    /// the gains follow from them and the vehicle's wheelbase at every step,
+    /// so one set serves every vehicle.
     #[must_use]
     pub fn for_vehicle(vehicle: &VehicleParams) -> Self {
         let _ = vehicle;
+        Self::default()
+    }
+
+    /// Checks every value; the error names the first bad field.
+    pub fn validate(&self) -> Result<(), TrackError> {
+        check("dt_s", self.dt_s, true)?;
+        check("natural_frequency_per_m", self.natural_frequency_per_m, true)?;
+        check("max_natural_frequency_radps", self.max_natural_frequency_radps, true)?;
+        check("damping", self.damping, true)?;
+        check("integral_ratio_per_m", self.integral_ratio_per_m, false)?;
+        check("integral_limit_rad", self.integral_limit_rad, false)?;
+        check("speed_kp_per_s", self.speed_kp_per_s, false)?;
+        check("speed_ki_per_s2", self.speed_ki_per_s2, false)?;
+        check("creep_speed_mps", self.creep_speed_mps, true)?;
+        check("stop_tolerance_m", self.stop_tolerance_m, true)?;
+        if let Some(tolerance) = self.align_at_rest_rad {
+            check("align_at_rest_rad", tolerance, true)?;
+        }
+        check("correction_dead_band_rad", self.correction_dead_band_rad, false)?;
+        check("pose_filter_time_constant_s", self.pose_filter_time_constant_s, true)?;
+        check("max_time_s", self.max_time_s, true)?;
+        if let Some(d) = &self.disturbance {
+            check("disturbance.position_noise_m", d.position_noise_m, false)?;
+            check("disturbance.heading_noise_rad", d.heading_noise_rad, false)?;
+            check("disturbance.steering_delay_s", d.steering_delay_s, false)?;
+        }
+        Ok(())
+    }
+}
+
+impl Default for TrackerConfig {
+    /// Spatial natural frequency 0.5 /m (at most 1 rad/s in time), damping
+    /// 0.9 (see the crate documentation), 0.01 s steps, no disturbances.
+    fn default() -> Self {
         Self {
             dt_s: 0.01,
             natural_frequency_per_m: 0.5,
@@ -305,27 +339,7 @@ pub fn track_from(
     config: &TrackerConfig,
     start: Option<Pose2>,
 ) -> Result<Drive, TrackError> {
-    check("dt_s", config.dt_s, true)?;
-    check("natural_frequency_per_m", config.natural_frequency_per_m, true)?;
-    check("max_natural_frequency_radps", config.max_natural_frequency_radps, true)?;
-    check("damping", config.damping, true)?;
-    check("integral_ratio_per_m", config.integral_ratio_per_m, false)?;
-    check("integral_limit_rad", config.integral_limit_rad, false)?;
-    check("speed_kp_per_s", config.speed_kp_per_s, false)?;
-    check("speed_ki_per_s2", config.speed_ki_per_s2, false)?;
-    check("creep_speed_mps", config.creep_speed_mps, true)?;
-    check("stop_tolerance_m", config.stop_tolerance_m, true)?;
-    if let Some(tolerance) = config.align_at_rest_rad {
-        check("align_at_rest_rad", tolerance, true)?;
-    }
-    check("correction_dead_band_rad", config.correction_dead_band_rad, false)?;
-    check("pose_filter_time_constant_s", config.pose_filter_time_constant_s, true)?;
-    check("max_time_s", config.max_time_s, true)?;
-    if let Some(d) = &config.disturbance {
-        check("disturbance.position_noise_m", d.position_noise_m, false)?;
-        check("disturbance.heading_noise_rad", d.heading_noise_rad, false)?;
-        check("disturbance.steering_delay_s", d.steering_delay_s, false)?;
-    }
+    config.validate()?;
     let pts = &trajectory.points;
     let Some(first) = pts.first() else {
         return Ok(Drive { states: Vec::new(), metrics: Metrics { reached_goal: true, ..Metrics::default() } });
@@ -585,9 +599,12 @@ mod tests {
             proptest::prop_assert!(m.goal_position_error_m < 0.05, "goal error {}", m.goal_position_error_m);
             // At speed the loop is slowed (ω·v ≤ 1 rad/s), so the error dies
             // away over tens of metres; by the last stretch it is gone.
-            let late = drive.states.iter().filter(|s| s.t_s > 0.85 * m.travel_time_s);
-            let worst_late = late.map(|s| s.cross_track_m.abs()).fold(0.0, f64::max);
-            proptest::prop_assert!(worst_late < 0.01, "late error {worst_late}");
+            let worst = |from: f64, to: f64| {
+                drive.states.iter().filter(|s| s.t_s >= from * m.travel_time_s && s.t_s <= to * m.travel_time_s)
+                    .map(|s| s.cross_track_m.abs()).fold(0.0, f64::max)
+            };
+            let (early, late) = (worst(0.0, 0.5), worst(0.85, 1.0));
+            proptest::prop_assert!(late < 0.02 && late <= 0.25 * early + 0.005, "error {early} early, {late} late");
             let rate = vehicle.max_steer_rate_radps() * config.dt_s * (1.0 + 1e-9);
             for w in drive.states.windows(2) {
                 proptest::prop_assert!(w[1].steer_rad.abs() <= vehicle.max_steer_rad() + 1e-12);

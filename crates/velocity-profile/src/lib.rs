@@ -68,6 +68,16 @@ pub struct ProfileConfig {
     pub limit_steering_rate: bool,
 }
 
+impl ProfileConfig {
+    /// Checks every value; the error names the bad field.
+    pub fn validate(&self) -> Result<(), ProfileError> {
+        match self.speed_limit_mps {
+            Some(limit) if !(limit.is_finite() && limit > 0.0) => Err(ProfileError::InvalidSpeedLimit(limit)),
+            _ => Ok(()),
+        }
+    }
+}
+
 impl Default for ProfileConfig {
     fn default() -> Self {
         Self { speed_limit_mps: None, limit_steering_rate: true }
@@ -201,11 +211,7 @@ pub fn profile(
     vehicle: &VehicleParams,
     config: &ProfileConfig,
 ) -> Result<Trajectory, ProfileError> {
-    if let Some(limit) = config.speed_limit_mps
-        && !(limit.is_finite() && limit > 0.0)
-    {
-        return Err(ProfileError::InvalidSpeedLimit(limit));
-    }
+    config.validate()?;
     for (index, p) in path.iter().enumerate() {
         if !p.pose.is_finite() {
             return Err(ProfileError::NonFinitePose { index, x: p.pose.x(), y: p.pose.y(), theta: p.pose.theta() });

@@ -88,3 +88,22 @@ fn random_scenes_are_solved_without_collision() {
         plan_and_check(&format!("random-100:{seed}"));
     }
 }
+
+#[test]
+fn replanning_reuses_the_field_and_plans_the_same() {
+    // Planning again on the same map to another goal: no new field, and the
+    // same answer as planning that scenario from scratch.
+    let world = load::load_world("parking", &LoadOptions::default()).unwrap();
+    let planner = pipeline::Planner::new(&world).unwrap();
+    let goal = kinopath::vehicle_model::Pose2::new(50.0, 20.0, 0.0);
+    let again = planner.plan(world.scenario.start, goal).unwrap();
+    assert!(again.timings.field == 0.0, "no field is built");
+    assert!(std::sync::Arc::ptr_eq(&again.field, &planner.plan(world.scenario.start, goal).unwrap().field));
+    let options = LoadOptions { goal: Some(goal), ..LoadOptions::default() };
+    let fresh = pipeline::run(&load::load_world("parking", &options).unwrap()).unwrap();
+    let (a, b) = (again.result.as_ref().unwrap(), fresh.result.as_ref().unwrap());
+    assert_eq!(a.poses, b.poses);
+    assert_eq!(again.smoothed.as_ref().unwrap().poses, fresh.smoothed.as_ref().unwrap().poses);
+    assert!(a.poses.last().unwrap().pose.distance_to(&goal) < 1e-9);
+    assert!(again.driven.as_ref().unwrap().drive.metrics.reached_goal);
+}
