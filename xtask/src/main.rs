@@ -6,6 +6,12 @@
 //! - `cargo xtask sweep [FIRST LAST]`: plans `random-100:SEED` for every seed
 //!   from FIRST to LAST (default 0 to 99) and prints one line per seed and a
 //!   summary: how many were solved, the expansions, and why any failed.
+//! - `cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…]`: the
+//!   paper's Tables 1 and 2 on this machine beside the paper's figures, the
+//!   field's time against grid size on 1 and 2 threads, and re-planning on a
+//!   warm field; writes `target/bench/bench.json` (see [`bench`]).
+
+mod bench;
 
 use anyhow::{Context, Result, bail};
 use std::process::Command;
@@ -136,7 +142,10 @@ fn main() -> Result<()> {
             };
             sweep(num(1, 0)?, num(2, 99)?)
         }
-        _ => bail!("usage: cargo xtask layers | cargo xtask sweep [FIRST LAST]"),
+        Some("bench") => bench::run(&bench::Settings::parse(&args[1..])?),
+        _ => bail!(
+            "usage: cargo xtask layers | cargo xtask sweep [FIRST LAST] | cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…]"
+        ),
     }
 }
 
