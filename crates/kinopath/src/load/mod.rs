@@ -1,6 +1,7 @@
 //! Loading scenarios from files and built-in names: RON scenarios, TPCAP case
 //! CSVs and ROS `map_server` maps (YAML + PGM).
 
+pub mod movingai;
 mod ronfile;
 pub mod rosmap;
 pub mod tpcap;
@@ -55,6 +56,16 @@ pub enum LoadError {
         /// The file.
         path: PathBuf,
         /// 1-based line (0 when a required key is missing).
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A Moving AI `.map` or `.scen` file that does not parse.
+    #[error("{}:{line}: {message}", path.display())]
+    MovingAi {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line (0 when the file ends early).
         line: usize,
         /// What is wrong.
         message: String,

@@ -3,6 +3,7 @@
 
 mod driving;
 mod loaders;
+mod movingai;
 mod planning;
 
 use kinopath::scenario::Obstacle;

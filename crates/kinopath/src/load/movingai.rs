@@ -1,0 +1,160 @@
+//! Moving AI grid benchmarks (N. Sturtevant, "Benchmarks for Grid-Based
+//! Pathfinding", 2012): `.map` files (an `octile` header, then rows of
+//! characters, `.`, `G` and `S` free and everything else blocked) and `.scen`
+//! files (a `version 1` line, then one query per line: bucket, map, width,
+//! height, start x, start y, goal x, goal y, optimal length; x the column and
+//! y the row from the top-left, 8-connected, diagonals √2, no corner cutting).
+
+use super::LoadError;
+use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
+use kinopath_vehicle_model::{Point2, Real};
+use std::path::Path;
+
+/// A Moving AI map: blocked cells row by row, the first row the map's top.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MovingAiMap {
+    /// Columns.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// `width × height` flags, row-major from the top row.
+    pub blocked: Vec<bool>,
+}
+
+/// One query of a `.scen` file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenQuery {
+    /// The difficulty bucket.
+    pub bucket: u32,
+    /// The map's file name, as written.
+    pub map: String,
+    /// The map's size as the scenario gives it (columns, rows).
+    pub size: (usize, usize),
+    /// Start (column, row from the top).
+    pub start: (usize, usize),
+    /// Goal (column, row from the top).
+    pub goal: (usize, usize),
+    /// The optimal 8-connected length, in cells.
+    pub optimal: Real,
+}
+
+fn error(path: &Path, line: usize, message: String) -> LoadError {
+    LoadError::MovingAi { path: path.to_owned(), line, message }
+}
+
+impl MovingAiMap {
+    /// Whether a cell (column, row from the top) is blocked; off the map counts as blocked.
+    #[must_use]
+    pub fn is_blocked(&self, (x, y): (usize, usize)) -> bool {
+        x >= self.width || y >= self.height || self.blocked[y * self.width + x]
+    }
+
+    /// The map as an occupancy grid with `cell_m` cells and its lower-left
+    /// corner at the origin: the file's top row becomes the grid's last row,
+    /// so north stays up.
+    pub fn to_grid(&self, cell_m: Real) -> Result<OccupancyGrid, kinopath_grid::GridError> {
+        let spec = GridSpec::new(Point2::new(0.0, 0.0), cell_m, self.width, self.height)?;
+        let mut grid = OccupancyGrid::new_free(spec);
+        for (i, _) in self.blocked.iter().enumerate().filter(|(_, b)| **b) {
+            let (x, row) = (i % self.width, i / self.width);
+            grid.set(Cell { ix: x, iy: self.height - 1 - row }, true);
+        }
+        Ok(grid)
+    }
+}
+
+/// Parses a `.map` file.
+pub fn parse_map(path: &Path, text: &str) -> Result<MovingAiMap, LoadError> {
+    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
+    let mut header = |key: &str| -> Result<String, LoadError> {
+        let (n, line) = lines.next().ok_or_else(|| error(path, 0, format!("the file ends before the `{key}` line")))?;
+        let mut words = line.split_whitespace();
+        match (words.next(), words.next(), words.next()) {
+            (Some(k), value, None) if k == key => Ok(value.unwrap_or_default().to_owned()),
+            _ => {
+                Err(error(path, n, format!("expected `{key}{}`, found `{line}`", if key == "map" { "" } else { " …" })))
+            }
+        }
+    };
+    let kind = header("type")?;
+    if kind != "octile" {
+        return Err(error(path, 1, format!("type `{kind}`: only `octile` maps are supported")));
+    }
+    let number = |key: &str, text: String, line: usize| -> Result<usize, LoadError> {
+        text.parse::<usize>()
+            .ok()
+            .filter(|&n| (1..=1 << 15).contains(&n))
+            .ok_or_else(|| error(path, line, format!("{key} `{text}` is not a whole number in 1..=32768")))
+    };
+    let height = number("height", header("height")?, 2)?;
+    let width = number("width", header("width")?, 3)?;
+    header("map")?;
+    let mut blocked = Vec::with_capacity(width * height);
+    for row in 0..height {
+        let (n, line) = lines
+            .next()
+            .ok_or_else(|| error(path, 5 + row, format!("the map has {row} rows; its header says {height}")))?;
+        if line.chars().count() != width {
+            return Err(error(
+                path,
+                n,
+                format!("row {row} has {} cells; the header says {width}", line.chars().count()),
+            ));
+        }
+        blocked.extend(line.chars().map(|c| !matches!(c, '.' | 'G' | 'S')));
+    }
+    if let Some((n, extra)) = lines.find(|(_, l)| !l.trim().is_empty()) {
+        return Err(error(path, n, format!("text after the {height} rows of the map: `{extra}`")));
+    }
+    Ok(MovingAiMap { width, height, blocked })
+}
+
+/// Parses a `.scen` file.
+pub fn parse_scen(path: &Path, text: &str) -> Result<Vec<ScenQuery>, LoadError> {
+    let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
+    match lines.next() {
+        Some((_, first)) if first.split_whitespace().collect::<Vec<_>>() == ["version", "1"] => {}
+        Some((_, first)) => return Err(error(path, 1, format!("expected `version 1`, found `{first}`"))),
+        None => return Err(error(path, 0, "the file is empty; expected `version 1`".into())),
+    }
+    let mut queries = Vec::new();
+    for (n, line) in lines.filter(|(_, l)| !l.trim().is_empty()) {
+        let fields: Vec<&str> = line.split('\t').collect();
+        if fields.len() != 9 {
+            return Err(error(path, n, format!("expected 9 tab-separated fields, found {}", fields.len())));
+        }
+        let whole = |k: usize, name: &str| -> Result<usize, LoadError> {
+            fields[k]
+                .trim()
+                .parse::<usize>()
+                .map_err(|_| error(path, n, format!("{name} `{}` is not a whole number", fields[k])))
+        };
+        let optimal = fields[8]
+            .trim()
+            .parse::<Real>()
+            .ok()
+            .filter(|v| v.is_finite() && *v >= 0.0)
+            .ok_or_else(|| error(path, n, format!("optimal length `{}` is not a finite number ≥ 0", fields[8])))?;
+        queries.push(ScenQuery {
+            bucket: u32::try_from(whole(0, "bucket")?).map_err(|_| error(path, n, "bucket too large".into()))?,
+            map: fields[1].to_owned(),
+            size: (whole(2, "width")?, whole(3, "height")?),
+            start: (whole(4, "start x")?, whole(5, "start y")?),
+            goal: (whole(6, "goal x")?, whole(7, "goal y")?),
+            optimal,
+        });
+    }
+    Ok(queries)
+}
+
+/// Reads and parses a `.map` file.
+pub fn load_map(path: &Path) -> Result<MovingAiMap, LoadError> {
+    let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io { path: path.to_owned(), source })?;
+    parse_map(path, &text)
+}
+
+/// Reads and parses a `.scen` file.
+pub fn load_scen(path: &Path) -> Result<Vec<ScenQuery>, LoadError> {
+    let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io { path: path.to_owned(), source })?;
+    parse_scen(path, &text)
+}
