@@ -11,7 +11,12 @@
 //!   field's time against grid size on 1 and 2 threads, and re-planning on a
 //!   warm field; writes `target/bench/bench.json` (see [`bench`]).
 
+//! - `cargo xtask tpcap [--repeats N]`: plans the 20 TPCAP parking cases and
+//!   judges them as the competition does (see [`tpcap`]); writes
+//!   `target/bench/tpcap.json`.
+
 mod bench;
+mod tpcap;
 
 use anyhow::{Context, Result, bail};
 use std::process::Command;
@@ -143,8 +148,20 @@ fn main() -> Result<()> {
             sweep(num(1, 0)?, num(2, 99)?)
         }
         Some("bench") => bench::run(&bench::Settings::parse(&args[1..])?),
+        Some("tpcap") => {
+            let repeats = match args.get(1..) {
+                Some([flag, n]) if flag == "--repeats" => n
+                    .parse()
+                    .ok()
+                    .filter(|&r| r > 0)
+                    .with_context(|| format!("--repeats `{n}`: expected a whole number ≥ 1"))?,
+                Some([]) | None => 5,
+                Some(other) => bail!("cargo xtask tpcap: unexpected arguments {other:?} (expected --repeats N)"),
+            };
+            tpcap::run(repeats)
+        }
         _ => bail!(
-            "usage: cargo xtask layers | cargo xtask sweep [FIRST LAST] | cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…]"
+            "usage: cargo xtask layers | cargo xtask sweep [FIRST LAST] | cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…] | cargo xtask tpcap [--repeats N]"
         ),
     }
 }

@@ -27,6 +27,7 @@ pub use kinopath_velocity_profile as velocity_profile;
 pub use kinopath_voronoi_field as voronoi_field;
 
 pub mod generate;
+pub mod geometry;
 pub mod load;
 pub mod npy;
 pub mod pipeline;
