@@ -185,9 +185,14 @@ fn plan(scenario: &ScenarioArgs, out: &Path) -> Result<Ended> {
     let mut written = vec![out.join("plan.json"), out.join("plan.svg")];
     write(&written[0], json.as_bytes())?;
     write(&written[1], kinopath::render::render_plan(&world, &outcome).as_bytes())?;
+    let profile_svg = out.join("profile.svg");
     if let Some(svg) = kinopath::render::render_profile(&world, &outcome) {
-        written.push(out.join("profile.svg"));
-        write(&written[2], svg.as_bytes())?;
+        write(&profile_svg, svg.as_bytes())?;
+        written.push(profile_svg);
+    } else if profile_svg.exists() {
+        // No drive this time: a picture from an earlier run would mislead.
+        std::fs::remove_file(&profile_svg)
+            .with_context(|| format!("{}: cannot remove the old picture", profile_svg.display()))?;
     }
     print!("{}", summary(&world, &outcome, &report));
     let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();

@@ -80,6 +80,11 @@ pub struct SearchConfig {
     /// it expands far fewer nodes and its path costs at most this factor times
     /// the cheapest at the search's discretisation.
     pub heuristic_weight: Real,
+    /// When the search closes every reachable state without reaching the
+    /// goal, it starts again this many times on cells and steps half as large
+    /// each time (a start or goal in a tight pocket that the coarse motions
+    /// cannot leave), within the same time budget and expansion limit.
+    pub refinements: usize,
 }
 
 impl Default for SearchConfig {
@@ -102,6 +107,7 @@ impl Default for SearchConfig {
             path_spacing_m: 0.1,
             heuristic_cell_m: 1.0,
             heuristic_weight: 1.5,
+            refinements: 2,
         }
     }
 }
@@ -310,6 +316,7 @@ type KeyMap = HashMap<Key, u32, std::hash::BuildHasherDefault<KeyHasher>>;
 const NO_PARENT: u32 = u32::MAX;
 
 /// Settings resolved against the vehicle and map.
+#[derive(Clone)]
 struct Resolved {
     cell_m: Real,
     step_m: Real,
@@ -427,26 +434,38 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
         HolonomicHeuristic::new(problem.grid, problem.field.obstacle_distances(), goal.position(), factor, clearance);
     let mut stats = SearchStats { heuristic_time: t.elapsed(), ..SearchStats::default() };
     let t = Instant::now();
-    let mut search = Search {
-        problem: *problem,
-        config,
-        resolved: config.resolve(problem.vehicle),
-        checker,
-        heuristic,
-        nodes: Vec::new(),
-        best: KeyMap::default(),
-        open: BinaryHeap::new(),
-        stats: SearchStats::default(),
-    };
-    let outcome = search.run(t);
-    stats.expanded = search.stats.expanded;
-    stats.generated = search.stats.generated;
-    stats.analytic_attempts = search.stats.analytic_attempts;
-    stats.explored = std::mem::take(&mut search.stats.explored);
-    stats.search_time = t.elapsed();
-    match outcome {
-        Ok((node, shot)) => Ok(search.assemble(node, &shot, stats)),
-        Err(kind) => Err(fail(kind, stats)),
+    let mut resolved = config.resolve(problem.vehicle);
+    let mut heuristic = Some(heuristic);
+    let mut round = 0;
+    loop {
+        let mut search = Search {
+            problem: *problem,
+            config,
+            resolved: resolved.clone(),
+            checker: checker.clone(),
+            heuristic: heuristic.take().expect("the heuristic is handed back after every round"),
+            nodes: Vec::new(),
+            best: KeyMap::default(),
+            // The expansion limit is shared by the rounds.
+            open: BinaryHeap::new(),
+            stats: SearchStats { expanded: stats.expanded, ..SearchStats::default() },
+        };
+        let outcome = search.run(t);
+        stats.expanded = search.stats.expanded;
+        stats.generated += search.stats.generated;
+        stats.analytic_attempts += search.stats.analytic_attempts;
+        stats.explored.append(&mut search.stats.explored);
+        stats.search_time = t.elapsed();
+        match outcome {
+            Ok((node, shot)) => return Ok(search.assemble(node, &shot, stats)),
+            Err(FailureKind::Exhausted) if round < config.refinements => {
+                round += 1;
+                resolved.cell_m *= 0.5;
+                resolved.step_m *= 0.5;
+                heuristic = Some(search.heuristic);
+            }
+            Err(kind) => return Err(fail(kind, stats)),
+        }
     }
 }
 

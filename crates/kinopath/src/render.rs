@@ -414,7 +414,7 @@ pub fn render_plan(world: &World, outcome: &crate::pipeline::Outcome) -> String 
     let t = &outcome.timings;
     let subtitle = match &outcome.result {
         Ok(p) => format!(
-            "found: {:.1} m, {} cusp(s) · field {:.1} ms, search {:.1} ms, smoothing {:.1} ms{}",
+            "found: {:.1} m, {} cusp(s) · field {:.1} ms, heuristic + search {:.1} ms, smoothing {:.1} ms{}",
             p.length_m,
             p.cusps.len(),
             t.field * 1e3,
@@ -560,7 +560,9 @@ fn format_tick(v: Real, step: Real) -> String {
 pub fn render_profile(world: &World, outcome: &crate::pipeline::Outcome) -> Option<String> {
     let driven = outcome.driven.as_ref()?;
     let polyline = outcome.polyline_driven.as_ref();
-    let t_max = polyline.map_or(0.0, |p| p.drive.metrics.travel_time_s).max(driven.drive.metrics.travel_time_s);
+    // A drive of no time (start on the goal) still gets a one-second axis.
+    let t_max =
+        polyline.map_or(0.0, |p| p.drive.metrics.travel_time_s).max(driven.drive.metrics.travel_time_s).max(1.0);
     let states = |d: &crate::pipeline::Driven,
                   f: &dyn Fn(&kinopath_tracker::DrivenState) -> Real|
      -> Vec<(Real, Real)> { d.drive.states.iter().map(|s| (s.t_s, f(s))).collect() };

@@ -121,9 +121,10 @@ pub struct SmootherConfig {
     pub obstacle_distance_m: Option<Real>,
     /// The curvature term acts above this fraction of `κ_max`, in (0, 1].
     pub curvature_margin: Real,
-    /// The safety check also holds the body this far from obstacles, m, or as
-    /// far as the input was where it came nearer: smoothing never brings the
-    /// path closer to an obstacle than this or than the input did.
+    /// The safety check also holds the body this far from obstacles, m, or,
+    /// where the input came nearer, within 1 cm of the input's own clearance:
+    /// smoothing does not bring the path closer to an obstacle than this or
+    /// than the input was.
     pub clearance_floor_m: Real,
 }
 
@@ -698,7 +699,10 @@ impl<'a> ClearanceGauge<'a> {
             let at = Point2::new(pose.x() + cos * c.x - sin * c.y, pose.y() + sin * c.x + cos * c.y);
             m.min(self.field.obstacle_distance(at).value)
         });
-        nearest - self.cover.radius_m - res
+        // Interpolated d_O is within res/√2 of the distance it samples, which
+        // falls by at most a metre per metre: the outline, within a disc
+        // radius of a centre, is at least this.
+        nearest - self.cover.radius_m - std::f64::consts::SQRT_2 * res
     }
 
     /// The clearance at `pose` if it is below `cap`, else some value of at least `cap`.
@@ -724,7 +728,10 @@ impl<'a> ClearanceGauge<'a> {
             let q = self.outline[k % n];
             self.field.obstacle_distance(Point2::new(x + cos * q.x - sin * q.y, y + sin * q.x + cos * q.y)).value
         };
-        let slack = 0.5 * COARSE as Real * self.step;
+        // Between two coarse points the interpolated distance dips at most
+        // half their spacing below the lower one, plus twice the
+        // interpolation error (res/√2 each way).
+        let slack = 0.5 * COARSE as Real * self.step + std::f64::consts::SQRT_2 * self.field.spec().resolution_m();
         let mut best = cap;
         let mut next = at(0);
         for start in (0..n).step_by(COARSE) {

@@ -360,19 +360,6 @@ impl VoronoiField {
             .map_or(Sample { value: outside, gradient: Vector2::zeros() }, |s| self.interpolate_at(values, &s))
     }
 
-    /// `d_O` and `ρ_V` with their gradients at one point, as
-    /// [`Self::obstacle_distance`] and [`Self::voronoi_field`] give them, for
-    /// the price of one lookup.
-    #[must_use]
-    #[inline]
-    pub fn obstacle_distance_and_field(&self, point_in_world: Point2) -> (Sample, Sample) {
-        let zero = Vector2::zeros();
-        self.stencil(point_in_world)
-            .map_or((Sample { value: 0.0, gradient: zero }, Sample { value: 1.0, gradient: zero }), |s| {
-                (self.interpolate_at(&self.obstacle_distance_m, &s), self.interpolate_at(&self.field, &s))
-            })
-    }
-
     /// `d_O` and its gradient at any world point, m and m/m. Off the grid counts
     /// as occupied: 0 with a zero gradient.
     #[must_use]
