@@ -200,7 +200,7 @@ fn table_2(out: &mut String, report: &mut serde_json::Value) -> Result<()> {
     let _ = writeln!(out, "\n## Table 2: driving the smoothed path and the raw polyline of the same plan");
     let _ = writeln!(
         out,
-        "scene         path      disturbances   time s  (paper)   km/h (paper)   corrections (paper)   max error mm   goal mm"
+        "scene         path      disturbances   time s  (paper  paper/ours)   km/h (paper)   corrections (paper)   max error mm   goal mm"
     );
     let mut rows = Vec::new();
     for (source, paper_smoothed, paper_polyline, accuracy) in paper {
@@ -222,9 +222,10 @@ fn table_2(out: &mut String, report: &mut serde_json::Value) -> Result<()> {
                 let m: &Metrics = &driven.drive.metrics;
                 let _ = writeln!(
                     out,
-                    "{source:<12}  {name:<8}  {noise:<12}  {:7.1}  ({:4.0})  {:5.1} ({:4.0})   {:5}       ({:3.0})     {:10.0}  {:8.0}",
+                    "{source:<12}  {name:<8}  {noise:<12}  {:7.1}  ({:4.0}  {:5.2}×)     {:5.1} ({:4.0})   {:5}       ({:3.0})     {:10.0}  {:8.0}",
                     m.travel_time_s,
                     paper_row[0],
+                    paper_row[0] / m.travel_time_s,
                     m.average_speed_mps * 3.6,
                     paper_row[1],
                     m.direction_corrections,
