@@ -119,3 +119,27 @@ fn a_start_in_a_tight_pocket_is_left_on_finer_cells() {
     let cusps = plan_and_check(&source);
     assert!(cusps >= 1);
 }
+
+#[test]
+fn plans_are_bit_identical_on_one_and_two_threads_and_across_runs() {
+    for source in ["random-100", "parking"] {
+        let world = load::load_world(source, &LoadOptions::default()).unwrap();
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| pipeline::run(&world).unwrap())
+        };
+        let (one, two, again) = (on(1), on(2), on(2));
+        for other in [&two, &again] {
+            assert_eq!(one.result.as_ref().unwrap().poses, other.result.as_ref().unwrap().poses, "{source}: path");
+            assert_eq!(
+                one.smoothed.as_ref().unwrap().poses,
+                other.smoothed.as_ref().unwrap().poses,
+                "{source}: smoothed"
+            );
+            let (a, b) = (one.driven.as_ref().unwrap(), other.driven.as_ref().unwrap());
+            assert_eq!(a.trajectory, b.trajectory, "{source}: profile");
+            assert_eq!(a.drive, b.drive, "{source}: drive");
+            assert_eq!(one.field.obstacle_distances(), other.field.obstacle_distances(), "{source}: field");
+        }
+    }
+}
