@@ -37,7 +37,8 @@ enum Command {
     /// nodes, the raw and smoothed paths with reverse in orange, the simulated
     /// drive, footprints, cusps) and `DIR/profile.svg` (speed, steering angle
     /// and cross-track error against time). Exits with 1 when no path is
-    /// found, 2 on bad input. `RUST_LOG=kinopath=debug` logs each stage's time.
+    /// found, 2 on bad input, 3 on an internal error (see docs/errors.md).
+    /// `RUST_LOG=kinopath=debug` logs each stage's time.
     Plan {
         #[command(flatten)]
         scenario: ScenarioArgs,
@@ -324,6 +325,20 @@ fn run(cli: Cli) -> Result<Ended> {
     }
 }
 
+/// Exit code 3 for an error that is the planner's fault, not the input's:
+/// the pipeline refusing a stage's output after the scenario was validated.
+/// Everything else that fails (a file that does not load, a value out of
+/// range, a folder that cannot be written) is the input's: 2.
+fn exit_code_of(error: &anyhow::Error) -> u8 {
+    use kinopath::pipeline::PipelineError;
+    use kinopath::voronoi_field::FieldError;
+    match error.downcast_ref::<PipelineError>() {
+        // A grid too large for the field is a property of the input.
+        Some(PipelineError::Field(FieldError::GridTooLarge { .. })) | None => 2,
+        Some(_) => 3,
+    }
+}
+
 fn main() -> ExitCode {
     // `RUST_LOG=kinopath=debug` shows each stage's span and time on stderr.
     tracing_subscriber::fmt()
@@ -335,8 +350,34 @@ fn main() -> ExitCode {
         Ok(Ended::Done) => ExitCode::SUCCESS,
         Ok(Ended::NoPath) => ExitCode::from(1),
         Err(e) => {
-            eprintln!("error: {e:#}");
-            ExitCode::from(2)
+            let code = exit_code_of(&e);
+            eprintln!("{}: {e:#}", if code == 3 { "internal error" } else { "error" });
+            ExitCode::from(code)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinopath::pipeline::PipelineError;
+    use kinopath::smoother::SmoothError;
+    use kinopath::voronoi_field::FieldError;
+
+    #[test]
+    fn exit_codes_tell_bad_input_from_internal_errors() {
+        let internal = anyhow::Error::from(PipelineError::Smoothing(SmoothError::NonFinitePose {
+            index: 3,
+            x: f64::NAN,
+            y: 0.0,
+            theta: 0.0,
+        }));
+        assert_eq!(exit_code_of(&internal), 3);
+        let too_large =
+            anyhow::Error::from(PipelineError::Field(FieldError::GridTooLarge { width: 1, height: 1, max_side: 0 }));
+        assert_eq!(exit_code_of(&too_large), 2);
+        assert_eq!(exit_code_of(&anyhow::anyhow!("--start `x`: not a number")), 2);
+        // Context on top of an internal error keeps it internal.
+        assert_eq!(exit_code_of(&internal.context("planning parking")), 3);
     }
 }
