@@ -15,6 +15,9 @@
 //!   judges them as the competition does (see [`tpcap`]); writes
 //!   `target/bench/tpcap.json`.
 
+//! - `cargo xtask soak [--cases N]`: plans N random soak worlds (default
+//!   2000) and counts found / no path / errors, listing any violation.
+
 mod bench;
 mod tpcap;
 
@@ -136,6 +139,36 @@ fn sweep(first: u64, last: u64) -> Result<()> {
     Ok(())
 }
 
+/// Plans `cases` soak worlds and reports the counts; fails on any violation or error.
+fn soak(cases: u64) -> Result<()> {
+    use kinopath::soak::{SoakOutcome, soak_case};
+    let started = std::time::Instant::now();
+    let (mut found, mut errors, mut violations) = (0usize, Vec::new(), Vec::new());
+    let mut no_path: std::collections::BTreeMap<&'static str, usize> = std::collections::BTreeMap::new();
+    for seed in 0..cases {
+        match soak_case(seed) {
+            SoakOutcome::Found => found += 1,
+            SoakOutcome::NoPath(why) => *no_path.entry(why).or_default() += 1,
+            SoakOutcome::Error(e) => errors.push(format!("soak:{seed}: {e}")),
+            SoakOutcome::Violation(v) => violations.push(v),
+        }
+    }
+    println!(
+        "{cases} cases in {:.0} s: {found} found, {} without a path, {} errors, {} violations",
+        started.elapsed().as_secs_f64(),
+        no_path.values().sum::<usize>(),
+        errors.len(),
+        violations.len()
+    );
+    for (why, n) in &no_path {
+        println!("  {why}: {n}");
+    }
+    for line in errors.iter().chain(&violations) {
+        println!("  {line}");
+    }
+    if errors.is_empty() && violations.is_empty() { Ok(()) } else { bail!("the soak found problems") }
+}
+
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
@@ -148,6 +181,18 @@ fn main() -> Result<()> {
             sweep(num(1, 0)?, num(2, 99)?)
         }
         Some("bench") => bench::run(&bench::Settings::parse(&args[1..])?),
+        Some("soak") => {
+            let cases = match args.get(1..) {
+                Some([flag, n]) if flag == "--cases" => n
+                    .parse()
+                    .ok()
+                    .filter(|&c: &u64| c > 0)
+                    .with_context(|| format!("--cases `{n}`: expected a whole number ≥ 1"))?,
+                Some([]) | None => 2000,
+                Some(other) => bail!("cargo xtask soak: unexpected arguments {other:?} (expected --cases N)"),
+            };
+            soak(cases)
+        }
         Some("tpcap") => {
             let repeats = match args.get(1..) {
                 Some([flag, n]) if flag == "--repeats" => n
@@ -161,7 +206,7 @@ fn main() -> Result<()> {
             tpcap::run(repeats)
         }
         _ => bail!(
-            "usage: cargo xtask layers | cargo xtask sweep [FIRST LAST] | cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…] | cargo xtask tpcap [--repeats N]"
+            "usage: cargo xtask layers | cargo xtask sweep [FIRST LAST] | cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…] | cargo xtask tpcap [--repeats N] | cargo xtask soak [--cases N]"
         ),
     }
 }

@@ -105,6 +105,97 @@ pub fn random_100(seed: u64) -> Scenario {
     }
 }
 
+/// A random world for soak tests, the same for a seed on every platform: a
+/// square of 24–40 m at 0.1 m with 3–12 obstacles (convex and concave
+/// polygons, rectangles, circles, and pairs of boxes leaving a narrow gap),
+/// and a start and goal of random position and heading, either vehicle. In
+/// three seeds of four the poses are drawn clear of the obstacles; in the
+/// fourth they may be in collision. Any may be unreachable: the planner must
+/// say so.
+#[must_use]
+pub fn soak(seed: u64) -> Scenario {
+    let mut rng = SplitMix64::new(seed ^ 0x5EED_50A4);
+    let size = round_to(rng.uniform(24.0, 40.0), 1);
+    let mut obstacles = Vec::new();
+    let count = 3 + (rng.next_u64() % 10) as usize;
+    for _ in 0..count {
+        let (cx, cy) = (round_to(rng.uniform(0.0, size), 3), round_to(rng.uniform(0.0, size), 3));
+        match rng.next_u64() % 4 {
+            0 => obstacles.push(Obstacle::Circle { centre: [cx, cy], radius_m: round_to(rng.uniform(0.3, 3.0), 3) }),
+            1 => obstacles.push(Obstacle::Rectangle {
+                centre: [cx, cy],
+                length_m: round_to(rng.uniform(0.5, 10.0), 3),
+                width_m: round_to(rng.uniform(0.5, 6.0), 3),
+                heading_rad: round_to(rng.uniform(0.0, PI), 4),
+            }),
+            2 => {
+                // A star-like polygon: concave for most draws.
+                let n = 3 + (rng.next_u64() % 6) as usize;
+                let vertices = (0..n)
+                    .map(|k| {
+                        let angle = std::f64::consts::TAU * k as Real / n as Real;
+                        let r = rng.uniform(0.5, 4.0);
+                        [round_to(cx + r * angle.cos(), 3), round_to(cy + r * angle.sin(), 3)]
+                    })
+                    .collect();
+                obstacles.push(Obstacle::Polygon { vertices });
+            }
+            _ => {
+                // Two boxes either side of a gap between 1.5 and 4 m wide.
+                let gap = rng.uniform(1.5, 4.0);
+                let heading = round_to(rng.uniform(0.0, PI), 4);
+                let (c, s) = (heading.cos(), heading.sin());
+                for side in [-1.0, 1.0] {
+                    let offset = side * (0.5 * gap + 1.0);
+                    obstacles.push(Obstacle::Rectangle {
+                        centre: [round_to(cx - s * offset, 3), round_to(cy + c * offset, 3)],
+                        length_m: 4.0,
+                        width_m: 2.0,
+                        heading_rad: heading,
+                    });
+                }
+            }
+        }
+    }
+    let vehicle = if seed.is_multiple_of(2) { "tpcap" } else { "gaz_a65r32" };
+    let footprint = kinopath_vehicle_model::Footprint::of(&VehicleParams::preset(vehicle).expect("a known preset"));
+    // Three cases in four draw poses clear of the obstacles (a few tries);
+    // the fourth keeps its first draw, in collision or not.
+    let clear_only = seed % 4 != 3;
+    let mut pose = || {
+        let mut p = Pose2::new(0.0, 0.0, 0.0);
+        for _ in 0..20 {
+            p = Pose2::new(
+                round_to(rng.uniform(4.0, size - 4.0), 3),
+                round_to(rng.uniform(4.0, size - 4.0), 3),
+                round_to(rng.uniform(-PI, PI), 4),
+            );
+            if !clear_only || crate::geometry::footprint_clearance_m(&obstacles, &footprint, &p) > 0.2 {
+                break;
+            }
+        }
+        p
+    };
+    let (start, goal) = (pose(), pose());
+    let mut planner = PlannerSettings::default();
+    // Bounded work per case: a soak runs hundreds.
+    planner.search.time_budget_s = 0.3;
+    planner.search.max_expansions = 20_000;
+    Scenario {
+        name: format!("soak:{seed}"),
+        map: MapSource::Obstacles {
+            bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: size, max_y: size },
+            resolution_m: 0.1,
+            obstacles,
+        },
+        start,
+        goal,
+        vehicle: VehicleChoice::Preset(vehicle.into()),
+        planner,
+        source_offset_m: None,
+    }
+}
+
 /// Geometry of the parking scene, m.
 mod depot {
     pub const LENGTH: f64 = 60.0;

@@ -33,6 +33,7 @@ pub mod npy;
 pub mod pipeline;
 pub mod render;
 pub mod scenario;
+pub mod soak;
 
 pub use load::{LoadError, LoadOptions, Loaded, load_world};
 pub use scenario::{Bounds, MapSource, Obstacle, PlannerSettings, Scenario, ScenarioError, VehicleChoice, World};

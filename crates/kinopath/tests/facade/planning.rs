@@ -143,3 +143,20 @@ fn plans_are_bit_identical_on_one_and_two_threads_and_across_runs() {
         }
     }
 }
+
+#[test]
+fn soak_three_hundred_random_worlds() {
+    // Random polygons, circles, narrow gaps, random start and goal poses with
+    // random headings, both vehicles: every answer is a checked path or a
+    // typed no-path status. `cargo xtask soak --cases N` runs thousands.
+    use kinopath::soak::{SoakOutcome, soak_case};
+    let mut found = 0;
+    for seed in 0..300 {
+        match soak_case(seed) {
+            SoakOutcome::Found => found += 1,
+            SoakOutcome::NoPath(_) => {}
+            other => panic!("soak:{seed}: {other:?}"),
+        }
+    }
+    assert!(found >= 150, "only {found} of 300 found");
+}

@@ -1,0 +1,63 @@
+//! The end-to-end soak: random worlds ([`crate::generate::soak`]) planned
+//! and every answer checked independently of the planner: each pose of the
+//! raw and the smoothed path against the obstacles as given (exact polygon
+//! test), the path ending exactly on the goal when it says found.
+
+use crate::geometry::footprint_clearance_m;
+use crate::pipeline;
+use kinopath_vehicle_model::{Footprint, Pose2};
+use std::path::Path;
+
+/// What one soak case came to.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SoakOutcome {
+    /// A path was found and passed every check.
+    Found,
+    /// No path, with the typed reason (`plan.json`'s `status`).
+    NoPath(&'static str),
+    /// The scenario or the pipeline returned an error.
+    Error(String),
+    /// A found path broke a promise.
+    Violation(String),
+}
+
+/// Plans soak world `seed` and checks the answer.
+#[must_use]
+pub fn soak_case(seed: u64) -> SoakOutcome {
+    let scenario = crate::generate::soak(seed);
+    let world = match scenario.resolve(Path::new(".")) {
+        Ok(w) => w,
+        Err(e) => return SoakOutcome::Error(e.to_string()),
+    };
+    let outcome = match pipeline::run(&world) {
+        Ok(o) => o,
+        Err(e) => return SoakOutcome::Error(e.to_string()),
+    };
+    let Ok(plan) = &outcome.result else {
+        return SoakOutcome::NoPath(pipeline::status_name(&outcome.result));
+    };
+    let fp = Footprint::of(&world.vehicle);
+    let (start, goal) = (world.scenario.start, world.scenario.goal);
+    let check_path = |name: &str, poses: &[Pose2]| -> Result<(), String> {
+        if poses.is_empty() {
+            return Err(format!("soak:{seed}: a found path with no {name} poses"));
+        }
+        for (i, p) in poses.iter().enumerate() {
+            if footprint_clearance_m(&world.obstacles, &fp, p) <= 0.0 {
+                return Err(format!("soak:{seed}: {name} pose {i} {p:?} touches an obstacle"));
+            }
+        }
+        let (first, last) = (poses[0], poses[poses.len() - 1]);
+        if first.distance_to(&start) > 1e-9 || last.distance_to(&goal) > 1e-6 || last.heading_error_to(&goal) > 1e-6 {
+            return Err(format!("soak:{seed}: {name} runs from {first:?} to {last:?}, not {start:?} to {goal:?}"));
+        }
+        Ok(())
+    };
+    let raw: Vec<Pose2> = plan.poses.iter().map(|p| p.pose).collect();
+    let smoothed: Vec<Pose2> =
+        outcome.smoothed.as_ref().map(|s| s.poses.iter().map(|p| p.pose).collect()).unwrap_or_default();
+    match check_path("raw", &raw).and_then(|()| check_path("smoothed", &smoothed)) {
+        Ok(()) => SoakOutcome::Found,
+        Err(message) => SoakOutcome::Violation(message),
+    }
+}
