@@ -17,8 +17,9 @@ use kinopath_voronoi_field::{FieldConfig, FieldError, VoronoiField};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The largest grid a scenario may ask for, in cells (about 400 MB of field data
-/// later in the pipeline); checked before anything is allocated.
+/// The default for [`PlannerSettings::max_grid_cells`], cells (about 2 GB of
+/// field data later in the pipeline at 20 bytes a cell); also the ceiling on
+/// a ROS map's image, checked before it is read.
 pub const MAX_GRID_CELLS: usize = 100_000_000;
 
 /// A planning problem as the user wrote it.
@@ -143,6 +144,9 @@ pub struct PlannerSettings {
     pub profile: ProfileConfig,
     /// The simulated drive: step, controller gains, optional disturbances.
     pub tracker: TrackerConfig,
+    /// The largest grid the map may make, cells (≥ 1); a scenario asking for
+    /// more is refused before anything is allocated.
+    pub max_grid_cells: usize,
 }
 
 impl Default for PlannerSettings {
@@ -155,6 +159,7 @@ impl Default for PlannerSettings {
             smoother: SmootherConfig::default(),
             profile: ProfileConfig::default(),
             tracker: TrackerConfig::default(),
+            max_grid_cells: MAX_GRID_CELLS,
         }
     }
 }
@@ -326,6 +331,9 @@ impl Scenario {
             finite(&format!("{field}.y"), pose.y())?;
             finite(&format!("{field}.theta"), pose.theta())?;
         }
+        if self.planner.max_grid_cells == 0 {
+            return Err(invalid("planner.max_grid_cells", &0, "must be at least 1"));
+        }
         if !(self.planner.margin_m.is_finite() && self.planner.margin_m >= 0.0) {
             return Err(invalid("planner.margin_m", &self.planner.margin_m, "must be finite and >= 0"));
         }
@@ -352,12 +360,13 @@ impl Scenario {
             }
             let cells = ((bounds.max_x - bounds.min_x) / resolution_m).ceil()
                 * ((bounds.max_y - bounds.min_y) / resolution_m).ceil();
-            if cells > MAX_GRID_CELLS as Real {
+            let limit = self.planner.max_grid_cells;
+            if cells > limit as Real {
                 return Err(invalid(
                     "map.resolution_m",
                     &resolution_m,
                     &format!(
-                        "gives {cells:.0} cells, more than the limit of {MAX_GRID_CELLS}; use a coarser resolution"
+                        "gives {cells:.0} cells, more than planner.max_grid_cells = {limit}; use a coarser resolution"
                     ),
                 ));
             }
@@ -470,7 +479,7 @@ mod tests {
             resolution_m: 0.01,
             obstacles: vec![],
         };
-        assert!(s.validate().unwrap_err().to_string().contains("limit"));
+        assert!(s.validate().unwrap_err().to_string().contains("planner.max_grid_cells"));
 
         let mut s = small();
         s.start = Pose2::new(f64::NAN, 0.0, 0.0);

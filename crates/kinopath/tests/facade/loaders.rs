@@ -304,3 +304,24 @@ fn the_documented_example_scenario_loads() {
     assert_eq!(world.obstacles.len(), 4);
     assert_eq!((world.grid.spec().width(), world.grid.spec().height()), (400, 200));
 }
+
+#[test]
+fn the_grid_limit_is_a_setting_checked_before_allocating() {
+    // Parking is 1200 × 800 = 960 000 cells: under a limit of 900 000 it is
+    // refused, by name; at 960 000 it is made.
+    let refused = |scenario: &Scenario| scenario.resolve(Path::new(".")).err().map(|e| e.to_string());
+    let mut scenario = generate::parking();
+    scenario.planner.max_grid_cells = 900_000;
+    let err = refused(&scenario).expect("over the limit");
+    assert!(err.contains("map.resolution_m") && err.contains("planner.max_grid_cells = 900000"), "{err}");
+    scenario.planner.max_grid_cells = 960_000;
+    assert_eq!(refused(&scenario), None);
+    scenario.planner.max_grid_cells = 0;
+    assert!(refused(&scenario).expect("a zero limit").contains("planner.max_grid_cells"));
+    // A world of 10¹² cells is refused at once, not allocated.
+    let mut huge = generate::random_100(1);
+    if let MapSource::Obstacles { resolution_m, .. } = &mut huge.map {
+        *resolution_m = 0.0002;
+    }
+    assert!(refused(&huge).expect("too many cells").contains("more than planner.max_grid_cells"));
+}
