@@ -692,9 +692,12 @@ impl<'a> ClearanceGauge<'a> {
 
     /// A lower bound on the clearance at `pose`.
     fn lower_bound(&self, pose: &Pose2) -> Real {
+        self.bound_at(pose, pose.theta().sin_cos())
+    }
+
+    /// [`Self::lower_bound`] with the heading's sine and cosine given.
+    fn bound_at(&self, pose: &Pose2, (sin, cos): (Real, Real)) -> Real {
         let res = self.field.spec().resolution_m();
-        // The centres lie on the axis: one sine and cosine for all of them.
-        let (sin, cos) = pose.theta().sin_cos();
         let nearest = self.cover.centres_in_vehicle.iter().fold(Real::INFINITY, |m, c| {
             let at = Point2::new(pose.x() + cos * c.x - sin * c.y, pose.y() + sin * c.x + cos * c.y);
             m.min(self.field.obstacle_distance(at).value)
@@ -718,10 +721,17 @@ impl<'a> ClearanceGauge<'a> {
     /// The least outline distance under `cap` (or `cap`), giving up at the
     /// first point under it when `first` is set.
     fn scan(&self, pose: &Pose2, cap: Real, first: bool) -> Real {
-        if self.lower_bound(pose) >= cap {
+        // One sine and cosine for the disc centres and the outline.
+        let turn = pose.theta().sin_cos();
+        if self.bound_at(pose, turn) >= cap {
             return cap;
         }
-        let (sin, cos) = pose.theta().sin_cos();
+        self.outline_min(pose, turn, cap, first)
+    }
+
+    /// The least outline distance under `cap` (or `cap`), the bound already
+    /// found below it; giving up at the first point under `cap` when `first`.
+    fn outline_min(&self, pose: &Pose2, (sin, cos): (Real, Real), cap: Real, first: bool) -> Real {
         let (x, y) = (pose.x(), pose.y());
         let n = self.outline.len();
         let at = |k: usize| {
@@ -761,7 +771,9 @@ impl<'a> ClearanceGauge<'a> {
             if bound >= best {
                 break;
             }
-            best = best.min(self.below(&path[i].0, best));
+            // Its bound is already below the best: straight to the outline.
+            let pose = &path[i].0;
+            best = best.min(self.outline_min(pose, pose.theta().sin_cos(), best, false));
         }
         best
     }
