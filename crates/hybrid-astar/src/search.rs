@@ -446,8 +446,8 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
             heuristic: heuristic.take().expect("the heuristic is handed back after every round"),
             nodes: Vec::new(),
             best: KeyMap::default(),
-            // The expansion limit is shared by the rounds.
             open: BinaryHeap::new(),
+            // The expansion limit is shared by the rounds.
             stats: SearchStats { expanded: stats.expanded, ..SearchStats::default() },
         };
         let outcome = search.run(t);

@@ -144,7 +144,7 @@ impl<'w> Planner<'w> {
         let world = self.world;
         let settings = &world.scenario.planner;
         let t = Instant::now();
-        let problem = Problem { vehicle: &world.vehicle, grid: &world.grid, field: &self.field, start, goal };
+        let problem = Problem { start, goal, ..problem(world, &self.field) };
         let result = {
             let _span = debug_span!("search").entered();
             plan(&problem, &settings.search)
