@@ -139,6 +139,18 @@ fn sweep(first: u64, last: u64) -> Result<()> {
     Ok(())
 }
 
+/// The only option of `cargo xtask COMMAND [FLAG N]`: N, a whole number ≥ 1,
+/// or `default` when there is none.
+fn count_option(args: &[String], command: &str, flag: &str, default: u64) -> Result<u64> {
+    match args.get(1..) {
+        Some([given, n]) if given == flag => {
+            n.parse().ok().filter(|&c| c > 0).with_context(|| format!("{flag} `{n}`: expected a whole number ≥ 1"))
+        }
+        Some([]) | None => Ok(default),
+        Some(other) => bail!("cargo xtask {command}: unexpected arguments {other:?} (expected {flag} N)"),
+    }
+}
+
 /// Plans `cases` soak worlds and reports the counts; fails on any violation or error.
 fn soak(cases: u64) -> Result<()> {
     use kinopath::soak::{SoakOutcome, soak_case};
@@ -181,28 +193,9 @@ fn main() -> Result<()> {
             sweep(num(1, 0)?, num(2, 99)?)
         }
         Some("bench") => bench::run(&bench::Settings::parse(&args[1..])?),
-        Some("soak") => {
-            let cases = match args.get(1..) {
-                Some([flag, n]) if flag == "--cases" => n
-                    .parse()
-                    .ok()
-                    .filter(|&c: &u64| c > 0)
-                    .with_context(|| format!("--cases `{n}`: expected a whole number ≥ 1"))?,
-                Some([]) | None => 2000,
-                Some(other) => bail!("cargo xtask soak: unexpected arguments {other:?} (expected --cases N)"),
-            };
-            soak(cases)
-        }
+        Some("soak") => soak(count_option(&args, "soak", "--cases", 2000)?),
         Some("tpcap") => {
-            let repeats = match args.get(1..) {
-                Some([flag, n]) if flag == "--repeats" => n
-                    .parse()
-                    .ok()
-                    .filter(|&r| r > 0)
-                    .with_context(|| format!("--repeats `{n}`: expected a whole number ≥ 1"))?,
-                Some([]) | None => 5,
-                Some(other) => bail!("cargo xtask tpcap: unexpected arguments {other:?} (expected --repeats N)"),
-            };
+            let repeats = count_option(&args, "tpcap", "--repeats", 5)?;
             tpcap::run(repeats)
         }
         _ => bail!(

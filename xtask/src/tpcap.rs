@@ -53,7 +53,7 @@ fn cost_terms(states: &[DrivenState], vehicle: &VehicleParams, gear_changes: usi
 }
 
 /// Plans every case `repeats` times and prints the table.
-pub fn run(repeats: usize) -> Result<()> {
+pub fn run(repeats: u64) -> Result<()> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/tpcap");
     let bounds = rs_lower_bounds(&dir)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().context("building the rayon pool")?;
