@@ -100,17 +100,24 @@ impl<'a> CollisionChecker<'a> {
     }
 
     /// A lower bound on the distance from the body at `pose` to the nearest
-    /// occupied cell, from the disc cover and the distance map: the map is
-    /// between cell centres, so a point's true clearance is at least the map
-    /// value less one cell diagonal. Negative means "look closer".
+    /// occupied cell or the grid's edge (off the grid counts as occupied),
+    /// from the disc cover and the distance map: the map is between cell
+    /// centres, so a point's true clearance is at least the map value less one
+    /// cell diagonal. The map knows only occupied cells, so the edge is
+    /// measured apart: without it, a motion along an empty strip of map would
+    /// skip over the stretch where the body leaves the grid. Negative means
+    /// "look closer".
     fn clearance_bound_m(&self, pose: &Pose2) -> Real {
         let spec = self.grid.spec();
         let slack = spec.resolution_m() * std::f64::consts::SQRT_2;
+        let low = spec.origin();
+        let high = Point2::new(low.x + spec.width_m(), low.y + spec.height_m());
         self.cover
             .centres_at(pose)
             .map(|c| {
+                let edge = (c.x - low.x).min(high.x - c.x).min(c.y - low.y).min(high.y - c.y);
                 spec.cell_of(c).map_or(Real::NEG_INFINITY, |cell| {
-                    self.field.obstacle_distance_at(cell) - slack - self.cover.radius_m
+                    (self.field.obstacle_distance_at(cell) - slack).min(edge) - self.cover.radius_m
                 })
             })
             .fold(Real::INFINITY, Real::min)
@@ -249,5 +256,25 @@ mod tests {
         assert!(!check.arc_is_free(&start, 0.0, end.x() - start.x()));
         assert!(check.arc_is_free(&Pose2::new(2.0, 5.0, 0.0), 0.0, 7.0));
         assert!(check.arc_is_free(&Pose2::new(9.0, 5.0, 0.0), 0.0, -7.0));
+    }
+
+    #[test]
+    fn a_motion_that_leaves_an_empty_map_and_comes_back_is_caught() {
+        // No obstacles at all, so the distance map alone would let the check
+        // stride along the arc: a full turn of radius 5 m about (10, 4.5)
+        // starts and ends on the map but dips 0.5 m below its edge. Found by
+        // the `plan` fuzz target (obstacles drawn wholly off the map).
+        let grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 200, 200).unwrap());
+        let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+        let car = VehicleParams::tpcap();
+        let check = CollisionChecker::new(&car, &grid, &field);
+        let start = Pose2::new(10.0, 9.5, std::f64::consts::PI);
+        let turn = std::f64::consts::TAU * 5.0;
+        assert!(check.pose_is_free(&start) && check.pose_is_free(&arc_pose(start, 0.2, turn)));
+        assert!(!check.footprint_on_grid(&arc_pose(start, 0.2, 0.5 * turn)));
+        assert!(!check.arc_is_free(&start, 0.2, turn));
+        assert!(!check.arc_is_free(&start, 0.2, -turn));
+        // The same turn about the map's middle stays on it.
+        assert!(check.arc_is_free(&Pose2::new(10.0, 15.0, std::f64::consts::PI), 0.2, turn));
     }
 }
