@@ -333,8 +333,13 @@ fn exit_code_of(error: &anyhow::Error) -> u8 {
     use kinopath::pipeline::PipelineError;
     use kinopath::voronoi_field::FieldError;
     match error.downcast_ref::<PipelineError>() {
-        // A grid too large for the field is a property of the input.
-        Some(PipelineError::Field(FieldError::GridTooLarge { .. })) | None => 2,
+        // A grid too large for the field, or a smoothed path longer than
+        // the settings allow, is a property of the input.
+        Some(
+            PipelineError::Field(FieldError::GridTooLarge { .. })
+            | PipelineError::Smoothing(kinopath::smoother::SmoothError::TooManyPoses { .. }),
+        )
+        | None => 2,
         Some(_) => 3,
     }
 }

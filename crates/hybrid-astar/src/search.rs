@@ -69,8 +69,15 @@ pub struct SearchConfig {
     pub min_segment_m: Real,
     /// Largest number of expansions before giving up.
     pub max_expansions: usize,
-    /// Wall-clock budget for the search, s.
+    /// Wall-clock budget for the whole query, s: the 2-D heuristic's build and
+    /// the search, refinements included. The search looks at the clock every
+    /// 64 expansions, so it stops within a millisecond or so of the budget;
+    /// the heuristic's build, linear in the grid, is not interrupted.
     pub time_budget_s: Real,
+    /// Longest path accepted, in output poses (`path_spacing_m` apart): a
+    /// longer path is refused with [`FailureKind::PathTooLong`] rather than
+    /// handed to stages whose work grows with it.
+    pub max_path_poses: usize,
     /// Spacing of the output poses, m.
     pub path_spacing_m: Real,
     /// Side of the coarse cells of the 2-D heuristic, m (rounded to whole
@@ -104,6 +111,7 @@ impl Default for SearchConfig {
             min_segment_m: 0.0,
             max_expansions: 200_000,
             time_budget_s: 2.0,
+            max_path_poses: 100_000,
             path_spacing_m: 0.1,
             heuristic_cell_m: 1.0,
             heuristic_weight: 1.5,
@@ -231,6 +239,14 @@ pub enum FailureKind {
     /// The time budget ran out.
     #[error("no path within the time budget of {0} s")]
     TimeLimit(Real),
+    /// A path was found but has more poses than `max_path_poses`.
+    #[error("the path found has {poses} poses, more than max_path_poses = {limit}")]
+    PathTooLong {
+        /// Poses of the path found.
+        poses: usize,
+        /// The limit.
+        limit: usize,
+    },
 }
 
 /// A failed search: why, and what it did before giving up.
@@ -365,6 +381,9 @@ impl SearchConfig {
             return Err(invalid("max_expansions", 0, "must be at least 1"));
         }
         positive("time_budget_s", self.time_budget_s)?;
+        if self.max_path_poses < 2 {
+            return Err(invalid("max_path_poses", self.max_path_poses, "must be at least 2 (a start and a goal)"));
+        }
         positive("path_spacing_m", self.path_spacing_m)?;
         positive("heuristic_cell_m", self.heuristic_cell_m)?;
         if !(self.heuristic_weight.is_finite() && self.heuristic_weight >= 1.0) {
@@ -427,12 +446,12 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
     if !checker.pose_is_free(&goal) {
         return Err(fail(FailureKind::GoalInCollision { x: goal.x(), y: goal.y() }, SearchStats::default()));
     }
-    let t = Instant::now();
+    let started = Instant::now();
     let factor = (config.heuristic_cell_m / problem.grid.spec().resolution_m()).round().max(1.0) as usize;
     let clearance = crate::heuristic::rear_axle_clearance_m(checker.footprint());
     let heuristic =
         HolonomicHeuristic::new(problem.grid, problem.field.obstacle_distances(), goal.position(), factor, clearance);
-    let mut stats = SearchStats { heuristic_time: t.elapsed(), ..SearchStats::default() };
+    let mut stats = SearchStats { heuristic_time: started.elapsed(), ..SearchStats::default() };
     let t = Instant::now();
     let mut resolved = config.resolve(problem.vehicle);
     let mut heuristic = Some(heuristic);
@@ -450,14 +469,21 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
             // The expansion limit is shared by the rounds.
             stats: SearchStats { expanded: stats.expanded, ..SearchStats::default() },
         };
-        let outcome = search.run(t);
+        let outcome = search.run(started);
         stats.expanded = search.stats.expanded;
         stats.generated += search.stats.generated;
         stats.analytic_attempts += search.stats.analytic_attempts;
         stats.explored.append(&mut search.stats.explored);
         stats.search_time = t.elapsed();
         match outcome {
-            Ok((node, shot)) => return Ok(search.assemble(node, &shot, stats)),
+            Ok((node, shot)) => {
+                let found = search.assemble(node, &shot, stats);
+                if found.poses.len() > config.max_path_poses {
+                    let kind = FailureKind::PathTooLong { poses: found.poses.len(), limit: config.max_path_poses };
+                    return Err(fail(kind, found.stats));
+                }
+                return Ok(found);
+            }
             Err(FailureKind::Exhausted) if round < config.refinements => {
                 round += 1;
                 resolved.cell_m *= 0.5;
@@ -523,7 +549,8 @@ impl Search<'_> {
             let key = self.key(&start, reverse);
             self.push(Node { pose: start, reverse, steer: 0.0, g: 0.0, parent: NO_PARENT, key });
         }
-        let budget = Duration::from_secs_f64(self.config.time_budget_s);
+        // A budget beyond what a Duration holds (about 5.8e11 years) is no budget.
+        let budget = Duration::try_from_secs_f64(self.config.time_budget_s).unwrap_or(Duration::MAX);
         let near_goal = 2.0 * self.resolved.radius_m;
         while let Some(Open { f, g, node, full }) = self.open.pop() {
             let current = self.nodes[node as usize];
@@ -855,6 +882,31 @@ mod tests {
         assert_eq!(failure.kind, FailureKind::ExpansionLimit(5));
         assert_eq!(failure.stats.expanded, 5);
         assert!(failure.stats.generated > 0 && failure.stats.explored.len() == 5);
+        // The clock starts before the heuristic: a budget the heuristic alone
+        // spends stops the search before its first expansion.
+        let instant = SearchConfig { time_budget_s: 1e-9, ..SearchConfig::default() };
+        let failure = solve(&grid, start, goal, &instant).unwrap_err();
+        assert_eq!(failure.kind, FailureKind::TimeLimit(1e-9));
+        assert_eq!(failure.stats.expanded, 0);
+        // A budget too long for a `Duration` is no budget, not a panic.
+        let endless = SearchConfig { time_budget_s: 1e300, ..SearchConfig::default() };
+        assert!(solve(&grid, start, goal, &endless).is_ok());
+    }
+
+    #[test]
+    fn a_path_longer_than_the_pose_limit_is_refused() {
+        let grid = yard(false);
+        let (start, goal) = (Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 5.0, 0.0));
+        let found = solve(&grid, start, goal, &SearchConfig::default()).unwrap();
+        let limit = found.poses.len() - 1;
+        let short = SearchConfig { max_path_poses: limit, ..SearchConfig::default() };
+        let failure = solve(&grid, start, goal, &short).unwrap_err();
+        assert_eq!(failure.kind, FailureKind::PathTooLong { poses: found.poses.len(), limit });
+        assert_eq!(failure.stats.expanded, found.stats.expanded);
+        let exact = SearchConfig { max_path_poses: found.poses.len(), ..SearchConfig::default() };
+        assert_eq!(solve(&grid, start, goal, &exact).unwrap().poses, found.poses);
+        let config = SearchConfig { max_path_poses: 1, ..SearchConfig::default() };
+        assert!(config.validate().unwrap_err().to_string().contains("max_path_poses"));
     }
 
     #[test]

@@ -177,9 +177,8 @@ pub fn soak(seed: u64) -> Scenario {
         p
     };
     let (start, goal) = (pose(), pose());
-    let mut planner = PlannerSettings::default();
     // Bounded work per case: a soak runs hundreds.
-    planner.search.time_budget_s = 0.3;
+    let mut planner = PlannerSettings { query_budget_s: 0.3, ..PlannerSettings::default() };
     planner.search.max_expansions = 20_000;
     Scenario {
         name: format!("soak:{seed}"),

@@ -9,8 +9,8 @@
 //! `tracing` span at debug level (`RUST_LOG=kinopath=debug kinopath plan …`).
 
 use crate::scenario::World;
-use kinopath_hybrid_astar::{FailureKind, Plan, PlanFailure, Problem, SearchStats, plan};
-use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, smooth};
+use kinopath_hybrid_astar::{FailureKind, Plan, PlanFailure, Problem, SearchConfig, SearchStats, plan};
+use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, SmootherConfig, smooth};
 use kinopath_tracker::{Drive, DrivenState, Metrics, TrackError, TrackerConfig, track};
 use kinopath_vehicle_model::{Pose2, Real, VehicleSpec};
 use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, TrajectoryPoint, profile};
@@ -144,10 +144,13 @@ impl<'w> Planner<'w> {
         let world = self.world;
         let settings = &world.scenario.planner;
         let t = Instant::now();
+        let budget = settings.query_budget_s;
         let problem = Problem { start, goal, ..problem(world, &self.field) };
         let result = {
             let _span = debug_span!("search").entered();
-            plan(&problem, &settings.search)
+            let search =
+                SearchConfig { time_budget_s: settings.search.time_budget_s.min(budget), ..settings.search.clone() };
+            plan(&problem, &search)
         };
         let stats = stats_of(&result);
         debug!(
@@ -166,7 +169,12 @@ impl<'w> Planner<'w> {
         if let Ok(found) = &result {
             let done = {
                 let _span = debug_span!("smoothing").entered();
-                smooth(&smoothing_problem(world, &self.field, &found.poses), &settings.smoother)?
+                let left = (budget - t.elapsed().as_secs_f64()).max(0.0);
+                let smoother = SmootherConfig {
+                    time_budget_s: Some(settings.smoother.time_budget_s.map_or(left, |own| own.min(left))),
+                    ..settings.smoother.clone()
+                };
+                smooth(&smoothing_problem(world, &self.field, &found.poses), &smoother)?
             };
             timings.smoothing = done.stats.time.as_secs_f64();
             debug!(ms = timings.smoothing * 1e3, iterations = done.stats.iterations, "smoothed");
@@ -260,6 +268,7 @@ pub fn status_name(result: &Result<Plan, PlanFailure>) -> &'static str {
             FailureKind::Exhausted => "no_path",
             FailureKind::ExpansionLimit(_) => "expansion_limit",
             FailureKind::TimeLimit(_) => "time_limit",
+            FailureKind::PathTooLong { .. } => "path_too_long",
             _ => "failed",
         },
     }

@@ -147,6 +147,12 @@ pub struct PlannerSettings {
     /// The largest grid the map may make, cells (≥ 1); a scenario asking for
     /// more is refused before anything is allocated.
     pub max_grid_cells: usize,
+    /// Wall-clock budget of one query, s (> 0): the heuristic, the search and
+    /// the smoothing together. The search stops at the sooner of this and its
+    /// own `search.time_budget_s`; the smoother gets what is left and, when it
+    /// runs out, returns its path as far as it got, checked like any other.
+    /// The profile and the simulated drive are not counted.
+    pub query_budget_s: Real,
 }
 
 impl Default for PlannerSettings {
@@ -160,6 +166,7 @@ impl Default for PlannerSettings {
             profile: ProfileConfig::default(),
             tracker: TrackerConfig::default(),
             max_grid_cells: MAX_GRID_CELLS,
+            query_budget_s: 5.0,
         }
     }
 }
@@ -333,6 +340,9 @@ impl Scenario {
         }
         if self.planner.max_grid_cells == 0 {
             return Err(invalid("planner.max_grid_cells", &0, "must be at least 1"));
+        }
+        if !(self.planner.query_budget_s.is_finite() && self.planner.query_budget_s > 0.0) {
+            return Err(invalid("planner.query_budget_s", &self.planner.query_budget_s, "must be finite and > 0"));
         }
         if !(self.planner.margin_m.is_finite() && self.planner.margin_m >= 0.0) {
             return Err(invalid("planner.margin_m", &self.planner.margin_m, "must be finite and >= 0"));

@@ -126,6 +126,14 @@ pub struct SmootherConfig {
     /// smoothing does not bring the path closer to an obstacle than this or
     /// than the input was.
     pub clearance_floor_m: Real,
+    /// Wall-clock budget, s; `None` means none. When it runs out the
+    /// minimisers stop where they are and the safety check still runs, so the
+    /// result is checked like any other, only less smooth (the check, linear
+    /// in the path's length, is not interrupted).
+    pub time_budget_s: Option<Real>,
+    /// Most output poses (`output_spacing_m` apart); a longer output is
+    /// refused with [`SmoothError::TooManyPoses`] before it is sampled.
+    pub max_poses: usize,
 }
 
 impl Default for SmootherConfig {
@@ -143,6 +151,8 @@ impl Default for SmootherConfig {
             obstacle_distance_m: None,
             curvature_margin: 0.9,
             clearance_floor_m: 0.5,
+            time_budget_s: None,
+            max_poses: 100_000,
         }
     }
 }
@@ -197,6 +207,14 @@ impl SmootherConfig {
         if !(self.curvature_margin > 0.0 && self.curvature_margin <= 1.0) {
             return bad("curvature_margin", self.curvature_margin, "a fraction in (0, 1]");
         }
+        if let Some(t) = self.time_budget_s
+            && !(t.is_finite() && t >= 0.0)
+        {
+            return bad("time_budget_s", t, "a finite time, 0 or more");
+        }
+        if self.max_poses < 2 {
+            return bad("max_poses", self.max_poses as Real, "at least 2");
+        }
         Ok(())
     }
 }
@@ -226,6 +244,14 @@ pub enum SmoothError {
         y: Real,
         /// Its heading, rad.
         theta: Real,
+    },
+    /// The output would have more poses than `max_poses`.
+    #[error("the smoothed path would have about {poses} poses, more than max_poses = {limit}")]
+    TooManyPoses {
+        /// Poses the output would have (its length over the spacing).
+        poses: usize,
+        /// The limit.
+        limit: usize,
     },
 }
 
@@ -350,6 +376,16 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
             return Err(SmoothError::NonFinitePose { index, x: q.x(), y: q.y(), theta: q.theta() });
         }
     }
+    // The output has about the input's length over the spacing, plus one:
+    // refuse before the work when that is over the limit (and after it, below,
+    // should smoothing have lengthened the path past it).
+    let length: Real = problem.path.windows(2).map(|w| w[0].pose.distance_to(&w[1].pose)).sum();
+    let estimate = (length / config.output_spacing_m - 1e-9).ceil().max(0.0) + 1.0;
+    let too_many = |poses: Real| SmoothError::TooManyPoses { poses: poses as usize, limit: config.max_poses };
+    if estimate > config.max_poses as Real {
+        return Err(too_many(estimate));
+    }
+    let deadline = config.time_budget_s.and_then(|t| started.checked_add(Duration::try_from_secs_f64(t).ok()?));
     let checker = CollisionChecker::new(problem.vehicle, problem.grid, problem.field);
     let segments = split(problem.path);
     let footprint = Footprint::of(problem.vehicle);
@@ -362,7 +398,7 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     let mut cusps = Vec::new();
     let mut input_samples: Vec<(Pose2, Real)> = Vec::with_capacity(problem.path.len());
     for (i, segment) in segments.iter().enumerate() {
-        let result = smooth_segment(segment, problem, &check, config, d_max, &body_offsets);
+        let result = smooth_segment(segment, problem, &check, config, (d_max, deadline), &body_offsets);
         stats.iterations += result.iterations;
         stats.free_vertices += result.free;
         stats.objective_before += result.before;
@@ -379,6 +415,9 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
             kappa: s.kappa,
         }));
         input_samples.extend(segment.raw.iter().zip(&segment.raw_kappa).skip(skip).map(|(p, k)| (*p, *k)));
+    }
+    if poses.len() > config.max_poses {
+        return Err(too_many(poses.len() as Real));
     }
     if let (Some(first), Some(given)) = (poses.first_mut(), problem.path.first()) {
         first.reverse = given.reverse;
@@ -443,7 +482,7 @@ fn smooth_segment(
     problem: &Problem<'_>,
     check: &Check<'_>,
     config: &SmootherConfig,
-    d_max: Real,
+    (d_max, deadline): (Real, Option<Instant>),
     body_offsets: &[Real],
 ) -> SegmentResult {
     let raw = &segment.raw;
@@ -496,7 +535,8 @@ fn smooth_segment(
         (0..intervals + 3).map(|p| curve.travel(vertex_raw[p.saturating_sub(1).min(intervals)])).collect();
     let body = Body { offsets_m: body_offsets, reverse: segment.reverse };
     let before = Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents, body }.value(&pts);
-    let cap = config.iteration_cap();
+    let stopping =
+        solve::Stopping { max_iterations: config.iteration_cap(), tolerance: config.stopping_tolerance(), deadline };
     let free = intervals - 1;
     let limit = Limits {
         curvature: curvature_limits(segment, &vertex_raw, problem.vehicle.kappa_max()),
@@ -509,13 +549,11 @@ fn smooth_segment(
     for _ in 0..=MAX_PIN_ROUNDS + MAX_STIFFENINGS {
         let objective = Objective { field: problem.field, terms: solving, pinned: &pinned, tangents: &tangents, body };
         iterations += match config.method {
-            Method::GradientDescent => solve::gradient_descent(&objective, &mut pts, cap, config.stopping_tolerance()),
+            Method::GradientDescent => solve::gradient_descent(&objective, &mut pts, stopping),
             // Not positive definite cannot happen (JᵀJ plus the pinned
             // identity rows, with fixed ends); should faer fail to set up,
             // the vertices stay where they are and the checks decide.
-            Method::LevenbergMarquardt => {
-                solve::levenberg_marquardt(&objective, &mut pts, cap, config.stopping_tolerance()).unwrap_or(0)
-            }
+            Method::LevenbergMarquardt => solve::levenberg_marquardt(&objective, &mut pts, stopping).unwrap_or(0),
         };
         let vertices = &pts[1..=intervals + 1];
         let samples = curve

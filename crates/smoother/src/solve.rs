@@ -2,10 +2,26 @@
 //!
 //! Both move only the free vertices, accept a step only when it lowers `J`
 //! (so `J` never rises), and stop when an accepted step improves `J` by less
-//! than the relative tolerance, or at the iteration cap.
+//! than the relative tolerance, at the iteration cap, or at the deadline.
 
 use crate::banded::{BandedSpd, SolveFailure};
 use crate::objective::{Objective, P, unknowns};
+use std::time::Instant;
+
+/// When a minimiser stops: at the iteration cap, when an accepted step gains
+/// less than `tolerance` relative, or once the clock passes `deadline`.
+#[derive(Clone, Copy, Debug)]
+pub struct Stopping {
+    pub max_iterations: usize,
+    pub tolerance: f64,
+    pub deadline: Option<Instant>,
+}
+
+impl Stopping {
+    fn out_of_time(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+}
 
 /// Moves the free points of `pts` by `-scale · step`.
 fn apply(pts: &[P], step: &[f64], scale: f64, out: &mut Vec<P>) {
@@ -27,7 +43,8 @@ fn converged(before: f64, after: f64, tolerance: f64) -> bool {
 /// the narrow valleys of the smoothness term, so it stops when `J` improved
 /// by less than the tolerance over the last [`GD_WINDOW`] iterations.
 /// Returns the iterations taken.
-pub fn gradient_descent(objective: &Objective<'_>, pts: &mut Vec<P>, max_iterations: usize, tolerance: f64) -> usize {
+pub fn gradient_descent(objective: &Objective<'_>, pts: &mut Vec<P>, stopping: Stopping) -> usize {
+    let Stopping { max_iterations, tolerance, .. } = stopping;
     let m = unknowns(pts.len());
     if m == 0 {
         return 0;
@@ -41,7 +58,7 @@ pub fn gradient_descent(objective: &Objective<'_>, pts: &mut Vec<P>, max_iterati
     for iteration in 1..=max_iterations {
         // Pinned vertices have a zero gradient, so they never move.
         let g2: f64 = gradient.iter().map(|g| g * g).sum();
-        if g2 == 0.0 || !g2.is_finite() {
+        if g2 == 0.0 || !g2.is_finite() || (iteration % 16 == 1 && stopping.out_of_time()) {
             return iteration - 1;
         }
         let accepted = loop {
@@ -81,9 +98,9 @@ pub const GD_WINDOW: usize = 50;
 pub fn levenberg_marquardt(
     objective: &Objective<'_>,
     pts: &mut Vec<P>,
-    max_iterations: usize,
-    tolerance: f64,
+    stopping: Stopping,
 ) -> Result<usize, SolveFailure> {
+    let Stopping { max_iterations, tolerance, .. } = stopping;
     let m = unknowns(pts.len());
     if m == 0 {
         return Ok(0);
@@ -96,7 +113,7 @@ pub fn levenberg_marquardt(
     let mut f = objective.normal_equations(pts, &mut gradient, &mut system);
     let mut lambda = 1e-3;
     let mut iteration = 0;
-    while iteration < max_iterations {
+    while iteration < max_iterations && !stopping.out_of_time() {
         iteration += 1;
         for (i, d) in diagonal.iter_mut().enumerate() {
             *d = system.diagonal(i);

@@ -219,6 +219,37 @@ fn levenberg_marquardt_needs_far_fewer_iterations() {
 }
 
 #[test]
+fn a_spent_time_budget_returns_the_input_checked() {
+    // With no time left the minimisers take no step: the output is the
+    // input resampled, and keeps every promise.
+    let w = world(&[]);
+    let base = arcs(Pose2::new(5.0, 8.0, 0.0), &[(0.0, 20.0), (0.1, 10.0), (0.0, 15.0)]);
+    let path = wiggle(&base, 0.25, 2.5, 3);
+    for method in [Method::LevenbergMarquardt, Method::GradientDescent] {
+        let spent = SmootherConfig { time_budget_s: Some(0.0), ..config(method) };
+        let out = smooth(&problem(&w, &path), &spent).unwrap();
+        assert_eq!(out.stats.iterations, 0, "{method:?}");
+        assert!((out.stats.objective_after - out.stats.objective_before).abs() <= 1e-9 * out.stats.objective_before);
+        check(&w, &path, &out).unwrap();
+        // A budget longer than a `Duration` holds is no budget.
+        let endless = SmootherConfig { time_budget_s: Some(1e300), ..config(method) };
+        assert!(smooth(&problem(&w, &path), &endless).unwrap().stats.iterations > 0);
+    }
+}
+
+#[test]
+fn an_output_longer_than_the_pose_limit_is_refused() {
+    let w = world(&[]);
+    let path = arcs(Pose2::new(5.0, 15.0, 0.0), &[(0.0, 40.0)]);
+    let out = smooth(&problem(&w, &path), &SmootherConfig::default()).unwrap();
+    let limit = out.poses.len() - 1;
+    let short = SmootherConfig { max_poses: limit, ..SmootherConfig::default() };
+    assert_eq!(smooth(&problem(&w, &path), &short).unwrap_err(), SmoothError::TooManyPoses { poses: 401, limit });
+    let enough = SmootherConfig { max_poses: out.poses.len(), ..SmootherConfig::default() };
+    assert_eq!(smooth(&problem(&w, &path), &enough).unwrap().poses.len(), out.poses.len());
+}
+
+#[test]
 fn invalid_config_names_the_field() {
     let w = world(&[]);
     let path = arcs(Pose2::new(5.0, 15.0, 0.0), &[(0.0, 10.0)]);
@@ -230,6 +261,15 @@ fn invalid_config_names_the_field() {
         smooth(&problem(&w, &path), &bad),
         Err(SmoothError::InvalidConfig { field: "curvature_margin", .. })
     ));
+    for (bad, field) in [
+        (SmootherConfig { time_budget_s: Some(-1.0), ..SmootherConfig::default() }, "time_budget_s"),
+        (SmootherConfig { time_budget_s: Some(Real::NAN), ..SmootherConfig::default() }, "time_budget_s"),
+        (SmootherConfig { max_poses: 1, ..SmootherConfig::default() }, "max_poses"),
+    ] {
+        assert!(
+            matches!(smooth(&problem(&w, &path), &bad), Err(SmoothError::InvalidConfig { field: f, .. }) if f == field)
+        );
+    }
     let mut nan = path.clone();
     nan[3].pose = Pose2::new(Real::NAN, 1.0, 0.0);
     assert!(matches!(

@@ -107,6 +107,21 @@ fn replanning_reuses_the_field_and_plans_the_same() {
 }
 
 #[test]
+fn the_query_budget_bounds_the_search_below_its_own() {
+    // The search stops at the sooner of its own budget and the query's.
+    let mut world = load::load_world("parking", &LoadOptions::default()).unwrap();
+    world.scenario.planner.query_budget_s = 1e-6;
+    let outcome = pipeline::run(&world).unwrap();
+    let failure = outcome.result.as_ref().unwrap_err();
+    assert_eq!(failure.kind, kinopath::hybrid_astar::FailureKind::TimeLimit(1e-6));
+    assert_eq!(pipeline::status_name(&outcome.result), "time_limit");
+    assert!(outcome.smoothed.is_none() && outcome.timings.smoothing == 0.0);
+    world.scenario.planner.query_budget_s = 0.0;
+    let refused = world.scenario.validate().unwrap_err().to_string();
+    assert!(refused.contains("planner.query_budget_s") && refused.contains('0'), "{refused}");
+}
+
+#[test]
 fn a_start_in_a_tight_pocket_is_left_on_finer_cells() {
     // TPCAP case 20 starts 0.15 m from its obstacles: on the default cells the
     // search closes every reachable state; on cells a quarter the size it
