@@ -153,15 +153,22 @@ fn count_option(args: &[String], command: &str, flag: &str, default: u64) -> Res
 
 /// Plans `cases` soak worlds and reports the counts; fails on any violation or error.
 fn soak(cases: u64) -> Result<()> {
-    use kinopath::soak::{SoakOutcome, soak_case};
+    use kinopath::soak::{SoakOutcome, check_timed};
     let started = std::time::Instant::now();
     let (mut found, mut errors, mut violations) = (0usize, Vec::new(), Vec::new());
     let mut no_path: std::collections::BTreeMap<&'static str, usize> = std::collections::BTreeMap::new();
+    // The budgeted part of each query (heuristic, search, smoothing) over its budget.
+    let mut budget_use: Vec<(f64, u64)> = Vec::new();
     for seed in 0..cases {
-        match soak_case(seed) {
+        let scenario = kinopath::generate::soak(seed);
+        let planner = &scenario.planner;
+        let budget = planner.query_budget_s.min(planner.search.time_budget_s);
+        let (outcome, spent) = check_timed(&scenario);
+        budget_use.extend(spent.map(|s| (s / budget, seed)));
+        match outcome {
             SoakOutcome::Found => found += 1,
             SoakOutcome::NoPath(why) => *no_path.entry(why).or_default() += 1,
-            SoakOutcome::Error(e) => errors.push(format!("soak:{seed}: {e}")),
+            SoakOutcome::Invalid(e) | SoakOutcome::Error(e) => errors.push(format!("soak:{seed}: {e}")),
             SoakOutcome::Violation(v) => violations.push(v),
         }
     }
@@ -174,6 +181,16 @@ fn soak(cases: u64) -> Result<()> {
     );
     for (why, n) in &no_path {
         println!("  {why}: {n}");
+    }
+    budget_use.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some(&(worst, seed)) = budget_use.last() {
+        let median = budget_use[budget_use.len() / 2].0;
+        let over = budget_use.iter().filter(|(r, _)| *r > 1.0).count();
+        println!(
+            "  query budget: median {:.1} % used, {over} queries over it, worst {:.1} % (soak:{seed})",
+            100.0 * median,
+            100.0 * worst
+        );
     }
     for line in errors.iter().chain(&violations) {
         println!("  {line}");

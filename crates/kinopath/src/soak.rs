@@ -5,6 +5,7 @@
 
 use crate::geometry::footprint_clearance_m;
 use crate::pipeline;
+use crate::scenario::Scenario;
 use kinopath_vehicle_model::{Footprint, Pose2};
 use std::path::Path;
 
@@ -15,7 +16,9 @@ pub enum SoakOutcome {
     Found,
     /// No path, with the typed reason (`plan.json`'s `status`).
     NoPath(&'static str),
-    /// The scenario or the pipeline returned an error.
+    /// The scenario was refused as invalid (a generated soak world never is).
+    Invalid(String),
+    /// The pipeline returned an error.
     Error(String),
     /// A found path broke a promise.
     Violation(String),
@@ -24,32 +27,52 @@ pub enum SoakOutcome {
 /// Plans soak world `seed` and checks the answer.
 #[must_use]
 pub fn soak_case(seed: u64) -> SoakOutcome {
-    let scenario = crate::generate::soak(seed);
+    check(&crate::generate::soak(seed))
+}
+
+/// Plans any scenario whose map is given as obstacles and checks the answer
+/// against those obstacles (the fuzz target `plan` feeds it fuzzed worlds).
+#[must_use]
+pub fn check(scenario: &Scenario) -> SoakOutcome {
+    check_timed(scenario).0
+}
+
+/// [`check`], with the wall time the query's budget covers (heuristic,
+/// search and smoothing) when the pipeline ran, s.
+#[must_use]
+pub fn check_timed(scenario: &Scenario) -> (SoakOutcome, Option<f64>) {
     let world = match scenario.resolve(Path::new(".")) {
         Ok(w) => w,
-        Err(e) => return SoakOutcome::Error(e.to_string()),
+        Err(e) => return (SoakOutcome::Invalid(e.to_string()), None),
     };
     let outcome = match pipeline::run(&world) {
         Ok(o) => o,
-        Err(e) => return SoakOutcome::Error(e.to_string()),
+        Err(e) => return (SoakOutcome::Error(e.to_string()), None),
     };
+    let t = outcome.timings;
+    (judge(&world, &outcome), Some(t.heuristic + t.search + t.smoothing))
+}
+
+/// The checks on one outcome.
+fn judge(world: &crate::scenario::World, outcome: &pipeline::Outcome) -> SoakOutcome {
+    let name = &world.scenario.name;
     let Ok(plan) = &outcome.result else {
         return SoakOutcome::NoPath(pipeline::status_name(&outcome.result));
     };
     let fp = Footprint::of(&world.vehicle);
     let (start, goal) = (world.scenario.start, world.scenario.goal);
-    let check_path = |name: &str, poses: &[Pose2]| -> Result<(), String> {
+    let check_path = |path: &str, poses: &[Pose2]| -> Result<(), String> {
         if poses.is_empty() {
-            return Err(format!("soak:{seed}: a found path with no {name} poses"));
+            return Err(format!("{name}: a found path with no {path} poses"));
         }
         for (i, p) in poses.iter().enumerate() {
             if footprint_clearance_m(&world.obstacles, &fp, p) <= 0.0 {
-                return Err(format!("soak:{seed}: {name} pose {i} {p:?} touches an obstacle"));
+                return Err(format!("{name}: {path} pose {i} {p:?} touches an obstacle"));
             }
         }
         let (first, last) = (poses[0], poses[poses.len() - 1]);
         if first.distance_to(&start) > 1e-9 || last.distance_to(&goal) > 1e-6 || last.heading_error_to(&goal) > 1e-6 {
-            return Err(format!("soak:{seed}: {name} runs from {first:?} to {last:?}, not {start:?} to {goal:?}"));
+            return Err(format!("{name}: {path} runs from {first:?} to {last:?}, not {start:?} to {goal:?}"));
         }
         Ok(())
     };

@@ -2,7 +2,7 @@
 //! CSVs and ROS `map_server` maps (YAML + PGM).
 
 pub mod movingai;
-mod ronfile;
+pub mod ronfile;
 pub mod rosmap;
 pub mod tpcap;
 

@@ -55,15 +55,31 @@ pub fn load_grid(path: &Path) -> Result<OccupancyGrid, LoadError> {
         path.parent().unwrap_or(Path::new("")).join(&yaml.image)
     };
     let image = parse_pgm(&image_path, &read(&image_path)?)?;
+    grid_of(&yaml, &image, &image_path)
+}
+
+/// The occupancy grid of a parsed map and its image (read from `image_path`,
+/// which errors name): a pixel is free only when its occupancy probability is
+/// below `free_thresh`; occupied and unknown pixels both block.
+pub fn grid_of(yaml: &MapYaml, image: &Pgm, image_path: &Path) -> Result<OccupancyGrid, LoadError> {
+    let err = |message: String| LoadError::Pgm { path: image_path.to_owned(), message };
+    if image.samples.len() != image.width * image.height || image.maxval == 0 {
+        return Err(err(format!(
+            "{} samples with maxval {} for a {}x{} image",
+            image.samples.len(),
+            image.maxval,
+            image.width,
+            image.height
+        )));
+    }
     let spec = GridSpec::new(Point2::new(yaml.origin[0], yaml.origin[1]), yaml.resolution_m, image.width, image.height)
-        .map_err(|e| LoadError::Pgm { path: image_path.clone(), message: e.to_string() })?;
+        .map_err(|e| err(e.to_string()))?;
     let mut grid = OccupancyGrid::new_free(spec);
     let max = Real::from(image.maxval);
     for row in 0..image.height {
         for col in 0..image.width {
             let value = Real::from(image.samples[row * image.width + col]);
             let p = if yaml.negate { value / max } else { (max - value) / max };
-            // Free only when clearly free; occupied and unknown both block.
             if p >= yaml.free_thresh {
                 grid.set(Cell { ix: col, iy: image.height - 1 - row }, true);
             }

@@ -2,6 +2,7 @@
 //! planning checked by an independent exact geometry test, and driving.
 
 mod driving;
+mod fuzz_regressions;
 mod loaders;
 mod movingai;
 mod planning;
