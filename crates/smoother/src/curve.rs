@@ -12,7 +12,7 @@
 //! steering is to the left, in either direction of travel.
 
 use crate::objective::P;
-use kinopath_vehicle_model::{Pose2, Real, normalize_angle};
+use kinopath_vehicle_model::{Point2, Pose2, Real, normalize_angle};
 
 /// A pose along the curve with its curvature and the vertex interval it lies in.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -170,15 +170,62 @@ fn hermite(p0: P, p1: P, m0: P, m1: P, h: Real, s: Real) -> (P, P, P) {
     out
 }
 
+/// The circular arc from `a` to `b` that turns by their heading change:
+/// its length, and the pose at fraction `f` of it. Consecutive poses of a
+/// path of arcs lie on such an arc exactly, so samples between them stay on
+/// the path; interpolating along the chord instead would cut the corners and
+/// alias the spacing into the curvature (the turn per metre then wobbles a
+/// few per cent wherever the input's pose spacing beats against the output's).
+struct Arc {
+    /// The start point.
+    a: Point2,
+    /// The chord's direction less half the turn: the direction of travel at `a`.
+    start_travel: Real,
+    /// The start heading.
+    theta: Real,
+    /// The turn from `a` to `b`, rad.
+    turn: Real,
+    /// Chord length, m.
+    chord: Real,
+}
+
+impl Arc {
+    fn new(a: &Pose2, b: &Pose2) -> Self {
+        let turn = normalize_angle(b.theta() - a.theta());
+        let (dx, dy) = (b.x() - a.x(), b.y() - a.y());
+        Self { a: a.position(), start_travel: dy.atan2(dx) - 0.5 * turn, theta: a.theta(), turn, chord: dx.hypot(dy) }
+    }
+
+    /// sin(f·x)/sin(x), → f as x → 0.
+    fn ratio(f: Real, x: Real) -> Real {
+        if x.abs() < 1e-6 { f * (1.0 - (f * f - 1.0) * x * x / 6.0) } else { (f * x).sin() / x.sin() }
+    }
+
+    /// Arc length, m.
+    fn length_m(&self) -> Real {
+        let half = 0.5 * self.turn;
+        if half.abs() < 1e-6 { self.chord * (1.0 + half * half / 6.0) } else { self.chord * half / half.sin() }
+    }
+
+    /// The pose at fraction `f` of the arc.
+    fn at(&self, f: Real) -> Pose2 {
+        let half = 0.5 * self.turn;
+        let reach = self.chord * Self::ratio(f, half);
+        let direction = self.start_travel + f * half;
+        Pose2::new(self.a.x + reach * direction.cos(), self.a.y + reach * direction.sin(), self.theta + f * self.turn)
+    }
+}
+
 /// Resamples dense samples at a uniform spacing of at most `spacing_m` by
-/// arc length (chord sums): positions and curvature linearly, heading along
-/// the shorter turn. The first and last samples are kept exactly.
+/// arc length, along the circular arc between each two samples ([`Arc`]):
+/// curvature linearly. The first and last samples are kept exactly.
 pub fn resample(dense: &[Sample], spacing_m: Real) -> Vec<Sample> {
     let Some(last) = dense.last() else { return Vec::new() };
+    let arcs: Vec<Arc> = dense.windows(2).map(|w| Arc::new(&w[0].pose, &w[1].pose)).collect();
     let mut s = Vec::with_capacity(dense.len());
     s.push(0.0);
-    for w in dense.windows(2) {
-        s.push(s.last().copied().unwrap_or(0.0) + w[0].pose.distance_to(&w[1].pose));
+    for arc in &arcs {
+        s.push(s.last().copied().unwrap_or(0.0) + arc.length_m());
     }
     let total = s[s.len() - 1];
     if total.is_nan() || total <= 0.0 {
@@ -195,17 +242,7 @@ pub fn resample(dense: &[Sample], spacing_m: Real) -> Vec<Sample> {
         let (a, b) = (&dense[j], &dense[j + 1]);
         let span = s[j + 1] - s[j];
         let f = if span > 0.0 { ((at - s[j]) / span).clamp(0.0, 1.0) } else { 0.0 };
-        let (ta, tb) = (a.pose.theta(), b.pose.theta());
-        let theta = ta + f * normalize_angle(tb - ta);
-        out.push(Sample {
-            pose: Pose2::new(
-                a.pose.x() + f * (b.pose.x() - a.pose.x()),
-                a.pose.y() + f * (b.pose.y() - a.pose.y()),
-                theta,
-            ),
-            kappa: a.kappa + f * (b.kappa - a.kappa),
-            interval: a.interval,
-        });
+        out.push(Sample { pose: arcs[j].at(f), kappa: a.kappa + f * (b.kappa - a.kappa), interval: a.interval });
     }
     out[0] = dense[0];
     out.push(*last);
@@ -238,6 +275,31 @@ mod tests {
         assert_eq!(out[40].pose, raw[40]);
         for (o, r) in out.iter().zip(&raw) {
             assert!(o.pose.distance_to(r) < 1e-4 && o.pose.heading_error_to(r).abs() < 1e-3);
+        }
+    }
+
+    #[test]
+    fn resampling_a_path_of_arcs_stays_on_its_arcs() {
+        // Poses 0.0954 m apart on a circle, forwards and in reverse,
+        // resampled 0.1 m apart: every sample on the circle, and the turn
+        // per metre between samples the circle's own, not a beat of the two
+        // spacings (interpolating along chords wobbles it by about 4 %).
+        for (kappa, step) in [(0.187, 0.0954), (-0.084, -0.0954)] {
+            let start = Pose2::new(3.0, -1.0, 0.7);
+            let dense: Vec<Sample> = (0..=120)
+                .map(|i| Sample { pose: arc_pose(start, kappa, step * Real::from(i)), kappa, interval: 0 })
+                .collect();
+            let centre = start.transform_point(Point2::new(0.0, 1.0 / kappa));
+            let out = resample(&dense, 0.1);
+            for o in &out {
+                assert!(((o.pose.position() - centre).norm() - 1.0 / kappa.abs()).abs() < 1e-9);
+            }
+            for w in out.windows(2) {
+                let turn = normalize_angle(w[1].pose.theta() - w[0].pose.theta());
+                let sign = step.signum();
+                let length = 0.5 * turn.abs() / (0.5 * turn).sin().abs() * w[0].pose.distance_to(&w[1].pose);
+                assert!((sign * turn / length - kappa).abs() < 1e-9, "{} against {kappa}", sign * turn / length);
+            }
         }
     }
 

@@ -546,6 +546,8 @@ fn smooth_segment(
     // The terms the solver minimises: the configured ones, with the curvature
     // weight raised when the result turns too tightly (judged always by `terms`).
     let (mut solving, mut stiffenings) = (terms, 0);
+    // Where the unstiffened path was too tight, kept while stiffening is tried.
+    let mut tight: Vec<Failure> = Vec::new();
     for _ in 0..=MAX_PIN_ROUNDS + MAX_STIFFENINGS {
         let objective = Objective { field: problem.field, terms: solving, pinned: &pinned, tangents: &tangents, body };
         iterations += match config.method {
@@ -572,13 +574,26 @@ fn smooth_segment(
             }
             return SegmentResult { samples, iterations, free, before, after, pulled_back, unchanged: false };
         }
+        let collides = bad.iter().any(|f| f.collides);
         // Only too tight, nowhere colliding: stiffen the curvature term and
         // try again, before giving any vertex up.
-        if stiffenings < MAX_STIFFENINGS && bad.iter().all(|f| !f.collides) {
+        if stiffenings < MAX_STIFFENINGS && !collides {
+            if stiffenings == 0 {
+                tight = bad;
+            }
             stiffenings += 1;
             solving.curvature *= STIFFENING.sqrt();
             continue;
         }
+        // A stiffer path swings wider; where that made it collide, undo the
+        // stiffening and give up only the vertices that were too tight.
+        let bad = if stiffenings > 0 && collides && !tight.is_empty() {
+            solving = terms;
+            stiffenings = MAX_STIFFENINGS;
+            std::mem::take(&mut tight)
+        } else {
+            bad
+        };
         if !pin_about(&bad, &mut pinned, &mut pts, &input) {
             break;
         }
