@@ -391,6 +391,7 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     let footprint = Footprint::of(problem.vehicle);
     let d_max = config.obstacle_distance_m.unwrap_or(0.5 * problem.vehicle.width_m() + 0.5);
     let body_offsets = axis_points(&footprint);
+
     let gauge = ClearanceGauge::new(&footprint, problem.field);
     let check = Check { collision: &checker, clearance: &gauge, floor_m: config.clearance_floor_m };
     let mut stats = SmoothStats { segments: segments.len(), ..SmoothStats::default() };
@@ -510,16 +511,7 @@ fn smooth_segment(
     let input: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
     let h = length / intervals as Real;
     let curve = SegmentCurve { raw, raw_kappa: &segment.raw_kappa, vertex_raw: &vertex_raw, reverse: segment.reverse };
-    let ghost = |at: P, next: P, k: usize, sign: Real| {
-        let [c, s] = curve.travel(k);
-        let reach = (next[0] - at[0]).hypot(next[1] - at[1]);
-        let reach = if reach > 0.0 { reach } else { h };
-        [at[0] + sign * reach * c, at[1] + sign * reach * s]
-    };
-    let mut pts = Vec::with_capacity(intervals + 3);
-    pts.push(ghost(input[0], input[1], 0, -1.0));
-    pts.extend_from_slice(&input);
-    pts.push(ghost(input[intervals], input[intervals - 1], m - 1, 1.0));
+    let mut pts = with_ghosts(&curve, &input, h);
     let terms = Terms::new(
         [config.voronoi_weight, config.obstacle_weight, config.curvature_weight, config.smoothness_weight],
         h,
@@ -599,6 +591,24 @@ fn smooth_segment(
         }
     }
     unchanged(before, iterations, free, free)
+}
+
+/// The vertices with a ghost point before the first and after the last, on
+/// the lines of the end headings, one chord out: they hold the ends' headings
+/// in the smoothness and curvature terms.
+fn with_ghosts(curve: &SegmentCurve<'_>, input: &[P], h: Real) -> Vec<P> {
+    let intervals = input.len() - 1;
+    let ghost = |at: P, next: P, k: usize, sign: Real| {
+        let [c, s] = curve.travel(k);
+        let reach = (next[0] - at[0]).hypot(next[1] - at[1]);
+        let reach = if reach > 0.0 { reach } else { h };
+        [at[0] + sign * reach * c, at[1] + sign * reach * s]
+    };
+    let mut pts = Vec::with_capacity(intervals + 3);
+    pts.push(ghost(input[0], input[1], 0, -1.0));
+    pts.extend_from_slice(input);
+    pts.push(ghost(input[intervals], input[intervals - 1], curve.raw.len() - 1, 1.0));
+    pts
 }
 
 /// Pins the vertices about each failing interval back to their input
