@@ -409,10 +409,21 @@ impl OccupancyGrid {
         if vertices_in_world.is_empty() {
             return false;
         }
-        let pts: Vec<(Real, Real)> = vertices_in_world.iter().map(|&p| spec.world_to_cell_units(p)).collect();
+        // Footprints have four vertices: keep them on the stack.
+        let mut stack = [(0.0, 0.0); 8];
+        let heap: Vec<(Real, Real)>;
+        let pts: &[(Real, Real)] = if vertices_in_world.len() <= stack.len() {
+            for (slot, &p) in stack.iter_mut().zip(vertices_in_world) {
+                *slot = spec.world_to_cell_units(p);
+            }
+            &stack[..vertices_in_world.len()]
+        } else {
+            heap = vertices_in_world.iter().map(|&p| spec.world_to_cell_units(p)).collect();
+            &heap
+        };
         let (mut vmin, mut vmax, mut umin, mut umax) =
             (Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY);
-        for &(u, v) in &pts {
+        for &(u, v) in pts {
             if !(u.is_finite() && v.is_finite()) {
                 return true;
             }
@@ -428,24 +439,43 @@ impl OccupancyGrid {
         let row_lo = (vmin.ceil() as i64 - 1).max(0);
         let row_hi = (vmax.floor() as i64).min(spec.height() as i64 - 1);
         let n = pts.len();
+        // Each edge as (v range, u at its lower v, du/dv); horizontal edges
+        // keep both ends' u instead.
+        let mut edges = [(0.0, 0.0, 0.0, 0.0, 0.0); 8];
+        let edge_heap: Vec<(Real, Real, Real, Real, Real)>;
+        let edge = |i: usize| {
+            let (p, q) = (pts[i], pts[(i + 1) % n]);
+            let (a, b) = if p.1 <= q.1 { (p, q) } else { (q, p) };
+            let dv = b.1 - a.1;
+            if dv == 0.0 {
+                (a.1, b.1, a.0.min(b.0), a.0.max(b.0), Real::NAN)
+            } else {
+                (a.1, b.1, a.0, b.0, (b.0 - a.0) / dv)
+            }
+        };
+        let edges: &[(Real, Real, Real, Real, Real)] = if n <= edges.len() {
+            for (i, slot) in edges.iter_mut().enumerate().take(n) {
+                *slot = edge(i);
+            }
+            &edges[..n]
+        } else {
+            edge_heap = (0..n).map(edge).collect();
+            &edge_heap
+        };
         for iy in row_lo..=row_hi {
             let (lo, hi) = (iy as Real, iy as Real + 1.0);
             let (mut xa, mut xb) = (Real::INFINITY, Real::NEG_INFINITY);
-            for i in 0..n {
-                let (p, q) = (pts[i], pts[(i + 1) % n]);
-                if p.1.max(q.1) < lo || p.1.min(q.1) > hi {
+            for &(v0, v1, u0, u1, slope) in edges {
+                if v1 < lo || v0 > hi {
                     continue;
                 }
-                let dv = q.1 - p.1;
-                let (u0, u1) = if dv == 0.0 {
-                    (p.0, q.0)
+                let (ua, ub) = if slope.is_nan() {
+                    (u0, u1)
                 } else {
-                    let t0 = ((lo - p.1) / dv).clamp(0.0, 1.0);
-                    let t1 = ((hi - p.1) / dv).clamp(0.0, 1.0);
-                    (p.0 + (q.0 - p.0) * t0, p.0 + (q.0 - p.0) * t1)
+                    (u0 + slope * (lo.max(v0) - v0), u0 + slope * (hi.min(v1) - v0))
                 };
-                xa = xa.min(u0.min(u1));
-                xb = xb.max(u0.max(u1));
+                xa = xa.min(ua.min(ub));
+                xb = xb.max(ua.max(ub));
             }
             if xa > xb {
                 continue;

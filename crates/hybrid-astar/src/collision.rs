@@ -153,6 +153,19 @@ impl<'a> CollisionChecker<'a> {
         self.sweep_step_m / (1.0 + kappa.abs() * self.footprint.bounding_radius_m())
     }
 
+    /// Whether the motion from `start` along an arc of curvature `kappa` for
+    /// `distance_m` certainly meets an obstacle, from the distance map at
+    /// poses half the vehicle's width apart (cheap; `false` proves nothing).
+    #[must_use]
+    pub fn arc_certainly_hits(&self, start: &Pose2, kappa: Real, distance_m: Real) -> bool {
+        let length = distance_m.abs();
+        let coarse = (length / (0.5 * self.footprint.width_m())).ceil() as usize;
+        (0..=coarse).any(|i| {
+            let s = if coarse == 0 { 0.0 } else { length * i as Real / coarse as Real };
+            self.certainly_hits(&arc_pose(*start, kappa, distance_m.signum() * s))
+        })
+    }
+
     /// Whether the whole motion from `start` along an arc of curvature `kappa`
     /// for `distance_m` (negative in reverse) is collision-free.
     ///
@@ -169,11 +182,7 @@ impl<'a> CollisionChecker<'a> {
         }
         let sign = distance_m.signum();
         // A coarse pass first: a certain hit anywhere ends the check cheaply.
-        let coarse = (length / (0.5 * self.footprint.width_m())).ceil() as usize;
-        if (0..=coarse).any(|i| {
-            let s = if coarse == 0 { 0.0 } else { length * i as Real / coarse as Real };
-            self.certainly_hits(&arc_pose(*start, kappa, sign * s))
-        }) {
+        if self.arc_certainly_hits(start, kappa, distance_m) {
             return false;
         }
         let margin = 0.5 * self.sweep_step_m;

@@ -140,7 +140,7 @@ pub struct Problem<'a> {
 pub struct SearchStats {
     /// Nodes taken off the open list and expanded.
     pub expanded: usize,
-    /// Successors generated (collision-free, before duplicate pruning).
+    /// Successors generated: cheaper than what their cell held, and collision-free.
     pub generated: usize,
     /// Analytic expansions attempted.
     pub analytic_attempts: usize,
@@ -599,11 +599,7 @@ impl Search<'_> {
                 let (kappa, steer) = (self.resolved.kappas[k], self.resolved.steers[k]);
                 let step = self.resolved.step_m;
                 let distance = if reverse { -step } else { step };
-                if !self.checker.arc_is_free(&current.pose, kappa, distance) {
-                    continue;
-                }
                 let pose = arc_pose(current.pose, kappa, distance);
-                self.stats.generated += 1;
                 let switch = current.parent != NO_PARENT && reverse != current.reverse;
                 let rev = if reverse { c.reverse_penalty } else { 0.0 };
                 let g = current.g
@@ -611,11 +607,18 @@ impl Search<'_> {
                     + if switch { c.switch_penalty_m } else { 0.0 }
                     + c.steer_change_penalty_m * (steer - current.steer).abs();
                 let key = self.key(&pose, reverse);
+                // A successor no cheaper than what its cell holds is dropped
+                // whether or not it collides: test that first, as the motion's
+                // collision check costs a hundred times more.
                 if let Some(&other) = self.best.get(&key)
                     && self.nodes[other as usize].g <= g
                 {
                     continue;
                 }
+                if !self.checker.arc_is_free(&current.pose, kappa, distance) {
+                    continue;
+                }
+                self.stats.generated += 1;
                 self.push(Node { pose, reverse, steer, g, parent: index, key });
             }
         }
@@ -688,6 +691,18 @@ impl Search<'_> {
             }
             let best = (0..ranked.len()).min_by(|&a, &b| ranked[a].0.total_cmp(&ranked[b].0))?;
             let (_, i) = ranked.swap_remove(best);
+            // The cheap certain-hit pass over the whole path first: most shots
+            // fail, and often far from where they start.
+            let mut pose = node.pose;
+            let hits = candidates[i].1.iter().any(|&(back, kappa, length)| {
+                let signed = if back { -length } else { length };
+                let hit = self.checker.arc_certainly_hits(&pose, kappa, signed);
+                pose = arc_pose(pose, kappa, signed);
+                hit
+            });
+            if hits {
+                continue;
+            }
             let mut pose = node.pose;
             let free = candidates[i].1.iter().all(|&(back, kappa, length)| {
                 let signed = if back { -length } else { length };
