@@ -185,8 +185,10 @@ pub fn small_world(data: &[u8]) -> Scenario {
         Pose2::new(x, y, b.within(-std::f64::consts::PI, std::f64::consts::PI))
     };
     let (start, goal) = (pose(&mut b), pose(&mut b));
-    let mut planner = PlannerSettings::default();
-    planner.search.time_budget_s = 0.5;
+    // Bounded by expansions and iterations, never by the clock, so that a
+    // crash reproduces on any machine and under any sanitizer.
+    let mut planner = PlannerSettings { query_budget_s: 1e6, ..PlannerSettings::default() };
+    planner.search.time_budget_s = 1e6;
     planner.search.max_expansions = 5_000;
     Scenario {
         name: "fuzz:plan".into(),

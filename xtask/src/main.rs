@@ -161,8 +161,8 @@ fn soak(cases: u64) -> Result<()> {
     let mut budget_use: Vec<(f64, u64)> = Vec::new();
     for seed in 0..cases {
         let scenario = kinopath::generate::soak(seed);
-        let planner = &scenario.planner;
-        let budget = planner.query_budget_s.min(planner.search.time_budget_s);
+        // The query budget bounds heuristic, search and smoothing together.
+        let budget = scenario.planner.query_budget_s;
         let (outcome, spent) = check_timed(&scenario);
         budget_use.extend(spent.map(|s| (s / budget, seed)));
         match outcome {

@@ -159,6 +159,9 @@ impl<'a> CollisionChecker<'a> {
     #[must_use]
     pub fn arc_certainly_hits(&self, start: &Pose2, kappa: Real, distance_m: Real) -> bool {
         let length = distance_m.abs();
+        if !length.is_finite() {
+            return false;
+        }
         let coarse = (length / (0.5 * self.footprint.width_m())).ceil() as usize;
         (0..=coarse).any(|i| {
             let s = if coarse == 0 { 0.0 } else { length * i as Real / coarse as Real };

@@ -132,7 +132,8 @@ pub struct SmootherConfig {
     /// in the path's length, is not interrupted).
     pub time_budget_s: Option<Real>,
     /// Most output poses (`output_spacing_m` apart); a longer output is
-    /// refused with [`SmoothError::TooManyPoses`] before it is sampled.
+    /// refused with [`SmoothError::TooManyPoses`] (before the work when the
+    /// input is over the limit by a tenth, else once the output is sampled).
     pub max_poses: usize,
 }
 
@@ -376,13 +377,14 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
             return Err(SmoothError::NonFinitePose { index, x: q.x(), y: q.y(), theta: q.theta() });
         }
     }
-    // The output has about the input's length over the spacing, plus one:
-    // refuse before the work when that is over the limit (and after it, below,
-    // should smoothing have lengthened the path past it).
+    // The output has about the input's length over the spacing, plus one.
+    // Smoothing may shorten a wiggly input or lengthen it a little, so this
+    // only refuses, before the work, an input clearly too long (over the
+    // limit by a tenth); the output itself is counted below.
     let length: Real = problem.path.windows(2).map(|w| w[0].pose.distance_to(&w[1].pose)).sum();
     let estimate = (length / config.output_spacing_m - 1e-9).ceil().max(0.0) + 1.0;
     let too_many = |poses: Real| SmoothError::TooManyPoses { poses: poses as usize, limit: config.max_poses };
-    if estimate > config.max_poses as Real {
+    if estimate > 1.1 * config.max_poses as Real {
         return Err(too_many(estimate));
     }
     let deadline = config.time_budget_s.and_then(|t| started.checked_add(Duration::try_from_secs_f64(t).ok()?));
@@ -566,6 +568,10 @@ fn smooth_segment(
             }
             return SegmentResult { samples, iterations, free, before, after, pulled_back, unchanged: false };
         }
+        // Out of time: no more rounds (each would only repeat the check).
+        if stopping.out_of_time() {
+            break;
+        }
         let collides = bad.iter().any(|f| f.collides);
         // Only too tight, nowhere colliding: stiffen the curvature term and
         // try again, before giving any vertex up.
@@ -579,13 +585,13 @@ fn smooth_segment(
         }
         // A stiffer path swings wider; where that made it collide, undo the
         // stiffening and give up only the vertices that were too tight.
-        let bad = if stiffenings > 0 && collides && !tight.is_empty() {
+        if stiffenings > 0 && collides && !tight.is_empty() {
             solving = terms;
             stiffenings = MAX_STIFFENINGS;
-            std::mem::take(&mut tight)
-        } else {
-            bad
-        };
+            if pin_about(&std::mem::take(&mut tight), &mut pinned, &mut pts, &input) {
+                continue;
+            }
+        }
         if !pin_about(&bad, &mut pinned, &mut pts, &input) {
             break;
         }

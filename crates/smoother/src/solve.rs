@@ -18,7 +18,8 @@ pub struct Stopping {
 }
 
 impl Stopping {
-    fn out_of_time(&self) -> bool {
+    /// Whether the deadline has passed.
+    pub fn out_of_time(&self) -> bool {
         self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 }
