@@ -186,9 +186,12 @@ fn soak(cases: u64) -> Result<()> {
     if let Some(&(worst, seed)) = budget_use.last() {
         let median = budget_use[budget_use.len() / 2].0;
         let over = budget_use.iter().filter(|(r, _)| *r > 1.0).count();
+        let within = budget_use.iter().filter(|(r, _)| *r > 1.1).count();
+        let p99 = budget_use[(budget_use.len() * 99 / 100).min(budget_use.len() - 1)].0;
         println!(
-            "  query budget: median {:.1} % used, {over} queries over it, worst {:.1} % (soak:{seed})",
+            "  query budget: median {:.1} % used, p99 {:.1} %, {over} queries over it, {within} by more than 10 %, worst {:.1} % (soak:{seed})",
             100.0 * median,
+            100.0 * p99,
             100.0 * worst
         );
     }
