@@ -91,15 +91,19 @@ impl Settings {
     }
 }
 
+/// The `q` quantile (nearest rank) of values already sorted; NaN when there are none.
+pub(crate) fn quantile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    sorted[((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1]
+}
+
 /// Median and 90th percentile (nearest rank) of `values`.
 fn median_p90(values: &[f64]) -> (f64, f64) {
     let mut v = values.to_vec();
     v.sort_by(f64::total_cmp);
-    if v.is_empty() {
-        return (f64::NAN, f64::NAN);
-    }
-    let rank = |q: f64| v[((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
-    (rank(0.5), rank(0.9))
+    (quantile(&v, 0.5), quantile(&v, 0.9))
 }
 
 /// The stages of Table 1 from one run's timings, s.

@@ -184,14 +184,13 @@ fn soak(cases: u64) -> Result<()> {
     }
     budget_use.sort_by(|a, b| a.0.total_cmp(&b.0));
     if let Some(&(worst, seed)) = budget_use.last() {
-        let median = budget_use[budget_use.len() / 2].0;
-        let over = budget_use.iter().filter(|(r, _)| *r > 1.0).count();
-        let within = budget_use.iter().filter(|(r, _)| *r > 1.1).count();
-        let p99 = budget_use[(budget_use.len() * 99 / 100).min(budget_use.len() - 1)].0;
+        let ratios: Vec<f64> = budget_use.iter().map(|(r, _)| *r).collect();
+        let over = ratios.iter().filter(|&&r| r > 1.0).count();
+        let over_a_tenth = ratios.iter().filter(|&&r| r > 1.1).count();
         println!(
-            "  query budget: median {:.1} % used, p99 {:.1} %, {over} queries over it, {within} by more than 10 %, worst {:.1} % (soak:{seed})",
-            100.0 * median,
-            100.0 * p99,
+            "  query budget: median {:.1} % used, p99 {:.1} %, {over} queries over it, {over_a_tenth} by more than 10 %, worst {:.1} % (soak:{seed})",
+            100.0 * bench::quantile(&ratios, 0.5),
+            100.0 * bench::quantile(&ratios, 0.99),
             100.0 * worst
         );
     }

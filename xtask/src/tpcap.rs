@@ -76,7 +76,7 @@ pub fn run(repeats: u64) -> Result<()> {
         }
         let outcome = last.context("no runs")?;
         times.sort_by(f64::total_cmp);
-        let (median, worst) = (times[times.len() / 2], times[times.len() - 1]);
+        let (median, worst) = (crate::bench::quantile(&times, 0.5), times[times.len() - 1]);
         let status = pipeline::status_name(&outcome.result);
         let bound = bounds.get(case - 1).copied().unwrap_or(f64::NAN);
         let (Ok(plan), Some(smoothed), Some(driven)) = (&outcome.result, &outcome.smoothed, &outcome.driven) else {
