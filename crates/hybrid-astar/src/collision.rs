@@ -179,15 +179,19 @@ impl<'a> CollisionChecker<'a> {
     /// step.
     #[must_use]
     pub fn arc_is_free(&self, start: &Pose2, kappa: Real, distance_m: Real) -> bool {
+        // A coarse pass first: a certain hit anywhere ends the check cheaply.
+        !self.arc_certainly_hits(start, kappa, distance_m) && self.arc_sweep_is_free(start, kappa, distance_m)
+    }
+
+    /// [`Self::arc_is_free`] without its coarse pass, for callers that have
+    /// already run [`Self::arc_certainly_hits`] over the motion.
+    #[must_use]
+    pub fn arc_sweep_is_free(&self, start: &Pose2, kappa: Real, distance_m: Real) -> bool {
         let length = distance_m.abs();
         if !length.is_finite() {
             return false;
         }
         let sign = distance_m.signum();
-        // A coarse pass first: a certain hit anywhere ends the check cheaply.
-        if self.arc_certainly_hits(start, kappa, distance_m) {
-            return false;
-        }
         let margin = 0.5 * self.sweep_step_m;
         // Arc length per metre that any body point may move.
         let stretch = 1.0 + kappa.abs() * self.footprint.bounding_radius_m();

@@ -691,26 +691,13 @@ impl Search<'_> {
             }
             let best = (0..ranked.len()).min_by(|&a, &b| ranked[a].0.total_cmp(&ranked[b].0))?;
             let (_, i) = ranked.swap_remove(best);
-            // The cheap certain-hit pass over the whole path first: most shots
-            // fail, and often far from where they start.
-            let mut pose = node.pose;
-            let hits = candidates[i].1.iter().any(|&(back, kappa, length)| {
-                let signed = if back { -length } else { length };
-                let hit = self.checker.arc_certainly_hits(&pose, kappa, signed);
-                pose = arc_pose(pose, kappa, signed);
-                hit
-            });
-            if hits {
-                continue;
-            }
-            let mut pose = node.pose;
-            let free = candidates[i].1.iter().all(|&(back, kappa, length)| {
-                let signed = if back { -length } else { length };
-                let ok = self.checker.arc_is_free(&pose, kappa, signed);
-                pose = arc_pose(pose, kappa, signed);
-                ok
-            });
-            if free {
+            // The cheap certain-hit pass over the whole path first (most shots
+            // fail, and often far from where they start), then the sweep.
+            let shot_legs = || legs(node.pose, &candidates[i].1);
+            let checker = &self.checker;
+            if !shot_legs().any(|(pose, kappa, signed)| checker.arc_certainly_hits(&pose, kappa, signed))
+                && shot_legs().all(|(pose, kappa, signed)| checker.arc_sweep_is_free(&pose, kappa, signed))
+            {
                 return Some(candidates.swap_remove(i).2);
             }
         }
@@ -775,6 +762,17 @@ impl Search<'_> {
             self.nodes[last as usize].g + self.shot_cost(&self.nodes[last as usize], &shot_segments(shot, r), true);
         Plan { poses, cusps, cost, length_m: length, stats }
     }
+}
+
+/// Each motion of an analytic path from `start`: the pose it starts from, its
+/// curvature and its signed length.
+fn legs(start: Pose2, segments: &[(bool, Real, Real)]) -> impl Iterator<Item = (Pose2, Real, Real)> + '_ {
+    segments.iter().scan(start, |pose, &(back, kappa, length)| {
+        let signed = if back { -length } else { length };
+        let from = *pose;
+        *pose = arc_pose(from, kappa, signed);
+        Some((from, kappa, signed))
+    })
 }
 
 fn dubins_curvatures(word: dubins::Word, r: Real) -> [Real; 3] {
