@@ -176,7 +176,7 @@ fn hermite(p0: P, p1: P, m0: P, m1: P, h: Real, s: Real) -> (P, P, P) {
 /// the path; interpolating along the chord instead would cut the corners and
 /// alias the spacing into the curvature (the turn per metre then wobbles a
 /// few per cent wherever the input's pose spacing beats against the output's).
-struct Arc {
+pub(crate) struct Arc {
     /// The start point.
     a: Point2,
     /// The chord's direction less half the turn: the direction of travel at `a`.
@@ -184,13 +184,13 @@ struct Arc {
     /// The start heading.
     theta: Real,
     /// The turn from `a` to `b`, rad.
-    turn: Real,
+    pub(crate) turn: Real,
     /// Chord length, m.
-    chord: Real,
+    pub(crate) chord: Real,
 }
 
 impl Arc {
-    fn new(a: &Pose2, b: &Pose2) -> Self {
+    pub(crate) fn new(a: &Pose2, b: &Pose2) -> Self {
         let turn = normalize_angle(b.theta() - a.theta());
         let (dx, dy) = (b.x() - a.x(), b.y() - a.y());
         Self { a: a.position(), start_travel: dy.atan2(dx) - 0.5 * turn, theta: a.theta(), turn, chord: dx.hypot(dy) }
@@ -202,7 +202,7 @@ impl Arc {
     }
 
     /// Arc length, m.
-    fn length_m(&self) -> Real {
+    pub(crate) fn length_m(&self) -> Real {
         let half = 0.5 * self.turn;
         if half.abs() < 1e-6 { self.chord * (1.0 + half * half / 6.0) } else { self.chord * half / half.sin() }
     }

@@ -71,7 +71,7 @@ use crate::objective::{Body, Objective, P, Terms};
 use kinopath_grid::OccupancyGrid;
 use kinopath_hybrid_astar::collision::CollisionChecker;
 use kinopath_hybrid_astar::{PathPose, cusps};
-use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams, normalize_angle};
+use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams};
 use kinopath_voronoi_field::VoronoiField;
 use std::time::{Duration, Instant};
 
@@ -468,14 +468,11 @@ fn split(path: &[PathPose]) -> Vec<Segment> {
 
 /// The signed curvature of the arc that joins two poses (tangent at both).
 fn arc_curvature(a: &Pose2, b: &Pose2, reverse: bool) -> Real {
-    let chord = a.distance_to(b);
-    let turn = normalize_angle(b.theta() - a.theta());
-    if chord == 0.0 {
+    let arc = curve::Arc::new(a, b);
+    if arc.chord == 0.0 {
         return 0.0;
     }
-    let half = 0.5 * turn;
-    let length = if half.abs() < 1e-9 { chord } else { chord * half / half.sin() };
-    let kappa = turn / length;
+    let kappa = arc.turn / arc.length_m();
     if reverse { -kappa } else { kappa }
 }
 
