@@ -81,13 +81,10 @@ pub fn ros_map(data: &[u8]) {
     let Ok(grid) = rosmap::grid_of(&map, &image, Path::new("map.pgm")) else { return };
     let spec = grid.spec();
     assert_eq!((spec.width(), spec.height()), (image.width, image.height));
-    let max = f64::from(image.maxval);
     for (i, &sample) in image.samples.iter().enumerate() {
         let (col, row) = (i % image.width, i / image.width);
-        let value = f64::from(sample);
-        let occupancy = if map.negate { value / max } else { (max - value) / max };
         let cell = kinopath::grid::Cell { ix: col, iy: image.height - 1 - row };
-        assert_eq!(grid.is_occupied(cell), occupancy >= map.free_thresh, "pixel ({col}, {row}) = {sample}");
+        assert_eq!(grid.is_occupied(cell), map.blocks(sample, image.maxval), "pixel ({col}, {row}) = {sample}");
     }
     if spec.width() * spec.height() <= FUZZ_FIELD_CELLS {
         let _ = VoronoiField::build(&grid, &FieldConfig::default());

@@ -30,6 +30,18 @@ pub struct MapYaml {
     pub free_thresh: Real,
 }
 
+impl MapYaml {
+    /// Whether a pixel of value `sample` (of `maxval`) blocks: it does unless
+    /// its occupancy probability is below `free_thresh` (clearly free), so
+    /// occupied and unknown pixels both block.
+    #[must_use]
+    pub fn blocks(&self, sample: u16, maxval: u16) -> bool {
+        let (value, max) = (Real::from(sample), Real::from(maxval));
+        let p = if self.negate { value / max } else { (max - value) / max };
+        p >= self.free_thresh
+    }
+}
+
 /// A scenario whose map is the given YAML file.
 pub fn scenario_for_map(path: &Path, start: Pose2, goal: Pose2, vehicle: VehicleChoice) -> Result<Scenario, LoadError> {
     // Parse now, so a bad file is reported at load time, not later.
@@ -59,8 +71,8 @@ pub fn load_grid(path: &Path) -> Result<OccupancyGrid, LoadError> {
 }
 
 /// The occupancy grid of a parsed map and its image (read from `image_path`,
-/// which errors name): a pixel is free only when its occupancy probability is
-/// below `free_thresh`; occupied and unknown pixels both block.
+/// which errors name), the image's top row at the grid's top; which pixels
+/// block is [`MapYaml::blocks`].
 pub fn grid_of(yaml: &MapYaml, image: &Pgm, image_path: &Path) -> Result<OccupancyGrid, LoadError> {
     let err = |message: String| LoadError::Pgm { path: image_path.to_owned(), message };
     if image.samples.len() != image.width * image.height || image.maxval == 0 {
@@ -75,12 +87,9 @@ pub fn grid_of(yaml: &MapYaml, image: &Pgm, image_path: &Path) -> Result<Occupan
     let spec = GridSpec::new(Point2::new(yaml.origin[0], yaml.origin[1]), yaml.resolution_m, image.width, image.height)
         .map_err(|e| err(e.to_string()))?;
     let mut grid = OccupancyGrid::new_free(spec);
-    let max = Real::from(image.maxval);
     for row in 0..image.height {
         for col in 0..image.width {
-            let value = Real::from(image.samples[row * image.width + col]);
-            let p = if yaml.negate { value / max } else { (max - value) / max };
-            if p >= yaml.free_thresh {
+            if yaml.blocks(image.samples[row * image.width + col], image.maxval) {
                 grid.set(Cell { ix: col, iy: image.height - 1 - row }, true);
             }
         }
