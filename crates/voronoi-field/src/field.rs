@@ -83,6 +83,67 @@ struct Stencil {
     ty: Real,
 }
 
+/// Rows of the GVD marked per parallel task.
+const GVD_BAND: usize = 32;
+
+/// The label of each cell's nearest obstacle, from the cells' features and the
+/// occupied cells' labels. Runs of one feature cost one comparison per cell.
+fn nearest_labels(features: &[u32], cell_labels: &[u32], out: &mut [u32]) {
+    let (mut last_feature, mut last_label) = (NONE, NONE);
+    for (out, &f) in out.iter_mut().zip(features) {
+        if f != last_feature {
+            last_feature = f;
+            last_label = if f == NONE { NONE } else { cell_labels[f as usize] };
+        }
+        *out = last_label;
+    }
+}
+
+/// Marks the GVD cells of one row, given each cell's nearest-obstacle label
+/// and distance on the row and the rows below and above; `flags` is scratch of
+/// the row's length.
+#[allow(clippy::needless_bitwise_bool, reason = "eager `&` keeps the loop free of branches, so it vectorises")]
+fn mark_gvd_row(
+    here: (&[u32], &[f32]),
+    below: (&[u32], &[f32]),
+    above: (&[u32], &[f32]),
+    flags: &mut [u8],
+    out: &mut [u64],
+) {
+    let (labels, d) = here;
+    let w = labels.len();
+    // Non-short-circuit `&` and `|` over slices of one length: no branches and
+    // no bounds checks, so the loop vectorises.
+    let on = |mine: u32, d_mine: f32, neighbours: [(u32, f32); 4]| {
+        let differs = |(l, d): (u32, f32)| (l != mine) & (l != NONE) & (d <= d_mine);
+        // Occupied cells, and only they, are at distance 0.
+        u8::from(
+            (differs(neighbours[0]) | differs(neighbours[1]) | differs(neighbours[2]) | differs(neighbours[3]))
+                & (d_mine > 0.0),
+        )
+    };
+    // At the row's ends a cell stands in for its missing neighbour: it never differs from itself.
+    let at = |x: usize| (labels[x], d[x]);
+    let end = |x: usize, left: usize, right: usize| {
+        on(labels[x], d[x], [at(left), at(right), (below.0[x], below.1[x]), (above.0[x], above.1[x])])
+    };
+    flags[0] = end(0, 0, 1.min(w - 1));
+    if w >= 2 {
+        flags[w - 1] = end(w - 1, w - 2, w - 1);
+    }
+    if w >= 3 {
+        let n = w - 2;
+        let (lm, ll, lr, lb, la) = (&labels[1..=n], &labels[..n], &labels[2..], &below.0[1..=n], &above.0[1..=n]);
+        let (dm, dl, dr, db, da) = (&d[1..=n], &d[..n], &d[2..], &below.1[1..=n], &above.1[1..=n]);
+        for (i, flag) in flags[1..=n].iter_mut().enumerate() {
+            *flag = on(lm[i], dm[i], [(ll[i], dl[i]), (lr[i], dr[i]), (lb[i], db[i]), (la[i], da[i])]);
+        }
+    }
+    for (word, chunk) in out.iter_mut().zip(flags.chunks(64)) {
+        *word = chunk.iter().enumerate().fold(0u64, |bits, (i, &f)| bits | u64::from(f) << i);
+    }
+}
+
 impl VoronoiField {
     /// Builds the field on the current rayon pool (the global one unless called
     /// inside [`rayon::ThreadPool::install`]).
@@ -156,33 +217,34 @@ impl VoronoiField {
         let t = Instant::now();
         self.gvd.clear();
         self.gvd.resize(words_per_row * h, 0);
-        let (d_o, features, cell_labels) = (&self.obstacle_distance_m, &self.nearest_obstacle, &self.cell_labels);
-        if w > 0 {
-            self.gvd.par_chunks_mut(words_per_row).enumerate().for_each(|(y, out_row)| {
-                let row = |yy: usize| (&features[yy * w..(yy + 1) * w], &d_o[yy * w..(yy + 1) * w]);
-                let (f_here, d_here) = row(y);
-                let below = (y > 0).then(|| row(y - 1));
-                let above = (y + 1 < h).then(|| row(y + 1));
-                let label = |f: u32| cell_labels[f as usize];
-                for x in 0..w {
-                    let (f_mine, d_mine) = (f_here[x], d_here[x]);
-                    // Free cells with an obstacle somewhere: occupied cells are at distance 0.
-                    if f_mine == NONE || d_mine == 0.0 {
-                        continue;
+        // With fewer than two obstacles no cell has two nearest obstacles.
+        if w > 0 && labels.count >= 2 {
+            let (d_o, features, cell_labels) = (&self.obstacle_distance_m, &self.nearest_obstacle, &self.cell_labels);
+            let label_row = |y: usize, out: &mut [u32]| nearest_labels(&features[y * w..(y + 1) * w], cell_labels, out);
+            let d_row = |y: usize| &d_o[y * w..(y + 1) * w];
+            self.gvd.par_chunks_mut(words_per_row * GVD_BAND).enumerate().for_each_init(
+                || (vec![0; w], vec![0; w], vec![0; w], vec![0; w]),
+                |(below, here, above, flags), (b, out)| {
+                    // A rolling window of three rows of nearest-obstacle labels.
+                    let y0 = b * GVD_BAND;
+                    if y0 > 0 {
+                        label_row(y0 - 1, below);
                     }
-                    // A neighbour nearest to another obstacle, and no farther
-                    // from it. Neighbours nearest the same cell are the common
-                    // case and cost one comparison.
-                    let differs = |f: u32, d: f32| f != f_mine && f != NONE && d <= d_mine && label(f) != label(f_mine);
-                    let on_gvd = (x > 0 && differs(f_here[x - 1], d_here[x - 1]))
-                        || (x + 1 < w && differs(f_here[x + 1], d_here[x + 1]))
-                        || below.is_some_and(|(f, d)| differs(f[x], d[x]))
-                        || above.is_some_and(|(f, d)| differs(f[x], d[x]));
-                    if on_gvd {
-                        out_row[x / 64] |= 1 << (x % 64);
+                    label_row(y0, here);
+                    for (r, out_row) in out.chunks_mut(words_per_row).enumerate() {
+                        let y = y0 + r;
+                        if y + 1 < h {
+                            label_row(y + 1, above);
+                        }
+                        // A missing row is stood in for by the row itself, which never differs.
+                        let row_below = if y > 0 { (&below[..], d_row(y - 1)) } else { (&here[..], d_row(y)) };
+                        let row_above = if y + 1 < h { (&above[..], d_row(y + 1)) } else { (&here[..], d_row(y)) };
+                        mark_gvd_row((here, d_row(y)), row_below, row_above, flags, out_row);
+                        std::mem::swap(below, here);
+                        std::mem::swap(here, above);
                     }
-                }
-            });
+                },
+            );
         }
         timings.gvd = t.elapsed();
 
@@ -439,6 +501,31 @@ mod tests {
                     prop_assert!(per_obstacle.len() >= 2, "a GVD cell needs two obstacles");
                     prop_assert!(per_obstacle[1] - per_obstacle[0] <= 1.0 + 1e-6,
                         "GVD cell ({x}, {y}): nearest obstacles at {} and {} cells", per_obstacle[0], per_obstacle[1]);
+                }
+            }
+        }
+
+        #[test]
+        fn gvd_is_exactly_the_cells_the_rule_marks((w, h, cells) in scene()) {
+            // The rule, cell by cell: free, and a 4-neighbour no farther from
+            // its nearest obstacle is nearest to a different one.
+            let grid = grid_from(w, h, 0.5, &cells);
+            let f = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+            let labels = label(&grid);
+            let nearest = |x: usize, y: usize| {
+                let o = f.nearest_obstacle_cell(Cell { ix: x, iy: y }).unwrap();
+                labels.at(o.ix, o.iy)
+            };
+            for y in 0..h {
+                for x in 0..w {
+                    let d = f.obstacle_distance_at(Cell { ix: x, iy: y });
+                    let marked = labels.count >= 2 && d > 0.0 && [(-1, 0), (1, 0), (0, -1), (0, 1)].iter().any(|&(dx, dy)| {
+                        let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                        nx >= 0 && ny >= 0 && (nx as usize) < w && (ny as usize) < h
+                            && nearest(nx as usize, ny as usize) != nearest(x, y)
+                            && f.obstacle_distance_at(Cell { ix: nx as usize, iy: ny as usize }) <= d
+                    });
+                    prop_assert_eq!(f.is_gvd(Cell { ix: x, iy: y }), marked, "cell ({}, {})", x, y);
                 }
             }
         }
