@@ -89,25 +89,27 @@ struct Scratch {
     nearest_row: Vec<i32>,
     /// The running nearest row during a sweep.
     sweep: Vec<i32>,
-    /// Apex columns of the parabolas on a row's envelope.
-    apex: Vec<i64>,
-    /// `f(q) + q²` of each, exact.
-    offset: Vec<i64>,
-    /// Breakpoint between parabola i and i + 1: numerator and denominator (> 0).
-    break_num: Vec<i64>,
-    break_den: Vec<i64>,
+    /// The parabolas on a row's envelope, left to right.
+    envelope: Vec<Parabola>,
+}
+
+/// A parabola `(x − q)² + f(q)` on a row's lower envelope, with its right
+/// breakpoint (where the next parabola takes over). One record per parabola
+/// keeps the envelope loop to one array.
+#[derive(Clone, Copy, Default)]
+struct Parabola {
+    /// The apex column `q`.
+    apex: i64,
+    /// `f(q) + q²`, exact.
+    offset: i64,
+    /// The breakpoint with the next parabola: numerator and denominator (> 0).
+    break_num: i64,
+    break_den: i64,
 }
 
 impl Scratch {
     fn new(w: usize) -> Self {
-        Self {
-            nearest_row: vec![0; BAND * w],
-            sweep: vec![0; w],
-            apex: vec![0; w],
-            offset: vec![0; w],
-            break_num: vec![0; w],
-            break_den: vec![0; w],
-        }
+        Self { nearest_row: vec![0; BAND * w], sweep: vec![0; w], envelope: vec![Parabola::default(); w] }
     }
 }
 
@@ -181,18 +183,19 @@ fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32
         }
         let q = q as i64;
         let hq = fq + q * q;
+        let env = &mut s.envelope;
         while n > 0 {
-            let (sn, sd) = (hq - s.offset[n - 1], 2 * (q - s.apex[n - 1]));
-            if n >= 2 && frac_le(sn, sd, s.break_num[n - 2], s.break_den[n - 2]) {
+            let top = env[n - 1];
+            let (sn, sd) = (hq - top.offset, 2 * (q - top.apex));
+            if n >= 2 && frac_le(sn, sd, env[n - 2].break_num, env[n - 2].break_den) {
                 n -= 1;
                 continue;
             }
-            s.break_num[n - 1] = sn;
-            s.break_den[n - 1] = sd;
+            env[n - 1].break_num = sn;
+            env[n - 1].break_den = sd;
             break;
         }
-        s.apex[n] = q;
-        s.offset[n] = hq;
+        env[n] = Parabola { apex: q, offset: hq, break_num: 0, break_den: 1 };
         n += 1;
     }
     if n == 0 {
@@ -207,13 +210,14 @@ fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32
     let mut feat_row = feat_row;
     let mut x_start = 0i64;
     for k in 0..n {
-        let x_end = if k + 1 < n { s.break_num[k].div_euclid(s.break_den[k]).min(w as i64 - 1) } else { w as i64 - 1 };
+        let p = s.envelope[k];
+        let x_end = if k + 1 < n { p.break_num.div_euclid(p.break_den).min(w as i64 - 1) } else { w as i64 - 1 };
         if x_end < x_start {
             continue;
         }
-        let q = s.apex[k];
+        let q = p.apex;
         // Exact in f64: every value here is an integer below 2⁵³.
-        let f = (s.offset[k] - q * q) as f64;
+        let f = (p.offset - q * q) as f64;
         let (lo, hi) = (x_start as usize, x_end as usize);
         let first_dx = (x_start - q) as i32;
         for (i, out) in dist_row[lo..=hi].iter_mut().enumerate() {
