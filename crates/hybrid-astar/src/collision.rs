@@ -17,6 +17,19 @@ use kinopath_grid::OccupancyGrid;
 use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams, arc_pose};
 use kinopath_voronoi_field::VoronoiField;
 
+/// A motion from `start` along an arc of curvature `kappa` (1/m) for
+/// `distance_m` (negative in reverse), as [`CollisionChecker::arc_is_free`]
+/// takes it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArcMotion {
+    /// The rear-axle pose it starts from.
+    pub start: Pose2,
+    /// Signed curvature, 1/m.
+    pub kappa: Real,
+    /// Distance driven, m; negative in reverse.
+    pub distance_m: Real,
+}
+
 /// Checks footprints and motions of one vehicle on one grid.
 #[derive(Clone, Debug)]
 pub struct CollisionChecker<'a> {
@@ -183,6 +196,48 @@ impl<'a> CollisionChecker<'a> {
         !self.arc_certainly_hits(start, kappa, distance_m) && self.arc_sweep_is_free(start, kappa, distance_m)
     }
 
+    /// Whether each motion of a chain is collision-free, exactly as
+    /// [`Self::arc_is_free`] judges it alone, but cheaply along a chain far
+    /// from obstacles: one clearance bound is carried from motion to motion,
+    /// less the most any body point can have moved since it was taken
+    /// ([`Footprint::displacement_bound_m`] between the motions' starts, and
+    /// the arc's length stretched by its turn), and a motion is checked on its
+    /// own only where that runs out. The motions need not join up.
+    ///
+    /// A motion is passed on the carried bound only when the body stays more
+    /// than √2 · the sweep margin from every occupied cell and the grid's
+    /// edge all along it, so that every grown sample rectangle
+    /// [`Self::arc_is_free`] would test is clear: the verdicts are the same.
+    #[must_use]
+    pub fn motions_are_free(&self, motions: impl IntoIterator<Item = ArcMotion>) -> Vec<bool> {
+        let room_needed = std::f64::consts::SQRT_2 * 0.5 * self.sweep_step_m;
+        let radius = self.footprint.bounding_radius_m();
+        // The clearance bound at the last anchor less the displacement since.
+        let mut room = Real::NEG_INFINITY;
+        let mut previous: Option<Pose2> = None;
+        motions
+            .into_iter()
+            .map(|m| {
+                let ArcMotion { start, kappa, distance_m } = m;
+                let reach = distance_m.abs() * (1.0 + kappa.abs() * radius);
+                if !(start.is_finite() && reach.is_finite()) {
+                    previous = None;
+                    room = Real::NEG_INFINITY;
+                    return self.arc_is_free(&start, kappa, distance_m);
+                }
+                if let Some(p) = previous {
+                    room -= self.footprint.displacement_bound_m(&p, &start);
+                }
+                previous = Some(start);
+                if room - reach > room_needed {
+                    return true;
+                }
+                room = self.clearance_bound_m(&start);
+                room - reach > room_needed || self.arc_is_free(&start, kappa, distance_m)
+            })
+            .collect()
+    }
+
     /// [`Self::arc_is_free`] without its coarse pass, for callers that have
     /// already run [`Self::arc_certainly_hits`] over the motion.
     #[must_use]
@@ -292,5 +347,36 @@ mod tests {
         assert!(!check.arc_is_free(&start, 0.2, -turn));
         // The same turn about the map's middle stays on it.
         assert!(check.arc_is_free(&Pose2::new(10.0, 15.0, std::f64::consts::PI), 0.2, turn));
+    }
+
+    proptest::proptest! {
+        /// Chains of short arcs wandering over the map (now and then jumping
+        /// to a fresh pose, or off the map): the carried bound gives every
+        /// motion the verdict it gets alone.
+        #[test]
+        fn a_chain_gets_the_verdicts_of_its_motions_alone(
+            start in (0.0..30.0_f64, 0.0..20.0_f64, -3.2..3.2_f64),
+            steps in proptest::collection::vec(
+                (-0.25..0.25_f64, -0.3..0.3_f64, 0.0..1.0_f64, (-2.0..32.0_f64, -2.0..22.0_f64, -3.2..3.2_f64)),
+                1..120,
+            ),
+        ) {
+            let (grid, car) = world();
+            let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+            let check = CollisionChecker::new(&car, &grid, &field);
+            let mut pose = Pose2::new(start.0, start.1, start.2);
+            let mut motions = Vec::new();
+            for (kappa, distance, jump, (x, y, theta)) in steps {
+                if jump < 0.05 {
+                    pose = Pose2::new(x, y, theta);
+                }
+                motions.push(ArcMotion { start: pose, kappa, distance_m: distance });
+                // The next motion starts a little off this one's end.
+                let end = arc_pose(pose, kappa, distance);
+                pose = Pose2::new(end.x() + 0.01 * jump, end.y(), end.theta() + 0.02 * jump);
+            }
+            let alone: Vec<bool> = motions.iter().map(|m| check.arc_is_free(&m.start, m.kappa, m.distance_m)).collect();
+            proptest::prop_assert_eq!(check.motions_are_free(motions.iter().copied()), alone);
+        }
     }
 }

@@ -69,7 +69,7 @@ mod solve;
 use crate::curve::{Sample, SegmentCurve};
 use crate::objective::{Body, Objective, P, Terms};
 use kinopath_grid::OccupancyGrid;
-use kinopath_hybrid_astar::collision::CollisionChecker;
+use kinopath_hybrid_astar::collision::{ArcMotion, CollisionChecker};
 use kinopath_hybrid_astar::{PathPose, cusps};
 use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams};
 use kinopath_voronoi_field::VoronoiField;
@@ -351,6 +351,8 @@ const PIN_REACH: usize = 1;
 struct Segment {
     raw: Vec<Pose2>,
     raw_kappa: Vec<Real>,
+    /// Per raw pose, its clearance if below the floor, else at least the floor.
+    raw_clearance: Vec<Real>,
     reverse: bool,
 }
 
@@ -389,12 +391,14 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     }
     let deadline = config.time_budget_s.and_then(|t| started.checked_add(Duration::try_from_secs_f64(t).ok()?));
     let checker = CollisionChecker::new(problem.vehicle, problem.grid, problem.field);
-    let segments = split(problem.path);
     let footprint = Footprint::of(problem.vehicle);
     let d_max = config.obstacle_distance_m.unwrap_or(0.5 * problem.vehicle.width_m() + 0.5);
     let body_offsets = axis_points(&footprint);
-
     let gauge = ClearanceGauge::new(&footprint, problem.field);
+    let mut segments = split(problem.path);
+    for segment in &mut segments {
+        segment.raw_clearance = gauge.below_along(segment.raw.iter().map(|p| (*p, config.clearance_floor_m)), false);
+    }
     let check = Check { collision: &checker, clearance: &gauge, floor_m: config.clearance_floor_m };
     let mut stats = SmoothStats { segments: segments.len(), ..SmoothStats::default() };
     let mut poses: Vec<SmoothedPose> = Vec::with_capacity(problem.path.len());
@@ -427,9 +431,11 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     }
     stats.time = started.elapsed();
     let measuring = Instant::now();
-    stats.before = metrics(&input_samples, &gauge);
+    // The input's clearances are known wherever they are below the floor.
+    let input_least = segments.iter().flat_map(|s| &s.raw_clearance).fold(Real::INFINITY, |a, &c| a.min(c));
+    stats.before = metrics(&input_samples, &gauge, (input_least < config.clearance_floor_m).then_some(input_least));
     let output: Vec<(Pose2, Real)> = poses.iter().map(|p| (p.pose, p.kappa)).collect();
-    stats.after = metrics(&output, &gauge);
+    stats.after = metrics(&output, &gauge, None);
     stats.metrics_time = measuring.elapsed();
     Ok(Smoothed { poses, cusps, stats })
 }
@@ -449,7 +455,14 @@ fn axis_points(footprint: &Footprint) -> Vec<Real> {
 fn split(path: &[PathPose]) -> Vec<Segment> {
     match path {
         [] => return Vec::new(),
-        [only] => return vec![Segment { raw: vec![only.pose], raw_kappa: vec![0.0], reverse: only.reverse }],
+        [only] => {
+            return vec![Segment {
+                raw: vec![only.pose],
+                raw_kappa: vec![0.0],
+                raw_clearance: Vec::new(),
+                reverse: only.reverse,
+            }];
+        }
         _ => {}
     }
     let bounds: Vec<usize> = std::iter::once(0).chain(cusps(path)).chain(std::iter::once(path.len() - 1)).collect();
@@ -461,7 +474,7 @@ fn split(path: &[PathPose]) -> Vec<Segment> {
             let raw: Vec<Pose2> = path[lo..=hi].iter().map(|p| p.pose).collect();
             let mut raw_kappa: Vec<Real> = raw.windows(2).map(|w| arc_curvature(&w[0], &w[1], reverse)).collect();
             raw_kappa.push(raw_kappa.last().copied().unwrap_or(0.0));
-            Segment { raw, raw_kappa, reverse }
+            Segment { raw, raw_kappa, raw_clearance: Vec::new(), reverse }
         })
         .collect()
 }
@@ -531,7 +544,7 @@ fn smooth_segment(
     let free = intervals - 1;
     let limit = Limits {
         curvature: curvature_limits(segment, &vertex_raw, problem.vehicle.kappa_max()),
-        clearance: clearance_limits(segment, &vertex_raw, check),
+        clearance: clearance_limits(&segment.raw_clearance, &vertex_raw, check.floor_m),
     };
     let mut iterations = 0;
     // The terms the solver minimises: the configured ones, with the curvature
@@ -669,14 +682,13 @@ struct Limits {
 /// The clearance each vertex interval must keep: the floor, or the input's
 /// own least clearance about that interval if lower (less a centimetre, so
 /// an output pose beside an input pose is not failed by sampling alone).
-fn clearance_limits(segment: &Segment, vertex_raw: &[usize], check: &Check<'_>) -> Vec<Real> {
+fn clearance_limits(input: &[Real], vertex_raw: &[usize], floor_m: Real) -> Vec<Real> {
     let intervals = vertex_raw.len() - 1;
-    let input: Vec<Real> = segment.raw.iter().map(|p| check.clearance.below(p, check.floor_m)).collect();
     (0..intervals)
         .map(|j| {
             let lo = vertex_raw[j.saturating_sub(1)];
             let hi = vertex_raw[(j + 2).min(intervals)];
-            input[lo..=hi].iter().fold(check.floor_m, |a, &c| a.min(c)) - CLEARANCE_SLACK_M
+            input[lo..=hi].iter().fold(floor_m, |a, &c| a.min(c)) - CLEARANCE_SLACK_M
         })
         .collect()
 }
@@ -689,14 +701,18 @@ const CLEARANCE_SLACK_M: Real = 0.01;
 /// comes nearer to an obstacle than allowed, or turns tighter than allowed.
 fn failing_intervals(samples: &[Sample], segment: &Segment, check: &Check<'_>, limit: &Limits) -> Vec<Failure> {
     let mut bad: Vec<Failure> = Vec::new();
-    for w in samples.windows(2) {
+    let motions = samples.windows(2).map(|w| {
+        let step = w[0].pose.distance_to(&w[1].pose);
+        ArcMotion { start: w[0].pose, kappa: w[0].kappa, distance_m: if segment.reverse { -step } else { step } }
+    });
+    let free = check.collision.motions_are_free(motions);
+    let needs = samples.iter().map(|a| (a.pose, limit.clearance[a.interval]));
+    let clearance = check.clearance.below_along(needs, true);
+    for (k, w) in samples.windows(2).enumerate() {
         let (a, b) = (&w[0], &w[1]);
-        let step = a.pose.distance_to(&b.pose);
         let tight = !(a.kappa.abs() <= limit.curvature[a.interval] && b.kappa.abs() <= limit.curvature[b.interval]);
         let need = limit.clearance[a.interval];
-        let collides = !(a.pose.is_finite()
-            && check.collision.arc_is_free(&a.pose, a.kappa, if segment.reverse { -step } else { step })
-            && (need <= 0.0 || check.clearance.clear_of(&a.pose, need)));
+        let collides = !(a.pose.is_finite() && free[k] && (need <= 0.0 || clearance[k] >= need));
         if tight || collides {
             match bad.last_mut() {
                 Some(last) if last.interval == a.interval => last.collides |= collides,
@@ -707,19 +723,30 @@ fn failing_intervals(samples: &[Sample], segment: &Segment, check: &Check<'_>, l
     bad
 }
 
-/// Length, largest curvature and least clearance of poses with curvatures.
-fn metrics(path: &[(Pose2, Real)], gauge: &ClearanceGauge<'_>) -> PathMetrics {
+/// Length, largest curvature and least clearance of poses with curvatures
+/// (the clearance measured unless `least` already gives it).
+fn metrics(path: &[(Pose2, Real)], gauge: &ClearanceGauge<'_>, least: Option<Real>) -> PathMetrics {
     let length_m = path.windows(2).map(|w| w[0].0.distance_to(&w[1].0)).sum();
     let max_curvature = path.iter().fold(0.0, |m: Real, (_, k)| m.max(k.abs()));
-    PathMetrics { length_m, max_curvature, min_clearance_m: gauge.least(path) }
+    PathMetrics { length_m, max_curvature, min_clearance_m: least.unwrap_or_else(|| gauge.least(path)) }
 }
 
 /// Clearance of the footprint: the distance from its outline to the nearest
 /// occupied cell centre, from the distance map sampled along the outline every
 /// half cell, with a cheap lower bound from the disc cover to skip poses far
 /// from everything.
+///
+/// Two facts make it cheap without changing its value. The interpolated
+/// distance map changes by at most √2 per metre (bilinear between cell
+/// centres whose distances differ by at most a cell), so along the outline a
+/// point at distance `d` vouches for its neighbours within `(d − best)/√2`,
+/// which are then not looked up. And no point of the body moves farther than
+/// [`Footprint::displacement_bound_m`] between two poses, so the lower bound
+/// of one pose, less that, bounds the next ones: along a path, only poses
+/// where the carried bound runs out are looked at.
 struct ClearanceGauge<'a> {
     field: &'a VoronoiField,
+    footprint: Footprint,
     cover: DiscCover,
     /// Outline points in the vehicle frame, at most half a cell apart.
     outline: Vec<Point2>,
@@ -727,10 +754,9 @@ struct ClearanceGauge<'a> {
     step: Real,
 }
 
-/// Outline points are looked at every this many first; `d_O` changes by at
-/// most the distance moved, so only runs that could hold a nearer point are
-/// refined.
-const COARSE: usize = 8;
+/// The bilinear distance map's largest slope, with a little room for the
+/// rounding of its `f32` values.
+const MAP_SLOPE: Real = std::f64::consts::SQRT_2 * (1.0 + 1e-3);
 
 impl<'a> ClearanceGauge<'a> {
     fn new(footprint: &Footprint, field: &'a VoronoiField) -> Self {
@@ -753,75 +779,98 @@ impl<'a> ClearanceGauge<'a> {
             .collect();
         // Twice as many discs as the default cover: smaller discs, a tighter bound.
         let discs = 2 * (footprint.length_m() / footprint.width_m()).ceil() as usize;
-        Self { field, cover: footprint.disc_cover(discs), outline, step }
+        Self { field, footprint: footprint.clone(), cover: footprint.disc_cover(discs), outline, step }
     }
 
-    /// A lower bound on the clearance at `pose`.
+    /// A lower bound on the clearance at `pose`, which also falls by at most
+    /// [`Footprint::displacement_bound_m`] from one pose to the next while it
+    /// stays positive (the grid's edge is counted as an obstacle).
     fn lower_bound(&self, pose: &Pose2) -> Real {
         self.bound_at(pose, pose.theta().sin_cos())
     }
 
     /// [`Self::lower_bound`] with the heading's sine and cosine given.
+    ///
+    /// A disc centre's true distance to the nearest occupied cell centre is
+    /// at least its cell's map value less half a cell diagonal; every body
+    /// point within the disc radius is that much nearer at most; and the
+    /// interpolated map on the outline is within another half diagonal of the
+    /// true distance. A disc whose body points could leave the grid (where
+    /// the map reads 0) bounds by its distance to the grid's edge.
     fn bound_at(&self, pose: &Pose2, (sin, cos): (Real, Real)) -> Real {
-        let res = self.field.spec().resolution_m();
+        let spec = self.field.spec();
+        let slack = std::f64::consts::SQRT_2 * spec.resolution_m();
+        let low = spec.origin();
+        let high = Point2::new(low.x + spec.width_m(), low.y + spec.height_m());
         let nearest = self.cover.centres_in_vehicle.iter().fold(Real::INFINITY, |m, c| {
             let at = Point2::new(pose.x() + cos * c.x - sin * c.y, pose.y() + sin * c.x + cos * c.y);
-            m.min(self.field.obstacle_distance(at).value)
+            let edge = (at.x - low.x).min(high.x - at.x).min(at.y - low.y).min(high.y - at.y);
+            let map = spec.cell_of(at).map_or(Real::NEG_INFINITY, |cell| self.field.obstacle_distance_at(cell) - slack);
+            m.min(map.min(edge))
         });
-        // Interpolated d_O is within res/√2 of the distance it samples, which
-        // falls by at most a metre per metre: the outline, within a disc
-        // radius of a centre, is at least this.
-        nearest - self.cover.radius_m - std::f64::consts::SQRT_2 * res
+        nearest - self.cover.radius_m
     }
 
-    /// The clearance at `pose` if it is below `cap`, else some value of at least `cap`.
-    fn below(&self, pose: &Pose2, cap: Real) -> Real {
-        self.scan(pose, cap, false)
-    }
-
-    /// Whether the clearance at `pose` is at least `need`.
-    fn clear_of(&self, pose: &Pose2, need: Real) -> bool {
-        self.scan(pose, need, true) >= need
-    }
-
-    /// The least outline distance under `cap` (or `cap`), giving up at the
-    /// first point under it when `first` is set.
-    fn scan(&self, pose: &Pose2, cap: Real, first: bool) -> Real {
-        // One sine and cosine for the disc centres and the outline.
-        let turn = pose.theta().sin_cos();
-        if self.bound_at(pose, turn) >= cap {
-            return cap;
-        }
-        self.outline_min(pose, turn, cap, first)
+    /// For each pose in turn with its cap, the clearance if below the cap,
+    /// else some value of at least the cap; with `first` set, only whether it
+    /// is below (some value under the cap, not the least). A lower bound is
+    /// carried from pose to pose less their displacement, and a pose is
+    /// looked at only where it runs out; a cap of 0 or less is not looked at.
+    fn below_along(&self, poses: impl IntoIterator<Item = (Pose2, Real)>, first: bool) -> Vec<Real> {
+        let mut room = Real::NEG_INFINITY;
+        let mut previous: Option<Pose2> = None;
+        poses
+            .into_iter()
+            .map(|(pose, cap)| {
+                if !pose.is_finite() {
+                    previous = None;
+                    room = Real::NEG_INFINITY;
+                    return if cap <= 0.0 { cap } else { Real::NEG_INFINITY };
+                }
+                if let Some(p) = previous {
+                    room -= self.footprint.displacement_bound_m(&p, &pose);
+                }
+                previous = Some(pose);
+                if cap <= 0.0 || room >= cap {
+                    return cap;
+                }
+                let turn = pose.theta().sin_cos();
+                room = self.bound_at(&pose, turn);
+                if room >= cap { cap } else { self.outline_min(&pose, turn, cap, first) }
+            })
+            .collect()
     }
 
     /// The least outline distance under `cap` (or `cap`), the bound already
     /// found below it; giving up at the first point under `cap` when `first`.
+    /// A point at distance `d` vouches for the points within `(d − best)/√2`
+    /// along the outline, so only the others are looked up — when the whole
+    /// outline is on the grid, as the map's slope bound needs.
     fn outline_min(&self, pose: &Pose2, (sin, cos): (Real, Real), cap: Real, first: bool) -> Real {
         let (x, y) = (pose.x(), pose.y());
+        let to_world = |q: Point2| Point2::new(x + cos * q.x - sin * q.y, y + sin * q.x + cos * q.y);
+        let spec = self.field.spec();
+        let (low, res) = (spec.origin(), spec.resolution_m());
+        let on_grid = self.footprint.corners_in_vehicle().iter().all(|&c| {
+            let c = to_world(c);
+            c.x >= low.x && c.y >= low.y && c.x < low.x + spec.width_m() && c.y < low.y + spec.height_m()
+        });
+        // Outline indices vouched for per metre of distance above the best.
+        let per_metre = if on_grid && res > 0.0 { 1.0 / (MAP_SLOPE * self.step) } else { 0.0 };
         let n = self.outline.len();
-        let at = |k: usize| {
-            let q = self.outline[k % n];
-            self.field.obstacle_distance(Point2::new(x + cos * q.x - sin * q.y, y + sin * q.x + cos * q.y)).value
-        };
-        // Between two coarse points the interpolated distance dips at most
-        // half their spacing below the lower one, plus twice the
-        // interpolation error (res/√2 each way).
-        let slack = 0.5 * COARSE as Real * self.step + std::f64::consts::SQRT_2 * self.field.spec().resolution_m();
         let mut best = cap;
-        let mut next = at(0);
-        for start in (0..n).step_by(COARSE) {
-            let (a, b) = (next, at(start + COARSE));
-            next = b;
-            best = best.min(a).min(b);
-            if a.min(b) - slack < best {
-                for k in start + 1..start + COARSE {
-                    best = best.min(at(k));
+        let mut k = 0;
+        while k < n {
+            let d = self.field.obstacle_distance(to_world(self.outline[k])).value;
+            if d < best {
+                best = d;
+                if first {
+                    break;
                 }
             }
-            if first && best < cap {
-                break;
-            }
+            // At least the next point; `d − best` is never negative here.
+            let skip = ((d - best) * per_metre).min(n as Real) as usize;
+            k += 1 + skip;
         }
         best
     }

@@ -324,3 +324,59 @@ fn a_path_through_a_narrow_gap_is_never_pushed_into_its_sides() {
         check(&w, &path, &out).unwrap();
     }
 }
+
+/// The least interpolated distance over every outline point, looked up one
+/// by one: what the gauge's skipping must reproduce.
+fn outline_min_by_brute_force(gauge: &ClearanceGauge<'_>, pose: &Pose2) -> Real {
+    gauge
+        .outline
+        .iter()
+        .map(|&q| gauge.field.obstacle_distance(pose.transform_point(q)).value)
+        .fold(Real::INFINITY, Real::min)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// Paths wandering among boxes and off the yard's edge, with random
+    /// caps: the gauge's carried bounds and skipped outline points give the
+    /// brute-force clearance wherever it is below the cap, and nowhere a
+    /// value below the cap where it is not.
+    #[test]
+    fn the_gauge_gives_the_clearance_of_every_outline_point(
+        boxes in proptest::collection::vec((2.0..56.0_f64, 2.0..26.0_f64, 0.3..4.0_f64, 0.3..4.0_f64), 0..6),
+        start in (-2.0..62.0_f64, -2.0..32.0_f64, -3.2..3.2_f64),
+        steps in proptest::collection::vec((-0.3..0.3_f64, -0.2..0.2_f64, 0.0..1.0_f64), 1..150),
+        cap in 0.0..1.5_f64,
+    ) {
+        let boxes: Vec<_> = boxes.iter().map(|&(x, y, w, h)| (x, y, x + w, y + h)).collect();
+        let w = world(&boxes);
+        let footprint = Footprint::of(&w.vehicle);
+        let gauge = ClearanceGauge::new(&footprint, &w.field);
+        let mut pose = Pose2::new(start.0, start.1, start.2);
+        let mut poses = Vec::new();
+        // One cap along the path, now and then another, as the limits are.
+        for &(kappa, step, other) in &steps {
+            poses.push((pose, if other < 0.1 { 10.0 * other } else { cap }));
+            pose = arc_pose(pose, kappa, step);
+        }
+        for first in [false, true] {
+            let got = gauge.below_along(poses.iter().copied(), first);
+            for (&(pose, cap), &value) in poses.iter().zip(&got) {
+                let exact = outline_min_by_brute_force(&gauge, &pose);
+                if exact < cap {
+                    prop_assert!(value < cap, "{pose:?}: {value} for {exact} under cap {cap}");
+                    if !first {
+                        prop_assert_eq!(value, exact, "at {:?}", pose);
+                    }
+                } else {
+                    prop_assert!(value >= cap, "{pose:?}: {value} for {exact} over cap {cap}");
+                }
+            }
+        }
+        // The least over the path is the least of every outline point of every pose.
+        let path: Vec<(Pose2, Real)> = poses.iter().map(|&(p, _)| (p, 0.0)).collect();
+        let exact = path.iter().map(|(p, _)| outline_min_by_brute_force(&gauge, p)).fold(Real::INFINITY, Real::min);
+        prop_assert_eq!(gauge.least(&path), exact);
+    }
+}

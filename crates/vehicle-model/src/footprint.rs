@@ -104,6 +104,14 @@ impl Footprint {
         self.front_m.max(self.rear_m).hypot(self.half_width_m)
     }
 
+    /// The farthest any point of the body can be from where it was when the
+    /// rear axle goes from `a` to `b`, m, by whatever motion: the axle's
+    /// displacement plus the turn (at most π) times the bounding radius.
+    #[must_use]
+    pub fn displacement_bound_m(&self, a: &Pose2, b: &Pose2) -> Real {
+        a.distance_to(b) + crate::normalize_angle(b.theta() - a.theta()).abs() * self.bounding_radius_m()
+    }
+
     /// `n` equal discs (at least one) spaced along the axis, each covering an
     /// equal slice of the body.
     #[must_use]
@@ -157,6 +165,15 @@ mod tests {
             let q = a + (b - a) * u + (c - b) * v;
             let inside = cover.centres_at(&p).any(|centre| (q - centre).norm() <= cover.radius_m + 1e-9);
             prop_assert!(inside, "point {q:?} of the body is outside every disc");
+        }
+
+        #[test]
+        fn no_body_point_moves_farther_than_the_displacement_bound(a in pose(), b in pose(), u in 0.0..=1.0_f64, v in 0.0..=1.0_f64) {
+            let fp = Footprint::of(&VehicleParams::gaz_a65r32());
+            let [r0, r1, r2, _] = fp.corners_in_vehicle();
+            let q = r0 + (r1 - r0) * u + (r2 - r1) * v;
+            let moved = (a.transform_point(q) - b.transform_point(q)).norm();
+            prop_assert!(moved <= fp.displacement_bound_m(&a, &b) + 1e-9);
         }
     }
 
