@@ -779,7 +779,7 @@ impl<'a> ClearanceGauge<'a> {
             .collect();
         // Twice as many discs as the default cover: smaller discs, a tighter bound.
         let discs = 2 * (footprint.length_m() / footprint.width_m()).ceil() as usize;
-        Self { field, footprint: footprint.clone(), cover: footprint.disc_cover(discs), outline, step }
+        Self { field, footprint: *footprint, cover: footprint.disc_cover(discs), outline, step }
     }
 
     /// A lower bound on the clearance at `pose`, which also falls by at most
