@@ -563,7 +563,7 @@ fn smooth_segment(
         };
         let vertices = &pts[1..=intervals + 1];
         let samples = curve
-            .dense(vertices, &pinned[1..=intervals + 1], 0.25 * config.output_spacing_m)
+            .dense(vertices, &pinned[1..=intervals + 1], 0.5 * config.output_spacing_m)
             .map(|dense| curve::resample(&dense, config.output_spacing_m));
         let bad = samples.as_ref().map_or_else(
             || (0..intervals).map(|j| Failure { interval: j, collides: true }).collect(),

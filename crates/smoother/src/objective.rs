@@ -113,6 +113,11 @@ pub fn unknowns(len: usize) -> usize {
 }
 
 impl Sink<'_> {
+    /// Whether any derivative is wanted (else only `J` is).
+    fn wants_derivatives(&self) -> bool {
+        self.gradient.is_some() || self.hessian.is_some()
+    }
+
     /// Adds a squared residual `r²` whose derivatives are `jac` (unknown
     /// index, ∂r/∂z; fixed points already left out).
     fn residual(&mut self, r: f64, jac: &[(usize, f64)]) {
@@ -173,7 +178,7 @@ impl Objective<'_> {
         let t = &self.terms;
         let len = pts.len();
         let v = [pts[p + 1][0] - pts[p - 1][0], pts[p + 1][1] - pts[p - 1][1]];
-        let lv = v[0].hypot(v[1]);
+        let lv = (v[0] * v[0] + v[1] * v[1]).sqrt();
         if lv <= 0.0 {
             return 0.0;
         }
@@ -222,6 +227,9 @@ impl Objective<'_> {
             return 0.0;
         }
         let r = t.obstacle * gap;
+        if !sink.wants_derivatives() {
+            return r * r;
+        }
         let g = [d.gradient.x, d.gradient.y];
         // ∂c/∂Pₚ₊₁ = along·(I − uuᵀ)/|v| = −∂c/∂Pₚ₋₁.
         let g_u = g[0] * u[0] + g[1] * u[1];
@@ -253,6 +261,9 @@ impl Objective<'_> {
                 let v = [pts[q][0] - pts[p][0], pts[q][1] - pts[p][1]];
                 let r = t.smoothness * (d[0] * v[1] - d[1] * v[0]);
                 total += r * r;
+                if !sink.wants_derivatives() {
+                    continue;
+                }
                 jac.clear();
                 jac.extend(self.free(q, 0, len).map(|i| (i, -t.smoothness * d[1])));
                 jac.extend(self.free(q, 1, len).map(|i| (i, t.smoothness * d[0])));
@@ -267,6 +278,9 @@ impl Objective<'_> {
             for k in 0..2 {
                 let r = t.smoothness * (a[k] - 2.0 * b[k] + c[k]);
                 total += r * r;
+                if !sink.wants_derivatives() {
+                    continue;
+                }
                 jac.clear();
                 jac.extend(weights.iter().filter_map(|&(q, w)| self.free(q, k, len).map(|i| (i, t.smoothness * w))));
                 sink.residual(r, &jac);
@@ -276,11 +290,14 @@ impl Objective<'_> {
             // next chord, so the turn there stands for twice the curvature.
             let scale = if p == 1 || p == len - 2 { 2.0 } else { 1.0 };
             if t.curvature > 0.0
-                && let Some((kappa, d_prev, d_here, d_next)) = turn_curvature(a, b, c)
+                && let Some((kappa, d_prev, d_here, d_next)) = turn_curvature(a, b, c, t.kappa_target / scale)
                 && scale * kappa > t.kappa_target
             {
                 let r = t.curvature * (scale * kappa - t.kappa_target);
                 total += r * r;
+                if !sink.wants_derivatives() {
+                    continue;
+                }
                 jac.clear();
                 for (q, d) in [(p - 1, d_prev), (p, d_here), (p + 1, d_next)] {
                     for k in 0..2 {
@@ -326,8 +343,11 @@ impl Objective<'_> {
 }
 
 /// The discrete curvature at `b` between chords `a → b` and `b → c`, with its
-/// derivatives with respect to `a`, `b` and `c`; `None` for a zero chord.
-pub fn turn_curvature(a: P, b: P, c: P) -> Option<(f64, P, P, P)> {
+/// derivatives with respect to `a`, `b` and `c`; `None` for a zero chord, or
+/// when it is certainly under `floor` (0 for always): a turn under a right
+/// angle is less than the tangent of it, so most vertices, far under the
+/// limit, are told apart without an arctangent.
+pub fn turn_curvature(a: P, b: P, c: P, floor: f64) -> Option<(f64, P, P, P)> {
     let u = [b[0] - a[0], b[1] - a[1]];
     let v = [c[0] - b[0], c[1] - b[1]];
     let (lu2, lv2) = (u[0] * u[0] + u[1] * u[1], v[0] * v[0] + v[1] * v[1]);
@@ -335,8 +355,14 @@ pub fn turn_curvature(a: P, b: P, c: P) -> Option<(f64, P, P, P)> {
         return None;
     }
     let (lu, lv) = (lu2.sqrt(), lv2.sqrt());
-    let turn = (u[0] * v[1] - u[1] * v[0]).atan2(u[0] * v[0] + u[1] * v[1]);
+    let (cross, dot) = (u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1]);
     let mean = 0.5 * (lu + lv);
+    // |turn| = atan(|cross| / dot) < |cross| / dot; a thousandth to spare
+    // for rounding.
+    if dot > 0.0 && cross.abs() <= 0.999 * floor * mean * dot {
+        return None;
+    }
+    let turn = cross.atan2(dot);
     let kappa = turn.abs() / mean;
     let sign = if turn < 0.0 { -1.0 } else { 1.0 };
     // ∂(angle of u)/∂u = (−u_y, u_x)/|u|², and the turn is angle(v) − angle(u).
@@ -431,10 +457,16 @@ mod tests {
     fn curvature_of_points_on_a_circle() {
         let r = 5.0;
         let at = |a: f64| [r * a.cos(), r * a.sin()];
-        let (k, ..) = turn_curvature(at(0.0), at(0.1), at(0.2)).unwrap();
+        let (k, ..) = turn_curvature(at(0.0), at(0.1), at(0.2), 0.0).unwrap();
         // The turn is 0.1 rad over chords of 2r·sin(0.05).
         assert!((k - 0.1 / (2.0 * r * 0.05_f64.sin())).abs() < 1e-12);
-        assert!(turn_curvature([0.0, 0.0], [0.0, 0.0], [1.0, 0.0]).is_none());
+        assert!(turn_curvature([0.0, 0.0], [0.0, 0.0], [1.0, 0.0], 0.0).is_none());
+        // A floor a per cent over it: none; just under it: the curvature.
+        assert!(turn_curvature(at(0.0), at(0.1), at(0.2), 1.01 * k).is_none());
+        assert_eq!(turn_curvature(at(0.0), at(0.1), at(0.2), 0.999 * k).map(|t| t.0), Some(k));
+        // A turn past a right angle is not told by its tangent.
+        let sharp = turn_curvature([0.0, 0.0], [1.0, 0.0], [0.0, 0.1], 1.0).unwrap().0;
+        assert!(sharp > 1.0);
     }
 
     #[test]
