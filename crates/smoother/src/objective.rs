@@ -186,22 +186,33 @@ impl Objective<'_> {
         let heading = if self.body.reverse { -1.0 } else { 1.0 };
         let at = |a: f64| Point2::new(pts[p][0] + heading * a * u[0], pts[p][1] + heading * a * u[1]);
         let mut total = 0.0;
-        // The points in threes: the middle one's distance bounds the others'
-        // (bilinear d_O changes by at most √2 per metre, and off the grid,
-        // where it drops to 0, none of them is), so where it is far enough,
-        // their terms are 0 and they need not be looked up.
+        // Where the map shows a point at least `d_max` away, its term is 0
+        // and it is not interpolated. A cell's value is the distance from its
+        // centre, within half a diagonal of any point of the cell; the
+        // interpolated value is within another half diagonal of the true
+        // distance, which changes by at most a metre per metre. So the
+        // points in threes: the middle one's cell vouches for all three
+        // (when they are on the grid, off which the map drops to 0), and
+        // each point's own cell for itself.
         let spec = self.field.spec();
+        let slack = std::f64::consts::SQRT_2 * spec.resolution_m();
+        let far = |point: Point2, reach: f64| {
+            spec.cell_of(point)
+                .is_some_and(|c| self.field.obstacle_distance_at(c) >= t.obstacle_distance_m + reach + slack)
+        };
         for group in self.body.offsets_m.chunks(3) {
             let m = group.len() / 2;
             let reach = group.iter().map(|a| (a - group[m]).abs()).fold(0.0, f64::max);
-            let near = self.field.obstacle_distance(at(group[m]));
             let on_grid = spec.cell_of(at(group[0])).is_some() && spec.cell_of(at(group[group.len() - 1])).is_some();
-            if on_grid && near.value >= t.obstacle_distance_m + std::f64::consts::SQRT_2 * reach {
+            if on_grid && far(at(group[m]), reach) {
                 continue;
             }
-            for (k, &a) in group.iter().enumerate() {
-                let d = if k == m { near } else { self.field.obstacle_distance(at(a)) };
-                total += self.body_residual(d, heading * a, u, lv, p, len, jac, sink);
+            for &a in group {
+                let point = at(a);
+                if !far(point, 0.0) {
+                    let d = self.field.obstacle_distance(point);
+                    total += self.body_residual(d, heading * a, u, lv, p, len, jac, sink);
+                }
             }
         }
         total
