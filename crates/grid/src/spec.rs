@@ -144,6 +144,7 @@ impl GridSpec {
 
     /// Whether the cell lies in the grid.
     #[must_use]
+    #[inline]
     pub fn contains(&self, cell: Cell) -> bool {
         cell.ix < self.width && cell.iy < self.height
     }
@@ -159,6 +160,7 @@ impl GridSpec {
 
     /// Row-major index of a cell (`iy * width + ix`), or `None` outside the grid.
     #[must_use]
+    #[inline]
     pub fn index_of(&self, cell: Cell) -> Option<usize> {
         self.contains(cell).then(|| cell.iy * self.width + cell.ix)
     }

@@ -355,6 +355,7 @@ impl VoronoiField {
 
     /// `d_O` at a cell, m (infinite off the grid's obstacles, 0 off the grid).
     #[must_use]
+    #[inline]
     pub fn obstacle_distance_at(&self, cell: Cell) -> Real {
         self.spec.index_of(cell).map_or(0.0, |i| Real::from(self.obstacle_distance_m[i]))
     }
