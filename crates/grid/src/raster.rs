@@ -436,8 +436,16 @@ impl OccupancyGrid {
         if umin < 0.0 || vmin < 0.0 || umax > w || vmax > h {
             return true;
         }
-        let row_lo = (vmin.ceil() as i64 - 1).max(0);
-        let row_hi = (vmax.floor() as i64).min(spec.height() as i64 - 1);
+        // Every coordinate is now in [0, w] × [0, h]: floors and ceilings by
+        // truncation, not by calls into libm (the baseline target has no
+        // rounding instruction), which were a tenth of the test's time.
+        let floor = |x: Real| x as i64;
+        let ceil = |x: Real| {
+            let t = x as i64;
+            t + i64::from((t as Real) < x)
+        };
+        let row_lo = (ceil(vmin) - 1).max(0);
+        let row_hi = floor(vmax).min(spec.height() as i64 - 1);
         let n = pts.len();
         // Each edge as (v range, u at its lower v, du/dv); horizontal edges
         // keep both ends' u instead.
@@ -481,8 +489,8 @@ impl OccupancyGrid {
                 continue;
             }
             // Closed cells [ix, ix + 1] meeting [xa, xb].
-            let c0 = (xa.ceil() as i64 - 1).max(0) as usize;
-            let c1 = (xb.floor() as i64).min(spec.width() as i64 - 1) as usize;
+            let c0 = (ceil(xa) - 1).max(0) as usize;
+            let c1 = floor(xb).min(spec.width() as i64 - 1) as usize;
             if c0 <= c1 && self.row(iy as usize).is_some_and(|row| row.any_occupied(c0, c1)) {
                 return true;
             }
