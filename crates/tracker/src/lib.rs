@@ -280,6 +280,8 @@ impl Noise {
 fn nearest_on_segment(traj: &Trajectory, lo: usize, hi: usize, from: usize, pose: &Pose2) -> (usize, Real, Real, Real) {
     let pts = &traj.points;
     let mut best = (from, 0.0, Real::INFINITY, 0.0);
+    // Squared distances pick the nearest; only it takes a square root.
+    let mut best_d2 = Real::INFINITY;
     // A window ahead is enough: the vehicle moves a few centimetres per step.
     let start = from.clamp(lo, hi - 1);
     for i in start..(start + 200).min(hi) {
@@ -293,8 +295,11 @@ fn nearest_on_segment(traj: &Trajectory, lo: usize, hi: usize, from: usize, pose
         let t =
             if len2 > 0.0 { (((pose.x() - a.x) * dx + (pose.y() - a.y) * dy) / len2).clamp(t_min, t_max) } else { 0.0 };
         let (px, py) = (a.x + t * dx, a.y + t * dy);
-        let d = (pose.x() - px).hypot(pose.y() - py);
-        if d < best.2.abs() {
+        let (ex, ey) = (pose.x() - px, pose.y() - py);
+        let d2 = ex * ex + ey * ey;
+        if d2 < best_d2 {
+            best_d2 = d2;
+            let d = ex.hypot(ey);
             // Side: against the step's direction. Heading of travel: the path's
             // own tangent, interpolated, so it does not jump from step to step.
             let chord = if len2 > 0.0 { dy.atan2(dx) } else { a.theta };
