@@ -37,6 +37,8 @@ pub struct CollisionChecker<'a> {
     field: &'a VoronoiField,
     footprint: Footprint,
     cover: DiscCover,
+    /// Smaller discs in two rows, for a tighter bound near obstacles.
+    rows: DiscCover,
     /// Largest displacement of any body point between two motion samples, m.
     sweep_step_m: Real,
     /// Centres (vehicle frame) of discs of radius half the width that lie
@@ -60,7 +62,9 @@ impl<'a> CollisionChecker<'a> {
                 Point2::new(if n == 1 { first } else { first + (last - first) * i as Real / (n - 1) as Real }, 0.0)
             })
             .collect();
-        Self { grid, field, cover: footprint.default_disc_cover(), footprint, sweep_step_m, inscribed }
+        // Slices of half the width: discs of about 0.7 of the half width.
+        let rows = footprint.two_row_disc_cover((2.0 * footprint.length_m() / half_width).ceil() as usize);
+        Self { grid, field, cover: footprint.default_disc_cover(), rows, footprint, sweep_step_m, inscribed }
     }
 
     /// The smallest sweep step, m: motions are checked with the body grown by
@@ -93,8 +97,7 @@ impl<'a> CollisionChecker<'a> {
             self.footprint.rear_m() + margin_m,
             0.5 * self.footprint.width_m() + margin_m,
         );
-        [Point2::new(-r, -w), Point2::new(f, -w), Point2::new(f, w), Point2::new(-r, w)]
-            .map(|c| pose.transform_point(c))
+        [Point2::new(-r, -w), Point2::new(f, -w), Point2::new(f, w), Point2::new(-r, w)].map(pose.point_transform())
     }
 
     /// Whether the footprint at `pose` lies wholly on the grid (finite poses only).
@@ -121,16 +124,30 @@ impl<'a> CollisionChecker<'a> {
     /// skip over the stretch where the body leaves the grid. Negative means
     /// "look closer".
     fn clearance_bound_m(&self, pose: &Pose2) -> Real {
+        self.cover_bound_m(&self.cover, pose)
+    }
+
+    /// Whether the body at `pose` is clear of every occupied cell and the
+    /// grid's edge by more than √2 × `margin_m`, by the two-row disc cover:
+    /// then the rectangle grown by `margin_m` (whose corners reach √2 ×
+    /// `margin_m` from the body) meets nothing, and the exact test would say
+    /// so. Tried before the exact test, where the coarse cover was not enough.
+    fn rows_clear_of(&self, pose: &Pose2, margin_m: Real) -> bool {
+        self.cover_bound_m(&self.rows, pose) > std::f64::consts::SQRT_2 * margin_m
+    }
+
+    /// [`Self::clearance_bound_m`] from the discs of `cover`.
+    fn cover_bound_m(&self, cover: &DiscCover, pose: &Pose2) -> Real {
         let spec = self.grid.spec();
         let slack = spec.resolution_m() * std::f64::consts::SQRT_2;
         let low = spec.origin();
         let high = Point2::new(low.x + spec.width_m(), low.y + spec.height_m());
-        self.cover
+        cover
             .centres_at(pose)
             .map(|c| {
                 let edge = (c.x - low.x).min(high.x - c.x).min(c.y - low.y).min(high.y - c.y);
                 spec.cell_of(c).map_or(Real::NEG_INFINITY, |cell| {
-                    (self.field.obstacle_distance_at(cell) - slack).min(edge) - self.cover.radius_m
+                    (self.field.obstacle_distance_at(cell) - slack).min(edge) - cover.radius_m
                 })
             })
             .fold(Real::INFINITY, Real::min)
@@ -143,9 +160,10 @@ impl<'a> CollisionChecker<'a> {
     fn certainly_hits(&self, pose: &Pose2) -> bool {
         let spec = self.grid.spec();
         let reach = 0.5 * self.footprint.width_m() - 0.5 * spec.resolution_m() * std::f64::consts::SQRT_2;
-        self.inscribed.iter().any(|&c| {
-            spec.cell_of(pose.transform_point(c)).is_some_and(|cell| self.field.obstacle_distance_at(cell) < reach)
-        })
+        let to_world = pose.point_transform();
+        self.inscribed
+            .iter()
+            .any(|&c| spec.cell_of(to_world(c)).is_some_and(|cell| self.field.obstacle_distance_at(cell) < reach))
     }
 
     fn grown_is_free(&self, pose: &Pose2, margin_m: Real) -> bool {
@@ -156,7 +174,9 @@ impl<'a> CollisionChecker<'a> {
         if !self.on_grid(&corners) {
             return false;
         }
-        self.clearance_bound_m(pose) > margin_m || !self.grid.convex_polygon_hits(&corners)
+        self.clearance_bound_m(pose) > margin_m
+            || self.rows_clear_of(pose, margin_m)
+            || !self.grid.convex_polygon_hits(&corners)
     }
 
     /// Spacing of samples along a motion of curvature `kappa` so that no body
@@ -267,7 +287,7 @@ impl<'a> CollisionChecker<'a> {
                 // nearer than the margin before moving `clear − margin`; at
                 // least a fine step, which the grown checks at both ends cover.
                 ((clear - margin) / stretch).max(fine)
-            } else if self.grid.convex_polygon_hits(&corners) {
+            } else if !self.rows_clear_of(&pose, margin) && self.grid.convex_polygon_hits(&corners) {
                 return false;
             } else {
                 fine

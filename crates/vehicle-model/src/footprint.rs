@@ -30,8 +30,8 @@ pub struct DiscCover {
 impl DiscCover {
     /// The disc centres for the vehicle at `pose`.
     pub fn centres_at(&self, pose: &Pose2) -> impl Iterator<Item = Point2> + '_ {
-        let pose = *pose;
-        self.centres_in_vehicle.iter().map(move |c| pose.transform_point(*c))
+        let to_world = pose.point_transform();
+        self.centres_in_vehicle.iter().map(move |c| to_world(*c))
     }
 }
 
@@ -80,7 +80,7 @@ impl Footprint {
     /// The corners of the body at `pose`, anticlockwise from the rear right.
     #[must_use]
     pub fn corners_at(&self, pose: &Pose2) -> [Point2; 4] {
-        self.corners_in_vehicle().map(|c| pose.transform_point(c))
+        self.corners_in_vehicle().map(pose.point_transform())
     }
 
     /// The body as a parry shape, centred on its own origin; place it with
@@ -120,6 +120,24 @@ impl Footprint {
         let slice = self.length_m() / n as Real;
         let centres_in_vehicle = (0..n).map(|i| Point2::new(-self.rear_m + (i as Real + 0.5) * slice, 0.0)).collect();
         DiscCover { centres_in_vehicle, radius_m: (0.5 * slice).hypot(self.half_width_m) }
+    }
+
+    /// `n` equal discs (at least one) in each of two rows, a quarter of the
+    /// width either side of the axis: smaller discs than one row can have
+    /// (their radius is under half the width once the slices are short), so
+    /// a tighter bound near obstacles, for twice the discs.
+    #[must_use]
+    pub fn two_row_disc_cover(&self, n: usize) -> DiscCover {
+        let n = n.max(1);
+        let slice = self.length_m() / n as Real;
+        let quarter = 0.5 * self.half_width_m;
+        let centres_in_vehicle = (0..2 * n)
+            .map(|i| {
+                let x = -self.rear_m + ((i / 2) as Real + 0.5) * slice;
+                Point2::new(x, if i % 2 == 0 { -quarter } else { quarter })
+            })
+            .collect();
+        DiscCover { centres_in_vehicle, radius_m: (0.5 * slice).hypot(quarter) }
     }
 
     /// A cover whose discs are about as long as the body is wide, so they bulge
@@ -165,6 +183,9 @@ mod tests {
             let q = a + (b - a) * u + (c - b) * v;
             let inside = cover.centres_at(&p).any(|centre| (q - centre).norm() <= cover.radius_m + 1e-9);
             prop_assert!(inside, "point {q:?} of the body is outside every disc");
+            let rows = fp.two_row_disc_cover(n);
+            let inside = rows.centres_at(&p).any(|centre| (q - centre).norm() <= rows.radius_m + 1e-9);
+            prop_assert!(inside, "point {q:?} of the body is outside every disc of two rows");
         }
 
         #[test]

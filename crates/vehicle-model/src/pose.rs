@@ -109,11 +109,16 @@ impl Pose2 {
     /// A point given in the vehicle frame, in the pose's frame.
     #[must_use]
     pub fn transform_point(&self, point_in_vehicle: Point2) -> Point2 {
+        self.point_transform()(point_in_vehicle)
+    }
+
+    /// [`Self::transform_point`] as a function, the heading's sine and cosine
+    /// taken once for all the points it is given.
+    #[must_use]
+    pub fn point_transform(&self) -> impl Fn(Point2) -> Point2 + Copy + use<> {
         let (s, c) = self.theta.sin_cos();
-        Point2::new(
-            self.x + c * point_in_vehicle.x - s * point_in_vehicle.y,
-            self.y + s * point_in_vehicle.x + c * point_in_vehicle.y,
-        )
+        let (x, y) = (self.x, self.y);
+        move |p: Point2| Point2::new(x + c * p.x - s * p.y, y + s * p.x + c * p.y)
     }
 
     /// Euclidean distance between the two rear-axle centres, metres.
