@@ -114,7 +114,6 @@ impl Pose2 {
 
     /// [`Self::transform_point`] as a function, the heading's sine and cosine
     /// taken once for all the points it is given.
-    #[must_use]
     pub fn point_transform(&self) -> impl Fn(Point2) -> Point2 + Copy + use<> {
         let (s, c) = self.theta.sin_cos();
         let (x, y) = (self.x, self.y);
