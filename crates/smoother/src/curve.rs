@@ -6,7 +6,11 @@
 //!
 //! The spline is parameterised by chord length, so its parameter is close to
 //! arc length; pinned vertices split it into runs, each a clamped spline
-//! (first derivatives solved from the usual tridiagonal system). Heading is
+//! (first derivatives solved from the usual tridiagonal system) whose first
+//! and last pieces are quintic Hermite pieces, C² with the rest, that end on
+//! the cubic's own curvature or on the curvature cap if that is less: the
+//! objective does not see a clamped cubic's end curvature, which overshoots
+//! where the input turns at full lock into a fixed pose. Heading is
 //! the tangent's direction (turned by π in reverse), and curvature the
 //! tangent's turn per metre, signed as the vehicle model's: positive when the
 //! steering is to the left, in either direction of travel.
@@ -35,6 +39,9 @@ pub struct SegmentCurve<'a> {
     pub vertex_raw: &'a [usize],
     /// Whether the segment is driven in reverse.
     pub reverse: bool,
+    /// The most curvature a spline run may have where it meets a pinned
+    /// vertex or an end, 1/m.
+    pub kappa_cap: Real,
 }
 
 impl SegmentCurve<'_> {
@@ -86,21 +93,50 @@ impl SegmentCurve<'_> {
         let t0 = self.travel(self.vertex_raw[first]);
         let t1 = self.travel(self.vertex_raw[first + k]);
         let m = clamped_derivatives(pts, &h, t0, t1);
+        // A clamped cubic leaves the curvature at its ends to the rest of the
+        // run, which the objective does not see: where the input turns at
+        // full lock into a fixed pose it comes out tighter than the vehicle
+        // can turn. So the run's end pieces are quintics that keep the
+        // cubic's end curvature up to `kappa_cap` and no more (the cubic
+        // itself where it is within it): the second derivative's part
+        // across the unit tangent is the curvature.
+        let capped = |t: P, a: P| {
+            let across = t[0] * a[1] - t[1] * a[0];
+            let along = t[0] * a[0] + t[1] * a[1];
+            let across = across.clamp(-self.kappa_cap, self.kappa_cap);
+            [along * t[0] - across * t[1], along * t[1] + across * t[0]]
+        };
+        let a_start = capped(t0, hermite(pts[0], pts[1], m[0], m[1], h[0], 0.0).2);
+        let a_end = capped(t1, hermite(pts[k - 1], pts[k], m[k - 1], m[k], h[k - 1], 1.0).2);
         let signed = |d1: P, d2: P| {
             let speed = d1[0].hypot(d1[1]);
             let curvature = (d1[0] * d2[1] - d1[1] * d2[0]) / (speed * speed * speed);
             (speed > 0.0 && curvature.is_finite()).then_some(if self.reverse { -curvature } else { curvature })
         };
-        for i in 0..k {
+        // The cubic's own second derivative at a knot, from the piece after it
+        // (the same as from the piece before: the spline is C²).
+        let knot_bend = |i: usize| {
+            if i < k { hermite(pts[i], pts[i + 1], m[i], m[i + 1], h[i], 0.0).2 } else { a_end }
+        };
+        let piece = |i: usize, s: Real| {
             let (p0, p1, m0, m1, hi) = (pts[i], pts[i + 1], m[i], m[i + 1], h[i]);
-            let pieces = (hi / step_m).ceil().max(2.0) as usize;
+            if i == 0 || i + 1 == k {
+                let a0 = if i == 0 { a_start } else { knot_bend(i) };
+                let a1 = if i + 1 == k { a_end } else { knot_bend(i + 1) };
+                quintic(p0, p1, m0, m1, a0, a1, hi, s)
+            } else {
+                hermite(p0, p1, m0, m1, hi, s)
+            }
+        };
+        for i in 0..k {
+            let pieces = (h[i] / step_m).ceil().max(2.0) as usize;
             for j in 0..pieces {
                 let s = j as Real / pieces as Real;
-                let (at, d1, d2) = hermite(p0, p1, m0, m1, hi, s);
+                let (at, d1, d2) = piece(i, s);
                 out.push(Sample { pose: self.pose(at, d1), kappa: signed(d1, d2)?, interval: first + i });
             }
         }
-        let (_, d1, d2) = hermite(pts[k - 1], pts[k], m[k - 1], m[k], h[k - 1], 1.0);
+        let (_, d1, d2) = piece(k - 1, 1.0);
         signed(d1, d2)
     }
 }
@@ -166,6 +202,50 @@ fn hermite(p0: P, p1: P, m0: P, m1: P, h: Real, s: Real) -> (P, P, P) {
         out.0[c] = h00 * p0[c] + h10 * h * m0[c] + h01 * p1[c] + h11 * h * m1[c];
         out.1[c] = (d00 * p0[c] + d01 * p1[c]) / h + d10 * m0[c] + d11 * m1[c];
         out.2[c] = ((e00 * p0[c] + e01 * p1[c]) / h + e10 * m0[c] + e11 * m1[c]) / h;
+    }
+    out
+}
+
+/// Position, first and second derivative (per unit chord length) of the
+/// quintic Hermite piece from `p0` to `p1` with first derivatives `m0`, `m1`
+/// and second derivatives `a0`, `a1` (per unit chord length), over a chord
+/// of `h`, at `s ∈ [0, 1]`.
+#[allow(clippy::too_many_arguments)]
+fn quintic(p0: P, p1: P, m0: P, m1: P, a0: P, a1: P, h: Real, s: Real) -> (P, P, P) {
+    let (s2, s3, s4, s5) = (s * s, s * s * s, s * s * s * s, s * s * s * s * s);
+    // Basis of p0, h·m0, h²·a0, h²·a1, h·m1, p1, and its first and second
+    // derivatives in s.
+    let b = [
+        1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5,
+        s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5,
+        0.5 * s2 - 1.5 * s3 + 1.5 * s4 - 0.5 * s5,
+        0.5 * s3 - s4 + 0.5 * s5,
+        -4.0 * s3 + 7.0 * s4 - 3.0 * s5,
+        10.0 * s3 - 15.0 * s4 + 6.0 * s5,
+    ];
+    let d = [
+        -30.0 * s2 + 60.0 * s3 - 30.0 * s4,
+        1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s4,
+        s - 4.5 * s2 + 6.0 * s3 - 2.5 * s4,
+        1.5 * s2 - 4.0 * s3 + 2.5 * s4,
+        -12.0 * s2 + 28.0 * s3 - 15.0 * s4,
+        30.0 * s2 - 60.0 * s3 + 30.0 * s4,
+    ];
+    let e = [
+        -60.0 * s + 180.0 * s2 - 120.0 * s3,
+        -36.0 * s + 96.0 * s2 - 60.0 * s3,
+        1.0 - 9.0 * s + 18.0 * s2 - 10.0 * s3,
+        3.0 * s - 12.0 * s2 + 10.0 * s3,
+        -24.0 * s + 84.0 * s2 - 60.0 * s3,
+        60.0 * s - 180.0 * s2 + 120.0 * s3,
+    ];
+    let mut out = ([0.0; 2], [0.0; 2], [0.0; 2]);
+    for c in 0..2 {
+        let v = [p0[c], h * m0[c], h * h * a0[c], h * h * a1[c], h * m1[c], p1[c]];
+        let dot = |w: &[Real; 6]| w.iter().zip(&v).map(|(a, b)| a * b).sum::<Real>();
+        out.0[c] = dot(&b);
+        out.1[c] = dot(&d) / h;
+        out.2[c] = dot(&e) / (h * h);
     }
     out
 }
@@ -261,7 +341,8 @@ mod tests {
             (0..=40).map(|i| arc_pose(Pose2::new(1.0, 2.0, 0.3), kappa, 0.1 * Real::from(i))).collect();
         let raw_kappa = vec![kappa; raw.len()];
         let vertex_raw: Vec<usize> = (0..=8).map(|i| i * 5).collect();
-        let curve = SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: false };
+        let curve =
+            SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: false, kappa_cap: 1.0 };
         let vertices: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
         let mut pinned = vec![false; vertices.len()];
         pinned[0] = true;
@@ -276,6 +357,50 @@ mod tests {
         for (o, r) in out.iter().zip(&raw) {
             assert!(o.pose.distance_to(r) < 1e-4 && o.pose.heading_error_to(r).abs() < 1e-3);
         }
+    }
+
+    #[test]
+    fn the_quintic_meets_its_end_data_and_keeps_a_cubic() {
+        let (p0, p1, m0, m1, h) = ([1.0, 2.0], [2.1, 2.6], [0.8, 0.6], [0.6, -0.8], 1.3);
+        let (a0, a1) = ([0.3, -0.2], [-0.5, 0.7]);
+        let close = |a: P, b: P| (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12;
+        let start = quintic(p0, p1, m0, m1, a0, a1, h, 0.0);
+        let end = quintic(p0, p1, m0, m1, a0, a1, h, 1.0);
+        assert!(close(start.0, p0) && close(start.1, m0) && close(start.2, a0));
+        assert!(close(end.0, p1) && close(end.1, m1) && close(end.2, a1));
+        // Given a cubic's own second derivatives at its ends, it is that cubic.
+        let (c0, c1) = (hermite(p0, p1, m0, m1, h, 0.0).2, hermite(p0, p1, m0, m1, h, 1.0).2);
+        for s in [0.1, 0.37, 0.5, 0.9] {
+            let (q, c) = (quintic(p0, p1, m0, m1, c0, c1, h, s), hermite(p0, p1, m0, m1, h, s));
+            assert!(close(q.0, c.0) && close(q.1, c.1) && close(q.2, c.2), "at {s}");
+        }
+    }
+
+    #[test]
+    fn a_run_meets_a_fixed_end_no_tighter_than_the_cap() {
+        // A full-lock arc into the goal, the vertex before it pulled off the
+        // arc towards the inside: the clamped cubic would end tighter than
+        // the arc; the run's last piece ends at the cap, and so does the
+        // first piece leaving the start.
+        let kappa = 0.187;
+        let raw: Vec<Pose2> =
+            (0..=30).map(|i| arc_pose(Pose2::new(0.0, 0.0, 0.0), kappa, 0.1 * Real::from(i))).collect();
+        let raw_kappa = vec![kappa; raw.len()];
+        let vertex_raw = [0, 10, 20, 30];
+        let cap = 0.9 * kappa;
+        let curve =
+            SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: false, kappa_cap: cap };
+        let mut vertices: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
+        let inward = raw[20].transform_point(Point2::new(0.0, 0.15));
+        vertices[2] = [inward.x, inward.y];
+        let free = [true, false, false, true];
+        let uncapped = SegmentCurve { kappa_cap: Real::INFINITY, ..curve };
+        let tight = uncapped.dense(&vertices, &free, 0.02).unwrap();
+        assert!(tight.last().unwrap().kappa > cap, "the cubic alone ends at {}", tight.last().unwrap().kappa);
+        let dense = curve.dense(&vertices, &free, 0.02).unwrap();
+        let (first, last) = (dense[0].kappa, dense[dense.len() - 1].kappa);
+        assert!(first.abs() <= cap + 1e-9 && last.abs() <= cap + 1e-9, "{first} and {last} against {cap}");
+        assert!((last - cap).abs() < 1e-9);
     }
 
     #[test]
@@ -310,7 +435,8 @@ mod tests {
             (0..=20).map(|i| arc_pose(Pose2::new(0.0, 0.0, 1.0), kappa, -0.1 * Real::from(i))).collect();
         let raw_kappa = vec![kappa; raw.len()];
         let vertex_raw = [0, 10, 20];
-        let curve = SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: true };
+        let curve =
+            SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: true, kappa_cap: 1.0 };
         let vertices: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
         let dense = curve.dense(&vertices, &[true, true, true], 0.02).unwrap();
         assert_eq!(dense.len(), raw.len());

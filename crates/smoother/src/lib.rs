@@ -23,8 +23,10 @@
 //!    Cholesky; the Voronoi term enters as the square of `√(ρ_V + ε)`). Every
 //!    accepted step
 //!    lowers the objective.
-//! 4. A C² cubic spline through the vertices, clamped to the fixed headings,
-//!    is resampled at [`SmootherConfig::output_spacing_m`] with heading and
+//! 4. A C² cubic spline through the vertices, clamped to the fixed headings
+//!    (its end pieces quintic, so it meets a fixed pose no tighter than
+//!    `curvature_margin × κ_max` where the cubic would have overshot), is
+//!    resampled at [`SmootherConfig::output_spacing_m`] with heading and
 //!    signed curvature.
 //! 5. Safety: the motion between every two output poses is checked with
 //!    [`CollisionChecker::arc_is_free`] — the check the search uses — and its
@@ -522,7 +524,13 @@ fn smooth_segment(
     let vertex_raw: Vec<usize> = (0..=intervals).map(|i| (i * (m - 1) + intervals / 2) / intervals).collect();
     let input: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
     let h = length / intervals as Real;
-    let curve = SegmentCurve { raw, raw_kappa: &segment.raw_kappa, vertex_raw: &vertex_raw, reverse: segment.reverse };
+    let curve = SegmentCurve {
+        raw,
+        raw_kappa: &segment.raw_kappa,
+        vertex_raw: &vertex_raw,
+        reverse: segment.reverse,
+        kappa_cap: config.curvature_margin * problem.vehicle.kappa_max(),
+    };
     let mut pts = with_ghosts(&curve, &input, h);
     let terms = Terms::new(
         [config.voronoi_weight, config.obstacle_weight, config.curvature_weight, config.smoothness_weight],
