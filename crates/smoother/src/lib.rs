@@ -524,20 +524,13 @@ fn smooth_segment(
     let vertex_raw: Vec<usize> = (0..=intervals).map(|i| (i * (m - 1) + intervals / 2) / intervals).collect();
     let input: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
     let h = length / intervals as Real;
-    let curve = SegmentCurve {
-        raw,
-        raw_kappa: &segment.raw_kappa,
-        vertex_raw: &vertex_raw,
-        reverse: segment.reverse,
-        kappa_cap: config.curvature_margin * problem.vehicle.kappa_max(),
-    };
+    // The curvature the objective aims under, and the curve's cap at pinned vertices.
+    let kappa_cap = config.curvature_margin * problem.vehicle.kappa_max();
+    let (raw_kappa, reverse) = (&segment.raw_kappa, segment.reverse);
+    let curve = SegmentCurve { raw, raw_kappa, vertex_raw: &vertex_raw, reverse, kappa_cap };
     let mut pts = with_ghosts(&curve, &input, h);
-    let terms = Terms::new(
-        [config.voronoi_weight, config.obstacle_weight, config.curvature_weight, config.smoothness_weight],
-        h,
-        d_max,
-        config.curvature_margin * problem.vehicle.kappa_max(),
-    );
+    let w = [config.voronoi_weight, config.obstacle_weight, config.curvature_weight, config.smoothness_weight];
+    let terms = Terms::new(w, h, d_max, kappa_cap);
     // Per point of `pts` (ghost, vertices, ghost): pinned, and the direction of travel there.
     let mut pinned = vec![false; intervals + 3];
     for p in [0, 1, intervals + 1, intervals + 2] {
