@@ -122,6 +122,11 @@ pub struct SmootherConfig {
     /// sides keep about 0.5 m and the corners about 0.38 m.
     pub obstacle_distance_m: Option<Real>,
     /// The curvature term acts above this fraction of `κ_max`, in (0, 1].
+    /// The term sees the turn at the vertices, a metre apart, and the spline
+    /// between them runs up to about a fifth tighter where the path turns
+    /// hard; 0.8 keeps it under `κ_max` there, so the safety check pins fewer
+    /// vertices back (over `random-100` seeds 1–20: 107 against 299 at 0.9,
+    /// and 190 against 328 ms of smoothing in all).
     pub curvature_margin: Real,
     /// The safety check also holds the body this far from obstacles, m, or,
     /// where the input came nearer, within 1 cm of the input's own clearance:
@@ -152,7 +157,7 @@ impl Default for SmootherConfig {
             curvature_weight: 100.0,
             smoothness_weight: 2.0,
             obstacle_distance_m: None,
-            curvature_margin: 0.9,
+            curvature_margin: 0.8,
             clearance_floor_m: 0.5,
             time_budget_s: None,
             max_poses: 100_000,
