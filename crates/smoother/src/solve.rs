@@ -113,6 +113,7 @@ pub fn levenberg_marquardt(
     let mut trial = Vec::with_capacity(pts.len());
     let mut f = objective.normal_equations(pts, &mut gradient, &mut system);
     let mut lambda = 1e-3;
+    let mut after_rejection = false;
     let mut iteration = 0;
     while iteration < max_iterations && !stopping.out_of_time() {
         iteration += 1;
@@ -140,11 +141,17 @@ pub fn levenberg_marquardt(
             std::mem::swap(pts, &mut trial);
             let done = converged(f, f_trial, tolerance);
             f = objective.normal_equations(pts, &mut gradient, &mut system);
-            lambda = (lambda / 3.0).max(1e-9);
+            // After a rejection, the damping that just worked is kept for
+            // the next step: lowering it at once is mostly rejected again.
+            if !after_rejection {
+                lambda = (lambda / 3.0).max(1e-9);
+            }
+            after_rejection = false;
             if done {
                 break;
             }
         } else {
+            after_rejection = true;
             lambda *= 4.0;
             if lambda > 1e12 {
                 break;
