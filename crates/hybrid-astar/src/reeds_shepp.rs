@@ -403,7 +403,19 @@ impl Word {
 
 /// One of the paper's formulas: the base word's lengths for a normalised goal, if the
 /// word reaches it with the signs the word requires.
-type Formula = fn(Real, Real, Real) -> Option<Word>;
+type Formula = fn(Goal) -> Option<Word>;
+
+/// A normalised goal as the formulas take it: position, heading, and the
+/// heading's sine and cosine, taken once for all the formulas and their
+/// symmetries (which only flip their signs).
+#[derive(Clone, Copy, Debug)]
+struct Goal {
+    x: Real,
+    y: Real,
+    phi: Real,
+    sin_phi: Real,
+    cos_phi: Real,
+}
 
 /// The formulas with whether their backwards variants are distinct words. The CSC, CCCC
 /// and CCSCC words read the same backwards, so only CCC and CCSC need them.
@@ -429,27 +441,32 @@ fn for_each_word(goal: LocalGoal, mut visit: impl FnMut(Word)) {
             visit(word);
         }
     };
+    let ahead = Goal { x, y, phi, sin_phi, cos_phi };
+    let back = Goal { x: x_back, y: y_back, ..ahead };
     for (formula, has_backwards) in FORMULAS {
-        for_each_symmetry(formula, x, y, phi, &mut keep);
+        for_each_symmetry(formula, ahead, &mut keep);
         if has_backwards {
-            for_each_symmetry(formula, x_back, y_back, phi, &mut |w| keep(w.reversed()));
+            for_each_symmetry(formula, back, &mut |w| keep(w.reversed()));
         }
     }
 }
 
 /// Runs one formula on the goal and on its timeflip, reflection and both, mapping each
 /// solution back to a word for the original goal.
-fn for_each_symmetry(formula: Formula, x: Real, y: Real, phi: Real, visit: &mut impl FnMut(Word)) {
-    if let Some(word) = formula(x, y, phi) {
+fn for_each_symmetry(formula: Formula, goal: Goal, visit: &mut impl FnMut(Word)) {
+    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
+    // sin(−φ) = −sin φ and cos(−φ) = cos φ, exactly.
+    let flipped = Goal { phi: -phi, sin_phi: -sin_phi, ..goal };
+    if let Some(word) = formula(goal) {
         visit(word);
     }
-    if let Some(word) = formula(-x, y, -phi) {
+    if let Some(word) = formula(Goal { x: -x, ..flipped }) {
         visit(word.timeflipped());
     }
-    if let Some(word) = formula(x, -y, -phi) {
+    if let Some(word) = formula(Goal { y: -y, ..flipped }) {
         visit(word.reflected());
     }
-    if let Some(word) = formula(-x, -y, phi) {
+    if let Some(word) = formula(Goal { x: -x, y: -y, phi, sin_phi, cos_phi }) {
         visit(word.timeflipped().reflected());
     }
 }
@@ -465,8 +482,9 @@ fn wrap(angle: Real) -> Real {
 }
 
 /// Formula 8.1: L+ S+ L+.
-fn lp_sp_lp(x: Real, y: Real, phi: Real) -> Option<Word> {
-    let (u, t) = polar(x - phi.sin(), y - 1.0 + phi.cos());
+fn lp_sp_lp(goal: Goal) -> Option<Word> {
+    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
+    let (u, t) = polar(x - sin_phi, y - 1.0 + cos_phi);
     if t < -ZERO {
         return None;
     }
@@ -475,8 +493,9 @@ fn lp_sp_lp(x: Real, y: Real, phi: Real) -> Option<Word> {
 }
 
 /// Formula 8.2: L+ S+ R+.
-fn lp_sp_rp(x: Real, y: Real, phi: Real) -> Option<Word> {
-    let (rho, theta) = polar(x + phi.sin(), y - 1.0 - phi.cos());
+fn lp_sp_rp(goal: Goal) -> Option<Word> {
+    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
+    let (rho, theta) = polar(x + sin_phi, y - 1.0 - cos_phi);
     let rho_sq = rho * rho;
     if rho_sq < 4.0 {
         return None;
@@ -489,8 +508,9 @@ fn lp_sp_rp(x: Real, y: Real, phi: Real) -> Option<Word> {
 
 /// Formulas 8.3 and 8.4 (with the paper's typo corrected): L+ R− L, where the last arc
 /// may go either way (C|C|C or C|CC).
-fn lp_rm_l(x: Real, y: Real, phi: Real) -> Option<Word> {
-    let (rho, theta) = polar(x - phi.sin(), y - 1.0 + phi.cos());
+fn lp_rm_l(goal: Goal) -> Option<Word> {
+    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
+    let (rho, theta) = polar(x - sin_phi, y - 1.0 + cos_phi);
     if rho > 4.0 {
         return None;
     }
@@ -512,9 +532,10 @@ fn tau_omega(u: Real, v: Real, xi: Real, eta: Real, phi: Real) -> (Real, Real) {
 }
 
 /// Formula 8.7: L+ R+ L− R− (CC|CC), the two middle arcs equal.
-fn lp_rup_lum_rm(x: Real, y: Real, phi: Real) -> Option<Word> {
-    let xi = x + phi.sin();
-    let eta = y - 1.0 - phi.cos();
+fn lp_rup_lum_rm(goal: Goal) -> Option<Word> {
+    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
+    let xi = x + sin_phi;
+    let eta = y - 1.0 - cos_phi;
     let rho = 0.25 * (2.0 + xi.hypot(eta));
     if rho > 1.0 {
         return None;
@@ -526,9 +547,10 @@ fn lp_rup_lum_rm(x: Real, y: Real, phi: Real) -> Option<Word> {
 }
 
 /// Formula 8.8: L+ R− L− R+ (C|CC|C), the two middle arcs equal.
-fn lp_rum_lum_rp(x: Real, y: Real, phi: Real) -> Option<Word> {
-    let xi = x + phi.sin();
-    let eta = y - 1.0 - phi.cos();
+fn lp_rum_lum_rp(goal: Goal) -> Option<Word> {
+    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
+    let xi = x + sin_phi;
+    let eta = y - 1.0 - cos_phi;
     let rho = (20.0 - xi * xi - eta * eta) / 16.0;
     // The range also keeps the middle arcs within a quarter turn, as the word requires.
     if !(0.0..=1.0).contains(&rho) {
@@ -541,8 +563,9 @@ fn lp_rum_lum_rp(x: Real, y: Real, phi: Real) -> Option<Word> {
 }
 
 /// Formula 8.9: L+ R−(π/2) S− L− (C|C₍π/2₎SC).
-fn lp_rm_sm_lm(x: Real, y: Real, phi: Real) -> Option<Word> {
-    let (rho, theta) = polar(x - phi.sin(), y - 1.0 + phi.cos());
+fn lp_rm_sm_lm(goal: Goal) -> Option<Word> {
+    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
+    let (rho, theta) = polar(x - sin_phi, y - 1.0 + cos_phi);
     if rho < 2.0 {
         return None;
     }
@@ -555,9 +578,10 @@ fn lp_rm_sm_lm(x: Real, y: Real, phi: Real) -> Option<Word> {
 }
 
 /// Formula 8.10: L+ R−(π/2) S− R− (C|C₍π/2₎SC).
-fn lp_rm_sm_rm(x: Real, y: Real, phi: Real) -> Option<Word> {
-    let xi = x + phi.sin();
-    let eta = y - 1.0 - phi.cos();
+fn lp_rm_sm_rm(goal: Goal) -> Option<Word> {
+    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
+    let xi = x + sin_phi;
+    let eta = y - 1.0 - cos_phi;
     let (rho, theta) = polar(-eta, xi);
     if rho < 2.0 {
         return None;
@@ -571,9 +595,10 @@ fn lp_rm_sm_rm(x: Real, y: Real, phi: Real) -> Option<Word> {
 
 /// Formula 8.11 (with the paper's typo corrected): L+ R−(π/2) S− L−(π/2) R+
 /// (C|C₍π/2₎SC₍π/2₎|C).
-fn lp_rm_s_lm_rp(x: Real, y: Real, phi: Real) -> Option<Word> {
-    let xi = x + phi.sin();
-    let eta = y - 1.0 - phi.cos();
+fn lp_rm_s_lm_rp(goal: Goal) -> Option<Word> {
+    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
+    let xi = x + sin_phi;
+    let eta = y - 1.0 - cos_phi;
     let rho = xi.hypot(eta);
     if rho < 2.0 {
         return None;
