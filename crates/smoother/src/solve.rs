@@ -94,8 +94,9 @@ pub const GD_WINDOW: usize = 50;
 
 /// Levenberg–Marquardt: each step solves `(H + λ·diag H) δ = −∇J`, with `H`
 /// the Gauss–Newton matrix of the squared residuals (banded, factorised by
-/// faer's sparse Cholesky); λ falls by 3 after an accepted step and rises by
-/// 4 after a rejected one. Returns the iterations taken (accepted or not).
+/// faer's sparse Cholesky); λ falls by 3 after an accepted step (but stays
+/// after one that followed a rejection) and rises by 4 after a rejected one.
+/// Returns the iterations taken (accepted or not).
 pub fn levenberg_marquardt(
     objective: &Objective<'_>,
     pts: &mut Vec<P>,
