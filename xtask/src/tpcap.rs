@@ -52,13 +52,48 @@ fn cost_terms(states: &[DrivenState], vehicle: &VehicleParams, gear_changes: usi
     [10.0 * accel, 10.0 * steer, 5.0 * gear_changes as f64, 100.0 * t_f]
 }
 
+/// The planning times of one case over its repeats, s.
+struct Timed {
+    median: f64,
+    worst: f64,
+    /// Medians per stage: field, search (heuristic included), smoothing.
+    stages: [f64; 3],
+}
+
+/// Plans `world` `repeats` times (at least once) in `pool`: the last outcome and the times.
+fn plan_repeatedly(
+    pool: &rayon::ThreadPool,
+    world: &kinopath::World,
+    repeats: u64,
+) -> Result<(pipeline::Outcome, Timed)> {
+    let mut times = Vec::new();
+    let mut stages: [Vec<f64>; 3] = Default::default();
+    let mut last = None;
+    for _ in 0..repeats.max(1) {
+        let outcome = pool.install(|| pipeline::run(world))?;
+        let t = outcome.timings;
+        times.push(t.field + t.heuristic + t.search + t.smoothing);
+        for (stage, value) in stages.iter_mut().zip([t.field, t.heuristic + t.search, t.smoothing]) {
+            stage.push(value);
+        }
+        last = Some(outcome);
+    }
+    let outcome = last.context("no runs")?;
+    let median_of = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        crate::bench::quantile(&v, 0.5)
+    };
+    let worst = times.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Ok((outcome, Timed { median: median_of(times), worst, stages: stages.map(median_of) }))
+}
+
 /// Plans every case `repeats` times and prints the table.
 pub fn run(repeats: u64) -> Result<()> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/tpcap");
     let bounds = rs_lower_bounds(&dir)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().context("building the rayon pool")?;
     println!(
-        "case  status      plan ms (median, max)  length m  / RS bound  gears  clearance m  goal mm / °    drive: goal mm  time s   10∫(a²+(vω)²)  10∫φ²   5·gears  100·t_f"
+        "case  status      plan ms (median, max)  length m  / RS bound  gears  clearance m  goal mm / °    drive: goal mm  time s   10∫(a²+(vω)²)  10∫φ²   5·gears  100·t_f   field  search  smooth ms  expanded"
     );
     let mut rows = Vec::new();
     let mut plan_times = Vec::new();
@@ -66,22 +101,25 @@ pub fn run(repeats: u64) -> Result<()> {
         let file = dir.join(format!("Case{case}.csv"));
         let mut world = kinopath::load_world(&file.to_string_lossy(), &LoadOptions::default())?;
         world.scenario.planner.tracker = TrackerConfig { record_every: 1, ..world.scenario.planner.tracker.clone() };
-        let mut times = Vec::new();
-        let mut last = None;
-        for _ in 0..repeats {
-            let outcome = pool.install(|| pipeline::run(&world))?;
-            let t = outcome.timings;
-            times.push(t.field + t.heuristic + t.search + t.smoothing);
-            last = Some(outcome);
-        }
-        let outcome = last.context("no runs")?;
-        times.sort_by(f64::total_cmp);
-        let (median, worst) = (crate::bench::quantile(&times, 0.5), times[times.len() - 1]);
+        let (outcome, Timed { median, worst, stages: [field, search, smoothing] }) =
+            plan_repeatedly(&pool, &world, repeats)?;
+        let expanded = pipeline::stats_of(&outcome.result).expanded;
         let status = pipeline::status_name(&outcome.result);
         let bound = bounds.get(case - 1).copied().unwrap_or(f64::NAN);
         let (Ok(plan), Some(smoothed), Some(driven)) = (&outcome.result, &outcome.smoothed, &outcome.driven) else {
-            println!("{case:4}  {status:<10}  {:8.1} {:8.1}", median * 1e3, worst * 1e3);
-            rows.push(json!({ "case": case, "status": status, "plan_median_s": median, "plan_max_s": worst }));
+            println!(
+                "{case:4}  {status:<10}  {:8.1} {:8.1}{:>150}  {:6.1}  {:6.1}  {:9.1}  {expanded:8}",
+                median * 1e3,
+                worst * 1e3,
+                "",
+                field * 1e3,
+                search * 1e3,
+                smoothing * 1e3
+            );
+            rows.push(json!({
+                "case": case, "status": status, "plan_median_s": median, "plan_max_s": worst,
+                "stage_median_s": { "field": field, "search": search, "smoothing": smoothing }, "expanded": expanded,
+            }));
             continue;
         };
         plan_times.push(median);
@@ -98,7 +136,7 @@ pub fn run(repeats: u64) -> Result<()> {
         let costs = cost_terms(&driven.drive.states, &world.vehicle, gears);
         let length = smoothed.stats.after.length_m;
         println!(
-            "{case:4}  {status:<10}  {:8.1} {:8.1}       {length:8.2}  {:6.2}    {gears:5}  {clearance:11.3}  {:6.2} / {:5.3}   {:8.1}  {:7.1}   {:12.1}  {:6.1}  {:7.0}  {:7.0}",
+            "{case:4}  {status:<10}  {:8.1} {:8.1}       {length:8.2}  {:6.2}    {gears:5}  {clearance:11.3}  {:6.2} / {:5.3}   {:8.1}  {:7.1}   {:12.1}  {:6.1}  {:7.0}  {:7.0}  {:6.1}  {:6.1}  {:9.1}  {expanded:8}",
             median * 1e3,
             worst * 1e3,
             length / bound,
@@ -109,7 +147,10 @@ pub fn run(repeats: u64) -> Result<()> {
             costs[0],
             costs[1],
             costs[2],
-            costs[3]
+            costs[3],
+            field * 1e3,
+            search * 1e3,
+            smoothing * 1e3
         );
         rows.push(json!({
             "case": case, "status": status, "plan_median_s": median, "plan_max_s": worst,
@@ -117,6 +158,7 @@ pub fn run(repeats: u64) -> Result<()> {
             "min_clearance_m": clearance,
             "goal_error_m": end.distance_to(&goal), "goal_heading_error_rad": end.heading_error_to(&goal),
             "drive": m, "cost_terms": { "acceleration": costs[0], "steering": costs[1], "gears": costs[2], "time": costs[3] },
+            "stage_median_s": { "field": field, "search": search, "smoothing": smoothing }, "expanded": expanded,
         }));
     }
     plan_times.sort_by(f64::total_cmp);
