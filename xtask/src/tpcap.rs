@@ -108,7 +108,7 @@ pub fn run(repeats: u64) -> Result<()> {
         let bound = bounds.get(case - 1).copied().unwrap_or(f64::NAN);
         let (Ok(plan), Some(smoothed), Some(driven)) = (&outcome.result, &outcome.smoothed, &outcome.driven) else {
             println!(
-                "{case:4}  {status:<10}  {:8.1} {:8.1}{:>150}  {:6.1}  {:6.1}  {:9.1}  {expanded:8}",
+                "{case:4}  {status:<10}  {:8.1} {:8.1}{:>122}  {:6.1}  {:6.1}  {:9.1}  {expanded:8}",
                 median * 1e3,
                 worst * 1e3,
                 "",

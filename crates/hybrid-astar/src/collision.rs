@@ -62,7 +62,7 @@ impl<'a> CollisionChecker<'a> {
                 Point2::new(if n == 1 { first } else { first + (last - first) * i as Real / (n - 1) as Real }, 0.0)
             })
             .collect();
-        // Slices of half the width: discs of about 0.7 of the half width.
+        // Slices of a quarter of the width: discs of about 0.56 of the half width.
         let rows = footprint.two_row_disc_cover((2.0 * footprint.length_m() / half_width).ceil() as usize);
         Self { grid, field, cover: footprint.default_disc_cover(), rows, footprint, sweep_step_m, inscribed }
     }

@@ -121,7 +121,8 @@ pub struct SmootherConfig {
     /// path away, m; `None` means half the vehicle's width plus 0.5 m, so the
     /// sides keep about 0.5 m and the corners about 0.38 m.
     pub obstacle_distance_m: Option<Real>,
-    /// The curvature term acts above this fraction of `κ_max`, in (0, 1].
+    /// The curvature term acts above this fraction of `κ_max`, in (0, 1]; the
+    /// spline meets a pinned vertex or an end no tighter than it either.
     /// The term sees the turn at the vertices, a metre apart, and the spline
     /// between them runs up to about a fifth tighter where the path turns
     /// hard; 0.8 keeps it under `κ_max` there, so the safety check pins fewer
@@ -788,9 +789,11 @@ impl<'a> ClearanceGauge<'a> {
         Self { field, footprint: *footprint, cover: footprint.disc_cover(discs), outline, step }
     }
 
-    /// A lower bound on the clearance at `pose`, which also falls by at most
-    /// [`Footprint::displacement_bound_m`] from one pose to the next while it
-    /// stays positive (the grid's edge is counted as an obstacle).
+    /// A lower bound on the clearance at `pose`. It bounds the true distance
+    /// of every body point to the nearest occupied cell centre and to the
+    /// grid's edge (less the interpolation's error), which falls by at most
+    /// [`Footprint::displacement_bound_m`] from one pose to the next: so the
+    /// bound less the displacement since bounds the later poses too.
     fn lower_bound(&self, pose: &Pose2) -> Real {
         self.bound_at(pose, pose.theta().sin_cos())
     }
@@ -874,8 +877,16 @@ impl<'a> ClearanceGauge<'a> {
                     break;
                 }
             }
-            // At least the next point; `d − best` is never negative here.
-            let skip = ((d - best) * per_metre).min(n as Real) as usize;
+            // At least the next point; `d − best` is never negative here. An
+            // infinite distance (a map without obstacles) vouches for every
+            // point on the grid, and off it for none.
+            let skip = if d.is_finite() {
+                ((d - best) * per_metre).min(n as Real) as usize
+            } else if per_metre > 0.0 {
+                n
+            } else {
+                0
+            };
             k += 1 + skip;
         }
         best

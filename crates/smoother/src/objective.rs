@@ -355,7 +355,7 @@ impl Objective<'_> {
 
 /// The discrete curvature at `b` between chords `a → b` and `b → c`, with its
 /// derivatives with respect to `a`, `b` and `c`; `None` for a zero chord, or
-/// when it is certainly under `floor` (0 for always): a turn under a right
+/// when it is certainly under `floor` (with `floor` 0: no turn at all): a turn under a right
 /// angle is less than the tangent of it, so most vertices, far under the
 /// limit, are told apart without an arctangent.
 pub fn turn_curvature(a: P, b: P, c: P, floor: f64) -> Option<(f64, P, P, P)> {

@@ -380,3 +380,25 @@ proptest! {
         prop_assert_eq!(gauge.least(&path), exact);
     }
 }
+
+#[test]
+fn on_a_map_without_obstacles_the_edge_still_counts() {
+    // No occupied cell: every distance is infinite, and a pose hanging off
+    // the map has outline points that read 0 there.
+    let spec = GridSpec::new(Point2::new(0.0, 0.0), 0.2, 100, 60).unwrap();
+    let grid = OccupancyGrid::new_free(spec);
+    let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+    let footprint = Footprint::of(&VehicleParams::tpcap());
+    let gauge = ClearanceGauge::new(&footprint, &field);
+    let inside = Pose2::new(10.0, 6.0, 0.3);
+    // Its rear corner on the map, its front off it.
+    let hanging = Pose2::new(18.5, 6.0, 0.0);
+    assert_eq!(outline_min_by_brute_force(&gauge, &hanging), 0.0);
+    for first in [false, true] {
+        let got = gauge.below_along([(inside, 0.5), (hanging, 0.5)], first);
+        assert!(got[0] >= 0.5, "{got:?}");
+        assert!(got[1] < 0.5, "{got:?}");
+    }
+    assert_eq!(gauge.least(&[(inside, 0.0)]), Real::INFINITY);
+    assert_eq!(gauge.least(&[(inside, 0.0), (hanging, 0.0)]), 0.0);
+}
