@@ -138,19 +138,7 @@ impl<'a> CollisionChecker<'a> {
 
     /// [`Self::clearance_bound_m`] from the discs of `cover`.
     fn cover_bound_m(&self, cover: &DiscCover, pose: &Pose2) -> Real {
-        let spec = self.grid.spec();
-        let slack = spec.resolution_m() * std::f64::consts::SQRT_2;
-        let low = spec.origin();
-        let high = Point2::new(low.x + spec.width_m(), low.y + spec.height_m());
-        cover
-            .centres_at(pose)
-            .map(|c| {
-                let edge = (c.x - low.x).min(high.x - c.x).min(c.y - low.y).min(high.y - c.y);
-                spec.cell_of(c).map_or(Real::NEG_INFINITY, |cell| {
-                    (self.field.obstacle_distance_at(cell) - slack).min(edge) - cover.radius_m
-                })
-            })
-            .fold(Real::INFINITY, Real::min)
+        self.field.cover_bound_m(cover.centres_at(pose), cover.radius_m)
     }
 
     /// Whether the body at `pose` certainly overlaps an obstacle: the nearest

@@ -789,35 +789,19 @@ impl<'a> ClearanceGauge<'a> {
         Self { field, footprint: *footprint, cover: footprint.disc_cover(discs), outline, step }
     }
 
-    /// A lower bound on the clearance at `pose`. It bounds the true distance
-    /// of every body point to the nearest occupied cell centre and to the
-    /// grid's edge (less the interpolation's error), which falls by at most
+    /// A lower bound on the clearance at `pose`, from the disc cover
+    /// ([`VoronoiField::cover_bound_m`]). It bounds the true distance of every
+    /// body point to the nearest occupied cell centre and to the grid's edge
+    /// (less the interpolation's error), which falls by at most
     /// [`Footprint::displacement_bound_m`] from one pose to the next: so the
     /// bound less the displacement since bounds the later poses too.
     fn lower_bound(&self, pose: &Pose2) -> Real {
-        self.bound_at(pose, pose.theta().sin_cos())
+        self.bound(pose.point_transform())
     }
 
-    /// [`Self::lower_bound`] with the heading's sine and cosine given.
-    ///
-    /// A disc centre's true distance to the nearest occupied cell centre is
-    /// at least its cell's map value less half a cell diagonal; every body
-    /// point within the disc radius is that much nearer at most; and the
-    /// interpolated map on the outline is within another half diagonal of the
-    /// true distance. A disc whose body points could leave the grid (where
-    /// the map reads 0) bounds by its distance to the grid's edge.
-    fn bound_at(&self, pose: &Pose2, (sin, cos): (Real, Real)) -> Real {
-        let spec = self.field.spec();
-        let slack = std::f64::consts::SQRT_2 * spec.resolution_m();
-        let low = spec.origin();
-        let high = Point2::new(low.x + spec.width_m(), low.y + spec.height_m());
-        let nearest = self.cover.centres_in_vehicle.iter().fold(Real::INFINITY, |m, c| {
-            let at = Point2::new(pose.x() + cos * c.x - sin * c.y, pose.y() + sin * c.x + cos * c.y);
-            let edge = (at.x - low.x).min(high.x - at.x).min(at.y - low.y).min(high.y - at.y);
-            let map = spec.cell_of(at).map_or(Real::NEG_INFINITY, |cell| self.field.obstacle_distance_at(cell) - slack);
-            m.min(map.min(edge))
-        });
-        nearest - self.cover.radius_m
+    /// [`Self::lower_bound`] with the pose's transform given.
+    fn bound(&self, to_world: impl Fn(Point2) -> Point2) -> Real {
+        self.field.cover_bound_m(self.cover.centres_in_vehicle.iter().map(|&c| to_world(c)), self.cover.radius_m)
     }
 
     /// For each pose in turn with its cap, the clearance if below the cap,
@@ -843,9 +827,10 @@ impl<'a> ClearanceGauge<'a> {
                 if cap <= 0.0 || room >= cap {
                     return cap;
                 }
-                let turn = pose.theta().sin_cos();
-                room = self.bound_at(&pose, turn);
-                if room >= cap { cap } else { self.outline_min(&pose, turn, cap, first) }
+                // One sine and cosine for the disc centres and the outline.
+                let to_world = pose.point_transform();
+                room = self.bound(to_world);
+                if room >= cap { cap } else { self.outline_min(to_world, cap, first) }
             })
             .collect()
     }
@@ -855,15 +840,11 @@ impl<'a> ClearanceGauge<'a> {
     /// A point at distance `d` vouches for the points within `(d − best)/√2`
     /// along the outline, so only the others are looked up — when the whole
     /// outline is on the grid, as the map's slope bound needs.
-    fn outline_min(&self, pose: &Pose2, (sin, cos): (Real, Real), cap: Real, first: bool) -> Real {
-        let (x, y) = (pose.x(), pose.y());
-        let to_world = |q: Point2| Point2::new(x + cos * q.x - sin * q.y, y + sin * q.x + cos * q.y);
+    fn outline_min(&self, to_world: impl Fn(Point2) -> Point2, cap: Real, first: bool) -> Real {
         let spec = self.field.spec();
-        let (low, res) = (spec.origin(), spec.resolution_m());
-        let on_grid = self.footprint.corners_in_vehicle().iter().all(|&c| {
-            let c = to_world(c);
-            c.x >= low.x && c.y >= low.y && c.x < low.x + spec.width_m() && c.y < low.y + spec.height_m()
-        });
+        // On the grid as the map reads it: the corners' cells exist.
+        let on_grid = self.footprint.corners_in_vehicle().iter().all(|&c| spec.cell_of(to_world(c)).is_some());
+        let res = spec.resolution_m();
         // Outline indices vouched for per metre of distance above the best.
         let per_metre = if on_grid && res > 0.0 { 1.0 / (MAP_SLOPE * self.step) } else { 0.0 };
         let n = self.outline.len();
@@ -905,7 +886,7 @@ impl<'a> ClearanceGauge<'a> {
             }
             // Its bound is already below the best: straight to the outline.
             let pose = &path[i].0;
-            best = best.min(self.outline_min(pose, pose.theta().sin_cos(), best, false));
+            best = best.min(self.outline_min(pose.point_transform(), best, false));
         }
         best
     }

@@ -360,6 +360,28 @@ impl VoronoiField {
         self.spec.index_of(cell).map_or(0.0, |i| Real::from(self.obstacle_distance_m[i]))
     }
 
+    /// A lower bound, from the distance map, on how near any point within
+    /// `radius_m` of one of `centres` comes to an occupied cell or to the
+    /// grid's edge, m: the least over the centres of their cell's `d_O` less a
+    /// cell diagonal (a centre is within half a diagonal of its cell's
+    /// centre, and an occupied cell's square within half a diagonal of its
+    /// own), capped by the centre's distance to the edge, less the radius; −∞
+    /// for a centre off the grid. It also bounds the interpolated `d_O` at
+    /// those points, which is within half a diagonal of the distance to the
+    /// nearest occupied cell centre.
+    #[must_use]
+    pub fn cover_bound_m(&self, centres: impl IntoIterator<Item = Point2>, radius_m: Real) -> Real {
+        let slack = std::f64::consts::SQRT_2 * self.spec.resolution_m();
+        let low = self.spec.origin();
+        let high = Point2::new(low.x + self.spec.width_m(), low.y + self.spec.height_m());
+        let nearest = centres.into_iter().fold(Real::INFINITY, |m, c| {
+            let edge = (c.x - low.x).min(high.x - c.x).min(c.y - low.y).min(high.y - c.y);
+            let map = self.spec.cell_of(c).map_or(Real::NEG_INFINITY, |cell| self.obstacle_distance_at(cell) - slack);
+            m.min(map.min(edge))
+        });
+        nearest - radius_m
+    }
+
     /// `d_V` at a cell, m.
     #[must_use]
     pub fn voronoi_distance_at(&self, cell: Cell) -> Real {
