@@ -106,26 +106,25 @@ impl SegmentCurve<'_> {
             let across = across.clamp(-self.kappa_cap, self.kappa_cap);
             [along * t[0] - across * t[1], along * t[1] + across * t[0]]
         };
-        let a_start = capped(t0, hermite(pts[0], pts[1], m[0], m[1], h[0], 0.0).2);
-        let a_end = capped(t1, hermite(pts[k - 1], pts[k], m[k - 1], m[k], h[k - 1], 1.0).2);
+        let cubic = |i: usize, s: Real| hermite(pts[i], pts[i + 1], m[i], m[i + 1], h[i], s);
+        let a_start = capped(t0, cubic(0, 0.0).2);
+        let a_end = capped(t1, cubic(k - 1, 1.0).2);
+        // The cubic's own second derivative at the inner knot of each end
+        // piece (the same from either side: the spline is C²).
+        let after_first = if k > 1 { cubic(1, 0.0).2 } else { a_end };
+        let before_last = if k > 1 { cubic(k - 1, 0.0).2 } else { a_start };
         let signed = |d1: P, d2: P| {
             let speed = d1[0].hypot(d1[1]);
             let curvature = (d1[0] * d2[1] - d1[1] * d2[0]) / (speed * speed * speed);
             (speed > 0.0 && curvature.is_finite()).then_some(if self.reverse { -curvature } else { curvature })
         };
-        // The cubic's own second derivative at a knot, from the piece after it
-        // (the same as from the piece before: the spline is C²).
-        let knot_bend = |i: usize| {
-            if i < k { hermite(pts[i], pts[i + 1], m[i], m[i + 1], h[i], 0.0).2 } else { a_end }
-        };
         let piece = |i: usize, s: Real| {
-            let (p0, p1, m0, m1, hi) = (pts[i], pts[i + 1], m[i], m[i + 1], h[i]);
             if i == 0 || i + 1 == k {
-                let a0 = if i == 0 { a_start } else { knot_bend(i) };
-                let a1 = if i + 1 == k { a_end } else { knot_bend(i + 1) };
-                quintic(p0, p1, m0, m1, a0, a1, hi, s)
+                let a0 = if i == 0 { a_start } else { before_last };
+                let a1 = if i + 1 == k { a_end } else { after_first };
+                quintic(pts[i], pts[i + 1], m[i], m[i + 1], a0, a1, h[i], s)
             } else {
-                hermite(p0, p1, m0, m1, hi, s)
+                cubic(i, s)
             }
         };
         for i in 0..k {
@@ -334,12 +333,18 @@ mod tests {
     use super::*;
     use kinopath_vehicle_model::arc_pose;
 
+    /// Input poses `step` apart along an arc of curvature `kappa` from
+    /// `start`, `count` steps, with their curvatures.
+    fn arc_input(start: Pose2, kappa: Real, step: Real, count: u32) -> (Vec<Pose2>, Vec<Real>) {
+        let raw: Vec<Pose2> = (0..=count).map(|i| arc_pose(start, kappa, step * Real::from(i))).collect();
+        let raw_kappa = vec![kappa; raw.len()];
+        (raw, raw_kappa)
+    }
+
     #[test]
     fn a_clamped_spline_through_arc_vertices_has_the_arc_curvature() {
         let kappa = 0.2;
-        let raw: Vec<Pose2> =
-            (0..=40).map(|i| arc_pose(Pose2::new(1.0, 2.0, 0.3), kappa, 0.1 * Real::from(i))).collect();
-        let raw_kappa = vec![kappa; raw.len()];
+        let (raw, raw_kappa) = arc_input(Pose2::new(1.0, 2.0, 0.3), kappa, 0.1, 40);
         let vertex_raw: Vec<usize> = (0..=8).map(|i| i * 5).collect();
         let curve =
             SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: false, kappa_cap: 1.0 };
@@ -383,9 +388,7 @@ mod tests {
         // the arc; the run's last piece ends at the cap, and so does the
         // first piece leaving the start.
         let kappa = 0.187;
-        let raw: Vec<Pose2> =
-            (0..=30).map(|i| arc_pose(Pose2::new(0.0, 0.0, 0.0), kappa, 0.1 * Real::from(i))).collect();
-        let raw_kappa = vec![kappa; raw.len()];
+        let (raw, raw_kappa) = arc_input(Pose2::new(0.0, 0.0, 0.0), kappa, 0.1, 30);
         let vertex_raw = [0, 10, 20, 30];
         let cap = 0.9 * kappa;
         let curve =
@@ -431,9 +434,7 @@ mod tests {
     #[test]
     fn pinned_neighbours_give_back_the_input_in_reverse() {
         let kappa = -0.15;
-        let raw: Vec<Pose2> =
-            (0..=20).map(|i| arc_pose(Pose2::new(0.0, 0.0, 1.0), kappa, -0.1 * Real::from(i))).collect();
-        let raw_kappa = vec![kappa; raw.len()];
+        let (raw, raw_kappa) = arc_input(Pose2::new(0.0, 0.0, 1.0), kappa, -0.1, 20);
         let vertex_raw = [0, 10, 20];
         let curve =
             SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: true, kappa_cap: 1.0 };
