@@ -163,9 +163,8 @@ fn field(scenario: &ScenarioArgs, out: &Path, threads: Option<usize>) -> Result<
     println!("  obstacle labels    {}", ms(timings.labels));
     println!("  obstacle distance  {}", ms(timings.obstacle_distance));
     println!("  GVD                {}", ms(timings.gvd));
-    println!("  Voronoi distance   {}", ms(timings.voronoi_distance));
-    println!("  Voronoi field      {}", ms(timings.field));
-    println!("  field total        {}", ms(timings.total()));
+    println!("  Voronoi distance   {} (with the Voronoi field)", ms(timings.voronoi_distance));
+    println!("  field total        {}", ms(timings.total));
     println!("wrote {}", out.display());
     Ok(())
 }

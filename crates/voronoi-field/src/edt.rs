@@ -57,27 +57,32 @@ pub(crate) struct Transform {
 
 /// For every band, the nearest site row strictly below the band and at or
 /// above its top edge, per column: `(below, above)`, each `bands × width`.
+/// Each band first records its own highest and lowest site per column, in
+/// parallel; a running maximum (minimum) over the bands, a few values per
+/// band and column, then turns those into the nearest below (above).
 fn band_edges(sites: Sites<'_>) -> (Vec<i32>, Vec<i32>) {
     let (w, h) = (sites.width, sites.height);
     let bands = h.div_ceil(BAND);
     let mut below = vec![NO_SITE_BELOW; bands * w];
     let mut above = vec![NO_SITE_ABOVE; bands * w];
-    let mut last = vec![NO_SITE_BELOW; w];
-    for b in 0..bands {
-        below[b * w..(b + 1) * w].copy_from_slice(&last);
+    below.par_chunks_mut(w).zip(above.par_chunks_mut(w)).enumerate().for_each(|(b, (highest, lowest))| {
         for y in b * BAND..((b + 1) * BAND).min(h) {
             for x in sites.columns(y) {
-                last[x] = y as i32;
+                highest[x] = y as i32;
+                lowest[x] = lowest[x].min(y as i32);
             }
         }
+    });
+    let mut nearest = vec![NO_SITE_BELOW; w];
+    for band in below.chunks_mut(w) {
+        for (own, nearest) in band.iter_mut().zip(&mut nearest) {
+            (*own, *nearest) = (*nearest, (*nearest).max(*own));
+        }
     }
-    let mut next = vec![NO_SITE_ABOVE; w];
-    for b in (0..bands).rev() {
-        above[b * w..(b + 1) * w].copy_from_slice(&next);
-        for y in (b * BAND..((b + 1) * BAND).min(h)).rev() {
-            for x in sites.columns(y) {
-                next[x] = y as i32;
-            }
+    nearest.fill(NO_SITE_ABOVE);
+    for band in above.chunks_mut(w).rev() {
+        for (own, nearest) in band.iter_mut().zip(&mut nearest) {
+            (*own, *nearest) = (*nearest, (*nearest).min(*own));
         }
     }
     (below, above)
@@ -231,36 +236,55 @@ fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32
     }
 }
 
+/// A per-cell value computed from each finished row of distances, into its
+/// own buffer: `derive(y, distances_of_row_y, out_row)`. Done while the row is
+/// still in cache, it saves a pass over the whole grid.
+pub(crate) type Derive<'a> = (&'a mut [f32], &'a (dyn Fn(usize, &[f32], &mut [f32]) + Sync));
+
 /// The exact distance transform of `sites` into `distance` (and the feature
-/// transform into `feature`, when given), on the current rayon pool. Both
-/// buffers hold `width × height` values; every value is overwritten, so they
-/// can be reused from an earlier transform. Distances are multiplied by `scale`
-/// (the cell size, for metres) in double precision and rounded to `f32` once.
-/// Both sides must be at most [`MAX_SIDE`]; callers check.
-pub(crate) fn transform_into(sites: Sites<'_>, scale: f64, distance: &mut [f32], feature: Option<&mut [u32]>) {
+/// transform into `feature`, and `derived`'s values, when given), on the
+/// current rayon pool. Every buffer holds `width × height` values; every value
+/// is overwritten, so they can be reused from an earlier transform. Distances
+/// are multiplied by `scale` (the cell size, for metres) in double precision
+/// and rounded to `f32` once. Both sides must be at most [`MAX_SIDE`]; callers
+/// check.
+pub(crate) fn transform_into(
+    sites: Sites<'_>,
+    scale: f64,
+    distance: &mut [f32],
+    feature: Option<&mut [u32]>,
+    derived: Option<Derive<'_>>,
+) {
     let (w, h) = (sites.width, sites.height);
     if w == 0 || h == 0 {
         return;
     }
     let (below, above) = band_edges(sites);
-    let band = |s: &mut Scratch, b: usize, dist: &mut [f32], mut feat: Option<&mut [u32]>| {
-        let rows = column_pass(sites, b, &below, &above, s);
-        for r in 0..rows {
-            let f = feat.as_deref_mut().map(|f| &mut f[r * w..(r + 1) * w]);
-            row_pass(s, r, b * BAND + r, scale, &mut dist[r * w..(r + 1) * w], f);
-        }
+    let chunk = BAND * w;
+    let bands = h.div_ceil(BAND);
+    // Each band's share of the optional buffers, `None` where not asked for.
+    let feature: Vec<Option<&mut [u32]>> = match feature {
+        Some(f) => f.chunks_mut(chunk).map(Some).collect(),
+        None => (0..bands).map(|_| None).collect(),
     };
-    match feature {
-        Some(feature) => distance
-            .par_chunks_mut(BAND * w)
-            .zip(feature.par_chunks_mut(BAND * w))
-            .enumerate()
-            .for_each_init(|| Scratch::new(w), |s, (b, (d, f))| band(s, b, d, Some(f))),
-        None => distance
-            .par_chunks_mut(BAND * w)
-            .enumerate()
-            .for_each_init(|| Scratch::new(w), |s, (b, d)| band(s, b, d, None)),
-    }
+    let (derived, derive): (Vec<Option<&mut [f32]>>, _) = match derived {
+        Some((out, derive)) => (out.chunks_mut(chunk).map(Some).collect(), Some(derive)),
+        None => ((0..bands).map(|_| None).collect(), None),
+    };
+    distance.par_chunks_mut(chunk).zip(feature).zip(derived).enumerate().for_each_init(
+        || Scratch::new(w),
+        |s, (b, ((dist, mut feat), mut out))| {
+            let rows = column_pass(sites, b, &below, &above, s);
+            for r in 0..rows {
+                let cells = r * w..(r + 1) * w;
+                let f = feat.as_deref_mut().map(|f| &mut f[cells.clone()]);
+                row_pass(s, r, b * BAND + r, scale, &mut dist[cells.clone()], f);
+                if let (Some(out), Some(derive)) = (out.as_deref_mut(), derive) {
+                    derive(b * BAND + r, &dist[cells.clone()], &mut out[cells]);
+                }
+            }
+        },
+    );
 }
 
 /// [`transform_into`] into fresh buffers.
@@ -268,7 +292,7 @@ pub(crate) fn transform(sites: Sites<'_>, scale: f64, with_feature: bool) -> Tra
     let n = sites.width * sites.height;
     let mut distance = vec![0f32; n];
     let mut feature = if with_feature { vec![0u32; n] } else { Vec::new() };
-    transform_into(sites, scale, &mut distance, with_feature.then_some(feature.as_mut_slice()));
+    transform_into(sites, scale, &mut distance, with_feature.then_some(feature.as_mut_slice()), None);
     Transform { distance, feature }
 }
 
@@ -287,8 +311,10 @@ mod tests {
         (wpr, bits)
     }
 
+    /// Wide grids and tall ones (several bands of rows), from all-free to all-occupied.
     fn grid() -> impl Strategy<Value = (usize, usize, Vec<bool>)> {
-        (1..70_usize, 1..40_usize, 0.0..1.0_f64, any::<u64>()).prop_map(|(w, h, density, seed)| {
+        let shape = prop_oneof![(1..70_usize, 1..40_usize), (1..12_usize, 40..150_usize)];
+        (shape, 0.0..1.0_f64, any::<u64>()).prop_map(|((w, h), density, seed)| {
             // Density from all-free through sparse to all-occupied.
             let density = if density < 0.1 {
                 0.0

@@ -12,24 +12,19 @@ use std::time::{Duration, Instant};
 /// Wall time of each sub-stage of [`VoronoiField::build`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FieldTimings {
-    /// Labelling obstacles (8-connected components).
+    /// Labelling obstacles (8-connected components); runs beside the
+    /// obstacle distance, on whichever thread is free.
     pub labels: Duration,
     /// Distance and feature transform to the obstacles.
     pub obstacle_distance: Duration,
     /// Marking the generalized Voronoi diagram.
     pub gvd: Duration,
-    /// Distance transform to the GVD.
+    /// Distance transform to the GVD, with `ρ_V` evaluated from each row of
+    /// it as the transform finishes the row.
     pub voronoi_distance: Duration,
-    /// Evaluating `ρ_V`.
-    pub field: Duration,
-}
-
-impl FieldTimings {
-    /// The sum of the sub-stages.
-    #[must_use]
-    pub fn total(&self) -> Duration {
-        self.labels + self.obstacle_distance + self.gvd + self.voronoi_distance + self.field
-    }
+    /// The whole build, from the first sub-stage to the last: less than the
+    /// sum of the sub-stages, since the labels overlap the obstacle distance.
+    pub total: Duration,
 }
 
 /// The obstacle distance map, generalized Voronoi diagram and Voronoi field of
@@ -46,9 +41,6 @@ pub struct VoronoiField {
     gvd: Vec<u64>,
     /// `1 / resolution`, for the gradients of the queries.
     inverse_resolution: Real,
-    /// Scratch for the build: each occupied cell's obstacle label. Kept so
-    /// that [`VoronoiField::rebuild`] allocates nothing.
-    cell_labels: Vec<u32>,
     obstacle_count: usize,
     timings: FieldTimings,
 }
@@ -148,17 +140,17 @@ impl VoronoiField {
     /// Builds the field on the current rayon pool (the global one unless called
     /// inside [`rayon::ThreadPool::install`]).
     pub fn build(grid: &OccupancyGrid, config: &FieldConfig) -> Result<Self, FieldError> {
+        let n = grid.spec().cell_count();
         let mut field = Self {
             spec: *grid.spec(),
             config: *config,
-            obstacle_distance_m: Vec::new(),
-            nearest_obstacle: Vec::new(),
-            voronoi_distance_m: Vec::new(),
-            field: Vec::new(),
+            obstacle_distance_m: vec![0.0; n],
+            nearest_obstacle: vec![0; n],
+            voronoi_distance_m: vec![0.0; n],
+            field: vec![0.0; n],
             gvd_words_per_row: 0,
             gvd: Vec::new(),
             inverse_resolution: 1.0 / grid.spec().resolution_m(),
-            cell_labels: Vec::new(),
             obstacle_count: 0,
             timings: FieldTimings::default(),
         };
@@ -179,9 +171,10 @@ impl VoronoiField {
     }
 
     /// Rebuilds the field in place for a new grid (of any size) or config,
-    /// reusing this field's memory: on the same size of grid no allocation is
-    /// made, which saves the cost of mapping fresh pages (several milliseconds
-    /// for a million cells). The result equals [`VoronoiField::build`]'s.
+    /// reusing this field's memory: on the same size of grid no per-cell
+    /// buffer is allocated, which saves the cost of mapping fresh pages
+    /// (several milliseconds for a million cells; only buffers of a band of
+    /// rows are allocated). The result equals [`VoronoiField::build`]'s.
     pub fn rebuild(&mut self, grid: &OccupancyGrid, config: &FieldConfig) -> Result<(), FieldError> {
         config.validate()?;
         check_size(grid)?;
@@ -197,16 +190,26 @@ impl VoronoiField {
         }
         self.nearest_obstacle.resize(n, 0);
 
-        let t = Instant::now();
-        let labels = label(grid);
-        self.cell_labels.resize(n, 0);
-        labels.fill_cells(w, &mut self.cell_labels);
-        timings.labels = t.elapsed();
-
-        let t = Instant::now();
+        // The labels are needed only from the GVD on: they are found beside
+        // the obstacle distance, on whichever thread is free.
+        let start = Instant::now();
         let sites = Sites { width: w, height: h, words_per_row: grid.words_per_row(), bits: grid.words() };
-        transform_into(sites, res, &mut self.obstacle_distance_m, Some(&mut self.nearest_obstacle));
-        timings.obstacle_distance = t.elapsed();
+        // Each occupied cell's obstacle label is needed only until the GVD is
+        // marked, and `d_V` is written only after: the labels borrow its buffer.
+        let (d_o, features) = (&mut self.obstacle_distance_m, &mut self.nearest_obstacle);
+        let cell_labels: &mut [u32] = bytemuck::cast_slice_mut(&mut self.voronoi_distance_m[..]);
+        let (labels, ()) = rayon::join(
+            || {
+                let labels = label(grid);
+                labels.fill_cells(w, cell_labels);
+                timings.labels = start.elapsed();
+                labels
+            },
+            || {
+                transform_into(sites, res, d_o, Some(features), None);
+                timings.obstacle_distance = start.elapsed();
+            },
+        );
 
         // A free cell is on the GVD when a 4-neighbour's nearest obstacle is a
         // different obstacle than its own and the neighbour is no farther from
@@ -219,7 +222,8 @@ impl VoronoiField {
         self.gvd.resize(words_per_row * h, 0);
         // With fewer than two obstacles no cell has two nearest obstacles.
         if w > 0 && labels.count >= 2 {
-            let (d_o, features, cell_labels) = (&self.obstacle_distance_m, &self.nearest_obstacle, &self.cell_labels);
+            let (d_o, features) = (&self.obstacle_distance_m, &self.nearest_obstacle);
+            let cell_labels: &[u32] = bytemuck::cast_slice(&self.voronoi_distance_m[..]);
             let label_row = |y: usize, out: &mut [u32]| nearest_labels(&features[y * w..(y + 1) * w], cell_labels, out);
             let d_row = |y: usize| &d_o[y * w..(y + 1) * w];
             self.gvd.par_chunks_mut(words_per_row * GVD_BAND).enumerate().for_each_init(
@@ -248,27 +252,24 @@ impl VoronoiField {
         }
         timings.gvd = t.elapsed();
 
+        // ρ_V is computed from each row of d_V as the transform finishes it.
         let t = Instant::now();
+        let d_o = &self.obstacle_distance_m;
+        let rho_row = |y: usize, d_v: &[f32], out: &mut [f32]| {
+            for ((out, &d_o), &d_v) in out.iter_mut().zip(&d_o[y * w..(y + 1) * w]).zip(d_v) {
+                // Occupied cells, and only they, are at distance 0.
+                *out = config.rho(d_o == 0.0, d_o, d_v);
+            }
+        };
         transform_into(
             Sites { width: w, height: h, words_per_row, bits: &self.gvd },
             res,
             &mut self.voronoi_distance_m,
             None,
+            Some((&mut self.field, &rho_row)),
         );
         timings.voronoi_distance = t.elapsed();
-
-        let t = Instant::now();
-        if w > 0 {
-            let (d_o, d_v) = (&self.obstacle_distance_m, &self.voronoi_distance_m);
-            self.field.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
-                let (d_o, d_v) = (&d_o[y * w..(y + 1) * w], &d_v[y * w..(y + 1) * w]);
-                for ((out, &d_o), &d_v) in row.iter_mut().zip(d_o).zip(d_v) {
-                    // Occupied cells, and only they, are at distance 0.
-                    *out = config.rho(d_o == 0.0, d_o, d_v);
-                }
-            });
-        }
-        timings.field = t.elapsed();
+        timings.total = start.elapsed();
 
         self.spec = spec;
         self.inverse_resolution = 1.0 / spec.resolution_m();
@@ -461,10 +462,11 @@ impl VoronoiField {
         self.interpolate(&self.field, point_in_world, 1.0)
     }
 
-    /// Bytes the field keeps per cell: `d_O`, `d_V` and `ρ_V` as `f32`, the nearest
-    /// obstacle cell as `u32` and one GVD bit (16.125), plus a `u32` of scratch
-    /// (each occupied cell's obstacle) kept for [`VoronoiField::rebuild`].
-    pub const BYTES_PER_CELL: f64 = 20.125;
+    /// Bytes the field keeps per cell: `d_O`, `d_V` and `ρ_V` as `f32`, the
+    /// nearest obstacle cell as `u32` and one GVD bit. The build's one
+    /// per-cell scratch, each occupied cell's obstacle label, lives in the
+    /// `d_V` buffer until `d_V` is written.
+    pub const BYTES_PER_CELL: f64 = 16.125;
 }
 
 #[cfg(test)]
@@ -561,6 +563,9 @@ mod tests {
             for (i, &rho) in f.field_values().iter().enumerate() {
                 let cell = f.spec().cell_at_index(i).unwrap();
                 prop_assert!((0.0..=1.0).contains(&rho), "rho = {rho}");
+                // Each cell's value is Dolgov's formula of that cell's own distances.
+                let (d_o, d_v) = (f.obstacle_distances()[i], f.voronoi_distances()[i]);
+                prop_assert_eq!(rho.to_bits(), config.rho(cells[i], d_o, d_v).to_bits());
                 if cells[i] {
                     prop_assert_eq!(rho, 1.0);
                     prop_assert_eq!(f.obstacle_distances()[i], 0.0);

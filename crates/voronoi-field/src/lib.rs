@@ -14,11 +14,12 @@
 //!
 //! The result is the same bit for bit on any number of threads.
 //!
-//! **Memory.** The finished field keeps 20.125 bytes per cell
+//! **Memory.** The finished field keeps 16.125 bytes per cell
 //! ([`VoronoiField::BYTES_PER_CELL`]): `d_O`, `d_V` and `ρ_V` as `f32`, the nearest
-//! obstacle cell as `u32`, a GVD bit, and a `u32` of build scratch kept so that
-//! a rebuild allocates nothing; 20 MB for a 1000 × 1000 grid. Building needs
-//! only small per-thread buffers beyond that (a band of 32 rows). Distances are computed exactly in integers, scaled to metres in `f64`
+//! obstacle cell as `u32` and a GVD bit; 16 MB for a 1000 × 1000 grid. Building
+//! needs only small per-thread buffers beyond that (a band of 32 rows): the
+//! obstacle labels of the occupied cells borrow the `d_V` buffer until `d_V` is
+//! written, so a rebuild on the same size of grid allocates no per-cell memory. Distances are computed exactly in integers, scaled to metres in `f64`
 //! and rounded once to `f32`: a relative error of at most 2⁻²⁴ (6·10⁻⁸), under
 //! 0.1 mm for any distance below 1.6 km.
 //!
