@@ -72,8 +72,8 @@ fn plan_repeatedly(
     for _ in 0..repeats.max(1) {
         let outcome = pool.install(|| pipeline::run(world))?;
         let t = outcome.timings;
-        times.push(t.field + t.heuristic + t.search + t.smoothing);
-        for (stage, value) in stages.iter_mut().zip([t.field, t.heuristic + t.search, t.smoothing]) {
+        times.push(t.field + t.pocket + t.heuristic + t.search + t.smoothing);
+        for (stage, value) in stages.iter_mut().zip([t.field, t.pocket + t.heuristic + t.search, t.smoothing]) {
             stage.push(value);
         }
         last = Some(outcome);

@@ -217,9 +217,13 @@ fn summary(world: &kinopath::World, outcome: &pipeline::Outcome, report: &pipeli
         row(&mut s, "min clearance", format!("{:8.3} m   (raw {:.3})", a.min_clearance_m, b.min_clearance_m));
     }
     row(&mut s, "expanded", format!("{:8} nodes", report.search.expanded));
+    if let Some(p) = &report.pocket {
+        row(&mut s, "goal pocket", format!("{:8} strokes, {:.2} m, {} states", p.strokes, p.length_m, p.expanded));
+    }
     let t = outcome.timings;
     for (name, secs) in [
         ("field", t.field),
+        ("pocket", t.pocket),
         ("heuristic", t.heuristic),
         ("search", t.search),
         ("smoothing", t.smoothing),

@@ -9,6 +9,8 @@
 //!   with respect to the grid, for poses and for whole motions.
 //! - [`heuristic`]: the obstacle-aware 2-D distance to the goal.
 //! - [`plan`]: the search.
+//! - [`pocket`]: the way out of a goal too tightly enclosed for the search's
+//!   own motions, over short strokes checked by an exact clearance.
 //!
 //! ```
 //! use kinopath_grid::{GridSpec, OccupancyGrid, Outline};
@@ -35,6 +37,7 @@
 pub mod collision;
 pub mod dubins;
 pub mod heuristic;
+pub mod pocket;
 pub mod reeds_shepp;
 mod search;
 #[cfg(test)]

@@ -341,11 +341,11 @@ struct Resolved {
     radius_m: Real,
 }
 
-fn invalid(field: &'static str, value: impl std::fmt::Display, requirement: &'static str) -> FailureKind {
+pub(crate) fn invalid(field: &'static str, value: impl std::fmt::Display, requirement: &'static str) -> FailureKind {
     FailureKind::InvalidConfig { field, value: value.to_string(), requirement }
 }
 
-fn positive(field: &'static str, v: Real) -> Result<(), FailureKind> {
+pub(crate) fn positive(field: &'static str, v: Real) -> Result<(), FailureKind> {
     if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(field, v, "must be finite and > 0")) }
 }
 

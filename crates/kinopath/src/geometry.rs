@@ -25,36 +25,111 @@ pub fn point_in_polygon(poly: &[Point2], p: Point2) -> bool {
 /// the footprint overlaps one. Polygons are measured to their closed boundary,
 /// with a containment test either way (a body wholly inside an obstacle, or an
 /// obstacle wholly inside the body, counts as overlap); segments as polylines,
-/// circles as balls. Infinite without obstacles.
+/// circles as balls. Infinite without obstacles. To measure many poses
+/// against the same obstacles, build [`ExactObstacles`] once.
 #[must_use]
 pub fn footprint_clearance_m(obstacles: &[Obstacle], footprint: &Footprint, pose: &Pose2) -> Real {
-    let body = footprint.cuboid();
-    let at = footprint.world_from_body(pose);
-    let corners = footprint.corners_at(pose);
-    obstacles
-        .iter()
-        .map(|o| match o {
-            Obstacle::Polygon { .. } | Obstacle::Rectangle { .. } => {
-                let Some(poly) = o.polygon() else { return Real::INFINITY };
-                let mut ring = poly.clone();
-                ring.push(poly[0]);
-                let boundary = Polyline::new(ring, None);
-                let d = query::distance(&at, &body, &Isometry2::identity(), &boundary).unwrap_or(Real::INFINITY);
-                let overlap =
-                    point_in_polygon(&poly, corners[0]) || poly.iter().any(|p| point_in_polygon(&corners, *p));
-                if overlap { 0.0 } else { d }
+    ExactObstacles::new(obstacles).clearance_m(footprint, pose)
+}
+
+/// One obstacle's shape, ready for distance queries.
+#[derive(Clone)]
+enum Shape {
+    /// A polygon: its closed boundary and its vertices (for containment).
+    Polygon { boundary: Polyline, vertices: Vec<Point2> },
+    /// A segment, as a two-point polyline.
+    Segment(Polyline),
+    /// A circle, as a ball at its centre.
+    Circle(Ball, Isometry2),
+}
+
+/// The obstacles as given, each prepared once for exact distance queries
+/// against the footprint (see [`footprint_clearance_m`]).
+#[derive(Clone)]
+pub struct ExactObstacles {
+    /// Each shape with its bounding box, `(min, max)`, to skip far shapes.
+    shapes: Vec<(Shape, Point2, Point2)>,
+}
+
+impl ExactObstacles {
+    /// Prepares `obstacles`.
+    #[must_use]
+    pub fn new(obstacles: &[Obstacle]) -> Self {
+        let bounds = |pts: &[Point2]| {
+            let lo = pts
+                .iter()
+                .fold(Point2::new(Real::INFINITY, Real::INFINITY), |m, p| Point2::new(m.x.min(p.x), m.y.min(p.y)));
+            let hi = pts.iter().fold(Point2::new(Real::NEG_INFINITY, Real::NEG_INFINITY), |m, p| {
+                Point2::new(m.x.max(p.x), m.y.max(p.y))
+            });
+            (lo, hi)
+        };
+        let shapes = obstacles
+            .iter()
+            .filter_map(|o| match o {
+                Obstacle::Polygon { .. } | Obstacle::Rectangle { .. } => {
+                    let vertices = o.polygon()?;
+                    let mut ring = vertices.clone();
+                    ring.push(vertices[0]);
+                    let (lo, hi) = bounds(&vertices);
+                    Some((Shape::Polygon { boundary: Polyline::new(ring, None), vertices }, lo, hi))
+                }
+                Obstacle::Segment { a, b } => {
+                    let pts = vec![Point2::new(a[0], a[1]), Point2::new(b[0], b[1])];
+                    let (lo, hi) = bounds(&pts);
+                    Some((Shape::Segment(Polyline::new(pts, None)), lo, hi))
+                }
+                Obstacle::Circle { centre, radius_m } => {
+                    let (c, r) = (Point2::new(centre[0], centre[1]), *radius_m);
+                    let iso = Isometry2::new(Vector2::new(c.x, c.y), 0.0);
+                    Some((
+                        Shape::Circle(Ball::new(r), iso),
+                        Point2::new(c.x - r, c.y - r),
+                        Point2::new(c.x + r, c.y + r),
+                    ))
+                }
+            })
+            .collect();
+        Self { shapes }
+    }
+
+    /// The least distance from the footprint at `pose` to the obstacles, m,
+    /// as [`footprint_clearance_m`]. A shape whose bounding box is farther
+    /// from the body's bounding circle than the least distance so far is not
+    /// measured.
+    #[must_use]
+    pub fn clearance_m(&self, footprint: &Footprint, pose: &Pose2) -> Real {
+        let body = footprint.cuboid();
+        let at = footprint.world_from_body(pose);
+        let corners = footprint.corners_at(pose);
+        let centre = at.translation.vector;
+        let radius = body.half_extents.norm();
+        let mut best = Real::INFINITY;
+        for (shape, lo, hi) in &self.shapes {
+            let (dx, dy) =
+                ((lo.x - centre.x).max(centre.x - hi.x).max(0.0), (lo.y - centre.y).max(centre.y - hi.y).max(0.0));
+            if dx.hypot(dy) - radius >= best {
+                continue;
             }
-            Obstacle::Segment { a, b } => {
-                let line = Polyline::new(vec![Point2::new(a[0], a[1]), Point2::new(b[0], b[1])], None);
-                query::distance(&at, &body, &Isometry2::identity(), &line).unwrap_or(Real::INFINITY)
-            }
-            Obstacle::Circle { centre, radius_m } => {
-                let ball = Ball::new(*radius_m);
-                let iso = Isometry2::new(Vector2::new(centre[0], centre[1]), 0.0);
-                query::distance(&at, &body, &iso, &ball).unwrap_or(Real::INFINITY)
-            }
-        })
-        .fold(Real::INFINITY, Real::min)
+            let d = match shape {
+                Shape::Polygon { boundary, vertices } => {
+                    let overlap = point_in_polygon(vertices, corners[0])
+                        || vertices.iter().any(|p| point_in_polygon(&corners, *p));
+                    if overlap {
+                        0.0
+                    } else {
+                        query::distance(&at, &body, &Isometry2::identity(), boundary).unwrap_or(Real::INFINITY)
+                    }
+                }
+                Shape::Segment(line) => {
+                    query::distance(&at, &body, &Isometry2::identity(), line).unwrap_or(Real::INFINITY)
+                }
+                Shape::Circle(ball, iso) => query::distance(&at, &body, iso, ball).unwrap_or(Real::INFINITY),
+            };
+            best = best.min(d);
+        }
+        best
+    }
 }
 
 #[cfg(test)]

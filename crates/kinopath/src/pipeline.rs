@@ -8,11 +8,14 @@
 //! heuristic, the search and what follows them. Each stage runs in a
 //! `tracing` span at debug level (`RUST_LOG=kinopath=debug kinopath plan …`).
 
+use crate::geometry::ExactObstacles;
 use crate::scenario::World;
+use kinopath_hybrid_astar::collision::CollisionChecker;
+use kinopath_hybrid_astar::pocket::{self, Escape};
 use kinopath_hybrid_astar::{FailureKind, Plan, PlanFailure, Problem, SearchConfig, SearchStats, plan};
 use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, SmootherConfig, smooth};
 use kinopath_tracker::{Drive, DrivenState, Metrics, TrackError, TrackerConfig, track};
-use kinopath_vehicle_model::{Pose2, Real, VehicleSpec};
+use kinopath_vehicle_model::{Footprint, Pose2, Real, VehicleSpec};
 use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, TrajectoryPoint, profile};
 use kinopath_voronoi_field::{FieldError, VoronoiField};
 use serde::Serialize;
@@ -29,6 +32,9 @@ pub struct Outcome {
     pub start: Pose2,
     /// The goal.
     pub goal: Pose2,
+    /// The way out of the goal's pocket, when the goal was in one: the search
+    /// planned to its exit, and `result`'s path ends with its strokes.
+    pub escape: Option<Escape>,
     /// The path, or why there is none.
     pub result: Result<Plan, PlanFailure>,
     /// The smoothed path, when a path was found.
@@ -66,6 +72,9 @@ pub struct Timings {
     /// Building the Voronoi field (labels, distances, GVD, field); 0 when a
     /// [`Planner`] reused its field.
     pub field: Real,
+    /// Checking whether the goal is in a pocket too tight for the search's
+    /// own motions and, when it is, searching for the way out.
+    pub pocket: Real,
     /// Building the obstacle-aware 2-D heuristic.
     pub heuristic: Real,
     /// The search proper, analytic expansions included.
@@ -145,13 +154,26 @@ impl<'w> Planner<'w> {
         let settings = &world.scenario.planner;
         let t = Instant::now();
         let budget = settings.query_budget_s;
-        let problem = Problem { start, goal, ..problem(world, &self.field) };
-        let result = {
+        // A goal too tightly enclosed for the search's own motions is left
+        // first, by short strokes checked against the obstacles as given; the
+        // search then plans to where those strokes come out.
+        let escape_started = Instant::now();
+        let escape = {
+            let _span = debug_span!("pocket").entered();
+            self.escape(&goal)
+        };
+        let pocket_time_s = escape_started.elapsed().as_secs_f64();
+        let search_goal = escape.as_ref().map_or(goal, |e| e.exit);
+        let problem = Problem { start, goal: search_goal, ..problem(world, &self.field) };
+        let mut result = {
             let _span = debug_span!("search").entered();
             let search =
                 SearchConfig { time_budget_s: settings.search.time_budget_s.min(budget), ..settings.search.clone() };
             plan(&problem, &search)
         };
+        if let (Ok(found), Some(escape)) = (&mut result, &escape) {
+            join_escape(found, escape);
+        }
         let stats = stats_of(&result);
         debug!(
             heuristic_ms = stats.heuristic_time.as_secs_f64() * 1e3,
@@ -161,6 +183,7 @@ impl<'w> Planner<'w> {
             "searched"
         );
         let mut timings = Timings {
+            pocket: pocket_time_s,
             heuristic: stats.heuristic_time.as_secs_f64(),
             search: stats.search_time.as_secs_f64(),
             ..Timings::default()
@@ -189,8 +212,49 @@ impl<'w> Planner<'w> {
             polyline_driven = Some(b.0);
         }
         timings.total = t.elapsed().as_secs_f64();
-        Ok(Outcome { field: Arc::clone(&self.field), start, goal, result, smoothed, driven, polyline_driven, timings })
+        Ok(Outcome {
+            field: Arc::clone(&self.field),
+            start,
+            goal,
+            escape,
+            result,
+            smoothed,
+            driven,
+            polyline_driven,
+            timings,
+        })
     }
+
+    /// The way out of `goal`'s pocket, when the goal is in one (and the
+    /// scenario allows the escape) and one is found.
+    fn escape(&self, goal: &Pose2) -> Option<Escape> {
+        let (world, settings) = (self.world, &self.world.scenario.planner.pocket);
+        let checker = CollisionChecker::new(&world.vehicle, &world.grid, &self.field);
+        if !settings.enabled || !pocket::goal_is_pocketed(&checker, &world.vehicle, goal, settings.probe_m) {
+            return None;
+        }
+        let exact = ExactObstacles::new(&world.obstacles);
+        let footprint = Footprint::of(&world.vehicle);
+        // The scenario's own margin is kept from the obstacles as given too.
+        let margin = world.scenario.planner.margin_m;
+        let found =
+            pocket::escape(&checker, &world.vehicle, goal, settings, |p| exact.clearance_m(&footprint, p) - margin);
+        debug!(found = found.is_some(), strokes = found.as_ref().map(|e| e.strokes.len()), "goal pocket");
+        found
+    }
+}
+
+/// Appends the drive out of the goal's pocket, from its exit into the goal,
+/// to a path planned to that exit.
+fn join_escape(plan: &mut Plan, escape: &Escape) {
+    // The search ends on the exit up to rounding: the join is on it exactly.
+    if let Some(last) = plan.poses.last_mut() {
+        last.pose = escape.exit;
+    }
+    plan.poses.extend_from_slice(&escape.poses[1..]);
+    plan.cusps = kinopath_hybrid_astar::cusps(&plan.poses);
+    plan.length_m += escape.length_m;
+    plan.cost += escape.length_m;
 }
 
 /// A path driven: its speed profile and the simulated drive along it.
@@ -354,6 +418,19 @@ pub struct JsonSearch {
     pub cusps: Vec<usize>,
 }
 
+/// The way out of a goal pocket in `plan.json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct JsonPocket {
+    /// Where the strokes out of the pocket end: the search planned to here.
+    pub exit: JsonPose,
+    /// Strokes from the exit into the goal.
+    pub strokes: usize,
+    /// Their length, m.
+    pub length_m: Real,
+    /// States the pocket search expanded.
+    pub expanded: usize,
+}
+
 /// One point of `trajectory` in `plan.json`: the speed profile of the smoothed path.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct JsonTrajectoryPoint {
@@ -444,6 +521,8 @@ pub struct PlanJson {
     pub timings_s: Timings,
     /// Search statistics.
     pub search: JsonSearch,
+    /// The way out of the goal's pocket, when the goal was in one.
+    pub pocket: Option<JsonPocket>,
     /// The planned path; empty when none was found.
     pub path: Vec<JsonPose>,
     /// Smoothing statistics, when a path was found.
@@ -495,6 +574,17 @@ impl PlanJson {
                 length_m,
                 cusps,
             },
+            pocket: outcome.escape.as_ref().map(|e| JsonPocket {
+                exit: JsonPose {
+                    x: e.exit.x(),
+                    y: e.exit.y(),
+                    theta: e.exit.theta(),
+                    reverse: e.poses.first().is_some_and(|p| p.reverse),
+                },
+                strokes: e.strokes.len(),
+                length_m: e.length_m,
+                expanded: e.expanded,
+            }),
             path,
             smoothing: outcome.smoothed.as_ref().map(|s| JsonSmoothing {
                 method: world.scenario.planner.smoother.method,

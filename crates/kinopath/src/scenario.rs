@@ -8,6 +8,7 @@
 
 use crate::load::{LoadError, rosmap};
 use kinopath_grid::{GridError, GridSpec, OccupancyGrid, Outline};
+use kinopath_hybrid_astar::pocket::PocketConfig;
 use kinopath_hybrid_astar::{FailureKind, SearchConfig};
 use kinopath_smoother::{SmoothError, SmootherConfig};
 use kinopath_tracker::{TrackError, TrackerConfig};
@@ -138,6 +139,9 @@ pub struct PlannerSettings {
     pub field: FieldConfig,
     /// The Hybrid A* search: cells, steering, penalties, budgets.
     pub search: SearchConfig,
+    /// Getting out of a goal pocket too tight for the search's own motions:
+    /// short strokes checked against the obstacles as given.
+    pub pocket: PocketConfig,
     /// The smoother: method, weights, spacings.
     pub smoother: SmootherConfig,
     /// The speed profile: an optional global speed limit, the steering-rate limit.
@@ -162,6 +166,7 @@ impl Default for PlannerSettings {
             outline: Outline::Conservative,
             field: FieldConfig::default(),
             search: SearchConfig::default(),
+            pocket: PocketConfig::default(),
             smoother: SmootherConfig::default(),
             profile: ProfileConfig::default(),
             tracker: TrackerConfig::default(),
@@ -349,6 +354,7 @@ impl Scenario {
         }
         self.planner.field.validate()?;
         self.planner.search.validate()?;
+        self.planner.pocket.validate()?;
         self.planner.smoother.validate()?;
         self.planner.profile.validate()?;
         self.planner.tracker.validate()?;

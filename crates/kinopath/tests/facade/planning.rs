@@ -136,6 +136,36 @@ fn a_start_in_a_tight_pocket_is_left_on_finer_cells() {
 }
 
 #[test]
+fn a_goal_in_a_tight_parallel_slot_is_reached_by_strokes_out_of_it() {
+    // TPCAP case 7 ends in a parallel slot 0.5 m longer than the car, 0.17 m
+    // from the curb: on the conservative grid no motion of the search gets
+    // in. The pipeline finds short strokes out of the slot, checked against
+    // the polygons, plans to where they come out and drives them back in.
+    let source = super::fixture("tpcap/Case7.csv");
+    let cusps = plan_and_check(&source);
+    let world = load::load_world(&source, &LoadOptions::default()).unwrap();
+    let outcome = pipeline::run(&world).unwrap();
+    let escape = outcome.escape.as_ref().expect("the goal is in a pocket");
+    let plan = outcome.result.as_ref().unwrap();
+    let fp = Footprint::of(&world.vehicle);
+    let margin = world.scenario.planner.pocket.margin_m;
+    for p in &escape.poses {
+        let c = clearance(&world.obstacles, &fp, &p.pose);
+        assert!(c >= margin - 1e-9, "stroke pose {:?} is {c} m from the polygons", p.pose);
+    }
+    // The strokes end the path, from their exit on.
+    let at = plan.poses.iter().rposition(|p| p.pose == escape.exit).expect("the path passes the exit");
+    assert_eq!(plan.poses[at..].len(), escape.poses.len());
+    assert!(
+        cusps
+            >= escape.strokes.iter().zip(escape.strokes.iter().skip(1)).filter(|(a, b)| a.reverse != b.reverse).count()
+    );
+    // An open goal takes no strokes.
+    let open = pipeline::run(&load::load_world(&super::fixture("tpcap/Case1.csv"), &LoadOptions::default()).unwrap());
+    assert!(open.unwrap().escape.is_none());
+}
+
+#[test]
 fn plans_are_bit_identical_on_one_and_two_threads_and_across_runs() {
     for source in ["random-100", "parking"] {
         let world = load::load_world(source, &LoadOptions::default()).unwrap();

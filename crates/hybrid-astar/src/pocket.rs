@@ -1,0 +1,432 @@
+//! Getting out of a goal pocket: a goal so tightly enclosed (a parallel slot
+//! a few tenths of a metre longer than the car) that no motion of the main
+//! search can reach it under the grid's conservative check.
+//!
+//! [`goal_is_pocketed`] tells such a goal: no full-lock or straight arc of
+//! [`PocketConfig::probe_m`] from it, in either gear, is free on the grid.
+//! [`escape`] then searches outwards from the goal over short strokes,
+//! checked against an exact clearance (the caller's: the obstacles as given,
+//! not the grid), until the car stands where the grid has room again. Every
+//! stroke is reversible, so the strokes driven back from that exit, last
+//! first and each in the other gear, lead exactly into the goal; the main
+//! search plans to the exit, and the two paths join there.
+//!
+//! The search is best-first over a fine lattice (`cell_m`, `heading_step_rad`,
+//! and the gear of the stroke into the state): cost is the length driven plus
+//! `gear_change_penalty_m` per change of gear, guided by how far the pose's
+//! exact clearance is below `exit_clearance_m`. Each stroke is swept
+//! adaptively: at a pose of exact clearance `c`, the next `c − margin` of
+//! body motion is certainly free, so no point of the body ever comes nearer
+//! than `margin_m` to an obstacle along the way.
+
+use crate::collision::CollisionChecker;
+use crate::search::PathPose;
+use kinopath_vehicle_model::{Footprint, Pose2, Real, VehicleParams, arc_pose};
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap};
+
+/// Settings of the pocket check and of the escape search. Lengths in metres.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct PocketConfig {
+    /// Whether a pocketed goal is escaped at all.
+    pub enabled: bool,
+    /// Length of the probing arcs from the goal: a goal none of whose probes is
+    /// free on the grid is in a pocket.
+    pub probe_m: Real,
+    /// Least exact clearance of the body along every stroke (> 0).
+    pub margin_m: Real,
+    /// Longest single stroke.
+    pub max_stroke_m: Real,
+    /// Shortest stroke worth taking.
+    pub min_stroke_m: Real,
+    /// Position step of the lattice that tells states apart.
+    pub cell_m: Real,
+    /// Heading step of that lattice, rad.
+    pub heading_step_rad: Real,
+    /// Cost of each change of gear, m of driving.
+    pub gear_change_penalty_m: Real,
+    /// Weight of the guidance: cost per metre of clearance still missing.
+    pub guidance_weight: Real,
+    /// Exact clearance at which the car counts as out, when the grid also
+    /// lets it go (its probes are not all blocked).
+    pub exit_clearance_m: Real,
+    /// Largest number of states expanded before giving up.
+    pub max_expansions: usize,
+    /// Spacing of the output poses.
+    pub path_spacing_m: Real,
+}
+
+impl Default for PocketConfig {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            probe_m: 0.5,
+            margin_m: 0.02,
+            max_stroke_m: 1.2,
+            min_stroke_m: 0.04,
+            cell_m: 0.02,
+            heading_step_rad: 1.0_f64.to_radians(),
+            gear_change_penalty_m: 1.0,
+            guidance_weight: 20.0,
+            exit_clearance_m: 0.3,
+            max_expansions: 20_000,
+            path_spacing_m: 0.1,
+        }
+    }
+}
+
+impl PocketConfig {
+    /// Checks every value; the error names the field (as `pocket.…`).
+    pub fn validate(&self) -> Result<(), crate::FailureKind> {
+        use crate::search::{invalid, positive};
+        for (field, v) in [
+            ("pocket.probe_m", self.probe_m),
+            ("pocket.margin_m", self.margin_m),
+            ("pocket.max_stroke_m", self.max_stroke_m),
+            ("pocket.min_stroke_m", self.min_stroke_m),
+            ("pocket.cell_m", self.cell_m),
+            ("pocket.heading_step_rad", self.heading_step_rad),
+            ("pocket.exit_clearance_m", self.exit_clearance_m),
+            ("pocket.path_spacing_m", self.path_spacing_m),
+        ] {
+            positive(field, v)?;
+        }
+        for (field, v) in [
+            ("pocket.gear_change_penalty_m", self.gear_change_penalty_m),
+            ("pocket.guidance_weight", self.guidance_weight),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(invalid(field, v, "must be finite and >= 0"));
+            }
+        }
+        if self.min_stroke_m > self.max_stroke_m {
+            return Err(invalid("pocket.min_stroke_m", self.min_stroke_m, "must be at most max_stroke_m"));
+        }
+        if self.max_expansions == 0 {
+            return Err(invalid("pocket.max_expansions", self.max_expansions, "must be at least 1"));
+        }
+        Ok(())
+    }
+}
+
+/// One stroke: a constant-curvature arc in one gear.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stroke {
+    /// Whether it is driven in reverse.
+    pub reverse: bool,
+    /// Curvature, 1/m (positive to the left when driving forward).
+    pub kappa: Real,
+    /// Length, m (> 0).
+    pub length_m: Real,
+}
+
+/// A way out of a goal pocket, to be driven from `exit` into the goal.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Escape {
+    /// Where the car stands out of the pocket.
+    pub exit: Pose2,
+    /// The strokes from `exit` into the goal, in driving order.
+    pub strokes: Vec<Stroke>,
+    /// The poses driven, from `exit` (first) to the goal (last), at most
+    /// `path_spacing_m` apart; each flagged with the gear of the stroke into it
+    /// (`exit`'s flag is that of the first stroke).
+    pub poses: Vec<PathPose>,
+    /// Length driven, m.
+    pub length_m: Real,
+    /// States expanded by the search.
+    pub expanded: usize,
+}
+
+/// Whether none of the probing arcs from `goal` (full lock either way and
+/// straight, forwards and in reverse, `probe_m` long) is free on the grid.
+#[must_use]
+pub fn goal_is_pocketed(checker: &CollisionChecker<'_>, vehicle: &VehicleParams, goal: &Pose2, probe_m: Real) -> bool {
+    let k = vehicle.kappa_max();
+    ![-k, 0.0, k].iter().any(|&kappa| [probe_m, -probe_m].iter().any(|&s| checker.arc_is_free(goal, kappa, s)))
+}
+
+/// How much cheaper a new way into a lattice state must be to replace the
+/// one held, m: a smaller gain would re-expand nearly the same pose.
+const REENTRY_GAIN_M: Real = 0.1;
+
+/// A state of the escape search: its pose, the stroke into it and its parent.
+struct Node {
+    pose: Pose2,
+    reverse: Option<bool>,
+    cost: Real,
+    parent: usize,
+    stroke: Option<Stroke>,
+}
+
+/// An open-list entry, lowest priority first.
+#[derive(PartialEq)]
+struct Open {
+    priority: Real,
+    node: usize,
+}
+impl Eq for Open {}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Open {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.priority.total_cmp(&self.priority).then(other.node.cmp(&self.node))
+    }
+}
+
+/// How far the stroke of curvature `kappa` (driven forwards for `sign` 1,
+/// in reverse for −1) can go from `from`, at most `max_m`, with every point
+/// of the body at least `margin` from the obstacles by `clearance`: the
+/// length, the pose there and its clearance; `None` when it cannot move.
+fn sweep(
+    from: Pose2,
+    kappa: Real,
+    sign: Real,
+    max_m: Real,
+    margin: Real,
+    reach_m: Real,
+    clearance: &impl Fn(&Pose2) -> Real,
+) -> Option<(Real, Pose2, Real)> {
+    // Per metre of the rear axle's travel, no body point moves more than this.
+    let rate = 1.0 + kappa.abs() * reach_m;
+    let (mut s, mut reached) = (0.0, None);
+    let mut c = clearance(&from);
+    while s < max_m {
+        let step = ((c - margin) / rate).min(max_m - s);
+        // Within a millimetre of the margin: as far as this stroke goes.
+        if step < 1e-3 {
+            break;
+        }
+        s += step;
+        let pose = arc_pose(from, kappa, sign * s);
+        c = clearance(&pose);
+        reached = Some((s, pose, c));
+    }
+    reached
+}
+
+/// Searches from `goal` for a way out of its pocket, every stroke checked by
+/// `clearance` (the exact distance from the body at a pose to the obstacles,
+/// m; 0 on overlap); the car is out where that clearance reaches
+/// `exit_clearance_m` and the grid (by `checker`) lets it go. `None` when
+/// the search gives up.
+#[must_use]
+pub fn escape(
+    checker: &CollisionChecker<'_>,
+    vehicle: &VehicleParams,
+    goal: &Pose2,
+    config: &PocketConfig,
+    clearance: impl Fn(&Pose2) -> Real,
+) -> Option<Escape> {
+    let footprint = Footprint::of(vehicle);
+    let reach = footprint.bounding_radius_m();
+    let k = vehicle.kappa_max();
+    let key = |p: &Pose2, reverse: Option<bool>| {
+        let heading = kinopath_vehicle_model::normalize_angle(p.theta());
+        (
+            (p.x() / config.cell_m).round() as i64,
+            (p.y() / config.cell_m).round() as i64,
+            (heading / config.heading_step_rad).round() as i64,
+            reverse,
+        )
+    };
+    let missing = |c: Real| (config.exit_clearance_m - c).max(0.0);
+    let mut nodes = vec![Node { pose: *goal, reverse: None, cost: 0.0, parent: usize::MAX, stroke: None }];
+    let mut seen = HashMap::from([(key(goal, None), 0.0)]);
+    let mut open = BinaryHeap::from([Open { priority: 0.0, node: 0 }]);
+    let mut expanded = 0;
+    while let Some(Open { node, .. }) = open.pop() {
+        if expanded >= config.max_expansions {
+            return None;
+        }
+        let (pose, reverse, cost) = (nodes[node].pose, nodes[node].reverse, nodes[node].cost);
+        // Superseded by a cheaper entry into the same lattice state.
+        if seen.get(&key(&pose, reverse)).is_some_and(|&held| held < cost) {
+            continue;
+        }
+        expanded += 1;
+        if node != 0
+            && clearance(&pose) >= config.exit_clearance_m
+            && !goal_is_pocketed(checker, vehicle, &pose, config.probe_m)
+        {
+            return Some(unwind(&nodes, node, goal, expanded, config));
+        }
+        for back in [false, true] {
+            for kappa in [-k, 0.0, k] {
+                let sign = if back { -1.0 } else { 1.0 };
+                let swept = sweep(pose, kappa, sign, config.max_stroke_m, config.margin_m, reach, &clearance);
+                let Some((full, end_of_sweep, c_end)) = swept else { continue };
+                // The whole stroke, and three, two and one quarter of it: every
+                // part of a free sweep is free.
+                for (quarters, fraction) in [(4, 1.0), (3, 0.75), (2, 0.5), (1, 0.25)] {
+                    let s = full * fraction;
+                    if s < config.min_stroke_m {
+                        continue;
+                    }
+                    let (end, c) = if quarters == 4 {
+                        (end_of_sweep, c_end)
+                    } else {
+                        let end = arc_pose(pose, kappa, sign * s);
+                        (end, clearance(&end))
+                    };
+                    let change = if reverse.is_some_and(|r| r != back) { config.gear_change_penalty_m } else { 0.0 };
+                    let cost = cost + s + change;
+                    // A lattice state is entered again only more cheaply.
+                    let kk = key(&end, Some(back));
+                    if seen.get(&kk).is_some_and(|&held| held <= cost + REENTRY_GAIN_M) {
+                        continue;
+                    }
+                    let id = nodes.len();
+                    seen.insert(kk, cost);
+                    nodes.push(Node {
+                        pose: end,
+                        reverse: Some(back),
+                        cost,
+                        parent: node,
+                        stroke: Some(Stroke { reverse: back, kappa, length_m: s }),
+                    });
+                    open.push(Open { priority: cost + config.guidance_weight * missing(c), node: id });
+                }
+            }
+        }
+    }
+    None
+}
+
+/// The strokes from the start of the search (the goal) to `node`, turned
+/// into a drive from `node` back into the goal.
+fn unwind(nodes: &[Node], node: usize, goal: &Pose2, expanded: usize, config: &PocketConfig) -> Escape {
+    let mut outward = Vec::new();
+    let mut at = node;
+    while let Some(stroke) = nodes[at].stroke {
+        outward.push((nodes[at].pose, stroke));
+        at = nodes[at].parent;
+    }
+    // `outward` runs from the exit inwards: each entry's stroke led out to its
+    // pose; driven back, it starts there in the other gear.
+    let exit = nodes[node].pose;
+    let strokes: Vec<Stroke> = outward.iter().map(|&(_, s)| Stroke { reverse: !s.reverse, ..s }).collect();
+    let mut poses = vec![PathPose { pose: exit, reverse: strokes.first().is_some_and(|s| s.reverse) }];
+    for (&(from, _), stroke) in outward.iter().zip(&strokes) {
+        let signed = if stroke.reverse { -stroke.length_m } else { stroke.length_m };
+        let n = (stroke.length_m / config.path_spacing_m).ceil().max(1.0) as usize;
+        for i in 1..=n {
+            let pose = arc_pose(from, stroke.kappa, signed * i as Real / n as Real);
+            poses.push(PathPose { pose, reverse: stroke.reverse });
+        }
+    }
+    // Driven back, the arcs end on the goal up to rounding: end on it exactly.
+    if let Some(last) = poses.last_mut() {
+        last.pose = *goal;
+    }
+    let length_m = strokes.iter().map(|s| s.length_m).sum();
+    Escape { exit, strokes, poses, length_m, expanded }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kinopath_grid::{GridSpec, OccupancyGrid, Outline};
+    use kinopath_vehicle_model::parry::query;
+    use kinopath_vehicle_model::parry::shape::Cuboid;
+    use kinopath_vehicle_model::{Isometry2, Point2, Vector2};
+    use kinopath_voronoi_field::{FieldConfig, VoronoiField};
+
+    /// A parallel slot along the x axis: a car-sized box behind and one ahead,
+    /// leaving `room_m` beyond the car's length, and a curb `curb_m` to the
+    /// car's right; boxes as `(centre, half extents)`.
+    fn slot(car: &VehicleParams, room_m: Real, curb_m: Real) -> (Pose2, Vec<(Point2, Vector2)>) {
+        let fp = Footprint::of(car);
+        let goal = Pose2::new(20.0, 10.0, 0.0);
+        let (rear, front) = (goal.x() - fp.rear_m(), goal.x() + fp.front_m());
+        let half = 0.5 * fp.width_m();
+        let gap = 0.5 * room_m;
+        let boxes = vec![
+            (Point2::new(rear - gap - 2.5, goal.y()), Vector2::new(2.5, half)),
+            (Point2::new(front + gap + 2.5, goal.y()), Vector2::new(2.5, half)),
+            (Point2::new(goal.x(), goal.y() - half - curb_m - 0.5), Vector2::new(15.0, 0.5)),
+        ];
+        (goal, boxes)
+    }
+
+    #[test]
+    fn tight_parallel_slots_are_left_by_strokes_that_stay_clear() {
+        // Room beyond the car's length, and to the curb, m.
+        for (room, curb) in [(0.6, 0.2), (0.9, 0.3), (0.5, 0.15)] {
+            leave_slot(room, curb);
+        }
+    }
+
+    fn leave_slot(room: Real, curb: Real) {
+        let car = VehicleParams::tpcap();
+        let fp = Footprint::of(&car);
+        let (goal, boxes) = slot(&car, room, curb);
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.05, 800, 400).unwrap());
+        for (c, h) in &boxes {
+            let corners = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                .map(|(sx, sy)| Point2::new(c.x + sx * h.x, c.y + sy * h.y));
+            grid.fill_polygon(&corners, Outline::Conservative).unwrap();
+        }
+        let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+        let checker = CollisionChecker::new(&car, &grid, &field);
+        let exact = |p: &Pose2| {
+            let (body, at) = (fp.cuboid(), fp.world_from_body(p));
+            boxes
+                .iter()
+                .map(|(c, h)| {
+                    let iso = Isometry2::new(c.coords, 0.0);
+                    query::distance(&at, &body, &iso, &Cuboid::new(*h)).unwrap()
+                })
+                .fold(Real::INFINITY, Real::min)
+        };
+        let config = PocketConfig::default();
+        assert!(checker.pose_is_free(&goal));
+        assert!(goal_is_pocketed(&checker, &car, &goal, config.probe_m));
+        let out =
+            escape(&checker, &car, &goal, &config, exact).unwrap_or_else(|| panic!("no way out of {room} / {curb}"));
+        // Out: clear by the exact measure and free to move on the grid.
+        assert!(exact(&out.exit) >= config.exit_clearance_m);
+        assert!(!goal_is_pocketed(&checker, &car, &out.exit, config.probe_m));
+        // Into the goal exactly, every pose and every stroke clear, poses close.
+        assert_eq!(out.poses.first().unwrap().pose, out.exit);
+        assert_eq!(out.poses.last().unwrap().pose, goal);
+        for p in &out.poses {
+            assert!(exact(&p.pose) >= config.margin_m - 1e-9, "{:?} at {}", p.pose, exact(&p.pose));
+        }
+        for w in out.poses.windows(2) {
+            assert!(w[0].pose.distance_to(&w[1].pose) <= config.path_spacing_m + 1e-9);
+        }
+        // Each stroke, driven from the end of the last, reaches the poses given.
+        let mut at = out.exit;
+        for s in &out.strokes {
+            assert!(s.length_m >= config.min_stroke_m && s.length_m <= config.max_stroke_m);
+            at = arc_pose(at, s.kappa, if s.reverse { -s.length_m } else { s.length_m });
+            assert!(out.poses.iter().any(|p| p.pose.distance_to(&at) < 1e-9 && p.reverse == s.reverse));
+        }
+        assert!(at.distance_to(&goal) < 1e-9);
+        let length: Real = out.strokes.iter().map(|s| s.length_m).sum();
+        assert!((length - out.length_m).abs() < 1e-9);
+    }
+
+    #[test]
+    fn an_open_goal_is_not_in_a_pocket() {
+        let car = VehicleParams::tpcap();
+        let grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.05, 400, 400).unwrap());
+        let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+        let checker = CollisionChecker::new(&car, &grid, &field);
+        assert!(!goal_is_pocketed(&checker, &car, &Pose2::new(10.0, 10.0, 0.3), 0.5));
+    }
+
+    #[test]
+    fn bad_settings_are_named() {
+        let bad = PocketConfig { margin_m: 0.0, ..PocketConfig::default() };
+        assert!(bad.validate().unwrap_err().to_string().contains("pocket.margin_m"));
+        let bad = PocketConfig { min_stroke_m: 2.0, ..PocketConfig::default() };
+        assert!(bad.validate().unwrap_err().to_string().contains("pocket.min_stroke_m"));
+        assert!(PocketConfig::default().validate().is_ok());
+    }
+}
