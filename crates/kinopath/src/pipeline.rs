@@ -167,8 +167,10 @@ impl<'w> Planner<'w> {
         let problem = Problem { start, goal: search_goal, ..problem(world, &self.field) };
         let mut result = {
             let _span = debug_span!("search").entered();
+            // The pocket search's time counts against the query's budget.
+            let left = (budget - t.elapsed().as_secs_f64()).max(0.0);
             let search =
-                SearchConfig { time_budget_s: settings.search.time_budget_s.min(budget), ..settings.search.clone() };
+                SearchConfig { time_budget_s: settings.search.time_budget_s.min(left), ..settings.search.clone() };
             plan(&problem, &search)
         };
         if let (Ok(found), Some(escape)) = (&mut result, &escape) {

@@ -151,10 +151,12 @@ pub struct PlannerSettings {
     /// The largest grid the map may make, cells (≥ 1); a scenario asking for
     /// more is refused before anything is allocated.
     pub max_grid_cells: usize,
-    /// Wall-clock budget of one query, s (> 0): the heuristic, the search and
-    /// the smoothing together. The search stops at the sooner of this and its
-    /// own `search.time_budget_s`; the smoother gets what is left and, when it
-    /// runs out, returns its path as far as it got, checked like any other.
+    /// Wall-clock budget of one query, s (> 0): the pocket search, the
+    /// heuristic, the search and the smoothing together (the pocket search is
+    /// bounded by its expansions, not the clock). The search stops at the
+    /// sooner of what is left and its own `search.time_budget_s`; the smoother
+    /// gets what is left then and, when it runs out, returns its path as far
+    /// as it got, checked like any other.
     /// The profile and the simulated drive are not counted.
     pub query_budget_s: Real,
 }
