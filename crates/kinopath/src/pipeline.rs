@@ -158,19 +158,21 @@ impl<'w> Planner<'w> {
         // first, by short strokes checked against the obstacles as given; the
         // search then plans to where those strokes come out.
         let escape_started = Instant::now();
-        let escape = {
+        let (searched, escape) = {
             let _span = debug_span!("pocket").entered();
             self.escape(&goal)
         };
         let pocket_time_s = escape_started.elapsed().as_secs_f64();
+        // A pocket search's time counts against the query's budget.
+        let budget_left = if searched { (budget - pocket_time_s).max(0.0) } else { budget };
         let search_goal = escape.as_ref().map_or(goal, |e| e.exit);
         let problem = Problem { start, goal: search_goal, ..problem(world, &self.field) };
         let mut result = {
             let _span = debug_span!("search").entered();
-            // The pocket search's time counts against the query's budget.
-            let left = (budget - t.elapsed().as_secs_f64()).max(0.0);
-            let search =
-                SearchConfig { time_budget_s: settings.search.time_budget_s.min(left), ..settings.search.clone() };
+            let search = SearchConfig {
+                time_budget_s: settings.search.time_budget_s.min(budget_left),
+                ..settings.search.clone()
+            };
             plan(&problem, &search)
         };
         if let (Ok(found), Some(escape)) = (&mut result, &escape) {
@@ -227,13 +229,13 @@ impl<'w> Planner<'w> {
         })
     }
 
-    /// The way out of `goal`'s pocket, when the goal is in one (and the
-    /// scenario allows the escape) and one is found.
-    fn escape(&self, goal: &Pose2) -> Option<Escape> {
+    /// Whether `goal` is in a pocket (and the scenario allows the escape),
+    /// so that the way out was searched for, and that way when one was found.
+    fn escape(&self, goal: &Pose2) -> (bool, Option<Escape>) {
         let (world, settings) = (self.world, &self.world.scenario.planner.pocket);
         let checker = CollisionChecker::new(&world.vehicle, &world.grid, &self.field);
         if !settings.enabled || !pocket::goal_is_pocketed(&checker, &world.vehicle, goal, settings.probe_m) {
-            return None;
+            return (false, None);
         }
         let exact = ExactObstacles::new(&world.obstacles);
         let footprint = Footprint::of(&world.vehicle);
@@ -242,7 +244,7 @@ impl<'w> Planner<'w> {
         let found =
             pocket::escape(&checker, &world.vehicle, goal, settings, |p| exact.clearance_m(&footprint, p) - margin);
         debug!(found = found.is_some(), strokes = found.as_ref().map(|e| e.strokes.len()), "goal pocket");
-        found
+        (true, found)
     }
 }
 
