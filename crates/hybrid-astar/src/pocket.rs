@@ -179,11 +179,14 @@ impl Ord for Open {
 }
 
 /// How far the stroke of curvature `kappa` (driven forwards for `sign` 1,
-/// in reverse for −1) can go from `from`, at most `max_m`, with every point
-/// of the body at least `margin` from the obstacles by `clearance`: the
-/// length, the pose there and its clearance; `None` when it cannot move.
+/// in reverse for −1) can go from `from`, whose clearance is `c`, at most
+/// `max_m`, with every point of the body at least `margin` from the
+/// obstacles by `clearance`: the length, the pose there and its clearance;
+/// `None` when it cannot move.
+#[allow(clippy::too_many_arguments, reason = "one stroke's geometry and limits, used in one place")]
 fn sweep(
     from: Pose2,
+    mut c: Real,
     kappa: Real,
     sign: Real,
     max_m: Real,
@@ -194,7 +197,6 @@ fn sweep(
     // Per metre of the rear axle's travel, no body point moves more than this.
     let rate = 1.0 + kappa.abs() * reach_m;
     let (mut s, mut reached) = (0.0, None);
-    let mut c = clearance(&from);
     while s < max_m {
         let step = ((c - margin) / rate).min(max_m - s);
         // Within a millimetre of the margin: as far as this stroke goes.
@@ -249,16 +251,14 @@ pub fn escape(
             continue;
         }
         expanded += 1;
-        if node != 0
-            && clearance(&pose) >= config.exit_clearance_m
-            && !goal_is_pocketed(checker, vehicle, &pose, config.probe_m)
-        {
+        let here = clearance(&pose);
+        if node != 0 && here >= config.exit_clearance_m && !goal_is_pocketed(checker, vehicle, &pose, config.probe_m) {
             return Some(unwind(&nodes, node, goal, expanded, config));
         }
         for back in [false, true] {
             for kappa in [-k, 0.0, k] {
                 let sign = if back { -1.0 } else { 1.0 };
-                let swept = sweep(pose, kappa, sign, config.max_stroke_m, config.margin_m, reach, &clearance);
+                let swept = sweep(pose, here, kappa, sign, config.max_stroke_m, config.margin_m, reach, &clearance);
                 let Some((full, end_of_sweep, c_end)) = swept else { continue };
                 // The whole stroke, and three, two and one quarter of it: every
                 // part of a free sweep is free.

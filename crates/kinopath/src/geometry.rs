@@ -25,30 +25,120 @@ pub fn point_in_polygon(poly: &[Point2], p: Point2) -> bool {
 /// the footprint overlaps one. Polygons are measured to their closed boundary,
 /// with a containment test either way (a body wholly inside an obstacle, or an
 /// obstacle wholly inside the body, counts as overlap); segments as polylines,
-/// circles as balls. Infinite without obstacles. To measure many poses
-/// against the same obstacles, build [`ExactObstacles`] once.
+/// circles as balls. Infinite without obstacles. This is the judge of tests
+/// and benchmarks, by parry; the planner's own exact measure is
+/// [`ExactObstacles`], written independently of it.
 #[must_use]
 pub fn footprint_clearance_m(obstacles: &[Obstacle], footprint: &Footprint, pose: &Pose2) -> Real {
-    ExactObstacles::new(obstacles).clearance_m(footprint, pose)
+    let body = footprint.cuboid();
+    let at = footprint.world_from_body(pose);
+    let corners = footprint.corners_at(pose);
+    obstacles
+        .iter()
+        .map(|o| match o {
+            Obstacle::Polygon { .. } | Obstacle::Rectangle { .. } => {
+                let Some(poly) = o.polygon() else { return Real::INFINITY };
+                let mut ring = poly.clone();
+                ring.push(poly[0]);
+                let boundary = Polyline::new(ring, None);
+                let d = query::distance(&at, &body, &Isometry2::identity(), &boundary).unwrap_or(Real::INFINITY);
+                let overlap =
+                    point_in_polygon(&poly, corners[0]) || poly.iter().any(|p| point_in_polygon(&corners, *p));
+                if overlap { 0.0 } else { d }
+            }
+            Obstacle::Segment { a, b } => {
+                let line = Polyline::new(vec![Point2::new(a[0], a[1]), Point2::new(b[0], b[1])], None);
+                query::distance(&at, &body, &Isometry2::identity(), &line).unwrap_or(Real::INFINITY)
+            }
+            Obstacle::Circle { centre, radius_m } => {
+                let ball = Ball::new(*radius_m);
+                let iso = Isometry2::new(Vector2::new(centre[0], centre[1]), 0.0);
+                query::distance(&at, &body, &iso, &ball).unwrap_or(Real::INFINITY)
+            }
+        })
+        .fold(Real::INFINITY, Real::min)
 }
 
-/// One obstacle's shape, ready for distance queries.
-#[derive(Clone)]
+/// One obstacle, ready for [`ExactObstacles::clearance_m`].
+#[derive(Clone, Debug)]
 enum Shape {
-    /// A polygon: its closed boundary and its vertices (for containment).
-    Polygon { boundary: Polyline, vertices: Vec<Point2> },
-    /// A segment, as a two-point polyline.
-    Segment(Polyline),
-    /// A circle, as a ball at its centre.
-    Circle(Ball, Isometry2),
+    /// A closed polygon (either winding, convex or not): its vertices.
+    Polygon(Vec<Point2>),
+    /// A segment.
+    Segment(Point2, Point2),
+    /// A circle: centre and radius.
+    Circle(Point2, Real),
 }
 
-/// The obstacles as given, each prepared once for exact distance queries
-/// against the footprint (see [`footprint_clearance_m`]).
-#[derive(Clone)]
+/// The obstacles as given, prepared for many exact distance queries against
+/// the footprint (the pocket search measures tens of thousands of poses).
+/// The same measure as [`footprint_clearance_m`] in closed form, without
+/// parry: in the body's frame the footprint is an axis-aligned box, and the
+/// distance between it and a segment is 0 when they cross, else the least of
+/// the segment's ends to the box and the box's corners to the segment.
+#[derive(Clone, Debug)]
 pub struct ExactObstacles {
     /// Each shape with its bounding box, `(min, max)`, to skip far shapes.
     shapes: Vec<(Shape, Point2, Point2)>,
+}
+
+/// The distance from `p` to the segment `ab`.
+fn point_segment(p: Point2, a: Point2, b: Point2) -> Real {
+    let (ab, ap) = (b - a, p - a);
+    let t = (ap.dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+    if t.is_nan() { ap.norm() } else { (ap - ab * t).norm() }
+}
+
+/// The box `[-hx, hx] × [-hy, hy]` (the body, in its own frame centred on it).
+#[derive(Clone, Copy)]
+struct Body {
+    hx: Real,
+    hy: Real,
+}
+
+impl Body {
+    fn corners(self) -> [Point2; 4] {
+        let (x, y) = (self.hx, self.hy);
+        [Point2::new(x, y), Point2::new(-x, y), Point2::new(-x, -y), Point2::new(x, -y)]
+    }
+
+    /// The distance from `p` to the box, 0 inside.
+    fn to_point(self, p: Point2) -> Real {
+        (p.x.abs() - self.hx).max(0.0).hypot((p.y.abs() - self.hy).max(0.0))
+    }
+
+    /// Whether the segment `ab` meets the box (Liang–Barsky clipping).
+    fn meets(self, a: Point2, b: Point2) -> bool {
+        let d = b - a;
+        let (mut t0, mut t1) = (0.0, 1.0);
+        for (p, q) in [(-d.x, a.x + self.hx), (d.x, self.hx - a.x), (-d.y, a.y + self.hy), (d.y, self.hy - a.y)] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return false;
+                }
+            } else {
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = Real::max(t0, r);
+                } else {
+                    t1 = Real::min(t1, r);
+                }
+                if t0 > t1 {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// The distance from the segment `ab` to the box, 0 when they meet.
+    fn to_segment(self, a: Point2, b: Point2) -> Real {
+        if self.meets(a, b) {
+            return 0.0;
+        }
+        let ends = self.to_point(a).min(self.to_point(b));
+        self.corners().iter().fold(ends, |m, &c| m.min(point_segment(c, a, b)))
+    }
 }
 
 impl ExactObstacles {
@@ -56,12 +146,8 @@ impl ExactObstacles {
     #[must_use]
     pub fn new(obstacles: &[Obstacle]) -> Self {
         let bounds = |pts: &[Point2]| {
-            let lo = pts
-                .iter()
-                .fold(Point2::new(Real::INFINITY, Real::INFINITY), |m, p| Point2::new(m.x.min(p.x), m.y.min(p.y)));
-            let hi = pts.iter().fold(Point2::new(Real::NEG_INFINITY, Real::NEG_INFINITY), |m, p| {
-                Point2::new(m.x.max(p.x), m.y.max(p.y))
-            });
+            let lo = pts.iter().fold(Point2::new(Real::INFINITY, Real::INFINITY), |m, p| m.inf(p));
+            let hi = pts.iter().fold(Point2::new(Real::NEG_INFINITY, Real::NEG_INFINITY), |m, p| m.sup(p));
             (lo, hi)
         };
         let shapes = obstacles
@@ -69,41 +155,35 @@ impl ExactObstacles {
             .filter_map(|o| match o {
                 Obstacle::Polygon { .. } | Obstacle::Rectangle { .. } => {
                     let vertices = o.polygon()?;
-                    let mut ring = vertices.clone();
-                    ring.push(vertices[0]);
                     let (lo, hi) = bounds(&vertices);
-                    Some((Shape::Polygon { boundary: Polyline::new(ring, None), vertices }, lo, hi))
+                    Some((Shape::Polygon(vertices), lo, hi))
                 }
                 Obstacle::Segment { a, b } => {
-                    let pts = vec![Point2::new(a[0], a[1]), Point2::new(b[0], b[1])];
-                    let (lo, hi) = bounds(&pts);
-                    Some((Shape::Segment(Polyline::new(pts, None)), lo, hi))
+                    let (a, b) = (Point2::new(a[0], a[1]), Point2::new(b[0], b[1]));
+                    let (lo, hi) = bounds(&[a, b]);
+                    Some((Shape::Segment(a, b), lo, hi))
                 }
                 Obstacle::Circle { centre, radius_m } => {
                     let (c, r) = (Point2::new(centre[0], centre[1]), *radius_m);
-                    let iso = Isometry2::new(Vector2::new(c.x, c.y), 0.0);
-                    Some((
-                        Shape::Circle(Ball::new(r), iso),
-                        Point2::new(c.x - r, c.y - r),
-                        Point2::new(c.x + r, c.y + r),
-                    ))
+                    Some((Shape::Circle(c, r), Point2::new(c.x - r, c.y - r), Point2::new(c.x + r, c.y + r)))
                 }
             })
             .collect();
         Self { shapes }
     }
 
-    /// The least distance from the footprint at `pose` to the obstacles, m,
-    /// as [`footprint_clearance_m`]. A shape whose bounding box is farther
-    /// from the body's bounding circle than the least distance so far is not
-    /// measured.
+    /// The least distance from the footprint at `pose` to the obstacles, m;
+    /// 0 on overlap, infinite without obstacles, as [`footprint_clearance_m`].
+    /// A shape whose bounding box is farther from the body's bounding circle
+    /// than the least distance so far is not measured.
     #[must_use]
     pub fn clearance_m(&self, footprint: &Footprint, pose: &Pose2) -> Real {
-        let body = footprint.cuboid();
-        let at = footprint.world_from_body(pose);
-        let corners = footprint.corners_at(pose);
-        let centre = at.translation.vector;
-        let radius = body.half_extents.norm();
+        let half = footprint.cuboid().half_extents;
+        let body = Body { hx: half.x, hy: half.y };
+        let world_from_body = footprint.world_from_body(pose);
+        let to_body = world_from_body.inverse();
+        let centre = world_from_body.translation.vector;
+        let radius = half.norm();
         let mut best = Real::INFINITY;
         for (shape, lo, hi) in &self.shapes {
             let (dx, dy) =
@@ -112,19 +192,20 @@ impl ExactObstacles {
                 continue;
             }
             let d = match shape {
-                Shape::Polygon { boundary, vertices } => {
-                    let overlap = point_in_polygon(vertices, corners[0])
-                        || vertices.iter().any(|p| point_in_polygon(&corners, *p));
-                    if overlap {
-                        0.0
-                    } else {
-                        query::distance(&at, &body, &Isometry2::identity(), boundary).unwrap_or(Real::INFINITY)
+                Shape::Polygon(vertices) => {
+                    let n = vertices.len();
+                    let mut a = to_body * vertices[n - 1];
+                    let mut d = Real::INFINITY;
+                    for v in vertices {
+                        let b = to_body * v;
+                        d = d.min(body.to_segment(a, b));
+                        a = b;
                     }
+                    // No edge meets the body: it is wholly inside the polygon or wholly out.
+                    if d > 0.0 && point_in_polygon(vertices, Point2::from(centre)) { 0.0 } else { d }
                 }
-                Shape::Segment(line) => {
-                    query::distance(&at, &body, &Isometry2::identity(), line).unwrap_or(Real::INFINITY)
-                }
-                Shape::Circle(ball, iso) => query::distance(&at, &body, iso, ball).unwrap_or(Real::INFINITY),
+                Shape::Segment(a, b) => body.to_segment(to_body * a, to_body * b),
+                Shape::Circle(c, r) => (body.to_point(to_body * c) - r).max(0.0),
             };
             best = best.min(d);
         }
@@ -136,6 +217,43 @@ impl ExactObstacles {
 mod tests {
     use super::*;
     use kinopath_vehicle_model::VehicleParams;
+    use proptest::prelude::*;
+
+    /// An obstacle near the origin: a polygon of 3–6 vertices about a centre
+    /// (convex or not), a segment or a circle.
+    fn obstacle() -> impl Strategy<Value = Obstacle> {
+        let point = || (-8.0..8.0_f64, -8.0..8.0_f64);
+        prop_oneof![
+            (point(), prop::collection::vec((0.2..12.0_f64, 0.0..1.0_f64), 3..7)).prop_map(|((cx, cy), spokes)| {
+                let n = spokes.len() as Real;
+                let vertices = spokes
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &(r, jitter))| {
+                        let a = (i as Real + 0.8 * jitter) / n * std::f64::consts::TAU;
+                        [cx + r * a.cos(), cy + r * a.sin()]
+                    })
+                    .collect();
+                Obstacle::Polygon { vertices }
+            }),
+            (point(), point()).prop_map(|((ax, ay), (bx, by))| Obstacle::Segment { a: [ax, ay], b: [bx, by] }),
+            (point(), 0.1..2.0_f64).prop_map(|((x, y), r)| Obstacle::Circle { centre: [x, y], radius_m: r }),
+        ]
+    }
+
+    proptest! {
+        #[test]
+        fn the_closed_form_measure_agrees_with_parry(
+            obstacles in prop::collection::vec(obstacle(), 1..4),
+            x in -6.0..6.0_f64, y in -6.0..6.0_f64, theta in -3.2..3.2_f64,
+        ) {
+            let fp = Footprint::of(&VehicleParams::tpcap());
+            let pose = Pose2::new(x, y, theta);
+            let judge = footprint_clearance_m(&obstacles, &fp, &pose);
+            let ours = ExactObstacles::new(&obstacles).clearance_m(&fp, &pose);
+            prop_assert!((judge - ours).abs() < 1e-9, "parry {judge}, closed form {ours}");
+        }
+    }
 
     #[test]
     fn clearance_to_a_box_beside_and_around_the_body() {
