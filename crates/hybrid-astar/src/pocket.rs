@@ -336,66 +336,106 @@ mod tests {
     use kinopath_vehicle_model::{Isometry2, Point2, Vector2};
     use kinopath_voronoi_field::{FieldConfig, VoronoiField};
 
-    /// A parallel slot along the x axis: a car-sized box behind and one ahead,
-    /// leaving `room_m` beyond the car's length, and a curb `curb_m` to the
-    /// car's right; boxes as `(centre, half extents)`.
-    fn slot(car: &VehicleParams, room_m: Real, curb_m: Real) -> (Pose2, Vec<(Point2, Vector2)>) {
+    /// A box obstacle: centre, half extents and heading.
+    type Box2 = (Point2, Vector2, Real);
+
+    /// A parallel slot: a car-sized box behind and one ahead, leaving `room_m`
+    /// beyond the car's length, and a kerb `kerb_m` to one side (`side` −1:
+    /// right, 1: left), the whole scene turned by `turn` about the goal.
+    fn slot(car: &VehicleParams, room_m: Real, kerb_m: Real, side: Real, turn: Real) -> (Pose2, Vec<Box2>) {
         let fp = Footprint::of(car);
-        let goal = Pose2::new(20.0, 10.0, 0.0);
-        let (rear, front) = (goal.x() - fp.rear_m(), goal.x() + fp.front_m());
         let half = 0.5 * fp.width_m();
         let gap = 0.5 * room_m;
-        let boxes = vec![
-            (Point2::new(rear - gap - 2.5, goal.y()), Vector2::new(2.5, half)),
-            (Point2::new(front + gap + 2.5, goal.y()), Vector2::new(2.5, half)),
-            (Point2::new(goal.x(), goal.y() - half - curb_m - 0.5), Vector2::new(15.0, 0.5)),
+        let boxes = [
+            (Point2::new(-fp.rear_m() - gap - 2.5, 0.0), Vector2::new(2.5, half)),
+            (Point2::new(fp.front_m() + gap + 2.5, 0.0), Vector2::new(2.5, half)),
+            (Point2::new(0.0, side * (half + kerb_m + 0.5)), Vector2::new(15.0, 0.5)),
         ];
-        (goal, boxes)
+        scene(turn, &boxes)
+    }
+
+    /// A bay: walls `gap_m` either side of the car and `back_m` behind it,
+    /// open ahead; the scene turned by `turn` about the goal.
+    fn bay(car: &VehicleParams, gap_m: Real, back_m: Real, turn: Real) -> (Pose2, Vec<Box2>) {
+        let fp = Footprint::of(car);
+        let half = 0.5 * fp.width_m();
+        let (mid, len) = (0.5 * (fp.front_m() - fp.rear_m()), 0.5 * fp.length_m());
+        let boxes = [
+            (Point2::new(mid, half + gap_m + 0.5), Vector2::new(len, 0.5)),
+            (Point2::new(mid, -half - gap_m - 0.5), Vector2::new(len, 0.5)),
+            (Point2::new(-fp.rear_m() - back_m - 0.5, 0.0), Vector2::new(0.5, half + gap_m + 1.0)),
+        ];
+        scene(turn, &boxes)
+    }
+
+    /// The goal at (20, 20) heading `turn`, with `boxes` (given about a goal at
+    /// the origin heading along x) turned and moved with it.
+    fn scene(turn: Real, boxes: &[(Point2, Vector2)]) -> (Pose2, Vec<Box2>) {
+        let goal = Pose2::new(20.0, 20.0, turn);
+        let place = goal.world_from_vehicle();
+        (goal, boxes.iter().map(|&(c, h)| (place * c, h, turn)).collect())
     }
 
     #[test]
     fn tight_parallel_slots_are_left_by_strokes_that_stay_clear() {
-        // Room beyond the car's length, and to the curb, m.
-        for (room, curb) in [(0.6, 0.2), (0.9, 0.3), (0.5, 0.15)] {
-            leave_slot(room, curb);
+        let car = VehicleParams::tpcap();
+        // Room beyond the car's length and to the kerb, m; the kerb's side; the scene's heading.
+        for (room, kerb, side, turn) in [
+            (0.6, 0.2, -1.0, 0.0),
+            (0.9, 0.3, -1.0, 0.0),
+            (0.5, 0.15, -1.0, 0.0),
+            (0.6, 0.2, 1.0, 1.06),
+            (0.6, 0.2, -1.0, -2.5),
+        ] {
+            let (goal, boxes) = slot(&car, room, kerb, side, turn);
+            leave(&car, goal, &boxes, &format!("slot {room} / {kerb} / {side} / {turn}"));
         }
     }
 
-    fn leave_slot(room: Real, curb: Real) {
+    #[test]
+    fn a_bay_too_tight_for_the_grid_is_left_in_one_gear() {
         let car = VehicleParams::tpcap();
-        let fp = Footprint::of(&car);
-        let (goal, boxes) = slot(&car, room, curb);
-        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.05, 800, 400).unwrap());
-        for (c, h) in &boxes {
+        for turn in [0.0, 2.0] {
+            let (goal, boxes) = bay(&car, 0.04, 0.3, turn);
+            let out = leave(&car, goal, &boxes, &format!("bay at {turn}"));
+            // Straight in, in one gear: no shuffling where none is needed.
+            assert!(out.strokes.iter().all(|s| s.reverse == out.strokes[0].reverse), "{:?}", out.strokes);
+        }
+    }
+
+    /// Leaves the pocket about `goal` among `boxes` and checks the way out.
+    fn leave(car: &VehicleParams, goal: Pose2, boxes: &[Box2], name: &str) -> Escape {
+        let fp = Footprint::of(car);
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.05, 800, 800).unwrap());
+        for &(c, h, turn) in boxes {
+            let place = Pose2::new(c.x, c.y, turn).world_from_vehicle();
             let corners = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
-                .map(|(sx, sy)| Point2::new(c.x + sx * h.x, c.y + sy * h.y));
+                .map(|(sx, sy)| place * Point2::new(sx * h.x, sy * h.y));
             grid.fill_polygon(&corners, Outline::Conservative).unwrap();
         }
         let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
-        let checker = CollisionChecker::new(&car, &grid, &field);
+        let checker = CollisionChecker::new(car, &grid, &field);
         let exact = |p: &Pose2| {
             let (body, at) = (fp.cuboid(), fp.world_from_body(p));
             boxes
                 .iter()
-                .map(|(c, h)| {
-                    let iso = Isometry2::new(c.coords, 0.0);
-                    query::distance(&at, &body, &iso, &Cuboid::new(*h)).unwrap()
+                .map(|&(c, h, turn)| {
+                    let iso = Isometry2::new(c.coords, turn);
+                    query::distance(&at, &body, &iso, &Cuboid::new(h)).unwrap()
                 })
                 .fold(Real::INFINITY, Real::min)
         };
         let config = PocketConfig::default();
-        assert!(checker.pose_is_free(&goal));
-        assert!(goal_is_pocketed(&checker, &car, &goal, config.probe_m));
-        let out =
-            escape(&checker, &car, &goal, &config, exact).unwrap_or_else(|| panic!("no way out of {room} / {curb}"));
+        assert!(goal_is_pocketed(&checker, car, &goal, config.probe_m), "{name}: not a pocket");
+        let out = escape(&checker, car, &goal, &config, exact).unwrap_or_else(|| panic!("no way out of {name}"));
         // Out: clear by the exact measure and free to move on the grid.
         assert!(exact(&out.exit) >= config.exit_clearance_m);
-        assert!(!goal_is_pocketed(&checker, &car, &out.exit, config.probe_m));
+        assert!(!goal_is_pocketed(&checker, car, &out.exit, config.probe_m));
         // Into the goal exactly, every pose and every stroke clear, poses close.
         assert_eq!(out.poses.first().unwrap().pose, out.exit);
         assert_eq!(out.poses.last().unwrap().pose, goal);
         for p in &out.poses {
-            assert!(exact(&p.pose) >= config.margin_m - 1e-9, "{:?} at {}", p.pose, exact(&p.pose));
+            assert!(exact(&p.pose) >= config.margin_m - 1e-9, "{name}: {:?} at {}", p.pose, exact(&p.pose));
         }
         for w in out.poses.windows(2) {
             assert!(w[0].pose.distance_to(&w[1].pose) <= config.path_spacing_m + 1e-9);
@@ -410,6 +450,7 @@ mod tests {
         assert!(at.distance_to(&goal) < 1e-9);
         let length: Real = out.strokes.iter().map(|s| s.length_m).sum();
         assert!((length - out.length_m).abs() < 1e-9);
+        out
     }
 
     #[test]
