@@ -182,7 +182,7 @@ impl Ord for Open {
 /// in reverse for −1) can go from `from`, whose clearance is `c`, at most
 /// `max_m`, with every point of the body at least `margin` from the
 /// obstacles by `clearance`: the length, the pose there and its clearance;
-/// `None` when it cannot move.
+/// `None` when it cannot move. `footprint` bounds how fast the body moves.
 #[allow(clippy::too_many_arguments, reason = "one stroke's geometry and limits, used in one place")]
 fn sweep(
     from: Pose2,
@@ -191,11 +191,17 @@ fn sweep(
     sign: Real,
     max_m: Real,
     margin: Real,
-    reach_m: Real,
+    footprint: &Footprint,
     clearance: &impl Fn(&Pose2) -> Real,
 ) -> Option<(Real, Pose2, Real)> {
-    // Per metre of the rear axle's travel, no body point moves more than this.
-    let rate = 1.0 + kappa.abs() * reach_m;
+    // Per metre of the rear axle's travel, a body point at (x, y) in the
+    // vehicle's frame moves |κ|·its distance from the turning centre
+    // (0, 1/κ), which is hypot(κx, 1 − κy); the corners move fastest.
+    let rate = footprint
+        .corners_at(&Pose2::new(0.0, 0.0, 0.0))
+        .iter()
+        .map(|p| (kappa * p.x).hypot(1.0 - kappa * p.y))
+        .fold(1.0, Real::max);
     let (mut s, mut reached) = (0.0, None);
     while s < max_m {
         let step = ((c - margin) / rate).min(max_m - s);
@@ -225,7 +231,6 @@ pub fn escape(
     clearance: impl Fn(&Pose2) -> Real,
 ) -> Option<Escape> {
     let footprint = Footprint::of(vehicle);
-    let reach = footprint.bounding_radius_m();
     let k = vehicle.kappa_max();
     let key = |p: &Pose2, reverse: Option<bool>| {
         let heading = kinopath_vehicle_model::normalize_angle(p.theta());
@@ -258,7 +263,8 @@ pub fn escape(
         for back in [false, true] {
             for kappa in [-k, 0.0, k] {
                 let sign = if back { -1.0 } else { 1.0 };
-                let swept = sweep(pose, here, kappa, sign, config.max_stroke_m, config.margin_m, reach, &clearance);
+                let swept =
+                    sweep(pose, here, kappa, sign, config.max_stroke_m, config.margin_m, &footprint, &clearance);
                 let Some((full, end_of_sweep, c_end)) = swept else { continue };
                 // The whole stroke, and three, two and one quarter of it: every
                 // part of a free sweep is free.

@@ -82,11 +82,11 @@ pub struct ExactObstacles {
     shapes: Vec<(Shape, Point2, Point2)>,
 }
 
-/// The distance from `p` to the segment `ab`.
-fn point_segment(p: Point2, a: Point2, b: Point2) -> Real {
+/// The squared distance from `p` to the segment `ab`.
+fn point_segment_sq(p: Point2, a: Point2, b: Point2) -> Real {
     let (ab, ap) = (b - a, p - a);
     let t = (ap.dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
-    if t.is_nan() { ap.norm() } else { (ap - ab * t).norm() }
+    if t.is_nan() { ap.norm_squared() } else { (ap - ab * t).norm_squared() }
 }
 
 /// The box `[-hx, hx] × [-hy, hy]` (the body, in its own frame centred on it).
@@ -102,9 +102,10 @@ impl Body {
         [Point2::new(x, y), Point2::new(-x, y), Point2::new(-x, -y), Point2::new(x, -y)]
     }
 
-    /// The distance from `p` to the box, 0 inside.
-    fn to_point(self, p: Point2) -> Real {
-        (p.x.abs() - self.hx).max(0.0).hypot((p.y.abs() - self.hy).max(0.0))
+    /// The squared distance from `p` to the box, 0 inside.
+    fn to_point_sq(self, p: Point2) -> Real {
+        let (dx, dy) = ((p.x.abs() - self.hx).max(0.0), (p.y.abs() - self.hy).max(0.0));
+        dx * dx + dy * dy
     }
 
     /// Whether the segment `ab` meets the box (Liang–Barsky clipping).
@@ -131,13 +132,16 @@ impl Body {
         true
     }
 
-    /// The distance from the segment `ab` to the box, 0 when they meet.
-    fn to_segment(self, a: Point2, b: Point2) -> Real {
+    /// The squared distance from the segment `ab` to the box, 0 when they
+    /// meet: the least of the segment's ends to the box and the box's
+    /// corners to the segment (two disjoint convex polygons are nearest at a
+    /// vertex of one).
+    fn to_segment_sq(self, a: Point2, b: Point2) -> Real {
         if self.meets(a, b) {
             return 0.0;
         }
-        let ends = self.to_point(a).min(self.to_point(b));
-        self.corners().iter().fold(ends, |m, &c| m.min(point_segment(c, a, b)))
+        let ends = self.to_point_sq(a).min(self.to_point_sq(b));
+        self.corners().iter().fold(ends, |m, &c| m.min(point_segment_sq(c, a, b)))
     }
 }
 
@@ -195,17 +199,17 @@ impl ExactObstacles {
                 Shape::Polygon(vertices) => {
                     let n = vertices.len();
                     let mut a = to_body * vertices[n - 1];
-                    let mut d = Real::INFINITY;
+                    let mut d2 = Real::INFINITY;
                     for v in vertices {
                         let b = to_body * v;
-                        d = d.min(body.to_segment(a, b));
+                        d2 = d2.min(body.to_segment_sq(a, b));
                         a = b;
                     }
                     // No edge meets the body: it is wholly inside the polygon or wholly out.
-                    if d > 0.0 && point_in_polygon(vertices, Point2::from(centre)) { 0.0 } else { d }
+                    if d2 > 0.0 && point_in_polygon(vertices, Point2::from(centre)) { 0.0 } else { d2.sqrt() }
                 }
-                Shape::Segment(a, b) => body.to_segment(to_body * a, to_body * b),
-                Shape::Circle(c, r) => (body.to_point(to_body * c) - r).max(0.0),
+                Shape::Segment(a, b) => body.to_segment_sq(to_body * a, to_body * b).sqrt(),
+                Shape::Circle(c, r) => (body.to_point_sq(to_body * c).sqrt() - r).max(0.0),
             };
             best = best.min(d);
         }
