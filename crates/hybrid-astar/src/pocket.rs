@@ -54,8 +54,6 @@ pub struct PocketConfig {
     pub exit_clearance_m: Real,
     /// Largest number of states expanded before giving up.
     pub max_expansions: usize,
-    /// Spacing of the output poses.
-    pub path_spacing_m: Real,
 }
 
 impl Default for PocketConfig {
@@ -72,7 +70,6 @@ impl Default for PocketConfig {
             guidance_weight: 20.0,
             exit_clearance_m: 0.3,
             max_expansions: 20_000,
-            path_spacing_m: 0.1,
         }
     }
 }
@@ -89,7 +86,6 @@ impl PocketConfig {
             ("pocket.cell_m", self.cell_m),
             ("pocket.heading_step_rad", self.heading_step_rad),
             ("pocket.exit_clearance_m", self.exit_clearance_m),
-            ("pocket.path_spacing_m", self.path_spacing_m),
         ] {
             positive(field, v)?;
         }
@@ -129,8 +125,8 @@ pub struct Escape {
     pub exit: Pose2,
     /// The strokes from `exit` into the goal, in driving order.
     pub strokes: Vec<Stroke>,
-    /// The poses driven, from `exit` (first) to the goal (last), at most
-    /// `path_spacing_m` apart; each flagged with the gear of the stroke into it
+    /// The poses driven, from `exit` (first) to the goal (last), at most the
+    /// spacing asked for apart; each flagged with the gear of the stroke into it
     /// (`exit`'s flag is that of the first stroke).
     pub poses: Vec<PathPose>,
     /// Length driven, m.
@@ -218,18 +214,23 @@ fn sweep(
 }
 
 /// Searches from `goal` for a way out of its pocket, every stroke checked by
-/// `clearance` (the exact distance from the body at a pose to the obstacles,
-/// m; 0 on overlap); the car is out where that clearance reaches
-/// `exit_clearance_m` and the grid (by `checker`) lets it go. `None` when
-/// the search gives up.
+/// `clearance` (the exact distance from the body at a pose to everything it
+/// must not touch, m; 0 on overlap); the car is out where that clearance
+/// reaches `exit_clearance_m` and the grid (by `checker`) lets it go. The
+/// output poses are at most `path_spacing_m` apart. `None` when the search
+/// gives up, and at once for a goal nearer than `margin_m` to an obstacle.
 #[must_use]
 pub fn escape(
     checker: &CollisionChecker<'_>,
     vehicle: &VehicleParams,
     goal: &Pose2,
     config: &PocketConfig,
+    path_spacing_m: Real,
     clearance: impl Fn(&Pose2) -> Real,
 ) -> Option<Escape> {
+    if !(path_spacing_m.is_finite() && path_spacing_m > 0.0) {
+        return None;
+    }
     let footprint = Footprint::of(vehicle);
     let k = vehicle.kappa_max();
     let key = |p: &Pose2, reverse: Option<bool>| {
@@ -258,7 +259,7 @@ pub fn escape(
         expanded += 1;
         let here = clearance(&pose);
         if node != 0 && here >= config.exit_clearance_m && !goal_is_pocketed(checker, vehicle, &pose, config.probe_m) {
-            return Some(unwind(&nodes, node, goal, expanded, config));
+            return Some(unwind(&nodes, node, goal, expanded, path_spacing_m));
         }
         for back in [false, true] {
             for kappa in [-k, 0.0, k] {
@@ -305,7 +306,7 @@ pub fn escape(
 
 /// The strokes from the start of the search (the goal) to `node`, turned
 /// into a drive from `node` back into the goal.
-fn unwind(nodes: &[Node], node: usize, goal: &Pose2, expanded: usize, config: &PocketConfig) -> Escape {
+fn unwind(nodes: &[Node], node: usize, goal: &Pose2, expanded: usize, spacing_m: Real) -> Escape {
     let mut outward = Vec::new();
     let mut at = node;
     while let Some(stroke) = nodes[at].stroke {
@@ -319,7 +320,7 @@ fn unwind(nodes: &[Node], node: usize, goal: &Pose2, expanded: usize, config: &P
     let mut poses = vec![PathPose { pose: exit, reverse: strokes.first().is_some_and(|s| s.reverse) }];
     for (&(from, _), stroke) in outward.iter().zip(&strokes) {
         let signed = if stroke.reverse { -stroke.length_m } else { stroke.length_m };
-        let n = (stroke.length_m / config.path_spacing_m).ceil().max(1.0) as usize;
+        let n = (stroke.length_m / spacing_m).ceil().max(1.0) as usize;
         for i in 1..=n {
             let pose = arc_pose(from, stroke.kappa, signed * i as Real / n as Real);
             poses.push(PathPose { pose, reverse: stroke.reverse });
@@ -433,7 +434,7 @@ mod tests {
         };
         let config = PocketConfig::default();
         assert!(goal_is_pocketed(&checker, car, &goal, config.probe_m), "{name}: not a pocket");
-        let out = escape(&checker, car, &goal, &config, exact).unwrap_or_else(|| panic!("no way out of {name}"));
+        let out = escape(&checker, car, &goal, &config, 0.1, exact).unwrap_or_else(|| panic!("no way out of {name}"));
         // Out: clear by the exact measure and free to move on the grid.
         assert!(exact(&out.exit) >= config.exit_clearance_m);
         assert!(!goal_is_pocketed(&checker, car, &out.exit, config.probe_m));
@@ -444,7 +445,7 @@ mod tests {
             assert!(exact(&p.pose) >= config.margin_m - 1e-9, "{name}: {:?} at {}", p.pose, exact(&p.pose));
         }
         for w in out.poses.windows(2) {
-            assert!(w[0].pose.distance_to(&w[1].pose) <= config.path_spacing_m + 1e-9);
+            assert!(w[0].pose.distance_to(&w[1].pose) <= 0.1 + 1e-9);
         }
         // Each stroke, driven from the end of the last, reaches the poses given.
         let mut at = out.exit;
@@ -457,6 +458,31 @@ mod tests {
         let length: Real = out.strokes.iter().map(|s| s.length_m).sum();
         assert!((length - out.length_m).abs() < 1e-9);
         out
+    }
+
+    #[test]
+    fn no_way_out_is_made_up() {
+        let car = VehicleParams::tpcap();
+        let fp = Footprint::of(&car);
+        // A goal nearer the kerb than the margin cannot move at all; with too
+        // few expansions to get out, the search gives up.
+        for (kerb, expansions) in [(0.01, 20_000), (0.2, 20)] {
+            let (goal, boxes) = slot(&car, 0.6, kerb, -1.0, 0.0);
+            let grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.05, 800, 800).unwrap());
+            let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+            let checker = CollisionChecker::new(&car, &grid, &field);
+            let exact = |p: &Pose2| {
+                let (body, at) = (fp.cuboid(), fp.world_from_body(p));
+                boxes
+                    .iter()
+                    .map(|&(c, h, turn)| {
+                        query::distance(&at, &body, &Isometry2::new(c.coords, turn), &Cuboid::new(h)).unwrap()
+                    })
+                    .fold(Real::INFINITY, Real::min)
+            };
+            let config = PocketConfig { max_expansions: expansions, ..PocketConfig::default() };
+            assert!(escape(&checker, &car, &goal, &config, 0.1, exact).is_none(), "kerb {kerb}");
+        }
     }
 
     #[test]

@@ -9,6 +9,7 @@
 //! `tracing` span at debug level (`RUST_LOG=kinopath=debug kinopath plan …`).
 
 use crate::geometry::ExactObstacles;
+use crate::scenario::MapSource;
 use crate::scenario::World;
 use kinopath_hybrid_astar::collision::CollisionChecker;
 use kinopath_hybrid_astar::pocket::{self, Escape};
@@ -173,10 +174,18 @@ impl<'w> Planner<'w> {
                 time_budget_s: settings.search.time_budget_s.min(budget_left),
                 ..settings.search.clone()
             };
-            plan(&problem, &search)
+            if budget_left > 0.0 {
+                plan(&problem, &search)
+            } else {
+                // The pocket search spent the whole budget.
+                Err(PlanFailure { kind: FailureKind::TimeLimit(budget), stats: SearchStats::default() })
+            }
         };
-        if let (Ok(found), Some(escape)) = (&mut result, &escape) {
-            join_escape(found, escape);
+        if let (Ok(found), Some(escape)) = (&mut result, &escape)
+            && let Err(kind) = join_escape(found, escape, &settings.search)
+        {
+            let stats = found.stats.clone();
+            result = Err(PlanFailure { kind, stats });
         }
         let stats = stats_of(&result);
         debug!(
@@ -231,34 +240,63 @@ impl<'w> Planner<'w> {
 
     /// Whether `goal` is in a pocket (and the scenario allows the escape),
     /// so that the way out was searched for, and that way when one was found.
+    /// Only a map made of obstacles has an exact measure to check the strokes
+    /// by (an occupancy image has only its cells), and only a goal wholly on
+    /// the map is looked at.
     fn escape(&self, goal: &Pose2) -> (bool, Option<Escape>) {
-        let (world, settings) = (self.world, &self.world.scenario.planner.pocket);
+        let (world, settings) = (self.world, &self.world.scenario.planner);
+        let pocket = &settings.pocket;
         let checker = CollisionChecker::new(&world.vehicle, &world.grid, &self.field);
-        if !settings.enabled || !pocket::goal_is_pocketed(&checker, &world.vehicle, goal, settings.probe_m) {
+        let exact_map = matches!(world.scenario.map, MapSource::Obstacles { .. });
+        if !pocket.enabled
+            || !exact_map
+            || !checker.footprint_on_grid(goal)
+            || !pocket::goal_is_pocketed(&checker, &world.vehicle, goal, pocket.probe_m)
+        {
             return (false, None);
         }
         let exact = ExactObstacles::new(&world.obstacles);
         let footprint = Footprint::of(&world.vehicle);
-        // The scenario's own margin is kept from the obstacles as given too.
-        let margin = world.scenario.planner.margin_m;
-        let found =
-            pocket::escape(&checker, &world.vehicle, goal, settings, |p| exact.clearance_m(&footprint, p) - margin);
+        let spec = world.grid.spec();
+        let (low, high) =
+            (spec.origin(), spec.origin() + kinopath_vehicle_model::Vector2::new(spec.width_m(), spec.height_m()));
+        // The scenario's own margin is kept from the obstacles as given too,
+        // and the map's edge counts as an obstacle (the body is convex, so its
+        // corners come nearest to it).
+        let clearance = |p: &Pose2| {
+            let edge = footprint
+                .corners_at(p)
+                .iter()
+                .fold(Real::INFINITY, |m, c| m.min((c.x - low.x).min(high.x - c.x).min(c.y - low.y).min(high.y - c.y)));
+            (exact.clearance_m(&footprint, p) - settings.margin_m).min(edge.max(0.0))
+        };
+        let found = pocket::escape(&checker, &world.vehicle, goal, pocket, settings.search.path_spacing_m, clearance);
         debug!(found = found.is_some(), strokes = found.as_ref().map(|e| e.strokes.len()), "goal pocket");
         (true, found)
     }
 }
 
 /// Appends the drive out of the goal's pocket, from its exit into the goal,
-/// to a path planned to that exit.
-fn join_escape(plan: &mut Plan, escape: &Escape) {
+/// to a path planned to that exit; the strokes' cost is counted as the
+/// search counts a path's (length, ν per metre in reverse, σ per change of
+/// direction, the join included), without its Voronoi and steering terms.
+fn join_escape(plan: &mut Plan, escape: &Escape, search: &SearchConfig) -> Result<(), FailureKind> {
     // The search ends on the exit up to rounding: the join is on it exactly.
     if let Some(last) = plan.poses.last_mut() {
         last.pose = escape.exit;
     }
+    let switches_before = plan.cusps.len();
     plan.poses.extend_from_slice(&escape.poses[1..]);
     plan.cusps = kinopath_hybrid_astar::cusps(&plan.poses);
+    let reverse_m: Real = escape.strokes.iter().filter(|s| s.reverse).map(|s| s.length_m).sum();
     plan.length_m += escape.length_m;
-    plan.cost += escape.length_m;
+    plan.cost += escape.length_m
+        + search.reverse_penalty * reverse_m
+        + search.switch_penalty_m * (plan.cusps.len() - switches_before) as Real;
+    if plan.poses.len() > search.max_path_poses {
+        return Err(FailureKind::PathTooLong { poses: plan.poses.len(), limit: search.max_path_poses });
+    }
+    Ok(())
 }
 
 /// A path driven: its speed profile and the simulated drive along it.

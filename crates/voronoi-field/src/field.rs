@@ -13,7 +13,8 @@ use std::time::{Duration, Instant};
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FieldTimings {
     /// Labelling obstacles (8-connected components); runs beside the
-    /// obstacle distance, on whichever thread is free.
+    /// obstacle distance, on whichever thread is free (on one thread, one
+    /// after the other).
     pub labels: Duration,
     /// Distance and feature transform to the obstacles.
     pub obstacle_distance: Duration,
@@ -200,14 +201,16 @@ impl VoronoiField {
         let cell_labels: &mut [u32] = bytemuck::cast_slice_mut(&mut self.voronoi_distance_m[..]);
         let (labels, ()) = rayon::join(
             || {
+                let t = Instant::now();
                 let labels = label(grid);
                 labels.fill_cells(w, cell_labels);
-                timings.labels = start.elapsed();
+                timings.labels = t.elapsed();
                 labels
             },
             || {
+                let t = Instant::now();
                 transform_into(sites, res, d_o, Some(features), None);
-                timings.obstacle_distance = start.elapsed();
+                timings.obstacle_distance = t.elapsed();
             },
         );
 

@@ -166,6 +166,34 @@ fn a_goal_in_a_tight_parallel_slot_is_reached_by_strokes_out_of_it() {
 }
 
 #[test]
+fn goals_the_pocket_search_must_not_take() {
+    use kinopath::vehicle_model::Pose2;
+    let status = |world: &kinopath::World| {
+        let outcome = pipeline::run(world).unwrap();
+        (pipeline::status_name(&outcome.result), outcome.escape.is_some())
+    };
+    // An occupancy image has no exact measure: a goal on a shelf of the ROS
+    // map stays in collision rather than being shuffled out of by strokes.
+    let options = LoadOptions {
+        start: Some(Pose2::new(12.5, 13.5, 0.0)),
+        goal: Some(Pose2::new(2.8, 6.8, 0.0)),
+        vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
+    };
+    let world = load::load_world(&super::fixture("ros/warehouse.yaml"), &options).unwrap();
+    assert_eq!(status(&world), ("goal_in_collision", false));
+    // A goal hanging off the map stays off it.
+    let mut world = load::load_world(&super::fixture("tpcap/Case7.csv"), &LoadOptions::default()).unwrap();
+    let origin = world.grid.spec().origin();
+    world.scenario.goal = Pose2::new(origin.x + 0.5, origin.y + 10.0, 0.0);
+    assert_eq!(status(&world), ("goal_outside_map", false));
+    // A pocket search that spends the whole query budget ends the query.
+    let mut world = load::load_world(&super::fixture("tpcap/Case7.csv"), &LoadOptions::default()).unwrap();
+    world.scenario.planner.query_budget_s = 1e-5;
+    let outcome = pipeline::run(&world).unwrap();
+    assert_eq!(outcome.result.unwrap_err().kind, kinopath::hybrid_astar::FailureKind::TimeLimit(1e-5));
+}
+
+#[test]
 fn plans_are_bit_identical_on_one_and_two_threads_and_across_runs() {
     for source in ["random-100", "parking"] {
         let world = load::load_world(source, &LoadOptions::default()).unwrap();
