@@ -141,6 +141,9 @@ impl VoronoiField {
     /// Builds the field on the current rayon pool (the global one unless called
     /// inside [`rayon::ThreadPool::install`]).
     pub fn build(grid: &OccupancyGrid, config: &FieldConfig) -> Result<Self, FieldError> {
+        // Refused before anything is allocated.
+        config.validate()?;
+        check_size(grid)?;
         let n = grid.spec().cell_count();
         let mut field = Self {
             spec: *grid.spec(),
