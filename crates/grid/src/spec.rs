@@ -111,6 +111,16 @@ impl GridSpec {
         self.height as Real * self.resolution_m
     }
 
+    /// How far `p` is inside the covered area's edge, m: the least distance
+    /// to its four sides, negative outside.
+    #[must_use]
+    #[inline]
+    pub fn edge_distance_m(&self, p: Point2) -> Real {
+        let (low, w, h) = (self.origin(), self.width_m(), self.height_m());
+        let (x, y) = (p.x - low.x, p.y - low.y);
+        x.min(w - x).min(y).min(h - y)
+    }
+
     /// The world point in continuous cell units: cell `(i, j)` spans `[i, i+1) × [j, j+1)`.
     #[must_use]
     #[inline]

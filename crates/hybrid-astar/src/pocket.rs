@@ -174,30 +174,33 @@ impl Ord for Open {
     }
 }
 
-/// How far the stroke of curvature `kappa` (driven forwards for `sign` 1,
-/// in reverse for −1) can go from `from`, whose clearance is `c`, at most
-/// `max_m`, with every point of the body at least `margin` from the
-/// obstacles by `clearance`: the length, the pose there and its clearance;
-/// `None` when it cannot move. `footprint` bounds how fast the body moves.
-#[allow(clippy::too_many_arguments, reason = "one stroke's geometry and limits, used in one place")]
-fn sweep(
-    from: Pose2,
-    mut c: Real,
-    kappa: Real,
-    sign: Real,
-    max_m: Real,
-    margin: Real,
-    footprint: &Footprint,
-    clearance: &impl Fn(&Pose2) -> Real,
-) -> Option<(Real, Pose2, Real)> {
-    // Per metre of the rear axle's travel, a body point at (x, y) in the
-    // vehicle's frame moves |κ|·its distance from the turning centre
-    // (0, 1/κ), which is hypot(κx, 1 − κy); the corners move fastest.
-    let rate = footprint
+/// Per metre of the rear axle's travel, how far any point of the body moves
+/// on an arc of curvature `kappa`: a point at (x, y) in the vehicle's frame
+/// moves |κ|·its distance from the turning centre (0, 1/κ), which is
+/// hypot(κx, 1 − κy); the corners move fastest.
+fn body_speed(footprint: &Footprint, kappa: Real) -> Real {
+    footprint
         .corners_at(&Pose2::new(0.0, 0.0, 0.0))
         .iter()
         .map(|p| (kappa * p.x).hypot(1.0 - kappa * p.y))
-        .fold(1.0, Real::max);
+        .fold(1.0, Real::max)
+}
+
+/// How far the stroke of curvature `kappa` (driven forwards for `sign` 1,
+/// in reverse for −1) can go from `from`, whose clearance is `c`, at most
+/// `max_m`, with every point of the body at least `margin` from the
+/// obstacles by `clearance`, the body moving at most `rate` (see
+/// [`body_speed`]): the length, the pose there and its clearance; `None`
+/// when it cannot move.
+fn sweep(
+    from: Pose2,
+    mut c: Real,
+    (kappa, rate): (Real, Real),
+    sign: Real,
+    max_m: Real,
+    margin: Real,
+    clearance: &impl Fn(&Pose2) -> Real,
+) -> Option<(Real, Pose2, Real)> {
     let (mut s, mut reached) = (0.0, None);
     while s < max_m {
         let step = ((c - margin) / rate).min(max_m - s);
@@ -233,6 +236,7 @@ pub fn escape(
     }
     let footprint = Footprint::of(vehicle);
     let k = vehicle.kappa_max();
+    let arcs = [-k, 0.0, k].map(|kappa| (kappa, body_speed(&footprint, kappa)));
     let key = |p: &Pose2, reverse: Option<bool>| {
         let heading = kinopath_vehicle_model::normalize_angle(p.theta());
         (
@@ -262,10 +266,9 @@ pub fn escape(
             return Some(unwind(&nodes, node, goal, expanded, path_spacing_m));
         }
         for back in [false, true] {
-            for kappa in [-k, 0.0, k] {
+            for (kappa, rate) in arcs {
                 let sign = if back { -1.0 } else { 1.0 };
-                let swept =
-                    sweep(pose, here, kappa, sign, config.max_stroke_m, config.margin_m, &footprint, &clearance);
+                let swept = sweep(pose, here, (kappa, rate), sign, config.max_stroke_m, config.margin_m, &clearance);
                 let Some((full, end_of_sweep, c_end)) = swept else { continue };
                 // The whole stroke, and three, two and one quarter of it: every
                 // part of a free sweep is free.

@@ -158,12 +158,11 @@ impl<'w> Planner<'w> {
         // A goal too tightly enclosed for the search's own motions is left
         // first, by short strokes checked against the obstacles as given; the
         // search then plans to where those strokes come out.
-        let escape_started = Instant::now();
         let (searched, escape) = {
             let _span = debug_span!("pocket").entered();
             self.escape(&goal)
         };
-        let pocket_time_s = escape_started.elapsed().as_secs_f64();
+        let pocket_time_s = t.elapsed().as_secs_f64();
         // A pocket search's time counts against the query's budget.
         let budget_left = if searched { (budget - pocket_time_s).max(0.0) } else { budget };
         let search_goal = escape.as_ref().map_or(goal, |e| e.exit);
@@ -258,16 +257,11 @@ impl<'w> Planner<'w> {
         let exact = ExactObstacles::new(&world.obstacles);
         let footprint = Footprint::of(&world.vehicle);
         let spec = world.grid.spec();
-        let (low, high) =
-            (spec.origin(), spec.origin() + kinopath_vehicle_model::Vector2::new(spec.width_m(), spec.height_m()));
         // The scenario's own margin is kept from the obstacles as given too,
         // and the map's edge counts as an obstacle (the body is convex, so its
         // corners come nearest to it).
         let clearance = |p: &Pose2| {
-            let edge = footprint
-                .corners_at(p)
-                .iter()
-                .fold(Real::INFINITY, |m, c| m.min((c.x - low.x).min(high.x - c.x).min(c.y - low.y).min(high.y - c.y)));
+            let edge = footprint.corners_at(p).iter().fold(Real::INFINITY, |m, &c| m.min(spec.edge_distance_m(c)));
             (exact.clearance_m(&footprint, p) - settings.margin_m).min(edge.max(0.0))
         };
         let found = pocket::escape(&checker, &world.vehicle, goal, pocket, settings.search.path_spacing_m, clearance);

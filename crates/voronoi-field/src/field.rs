@@ -379,10 +379,8 @@ impl VoronoiField {
     #[must_use]
     pub fn cover_bound_m(&self, centres: impl IntoIterator<Item = Point2>, radius_m: Real) -> Real {
         let slack = std::f64::consts::SQRT_2 * self.spec.resolution_m();
-        let low = self.spec.origin();
-        let high = Point2::new(low.x + self.spec.width_m(), low.y + self.spec.height_m());
         let nearest = centres.into_iter().fold(Real::INFINITY, |m, c| {
-            let edge = (c.x - low.x).min(high.x - c.x).min(c.y - low.y).min(high.y - c.y);
+            let edge = self.spec.edge_distance_m(c);
             let map = self.spec.cell_of(c).map_or(Real::NEG_INFINITY, |cell| self.obstacle_distance_at(cell) - slack);
             m.min(map.min(edge))
         });
