@@ -13,7 +13,7 @@
 
 use kinopath::load::{self, LoadOptions};
 use kinopath::pipeline::{self, Driven};
-use kinopath::tracker::{Disturbance, Metrics, TrackerConfig};
+use kinopath::tracker::{Disturbance, Metrics, SteeringReversals, TrackerConfig};
 use kinopath::vehicle_model::steer_from_curvature;
 use kinopath::velocity_profile::{ProfileConfig, Trajectory};
 
@@ -29,28 +29,9 @@ struct Table {
 
 /// The reversals of the steering the path itself asks for: of the steering
 /// angle of each profiled point's curvature, counted as the tracker counts the
-/// wheels' (from the last turning point, beyond the dead band). The drive's
-/// corrections less these are the controller's own.
+/// wheels'. The drive's corrections less these are the controller's own.
 fn asked_reversals(trajectory: &Trajectory, wheelbase_m: f64, dead_band_rad: f64) -> usize {
-    let (mut extreme, mut trend, mut reversals) = (None::<f64>, 0.0, 0);
-    for p in &trajectory.points {
-        let steer = steer_from_curvature(wheelbase_m, p.kappa);
-        let Some(last) = extreme else {
-            extreme = Some(steer);
-            continue;
-        };
-        let moved = steer - last;
-        if trend == 0.0 {
-            if moved.abs() > dead_band_rad {
-                (trend, extreme) = (moved.signum(), Some(steer));
-            }
-        } else if moved * trend > 0.0 {
-            extreme = Some(steer);
-        } else if moved.abs() > dead_band_rad {
-            (trend, extreme, reversals) = (-trend, Some(steer), reversals + 1);
-        }
-    }
-    reversals
+    SteeringReversals::of(trajectory.points.iter().map(|p| steer_from_curvature(wheelbase_m, p.kappa)), dead_band_rad)
 }
 
 fn drive_both(source: &str) -> Table {
@@ -127,29 +108,4 @@ fn parking_smoothed_against_polyline() {
     assert!(s.max_cross_track_m < 0.05 && s.goal_position_error_m < 0.05, "{s:?}");
     // In reverse into the bay as accurately: within a degree of the goal heading.
     assert!(s.goal_heading_error_rad < 1_f64.to_radians(), "{s:?}");
-}
-
-#[test]
-fn the_reversals_a_path_asks_for_are_its_steering_turning_points() {
-    use kinopath::velocity_profile::TrajectoryPoint;
-    let at = |kappa: f64| TrajectoryPoint {
-        t_s: 0.0,
-        s_m: 0.0,
-        x: 0.0,
-        y: 0.0,
-        theta: 0.0,
-        kappa,
-        v_mps: 0.0,
-        a_mps2: 0.0,
-        reverse: false,
-    };
-    let trajectory = |kappas: &[f64]| Trajectory { points: kappas.iter().map(|&k| at(k)).collect(), cusps: Vec::new() };
-    // Left, straight, right, straight: the wheel turns back twice.
-    let turns = trajectory(&[0.0, 0.05, 0.1, 0.05, 0.0, -0.05, -0.1, -0.05, 0.0]);
-    assert_eq!(asked_reversals(&turns, 3.0, 0.01), 2);
-    // A wobble within the dead band is not a reversal; one beyond it is two.
-    let small = trajectory(&[0.0, 0.1, 0.099, 0.1, 0.1]);
-    assert_eq!(asked_reversals(&small, 3.0, 0.01), 0);
-    let wobble = trajectory(&[0.0, 0.1, 0.09, 0.1, 0.1]);
-    assert_eq!(asked_reversals(&wobble, 3.0, 0.01), 2);
 }
