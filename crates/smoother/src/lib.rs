@@ -38,6 +38,19 @@
 //!    them, and the segment is checked again; a segment that still fails
 //!    after a few rounds, or whose objective came out higher, is returned as
 //!    it was given.
+//! 6. Shape: a spline through optimised vertices rings between them and next
+//!    to fixed headings, and every ring is a reversal of the steering wheel.
+//!    The checked curve's curvature is made monotone between the turning
+//!    points its shape needs — those of the taut string within
+//!    [`SmootherConfig::heading_tube_rad`] of its heading — by pooling
+//!    adjacent violators on each stretch between them, which keeps the
+//!    heading at the ends of every pooled run, and the positions are rebuilt
+//!    from it arc by arc and closed on the last pose. The result is checked
+//!    as in step 5; stretches about a failure keep the spline's curvature
+//!    (a few rounds, then narrower tubes), and where none passes the spline
+//!    stays. Over parking, `random-100` and the 20 TPCAP cases the smoothed
+//!    paths then ask for 150 steering reversals, as many as the search's
+//!    own, against 210 before.
 //!
 //! # The objective
 //!
@@ -66,6 +79,7 @@
 mod banded;
 mod curve;
 mod objective;
+mod shape;
 mod solve;
 
 use crate::curve::{Sample, SegmentCurve};
@@ -108,6 +122,15 @@ pub struct SmootherConfig {
     pub vertex_spacing_m: Real,
     /// Spacing of the output poses, m.
     pub output_spacing_m: Real,
+    /// Shape-preserving curvature: the checked curve's curvature is made
+    /// monotone between the turning points of the taut string within this
+    /// of its heading (rad), where that passes the same check, so that the
+    /// steering turns back only where the path's shape needs it (see the
+    /// crate documentation, step 5); 0 turns it off. Over parking,
+    /// `random-100` and the 20 TPCAP cases, 0.02 takes the steering
+    /// reversals the smoothed paths ask for from 210 to 150, those of the
+    /// search's own paths.
+    pub heading_tube_rad: Real,
     /// `w_ρ`: weight of the Voronoi field term, 1/m.
     pub voronoi_weight: Real,
     /// `w_o`: weight of the obstacle term, 1/m³.
@@ -153,6 +176,7 @@ impl Default for SmootherConfig {
             tolerance: None,
             vertex_spacing_m: 1.0,
             output_spacing_m: 0.1,
+            heading_tube_rad: 0.02,
             voronoi_weight: 1.0,
             obstacle_weight: 2.0,
             curvature_weight: 100.0,
@@ -199,6 +223,7 @@ impl SmootherConfig {
         for (field, value) in [
             ("tolerance", self.stopping_tolerance()),
             ("clearance_floor_m", self.clearance_floor_m),
+            ("heading_tube_rad", self.heading_tube_rad),
             ("voronoi_weight", self.voronoi_weight),
             ("obstacle_weight", self.obstacle_weight),
             ("curvature_weight", self.curvature_weight),
@@ -583,6 +608,7 @@ fn smooth_segment(
             if after > before {
                 return unchanged(before, iterations, free, pulled_back);
             }
+            let samples = shape_curvature(samples, segment, check, &limit, config.heading_tube_rad);
             return SegmentResult { samples, iterations, free, before, after, pulled_back, unchanged: false };
         }
         // Out of time: no more rounds (each would only repeat the check).
@@ -615,6 +641,53 @@ fn smooth_segment(
     }
     unchanged(before, iterations, free, free)
 }
+
+/// Checked `samples` with their curvature shaped ([`shape`]) where that passes
+/// the same check: the stretches about each failure kept as the spline had
+/// them, a few rounds, then narrower tubes; else `samples` as they are.
+fn shape_curvature(
+    samples: Vec<Sample>,
+    segment: &Segment,
+    check: &Check<'_>,
+    limit: &Limits,
+    tube: Real,
+) -> Vec<Sample> {
+    if tube.is_nan() || tube <= 0.0 || samples.len() < 4 {
+        return samples;
+    }
+    let Some(s) = shape::arc_lengths(&samples) else { return samples };
+    let total = s[s.len() - 1];
+    let intervals = &samples[..samples.len() - 1];
+    let curvature: Vec<Real> = intervals.iter().map(|a| limit.curvature[a.interval]).collect();
+    for tube in [tube, 0.5 * tube, 0.25 * tube] {
+        // Closed at the ends, widening over a few metres to the full tube.
+        let half: Vec<Real> = s.iter().map(|&at| tube * (at.min(total - at) / SHAPE_RAMP_M).clamp(0.0, 1.0)).collect();
+        let mut frozen = vec![false; intervals.len()];
+        for _ in 0..SHAPE_ROUNDS {
+            let bounds = shape::Bounds { frozen: &frozen, curvature: &curvature };
+            let Some(shaped) = shape::shaped(&samples, &s, &half, &bounds, segment.reverse, SHAPE_MAX_SHIFT_M) else {
+                break;
+            };
+            let bad = failing_intervals(&shaped, segment, check, limit);
+            if bad.is_empty() {
+                return shaped;
+            }
+            for (frozen, a) in frozen.iter_mut().zip(intervals) {
+                *frozen |= bad.iter().any(|f| f.interval + 1 >= a.interval && f.interval <= a.interval + 1);
+            }
+        }
+    }
+    samples
+}
+
+/// The tube about the heading closes to nothing over this from each end, m.
+const SHAPE_RAMP_M: Real = 2.0;
+
+/// Rounds of freezing failed stretches before a narrower tube is tried.
+const SHAPE_ROUNDS: usize = 3;
+
+/// Shaping may move no output pose farther than this from the spline's, m.
+const SHAPE_MAX_SHIFT_M: Real = 0.05;
 
 /// The vertices with a ghost point before the first and after the last, on
 /// the lines of the end headings, one chord out: they hold the ends' headings

@@ -21,6 +21,8 @@ use kinopath::velocity_profile::{ProfileConfig, Trajectory};
 struct Table {
     /// Our profile, no disturbances.
     ours: [Driven; 2],
+    /// The steering reversals each path asks for under our profile.
+    asked: [usize; 2],
     /// Our profile, the default measurement noise and steering delay.
     noisy: [Driven; 2],
     /// The paper's profile, no disturbances.
@@ -41,12 +43,16 @@ fn drive_both(source: &str) -> Table {
     let polyline = pipeline::polyline_points(outcome.result.as_ref().unwrap());
     let clean = TrackerConfig::for_vehicle(&world.vehicle);
     let noisy = TrackerConfig { disturbance: Some(Disturbance::default_noise(1)), ..clean.clone() };
-    let ours = ProfileConfig::default();
+    let profile = ProfileConfig::default();
     let paper = ProfileConfig { limit_steering_rate: false, ..ProfileConfig::default() };
     let both = |profile: &ProfileConfig, tracker: &TrackerConfig| {
         [&smoothed, &polyline].map(|path| pipeline::drive(&world, path, profile, tracker).unwrap())
     };
-    let table = Table { ours: both(&ours, &clean), noisy: both(&ours, &noisy), paper: both(&paper, &clean) };
+    let ours = both(&profile, &clean);
+    let asked = ours
+        .each_ref()
+        .map(|d| asked_reversals(&d.trajectory, world.vehicle.wheelbase_m(), clean.correction_dead_band_rad));
+    let table = Table { ours, asked, noisy: both(&profile, &noisy), paper: both(&paper, &clean) };
     for (case, drives) in [("ours", &table.ours), ("ours, noise", &table.noisy), ("paper's profile", &table.paper)] {
         for (path, d) in ["smoothed", "polyline"].iter().zip(drives) {
             let m = &d.drive.metrics;
@@ -82,6 +88,9 @@ fn check_common(source: &str, table: &Table) {
     }
     let (s, p) = metrics(&table.paper);
     assert!(s.max_cross_track_m < p.max_cross_track_m, "{source}: {s:?} vs {p:?}");
+    // The smoothed path asks for no more steering reversals than the search's.
+    let asked = table.asked;
+    assert!(asked[0] <= asked[1], "{source}: the smoothed path asks {} reversals, the polyline {}", asked[0], asked[1]);
 }
 
 #[test]
@@ -92,9 +101,9 @@ fn random_scene_smoothed_against_polyline() {
     assert!(s.max_cross_track_m < 0.1 && s.goal_position_error_m < 0.05, "{s:?}");
     // Half the time: the smoothed path is taken at speed.
     assert!(2.0 * s.travel_time_s < 1.05 * p.travel_time_s, "{s:?} vs {p:?}");
-    assert!(s.direction_corrections <= p.direction_corrections, "{s:?} vs {p:?}");
-    // Fewer corrections than the polyline under noise, and under the paper's profile.
-    for drives in [&table.noisy, &table.paper] {
+    // Fewer corrections than the polyline: without disturbances, with them,
+    // and under the paper's profile.
+    for drives in [&table.ours, &table.noisy, &table.paper] {
         let (s, p) = metrics(drives);
         assert!(s.direction_corrections < p.direction_corrections, "{s:?} vs {p:?}");
     }
@@ -108,4 +117,12 @@ fn parking_smoothed_against_polyline() {
     assert!(s.max_cross_track_m < 0.05 && s.goal_position_error_m < 0.05, "{s:?}");
     // In reverse into the bay as accurately: within a degree of the goal heading.
     assert!(s.goal_heading_error_rad < 1_f64.to_radians(), "{s:?}");
+    // No more corrections than the polyline without disturbances, fewer with
+    // them and under the paper's profile.
+    let (s, p) = metrics(&table.ours);
+    assert!(s.direction_corrections <= p.direction_corrections, "{s:?} vs {p:?}");
+    for drives in [&table.noisy, &table.paper] {
+        let (s, p) = metrics(drives);
+        assert!(s.direction_corrections < p.direction_corrections, "{s:?} vs {p:?}");
+    }
 }
