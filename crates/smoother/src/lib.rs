@@ -46,11 +46,12 @@
 //!    adjacent violators on each stretch between them, which keeps the
 //!    heading at the ends of every pooled run, and the positions are rebuilt
 //!    from it arc by arc and closed on the last pose. The result is checked
-//!    as in step 5; stretches about a failure keep the spline's curvature
-//!    (a few rounds, then narrower tubes), and where none passes the spline
-//!    stays. Over parking, `random-100` and the 20 TPCAP cases the smoothed
-//!    paths then ask for 150 steering reversals, as many as the search's
-//!    own, against 210 before.
+//!    as in step 5 (in the first round before the spline itself, so that
+//!    where it passes one check serves); stretches about a failure keep the
+//!    spline's curvature (a few rounds, then narrower tubes), and where none
+//!    passes the spline stays. Over parking, `random-100` and the 20 TPCAP
+//!    cases the smoothed paths then ask for 151 steering reversals, the
+//!    search's own 150, against 210 before.
 //!
 //! # The objective
 //!
@@ -126,10 +127,10 @@ pub struct SmootherConfig {
     /// monotone between the turning points of the taut string within this
     /// of its heading (rad), where that passes the same check, so that the
     /// steering turns back only where the path's shape needs it (see the
-    /// crate documentation, step 5); 0 turns it off. Over parking,
+    /// crate documentation, step 6); 0 turns it off. Over parking,
     /// `random-100` and the 20 TPCAP cases, 0.02 takes the steering
-    /// reversals the smoothed paths ask for from 210 to 150, those of the
-    /// search's own paths.
+    /// reversals the smoothed paths ask for from 210 to 151 (the search's
+    /// own paths: 150).
     pub heading_tube_rad: Real,
     /// `w_ρ`: weight of the Voronoi field term, 1/m.
     pub voronoi_weight: Real,
@@ -584,7 +585,7 @@ fn smooth_segment(
     let (mut solving, mut stiffenings) = (terms, 0);
     // Where the unstiffened path was too tight, kept while stiffening is tried.
     let mut tight: Vec<Failure> = Vec::new();
-    for _ in 0..=MAX_PIN_ROUNDS + MAX_STIFFENINGS {
+    for round in 0..=MAX_PIN_ROUNDS + MAX_STIFFENINGS {
         let objective = Objective { field: problem.field, terms: solving, pinned: &pinned, tangents: &tangents, body };
         iterations += match config.method {
             Method::GradientDescent => solve::gradient_descent(&objective, &mut pts, stopping),
@@ -597,20 +598,18 @@ fn smooth_segment(
         let samples = curve
             .dense(vertices, &pinned[1..=intervals + 1], 0.5 * config.output_spacing_m)
             .map(|dense| curve::resample(&dense, config.output_spacing_m));
-        let bad = samples.as_ref().map_or_else(
-            || (0..intervals).map(|j| Failure { interval: j, collides: true }).collect(),
-            |samples| failing_intervals(samples, segment, check, &limit),
-        );
-        if let (true, Some(samples)) = (bad.is_empty(), samples) {
-            let after =
-                Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents, body }.value(&pts);
-            let pulled_back = pinned[2..=intervals].iter().filter(|&&p| p).count();
-            if after > before {
-                return unchanged(before, iterations, free, pulled_back);
+        let bad = match checked_curve(samples, round == 0, segment, check, &limit, config.heading_tube_rad) {
+            Ok(samples) => {
+                let after =
+                    Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents, body }.value(&pts);
+                let pulled_back = pinned[2..=intervals].iter().filter(|&&p| p).count();
+                if after > before {
+                    return unchanged(before, iterations, free, pulled_back);
+                }
+                return SegmentResult { samples, iterations, free, before, after, pulled_back, unchanged: false };
             }
-            let samples = shape_curvature(samples, segment, check, &limit, config.heading_tube_rad);
-            return SegmentResult { samples, iterations, free, before, after, pulled_back, unchanged: false };
-        }
+            Err(bad) => bad,
+        };
         // Out of time: no more rounds (each would only repeat the check).
         if stopping.out_of_time() {
             break;
@@ -642,42 +641,119 @@ fn smooth_segment(
     unchanged(before, iterations, free, free)
 }
 
-/// Checked `samples` with their curvature shaped ([`shape`]) where that passes
-/// the same check: the stretches about each failure kept as the spline had
-/// them, a few rounds, then narrower tubes; else `samples` as they are.
-fn shape_curvature(
-    samples: Vec<Sample>,
+/// The curve to give, shaped where that passes the check ([`Shaper`]), else
+/// as sampled where that passes; or the intervals where the sampled curve
+/// fails (all of them when it could not be sampled). With `shape_first`, the
+/// shaped curve is checked before the sampled one, so that where it passes
+/// one check serves.
+fn checked_curve(
+    samples: Option<Vec<Sample>>,
+    shape_first: bool,
     segment: &Segment,
     check: &Check<'_>,
     limit: &Limits,
     tube: Real,
-) -> Vec<Sample> {
-    if tube.is_nan() || tube <= 0.0 || samples.len() < 4 {
-        return samples;
+) -> Result<Vec<Sample>, Vec<Failure>> {
+    let Some(samples) = samples else {
+        return Err((0..limit.curvature.len()).map(|j| Failure { interval: j, collides: true }).collect());
+    };
+    let shaper = Shaper::new(&samples, segment, check, limit, tube);
+    let first = shaper.as_ref().filter(|_| shape_first).map(|s| s.attempt(tube, &s.unfrozen()));
+    let first = match first {
+        Some(Attempt::Passed(shaped)) => return Ok(shaped),
+        other => other,
+    };
+    let bad = failing_intervals(&samples, segment, check, limit);
+    if !bad.is_empty() {
+        return Err(bad);
     }
-    let Some(s) = shape::arc_lengths(&samples) else { return samples };
-    let total = s[s.len() - 1];
-    let intervals = &samples[..samples.len() - 1];
-    let curvature: Vec<Real> = intervals.iter().map(|a| limit.curvature[a.interval]).collect();
-    for tube in [tube, 0.5 * tube, 0.25 * tube] {
-        // Closed at the ends, widening over a few metres to the full tube.
-        let half: Vec<Real> = s.iter().map(|&at| tube * (at.min(total - at) / SHAPE_RAMP_M).clamp(0.0, 1.0)).collect();
-        let mut frozen = vec![false; intervals.len()];
-        for _ in 0..SHAPE_ROUNDS {
-            let bounds = shape::Bounds { frozen: &frozen, curvature: &curvature };
-            let Some(shaped) = shape::shaped(&samples, &s, &half, &bounds, segment.reverse, SHAPE_MAX_SHIFT_M) else {
-                break;
-            };
-            let bad = failing_intervals(&shaped, segment, check, limit);
-            if bad.is_empty() {
-                return shaped;
-            }
-            for (frozen, a) in frozen.iter_mut().zip(intervals) {
-                *frozen |= bad.iter().any(|f| f.interval + 1 >= a.interval && f.interval <= a.interval + 1);
+    let shaped = shaper.and_then(|s| s.shape(tube, first));
+    Ok(shaped.unwrap_or(samples))
+}
+
+/// How one attempt at shaping a curve came out.
+enum Attempt {
+    /// Shaped, and it passes the check.
+    Passed(Vec<Sample>),
+    /// Shaped, and it fails the check about these intervals.
+    Failed(Vec<Failure>),
+    /// Not shaped (the closing correction failed or moved the path too far).
+    Unshaped,
+}
+
+/// Shaping of one curve's curvature ([`shape`]), checked as the curve is.
+struct Shaper<'a> {
+    samples: &'a [Sample],
+    /// Arc length of each sample.
+    s: Vec<Real>,
+    /// The curvature each interval between samples may reach.
+    curvature: Vec<Real>,
+    segment: &'a Segment,
+    check: &'a Check<'a>,
+    limit: &'a Limits,
+}
+
+impl<'a> Shaper<'a> {
+    /// `None` when there is nothing to shape: a tube of 0, too few samples,
+    /// or two coinciding.
+    fn new(
+        samples: &'a [Sample],
+        segment: &'a Segment,
+        check: &'a Check<'a>,
+        limit: &'a Limits,
+        tube: Real,
+    ) -> Option<Self> {
+        if tube.is_nan() || tube <= 0.0 || samples.len() < 4 {
+            return None;
+        }
+        let s = shape::arc_lengths(samples)?;
+        let curvature = samples[..samples.len() - 1].iter().map(|a| limit.curvature[a.interval]).collect();
+        Some(Self { samples, s, curvature, segment, check, limit })
+    }
+
+    /// Nothing frozen.
+    fn unfrozen(&self) -> Vec<bool> {
+        vec![false; self.samples.len() - 1]
+    }
+
+    /// Shapes with pieces found in `tube` (closed at the ends, widening over
+    /// [`SHAPE_RAMP_M`]), keeping the `frozen` intervals' curvature, and checks.
+    fn attempt(&self, tube: Real, frozen: &[bool]) -> Attempt {
+        let total = self.s[self.s.len() - 1];
+        let half: Vec<Real> =
+            self.s.iter().map(|&at| tube * (at.min(total - at) / SHAPE_RAMP_M).clamp(0.0, 1.0)).collect();
+        let bounds = shape::Bounds { frozen, curvature: &self.curvature };
+        match shape::shaped(self.samples, &self.s, &half, &bounds, self.segment.reverse, SHAPE_MAX_SHIFT_M) {
+            None => Attempt::Unshaped,
+            Some(shaped) => {
+                let bad = failing_intervals(&shaped, self.segment, self.check, self.limit);
+                if bad.is_empty() { Attempt::Passed(shaped) } else { Attempt::Failed(bad) }
             }
         }
     }
-    samples
+
+    /// A shaped curve that passes: the intervals about each failure frozen,
+    /// a few rounds, then narrower tubes; `first` is the outcome of a first
+    /// attempt already made (the full tube, nothing frozen). `None` if none
+    /// passes.
+    fn shape(&self, tube: Real, first: Option<Attempt>) -> Option<Vec<Sample>> {
+        let mut first = first;
+        for tube in [tube, 0.5 * tube, 0.25 * tube] {
+            let mut frozen = self.unfrozen();
+            for _ in 0..SHAPE_ROUNDS {
+                match first.take().unwrap_or_else(|| self.attempt(tube, &frozen)) {
+                    Attempt::Passed(shaped) => return Some(shaped),
+                    Attempt::Unshaped => break,
+                    Attempt::Failed(bad) => {
+                        for (frozen, a) in frozen.iter_mut().zip(self.samples) {
+                            *frozen |= bad.iter().any(|f| f.interval + 1 >= a.interval && f.interval <= a.interval + 1);
+                        }
+                    }
+                }
+            }
+        }
+        None
+    }
 }
 
 /// The tube about the heading closes to nothing over this from each end, m.

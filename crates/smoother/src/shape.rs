@@ -23,7 +23,7 @@
 //!    not by the tube's width times the path's length.
 //! 3. **Closing.** Positions follow from the heading, arc by arc, from the
 //!    first pose, and end a little off the last one; a heading bump
-//!    `w(s)·(c·n(s))` (`n` the normal) and a stretch of the arc lengths by
+//!    `w(s)·(c₁ + c₂·(2s/S − 1))` and a stretch of the arc lengths by
 //!    `1 + λ·w(s)`, with `w` zero at the ends and wherever the curvature is
 //!    at its bound and rising at most 1/2 per metre, are solved for by
 //!    Gauss–Newton until the last pose is met to a nanometre.
@@ -123,7 +123,7 @@ pub(crate) fn shaped(
         if bounds.frozen[k] { 0.0 } else { ((bounds.curvature[k] - shaped[k].abs()) / ROOM_SCALE).clamp(0.0, 1.0) }
     };
     let mut weight: Vec<Real> =
-        (0..n).map(|k| (PI * s[k] / total).sin().powi(2) * room(k.min(n - 2)).min(room(k.saturating_sub(1)))).collect();
+        (0..n).map(|k| bump(s[k] / total) * room(k.min(n - 2)).min(room(k.saturating_sub(1)))).collect();
     // Changing slowly, so that the correction's own curvature stays far
     // below the wobbles.
     for k in 1..n {
@@ -132,25 +132,21 @@ pub(crate) fn shaped(
     for k in (0..n - 1).rev() {
         weight[k] = weight[k].min(weight[k + 1] + steps[k] / ROOM_RAMP_M);
     }
-    let normal: Vec<[Real; 2]> = heading.iter().map(|t| [-t.sin(), t.cos()]).collect();
-    let stretch: Vec<Real> = weight.windows(2).map(|w| w[0].min(w[1])).collect();
-    let start = samples[0].pose;
+    let closing = Closing {
+        heading: &heading,
+        across: s.iter().map(|at| 2.0 * at / total - 1.0).collect(),
+        weight: &weight,
+        stretch: weight.windows(2).map(|w| w[0].min(w[1])).collect(),
+        steps: &steps,
+        start: samples[0].pose,
+        back: if reverse { PI } else { 0.0 },
+    };
     let goal = samples[n - 1].pose;
-    let curve = |x: &[Real; 3]| {
-        let h: Vec<Real> =
-            (0..n).map(|k| heading[k] + weight[k] * (x[1] * normal[k][0] + x[2] * normal[k][1])).collect();
-        let lengths: Vec<Real> = steps.iter().zip(&stretch).map(|(d, w)| d * (1.0 + x[0] * w)).collect();
-        (trace(start, &lengths, &h, reverse), h, lengths)
-    };
-    let miss = |x: &[Real; 3]| {
-        let end = curve(x).0[n - 1];
-        [end[0] - goal.x(), end[1] - goal.y()]
-    };
-    let x = close(miss, total)?;
-    let (positions, headings, lengths) = curve(&x);
+    let Closed { headings, lengths, positions } = closing.solve([goal.x(), goal.y()], total)?;
     let mut out = Vec::with_capacity(n);
     for (k, (p, sample)) in positions.iter().zip(samples).enumerate() {
-        if (p[0] - sample.pose.x()).hypot(p[1] - sample.pose.y()) > max_shift_m {
+        let (dx, dy) = (p[0] - sample.pose.x(), p[1] - sample.pose.y());
+        if dx * dx + dy * dy > max_shift_m * max_shift_m {
             return None;
         }
         let j = k.min(n - 2);
@@ -161,66 +157,122 @@ pub(crate) fn shaped(
             interval: sample.interval,
         });
     }
-    out[0].pose = start;
+    out[0].pose = samples[0].pose;
     out[n - 1].pose = goal;
     Some(out)
 }
 
-/// The unknowns `(λ, c₁, c₂)` that bring `miss` (the end's offset from the
-/// goal, m) within a nanometre, by Gauss–Newton with least-norm steps from
-/// zero, each unknown scaled to move the end about a metre per unit on a path
-/// of length `total`; `None` if it does not converge.
-fn close(miss: impl Fn(&[Real; 3]) -> [Real; 2], total: Real) -> Option<[Real; 3]> {
-    let scale = [1.0 / total, 2.0 / total, 2.0 / total];
-    let mut x = [0.0; 3];
-    let mut e = miss(&x);
-    for _ in 0..8 {
-        if e[0].hypot(e[1]) < 1e-9 {
-            return Some(x);
-        }
-        // The Jacobian in the scaled unknowns, by central differences.
-        let mut jac = [[0.0; 3]; 2];
-        for v in 0..3 {
-            let (mut up, mut down) = (x, x);
-            up[v] += 1e-6 * scale[v];
-            down[v] -= 1e-6 * scale[v];
-            let (a, b) = (miss(&up), miss(&down));
-            for r in 0..2 {
-                jac[r][v] = (a[r] - b[r]) / 2e-6;
-            }
-        }
-        // The least-norm step Jᵀ (J Jᵀ)⁻¹ (−e).
-        let jjt = |r: usize, c: usize| (0..3).map(|v| jac[r][v] * jac[c][v]).sum::<Real>();
-        let (a, b, d) = (jjt(0, 0), jjt(0, 1), jjt(1, 1));
-        let det = a * d - b * b;
-        if det.is_nan() || det <= 1e-12 * a * d {
-            return None;
-        }
-        let y = [(-e[0] * d + e[1] * b) / det, (e[0] * b - e[1] * a) / det];
-        for v in 0..3 {
-            x[v] += scale[v] * (jac[0][v] * y[0] + jac[1][v] * y[1]);
-        }
-        e = miss(&x);
-    }
-    (e[0].hypot(e[1]) < 1e-9).then_some(x)
+/// The closing correction: headings `heading[k] + weight[k]·(c₁ + c₂·across[k])`
+/// and arc lengths `steps[k]·(1 + λ·stretch[k])`, the unknowns `x = (λ, c₁, c₂)`.
+struct Closing<'a> {
+    heading: &'a [Real],
+    /// From −1 at the start to 1 at the end, so the two bumps turn the end
+    /// two different ways.
+    across: Vec<Real>,
+    weight: &'a [Real],
+    stretch: Vec<Real>,
+    steps: &'a [Real],
+    start: Pose2,
+    /// π in reverse: the direction of travel is the heading turned round.
+    back: Real,
 }
 
-/// Positions along arcs of `lengths` from `start`, the heading at sample `k`
-/// being `heading[k]`: each arc turns from one heading to the next.
-fn trace(start: Pose2, lengths: &[Real], heading: &[Real], reverse: bool) -> Vec<[Real; 2]> {
-    let mut p = [start.x(), start.y()];
-    let mut positions = Vec::with_capacity(heading.len());
-    positions.push(p);
-    let back = if reverse { PI } else { 0.0 };
-    for (k, len) in lengths.iter().enumerate() {
-        // The chord of an arc of length `len` turning by twice `half`.
-        let half = 0.5 * (heading[k + 1] - heading[k]);
-        let chord = if half.abs() < 1e-6 { len * (1.0 - half * half / 6.0) } else { len * half.sin() / half };
-        let dir = heading[k] + half + back;
-        p = [p[0] + chord * dir.cos(), p[1] + chord * dir.sin()];
-        positions.push(p);
+/// The closed curve: headings, arc lengths and positions.
+struct Closed {
+    headings: Vec<Real>,
+    lengths: Vec<Real>,
+    positions: Vec<[Real; 2]>,
+}
+
+/// A walk along the arcs: the positions, and the end's derivative by each
+/// unknown.
+struct Walk {
+    positions: Vec<[Real; 2]>,
+    jacobian: [[Real; 3]; 2],
+}
+
+/// A smooth bump on [0, 1], zero with its slope at both ends, 1 in the middle.
+fn bump(u: Real) -> Real {
+    let q = 4.0 * u * (1.0 - u);
+    q * q
+}
+
+impl Closing<'_> {
+    /// The heading bump's basis function `c` (0: 1, 1: across) at sample `k`.
+    fn basis(&self, k: usize, c: usize) -> Real {
+        if c == 0 { 1.0 } else { self.across[k] }
     }
-    positions
+
+    /// The headings and arc lengths for the unknowns `x`.
+    fn at(&self, x: &[Real; 3]) -> (Vec<Real>, Vec<Real>) {
+        let h = (0..self.heading.len())
+            .map(|k| self.heading[k] + self.weight[k] * (x[1] + x[2] * self.across[k]))
+            .collect();
+        let lengths = self.steps.iter().zip(&self.stretch).map(|(d, w)| d * (1.0 + x[0] * w)).collect();
+        (h, lengths)
+    }
+
+    /// Positions along arcs of `lengths` from the start, each arc turning from
+    /// one heading to the next, and the end's derivatives by the unknowns (to
+    /// first order in each arc's turn, which is all Gauss–Newton needs).
+    fn walk(&self, heading: &[Real], lengths: &[Real]) -> Walk {
+        let mut p = [self.start.x(), self.start.y()];
+        let mut positions = Vec::with_capacity(heading.len());
+        positions.push(p);
+        let mut jacobian = [[0.0; 3]; 2];
+        for (k, len) in lengths.iter().enumerate() {
+            // The chord of an arc of length `len` turning by twice `half`.
+            let half = 0.5 * (heading[k + 1] - heading[k]);
+            // sin(x)/x by its series where the turn is small (always, at the
+            // output's spacing), to rounding.
+            let h2 = half * half;
+            let chord = if h2 < 1e-4 { len * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0)) } else { len * half.sin() / half };
+            let (sin, cos) = (heading[k] + half + self.back).sin_cos();
+            p = [p[0] + chord * cos, p[1] + chord * sin];
+            positions.push(p);
+            // λ lengthens the chord; c turns it by the mean of its ends' bumps.
+            let along = chord / len * self.steps[k] * self.stretch[k];
+            let turn_by =
+                |c: usize| 0.5 * (self.weight[k] * self.basis(k, c) + self.weight[k + 1] * self.basis(k + 1, c));
+            for (r, (u, v)) in [(cos, -sin), (sin, cos)].into_iter().enumerate() {
+                jacobian[r][0] += along * u;
+                jacobian[r][1] += chord * v * turn_by(0);
+                jacobian[r][2] += chord * v * turn_by(1);
+            }
+        }
+        Walk { positions, jacobian }
+    }
+
+    /// The headings, arc lengths and positions whose end is within a
+    /// nanometre of `goal`, the unknowns found by Gauss–Newton with
+    /// least-norm steps from zero, each scaled to move the end about a metre
+    /// per unit on a path of length `total`; `None` if that fails.
+    fn solve(&self, goal: [Real; 2], total: Real) -> Option<Closed> {
+        let scale = [1.0 / total, 2.0 / total, 2.0 / total];
+        let mut x = [0.0; 3];
+        for _ in 0..8 {
+            let (h, lengths) = self.at(&x);
+            let walk = self.walk(&h, &lengths);
+            let end = walk.positions[walk.positions.len() - 1];
+            let e = [end[0] - goal[0], end[1] - goal[1]];
+            if e[0].hypot(e[1]) < 1e-9 {
+                return Some(Closed { headings: h, lengths, positions: walk.positions });
+            }
+            let jac: [[Real; 3]; 2] = walk.jacobian.map(|row| [0, 1, 2].map(|v| row[v] * scale[v]));
+            // The least-norm step Jᵀ (J Jᵀ)⁻¹ (−e).
+            let jjt = |r: usize, c: usize| (0..3).map(|v| jac[r][v] * jac[c][v]).sum::<Real>();
+            let (a, b, d) = (jjt(0, 0), jjt(0, 1), jjt(1, 1));
+            let det = a * d - b * b;
+            if det.is_nan() || det <= 1e-12 * a * d {
+                return None;
+            }
+            let y = [(-e[0] * d + e[1] * b) / det, (e[0] * b - e[1] * a) / det];
+            for v in 0..3 {
+                x[v] += scale[v] * (jac[0][v] * y[0] + jac[1][v] * y[1]);
+            }
+        }
+        None
+    }
 }
 
 /// The pieces of intervals on which the curvature is to be monotone, and
@@ -280,50 +332,110 @@ fn monotone(values: &mut [Real], weights: &[Real], rising: bool) {
 
 /// The taut string from `(s₀, lo₀)` to `(sₙ, loₙ)` (`lo` and `hi` meet at both
 /// ends) that passes within `[loₖ, hiₖ]` at every `sₖ`: the shortest such
-/// polyline, its value at every `sₖ`. From each corner the string runs
-/// straight while some slope still passes every bound seen; where none does,
-/// it bends at the bound that last narrowed the slopes on the other side.
+/// polyline, its value at every `sₖ`, in linear time (the funnel: from the
+/// last corner, the shortest paths to the newest ceiling and floor points,
+/// convex under the ceiling and concave over the floor; where one would cross
+/// the other, the string bends at the other's first point, which becomes the
+/// corner).
 fn taut_string(s: &[Real], lo: &[Real], hi: &[Real]) -> Vec<Real> {
     let n = s.len();
-    let mut y = vec![lo[0]; n];
-    let (mut a, mut ya) = (0, lo[0]);
-    while a + 1 < n {
-        let (mut least, mut at_least) = (Real::NEG_INFINITY, a + 1);
-        let (mut most, mut at_most) = (Real::INFINITY, a + 1);
-        let mut k = a + 1;
-        let (b, yb) = loop {
-            let ds = s[k] - s[a];
-            let (low, high) = ((lo[k] - ya) / ds, (hi[k] - ya) / ds);
-            if low > most {
-                break (at_most, hi[at_most]);
+    let slope = |a: (Real, Real), b: (Real, Real)| (b.1 - a.1) / (b.0 - a.0);
+    // The corners of the string so far, the last one its apex.
+    let mut corners: Vec<(Real, Real)> = vec![(s[0], lo[0])];
+    let mut upper: std::collections::VecDeque<(Real, Real)> = std::collections::VecDeque::new();
+    let mut lower: std::collections::VecDeque<(Real, Real)> = std::collections::VecDeque::new();
+    for k in 1..n {
+        for (point, ceiling) in [((s[k], hi[k]), true), ((s[k], lo[k]), false)] {
+            let (chain, other) = if ceiling { (&mut upper, &mut lower) } else { (&mut lower, &mut upper) };
+            // Under a ceiling the path turns left (slopes rise), over a floor
+            // right: drop the points the new one makes no longer touched.
+            while let Some(&last) = chain.back() {
+                let before = if chain.len() >= 2 { chain[chain.len() - 2] } else { corners[corners.len() - 1] };
+                let (to_new, to_last) = (slope(before, point), slope(before, last));
+                if (ceiling && to_new <= to_last) || (!ceiling && to_new >= to_last) {
+                    chain.pop_back();
+                } else {
+                    break;
+                }
             }
-            if high < least {
-                break (at_least, lo[at_least]);
+            chain.push_back(point);
+            if chain.len() == 1 {
+                // The new point seen straight from the apex: where it is past
+                // the other side's first point, the string bends there.
+                while let Some(&first) = other.front() {
+                    let apex = corners[corners.len() - 1];
+                    let (to_new, to_first) = (slope(apex, point), slope(apex, first));
+                    if (ceiling && to_new < to_first) || (!ceiling && to_new > to_first) {
+                        corners.push(first);
+                        other.pop_front();
+                    } else {
+                        break;
+                    }
+                }
             }
-            if low > least {
-                (least, at_least) = (low, k);
-            }
-            if high < most {
-                (most, at_most) = (high, k);
-            }
-            if k + 1 == n {
-                break (k, lo[k]);
-            }
-            k += 1;
-        };
-        let slope = (yb - ya) / (s[b] - s[a]);
-        for j in a + 1..=b {
-            y[j] = ya + slope * (s[j] - s[a]);
         }
-        (a, ya) = (b, yb);
+    }
+    let rest = if upper.len() >= lower.len() { upper } else { lower };
+    corners.extend(rest);
+    // The string's value at every s, along its corners.
+    let mut y = Vec::with_capacity(n);
+    let mut c = 0;
+    for &at in s {
+        while c + 2 < corners.len() && corners[c + 1].0 <= at {
+            c += 1;
+        }
+        let (a, b) = (corners[c], corners[(c + 1).min(corners.len() - 1)]);
+        y.push(if b.0 > a.0 { a.1 + (b.1 - a.1) * (at - a.0) / (b.0 - a.0) } else { a.1 });
     }
     y
 }
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use kinopath_vehicle_model::arc_pose;
     use proptest::prelude::*;
+
+    /// The same string as [`taut_string`], by the plain quadratic scan: from
+    /// each corner the string runs straight while some slope still passes
+    /// every bound seen; where none does, it bends at the bound that last
+    /// narrowed the slopes on the other side.
+    fn taut_string_by_scanning(s: &[Real], lo: &[Real], hi: &[Real]) -> Vec<Real> {
+        let n = s.len();
+        let mut y = vec![lo[0]; n];
+        let (mut a, mut ya) = (0, lo[0]);
+        while a + 1 < n {
+            let (mut least, mut at_least) = (Real::NEG_INFINITY, a + 1);
+            let (mut most, mut at_most) = (Real::INFINITY, a + 1);
+            let mut k = a + 1;
+            let (b, yb) = loop {
+                let ds = s[k] - s[a];
+                let (low, high) = ((lo[k] - ya) / ds, (hi[k] - ya) / ds);
+                if low > most {
+                    break (at_most, hi[at_most]);
+                }
+                if high < least {
+                    break (at_least, lo[at_least]);
+                }
+                if low > least {
+                    (least, at_least) = (low, k);
+                }
+                if high < most {
+                    (most, at_most) = (high, k);
+                }
+                if k + 1 == n {
+                    break (k, lo[k]);
+                }
+                k += 1;
+            };
+            let slope = (yb - ya) / (s[b] - s[a]);
+            for j in a + 1..=b {
+                y[j] = ya + slope * (s[j] - s[a]);
+            }
+            (a, ya) = (b, yb);
+        }
+        y
+    }
 
     /// Samples 0.1 m apart along the curvature `kappa(s)` (the vehicle's
     /// signed curvature) from a start pose, driven forwards or in reverse.
@@ -445,6 +557,24 @@ mod tests {
             let again = out.clone();
             monotone(&mut out, &weights, rising);
             prop_assert!(out.iter().zip(&again).all(|(a, b)| (a - b).abs() < 1e-12), "{:?} vs {:?}", out, again);
+        }
+
+        #[test]
+        fn the_funnel_and_the_scan_pull_the_same_string(
+            values in prop::collection::vec(-1.0..1.0_f64, 2..80),
+            width in 0.0..0.5_f64,
+            seed: u64,
+        ) {
+            let n = values.len();
+            // Uneven spacing, as a resampled curve's last step is.
+            let s: Vec<Real> = (0..n).map(|k| 0.1 * k as Real + 0.03 * ((seed >> (k % 64)) & 1) as Real).collect();
+            let half: Vec<Real> = (0..n).map(|k| if k == 0 || k + 1 == n { 0.0 } else { width }).collect();
+            let lo: Vec<Real> = values.iter().zip(&half).map(|(v, h)| v - h).collect();
+            let hi: Vec<Real> = values.iter().zip(&half).map(|(v, h)| v + h).collect();
+            let (a, b) = (taut_string(&s, &lo, &hi), taut_string_by_scanning(&s, &lo, &hi));
+            for k in 0..n {
+                prop_assert!((a[k] - b[k]).abs() < 1e-9, "{k}: {} vs {}", a[k], b[k]);
+            }
         }
 
         #[test]

@@ -9,7 +9,9 @@ use std::f64::consts::PI;
 /// their boundary see the bad value instead of a silently wrapped one.
 #[must_use]
 pub fn normalize_angle(theta_rad: Real) -> Real {
-    if !theta_rad.is_finite() {
+    // Already in range (the usual case): as it is, which is what the
+    // remainder below would give.
+    if theta_rad > -PI && theta_rad <= PI || !theta_rad.is_finite() {
         return theta_rad;
     }
     let mut t = theta_rad % (2.0 * PI);
