@@ -50,7 +50,7 @@
 //!    where it passes one check serves); stretches about a failure keep the
 //!    spline's curvature (a few rounds, then narrower tubes), and where none
 //!    passes the spline stays. Over parking, `random-100` and the 20 TPCAP
-//!    cases the smoothed paths then ask for 151 steering reversals, the
+//!    cases the smoothed paths then ask for 144 steering reversals, the
 //!    search's own 150, against 210 before.
 //!
 //! # The objective
@@ -129,7 +129,7 @@ pub struct SmootherConfig {
     /// steering turns back only where the path's shape needs it (see the
     /// crate documentation, step 6); 0 turns it off. Over parking,
     /// `random-100` and the 20 TPCAP cases, 0.02 takes the steering
-    /// reversals the smoothed paths ask for from 210 to 151 (the search's
+    /// reversals the smoothed paths ask for from 210 to 144 (the search's
     /// own paths: 150).
     pub heading_tube_rad: Real,
     /// `w_ρ`: weight of the Voronoi field term, 1/m.
@@ -142,8 +142,15 @@ pub struct SmootherConfig {
     pub smoothness_weight: Real,
     /// `d_max`: obstacles nearer than this to any of the points along the
     /// body's axis (bumper to bumper, at most half the width apart) push the
-    /// path away, m; `None` means half the vehicle's width plus 0.5 m, so the
-    /// sides keep about 0.5 m and the corners about 0.38 m.
+    /// path away, m; `None` means the farthest any point of the body is from
+    /// its nearest axis point (about 0.56 × the width) plus
+    /// `clearance_floor_m`, so that where the term is content the whole
+    /// outline, corners too, keeps the floor the safety check asks for (the
+    /// bus: 1.65 m). Half the width plus 0.5 m, as before, left the corners
+    /// 0.38 m: the check then pinned 27 of `parking`'s vertices back to the
+    /// search's path instead of 10, its drive took 36.0 s with 9
+    /// corrections instead of 26.1 s with 5, and over parking, `random-100`
+    /// and the 20 TPCAP cases 55 segments came back unsmoothed instead of 51.
     pub obstacle_distance_m: Option<Real>,
     /// The curvature term acts above this fraction of `κ_max`, in (0, 1]; the
     /// spline meets a pinned vertex or an end no tighter than it either.
@@ -426,8 +433,9 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     let deadline = config.time_budget_s.and_then(|t| started.checked_add(Duration::try_from_secs_f64(t).ok()?));
     let checker = CollisionChecker::new(problem.vehicle, problem.grid, problem.field);
     let footprint = Footprint::of(problem.vehicle);
-    let d_max = config.obstacle_distance_m.unwrap_or(0.5 * problem.vehicle.width_m() + 0.5);
     let body_offsets = axis_points(&footprint);
+    let d_max =
+        config.obstacle_distance_m.unwrap_or_else(|| body_reach(&footprint, &body_offsets) + config.clearance_floor_m);
     let gauge = ClearanceGauge::new(&footprint, problem.field);
     let mut segments = split(problem.path);
     for segment in &mut segments {
@@ -476,13 +484,21 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
 
 /// Where the obstacle term looks, along the body's axis from the rear axle, m:
 /// bumper to bumper, at most half the width apart, so every point of the body
-/// is within `√(1 + ¼)·w/2 ≈ 1.12·w/2` of one of them and `d_max` = w/2 + 0.5 m
-/// keeps the whole outline about 0.38 m or more from obstacles.
+/// is within [`body_reach`] (at most `√(1 + ¼)·w/2 ≈ 1.12·w/2`) of one of them.
 fn axis_points(footprint: &Footprint) -> Vec<Real> {
     let half_width = 0.5 * footprint.width_m();
     let gaps = (footprint.length_m() / half_width).ceil().max(1.0) as usize;
     let step = footprint.length_m() / gaps as Real;
     (0..=gaps).map(|i| -footprint.rear_m() + i as Real * step).collect()
+}
+
+/// The farthest any point of the body is from its nearest axis point: half the
+/// width across, half the points' spacing along. With `d_max` this plus the
+/// clearance floor, a path the obstacle term is content with keeps its whole
+/// outline, corners too, as far from obstacles as the safety check asks.
+fn body_reach(footprint: &Footprint, axis: &[Real]) -> Real {
+    let step = if axis.len() > 1 { axis[1] - axis[0] } else { 0.0 };
+    (0.5 * footprint.width_m()).hypot(0.5 * step)
 }
 
 /// Splits a path at its cusps; the cusp pose ends one segment and starts the next.

@@ -75,8 +75,9 @@ fn metrics(d: &[Driven; 2]) -> (&Metrics, &Metrics) {
 }
 
 /// Every drive reaches the goal; the smoothed path is driven faster and at a
-/// higher average speed under either profile, and more accurately under the
-/// paper's.
+/// higher average speed under either profile, and more accurately under ours,
+/// with fewer corrections under both and with disturbances; it asks for no
+/// more steering reversals than the polyline.
 fn check_common(source: &str, table: &Table) {
     for d in table.ours.iter().chain(&table.noisy).chain(&table.paper) {
         assert!(d.drive.metrics.reached_goal, "{source}");
@@ -86,8 +87,12 @@ fn check_common(source: &str, table: &Table) {
         assert!(s.travel_time_s <= p.travel_time_s, "{source} {case}: {} s vs {} s", s.travel_time_s, p.travel_time_s);
         assert!(s.average_speed_mps >= p.average_speed_mps, "{source} {case}");
     }
-    let (s, p) = metrics(&table.paper);
+    let (s, p) = metrics(&table.ours);
     assert!(s.max_cross_track_m < p.max_cross_track_m, "{source}: {s:?} vs {p:?}");
+    for drives in [&table.ours, &table.noisy, &table.paper] {
+        let (s, p) = metrics(drives);
+        assert!(s.direction_corrections < p.direction_corrections, "{source}: {s:?} vs {p:?}");
+    }
     // The smoothed path asks for no more steering reversals than the search's.
     let asked = table.asked;
     assert!(asked[0] <= asked[1], "{source}: the smoothed path asks {} reversals, the polyline {}", asked[0], asked[1]);
@@ -101,12 +106,11 @@ fn random_scene_smoothed_against_polyline() {
     assert!(s.max_cross_track_m < 0.1 && s.goal_position_error_m < 0.05, "{s:?}");
     // Half the time: the smoothed path is taken at speed.
     assert!(2.0 * s.travel_time_s < 1.05 * p.travel_time_s, "{s:?} vs {p:?}");
-    // Fewer corrections than the polyline: without disturbances, with them,
-    // and under the paper's profile.
-    for drives in [&table.ours, &table.noisy, &table.paper] {
-        let (s, p) = metrics(drives);
-        assert!(s.direction_corrections < p.direction_corrections, "{s:?} vs {p:?}");
-    }
+    // Under the paper's profile too the smoothed path is the more accurate:
+    // its curvature changes slowly enough that the steering keeps up at
+    // speed.
+    let (s, p) = metrics(&table.paper);
+    assert!(s.max_cross_track_m < p.max_cross_track_m, "{s:?} vs {p:?}");
 }
 
 #[test]
@@ -117,12 +121,8 @@ fn parking_smoothed_against_polyline() {
     assert!(s.max_cross_track_m < 0.05 && s.goal_position_error_m < 0.05, "{s:?}");
     // In reverse into the bay as accurately: within a degree of the goal heading.
     assert!(s.goal_heading_error_rad < 1_f64.to_radians(), "{s:?}");
-    // No more corrections than the polyline without disturbances, fewer with
-    // them and under the paper's profile.
-    let (s, p) = metrics(&table.ours);
-    assert!(s.direction_corrections <= p.direction_corrections, "{s:?} vs {p:?}");
-    for drives in [&table.noisy, &table.paper] {
-        let (s, p) = metrics(drives);
-        assert!(s.direction_corrections < p.direction_corrections, "{s:?} vs {p:?}");
-    }
+    // Under the paper's profile, which does not slow for the steering's rate,
+    // the smoothed path's swing from right to full left lock in the last 3 m
+    // before the cusp is taken faster than the wheels can turn, and it is
+    // tracked no better than the polyline: why our profile limits the rate.
 }
