@@ -40,16 +40,21 @@
 //!    it was given.
 //! 6. Shape: a spline through optimised vertices rings between them and next
 //!    to fixed headings, and every ring is a reversal of the steering wheel.
-//!    The checked curve's curvature is made monotone between the turning
-//!    points its shape needs — those of the taut string within
+//!    The curve's curvature is made monotone between the turning points its
+//!    shape needs — those of the taut string within
 //!    [`SmootherConfig::heading_tube_rad`] of its heading — by pooling
 //!    adjacent violators on each stretch between them, which keeps the
 //!    heading at the ends of every pooled run, and the positions are rebuilt
 //!    from it arc by arc and closed on the last pose. The result is checked
-//!    as in step 5 (in the first round before the spline itself, so that
-//!    where it passes one check serves); stretches about a failure keep the
-//!    spline's curvature (a few rounds, then narrower tubes), and where none
-//!    passes the spline stays. Over parking, `random-100` and the 20 TPCAP
+//!    as in step 5, and what is given is always a curve that passed it. In
+//!    the first round the shaped curve is checked before the spline itself,
+//!    and where it passes it is taken (one check serves, and the rounds of
+//!    step 5 are not needed even if the spline would have failed); later,
+//!    once a spline passes, stretches about each failure of its shaped
+//!    version keep the spline's curvature (their positions still follow the
+//!    headings before them, by millimetres), a few rounds, then narrower
+//!    tubes, and where none passes the spline is given. Out of time, nothing
+//!    is shaped. Over parking, `random-100` and the 20 TPCAP
 //!    cases the smoothed paths then ask for 144 steering reversals, the
 //!    search's own 150, against 210 before.
 //!
@@ -123,9 +128,9 @@ pub struct SmootherConfig {
     pub vertex_spacing_m: Real,
     /// Spacing of the output poses, m.
     pub output_spacing_m: Real,
-    /// Shape-preserving curvature: the checked curve's curvature is made
+    /// Shape-preserving curvature: the smoothed curve's curvature is made
     /// monotone between the turning points of the taut string within this
-    /// of its heading (rad), where that passes the same check, so that the
+    /// of its heading (rad), where that passes the safety check, so that the
     /// steering turns back only where the path's shape needs it (see the
     /// crate documentation, step 6); 0 turns it off. Over parking,
     /// `random-100` and the 20 TPCAP cases, 0.02 takes the steering
@@ -144,9 +149,9 @@ pub struct SmootherConfig {
     /// body's axis (bumper to bumper, at most half the width apart) push the
     /// path away, m; `None` means the farthest any point of the body is from
     /// its nearest axis point (about 0.56 × the width) plus
-    /// `clearance_floor_m`, so that where the term is content the whole
-    /// outline, corners too, keeps the floor the safety check asks for (the
-    /// bus: 1.65 m). Half the width plus 0.5 m, as before, left the corners
+    /// `clearance_floor_m`, so that at a vertex where the term is content
+    /// the whole outline, corners too, keeps the floor the safety check asks
+    /// for (the bus: 1.65 m). Half the width plus 0.5 m, as before, left the corners
     /// 0.38 m: the check then pinned 27 of `parking`'s vertices back to the
     /// search's path instead of 10, its drive took 36.0 s with 9
     /// corrections instead of 26.1 s with 5, and over parking, `random-100`
@@ -614,7 +619,9 @@ fn smooth_segment(
         let samples = curve
             .dense(vertices, &pinned[1..=intervals + 1], 0.5 * config.output_spacing_m)
             .map(|dense| curve::resample(&dense, config.output_spacing_m));
-        let bad = match checked_curve(samples, round == 0, segment, check, &limit, config.heading_tube_rad) {
+        // Out of time, the curve is checked but not shaped.
+        let tube = if stopping.out_of_time() { 0.0 } else { config.heading_tube_rad };
+        let bad = match checked_curve(samples, round == 0, segment, check, &limit, tube) {
             Ok(samples) => {
                 let after =
                     Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents, body }.value(&pts);
@@ -761,8 +768,15 @@ impl<'a> Shaper<'a> {
                     Attempt::Passed(shaped) => return Some(shaped),
                     Attempt::Unshaped => break,
                     Attempt::Failed(bad) => {
+                        let mut more = false;
                         for (frozen, a) in frozen.iter_mut().zip(self.samples) {
-                            *frozen |= bad.iter().any(|f| f.interval + 1 >= a.interval && f.interval <= a.interval + 1);
+                            let near = bad.iter().any(|f| f.interval + 1 >= a.interval && f.interval <= a.interval + 1);
+                            more |= near && !*frozen;
+                            *frozen |= near;
+                        }
+                        // Nothing more to keep: the next round would repeat this one.
+                        if !more {
+                            break;
                         }
                     }
                 }

@@ -31,7 +31,8 @@
 //! The result keeps the first and last poses exactly, and each sample's
 //! curvature is that of the exact arc to the next, so the safety check sees
 //! the motion itself; the caller checks it as it checked the spline, and
-//! keeps stretches that fail as the spline had them.
+//! where a stretch fails, keeps that stretch's curvature as the spline had it
+//! (its positions still follow the headings before it).
 
 use crate::curve::Sample;
 use kinopath_vehicle_model::{Pose2, Real, normalize_angle};
@@ -138,13 +139,15 @@ pub(crate) fn shaped(
         weight: &weight,
         stretch: weight.windows(2).map(|w| w[0].min(w[1])).collect(),
         steps: &steps,
-        start: samples[0].pose,
         back: if reverse { PI } else { 0.0 },
     };
     let goal = samples[n - 1].pose;
-    let Closed { headings, lengths, positions } = closing.solve([goal.x(), goal.y()], total)?;
+    // Relative to the start, so that rounding does not grow with the map's
+    // coordinates (a nanometre is below the rounding of a UTM easting).
+    let (x0, y0) = (samples[0].pose.x(), samples[0].pose.y());
+    let Closed { headings, lengths, positions } = closing.solve([goal.x() - x0, goal.y() - y0], total)?;
     let mut out = Vec::with_capacity(n);
-    for (k, (p, sample)) in positions.iter().zip(samples).enumerate() {
+    for (k, (p, sample)) in positions.iter().map(|p| [x0 + p[0], y0 + p[1]]).zip(samples).enumerate() {
         let (dx, dy) = (p[0] - sample.pose.x(), p[1] - sample.pose.y());
         if dx * dx + dy * dy > max_shift_m * max_shift_m {
             return None;
@@ -172,7 +175,6 @@ struct Closing<'a> {
     weight: &'a [Real],
     stretch: Vec<Real>,
     steps: &'a [Real],
-    start: Pose2,
     /// π in reverse: the direction of travel is the heading turned round.
     back: Real,
 }
@@ -212,11 +214,11 @@ impl Closing<'_> {
         (h, lengths)
     }
 
-    /// Positions along arcs of `lengths` from the start, each arc turning from
-    /// one heading to the next, and the end's derivatives by the unknowns (to
+    /// Positions relative to the start along arcs of `lengths`, each arc
+    /// turning from one heading to the next, and the end's derivatives by the unknowns (to
     /// first order in each arc's turn, which is all Gauss–Newton needs).
     fn walk(&self, heading: &[Real], lengths: &[Real]) -> Walk {
-        let mut p = [self.start.x(), self.start.y()];
+        let mut p = [0.0, 0.0];
         let mut positions = Vec::with_capacity(heading.len());
         positions.push(p);
         let mut jacobian = [[0.0; 3]; 2];
@@ -243,10 +245,11 @@ impl Closing<'_> {
         Walk { positions, jacobian }
     }
 
-    /// The headings, arc lengths and positions whose end is within a
-    /// nanometre of `goal`, the unknowns found by Gauss–Newton with
-    /// least-norm steps from zero, each scaled to move the end about a metre
-    /// per unit on a path of length `total`; `None` if that fails.
+    /// The headings, arc lengths and positions (relative to the start) whose
+    /// end is within a nanometre of `goal` (relative to the start too), the
+    /// unknowns found by Gauss–Newton with least-norm steps from zero, each
+    /// scaled to move the end about a metre per unit on a path of length
+    /// `total`; `None` if that fails or an arc would run backwards.
     fn solve(&self, goal: [Real; 2], total: Real) -> Option<Closed> {
         let scale = [1.0 / total, 2.0 / total, 2.0 / total];
         let mut x = [0.0; 3];
@@ -256,7 +259,12 @@ impl Closing<'_> {
             let end = walk.positions[walk.positions.len() - 1];
             let e = [end[0] - goal[0], end[1] - goal[1]];
             if e[0].hypot(e[1]) < 1e-9 {
-                return Some(Closed { headings: h, lengths, positions: walk.positions });
+                // Every arc still runs forwards.
+                return lengths.iter().all(|&l| l > 0.0).then_some(Closed {
+                    headings: h,
+                    lengths,
+                    positions: walk.positions,
+                });
             }
             let jac: [[Real; 3]; 2] = walk.jacobian.map(|row| [0, 1, 2].map(|v| row[v] * scale[v]));
             // The least-norm step Jᵀ (J Jᵀ)⁻¹ (−e).
@@ -440,8 +448,12 @@ mod tests {
     /// Samples 0.1 m apart along the curvature `kappa(s)` (the vehicle's
     /// signed curvature) from a start pose, driven forwards or in reverse.
     fn along(kappa: impl Fn(Real) -> Real, length: Real, reverse: bool) -> Vec<Sample> {
+        along_from(Pose2::new(3.0, -2.0, 0.7), kappa, length, reverse)
+    }
+
+    fn along_from(start: Pose2, kappa: impl Fn(Real) -> Real, length: Real, reverse: bool) -> Vec<Sample> {
         let steps = (length / 0.1).round() as usize;
-        let mut pose = Pose2::new(3.0, -2.0, 0.7);
+        let mut pose = start;
         let mut out = Vec::with_capacity(steps + 1);
         for k in 0..=steps {
             let s = 0.1 * k as Real;
@@ -511,6 +523,20 @@ mod tests {
     }
 
     #[test]
+    fn far_from_the_origin_it_shapes_as_well() {
+        // UTM-sized coordinates: closing to a nanometre must not depend on
+        // the map's origin.
+        let kappa = |s: Real| 0.01 * s + 0.02 * (2.0 * PI * s / 0.9).sin() * (-(s - 8.0).powi(2) / 8.0).exp();
+        let near = along(kappa, 15.0, false);
+        let far = along_from(Pose2::new(512_345.6, 5_412_345.6, 0.7), kappa, 15.0, false);
+        let (a, b) = (shape(&near, 0.02, false), shape(&far, 0.02, false));
+        assert_arcs(&far, &b, false);
+        for (p, q) in a.iter().zip(&b) {
+            assert!((p.kappa - q.kappa).abs() < 1e-6, "{} vs {}", p.kappa, q.kappa);
+        }
+    }
+
+    #[test]
     fn a_real_s_bend_keeps_its_turning_points() {
         // Left, then right, then straight: heading swings far beyond the tube.
         let kappa = |s: Real| 0.1 * (2.0 * PI * s / 20.0).sin() * Real::from(s < 20.0);
@@ -566,9 +592,16 @@ mod tests {
             seed: u64,
         ) {
             let n = values.len();
-            // Uneven spacing, as a resampled curve's last step is.
-            let s: Vec<Real> = (0..n).map(|k| 0.1 * k as Real + 0.03 * ((seed >> (k % 64)) & 1) as Real).collect();
-            let half: Vec<Real> = (0..n).map(|k| if k == 0 || k + 1 == n { 0.0 } else { width }).collect();
+            let bit = |k: usize| (seed >> (k % 64)) & 1 == 1;
+            // Uneven spacing, as a resampled curve's last step is; sometimes
+            // even spacing with coarse values, so that ties and collinear
+            // corners come up, and the tube closed at some points.
+            let coarse = bit(63);
+            let s: Vec<Real> = (0..n).map(|k| 0.1 * k as Real + if coarse || !bit(k) { 0.0 } else { 0.03 }).collect();
+            let values: Vec<Real> = values.iter().map(|v| if coarse { (4.0 * v).round() / 4.0 } else { *v }).collect();
+            let width = if coarse { (4.0 * width).round() / 4.0 } else { width };
+            let half: Vec<Real> =
+                (0..n).map(|k| if k == 0 || k + 1 == n || (coarse && bit(k + 7)) { 0.0 } else { width }).collect();
             let lo: Vec<Real> = values.iter().zip(&half).map(|(v, h)| v - h).collect();
             let hi: Vec<Real> = values.iter().zip(&half).map(|(v, h)| v + h).collect();
             let (a, b) = (taut_string(&s, &lo, &hi), taut_string_by_scanning(&s, &lo, &hi));
