@@ -838,10 +838,19 @@ fn curvature_limits(segment: &Segment, vertex_raw: &[usize], kappa_max: Real) ->
         .map(|j| {
             let lo = vertex_raw[j.saturating_sub(1)];
             let hi = vertex_raw[(j + 2).min(intervals)];
-            segment.raw_kappa[lo..=hi].iter().fold(kappa_max, |a, k| a.max(k.abs())) * (1.0 + 1e-9)
+            segment.raw_kappa[lo..=hi].iter().fold(kappa_max, |a, k| a.max(k.abs())) * (1.0 + CURVATURE_ROUNDING)
         })
         .collect()
 }
+
+/// The relative slack of the curvature check: the output's curvature stays
+/// within `κ_max × (1 + CURVATURE_ROUNDING)` (or the input's own, if higher)
+/// — 0.2 µ/m for the bus. A curvature measured from positions a tenth of a
+/// metre apart carries their rounding, up to about 1e-8 of it (the more, the
+/// farther the map's coordinates are from 0: UTM eastings and northings are
+/// in the millions of metres), and the search's full-lock arcs, copied or
+/// shaped, must not fail the check for that.
+pub const CURVATURE_ROUNDING: Real = 1e-6;
 
 /// A vertex interval where the smoothed path fails its check.
 struct Failure {

@@ -120,7 +120,7 @@ fn check(w: &World, path: &[PathPose], out: &Smoothed) -> Result<(), TestCaseErr
     prop_assert!(out.stats.objective_after <= out.stats.objective_before);
     let input_max = out.stats.before.max_curvature.max(w.vehicle.kappa_max());
     prop_assert!(
-        out.stats.after.max_curvature <= input_max * (1.0 + 1e-9),
+        out.stats.after.max_curvature <= input_max * (1.0 + CURVATURE_ROUNDING),
         "curvature {}",
         out.stats.after.max_curvature
     );

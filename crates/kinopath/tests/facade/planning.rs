@@ -4,6 +4,7 @@
 use super::clearance;
 use kinopath::load::{self, LoadOptions};
 use kinopath::pipeline;
+use kinopath::smoother::CURVATURE_ROUNDING;
 use kinopath::vehicle_model::Footprint;
 
 /// Plans `source` and checks the path: found, collision-free by the exact
@@ -44,7 +45,11 @@ fn check_smoothed(source: &str, world: &kinopath::World, outcome: &pipeline::Out
     for (i, p) in smoothed.poses.iter().enumerate() {
         let c = clearance(&world.obstacles, &fp, &p.pose);
         assert!(c > 0.0, "{source}: smoothed pose {i} {:?} touches an obstacle", p.pose);
-        assert!(p.kappa.abs() <= world.vehicle.kappa_max() * (1.0 + 1e-9), "{source}: pose {i} curvature {}", p.kappa);
+        assert!(
+            p.kappa.abs() <= world.vehicle.kappa_max() * (1.0 + CURVATURE_ROUNDING),
+            "{source}: pose {i} curvature {}",
+            p.kappa
+        );
     }
     assert_eq!(smoothed.poses[0].pose, plan.poses[0].pose);
     assert_eq!(smoothed.poses.last().unwrap().pose, plan.poses.last().unwrap().pose);
@@ -56,7 +61,10 @@ fn check_smoothed(source: &str, world: &kinopath::World, outcome: &pipeline::Out
     assert!(stats.objective_after <= stats.objective_before, "{source}: objective rose");
     let floor = world.scenario.planner.smoother.clearance_floor_m.min(stats.before.min_clearance_m);
     assert!(stats.after.min_clearance_m >= floor - 0.01, "{source}: nearer to obstacles: {stats:?}");
-    assert!(stats.after.max_curvature <= stats.before.max_curvature.max(world.vehicle.kappa_max()) * (1.0 + 1e-9));
+    assert!(
+        stats.after.max_curvature
+            <= stats.before.max_curvature.max(world.vehicle.kappa_max()) * (1.0 + CURVATURE_ROUNDING)
+    );
 }
 
 #[test]
@@ -232,4 +240,38 @@ fn soak_three_hundred_random_worlds() {
         }
     }
     assert!(found >= 150, "only {found} of 300 found");
+}
+
+#[test]
+fn a_map_far_from_the_origin_plans_as_it_does_at_the_origin() {
+    use kinopath::vehicle_model::Pose2;
+    // The warehouse with its origin at UTM-sized coordinates: the same plan,
+    // smoothed and driven the same, to rounding.
+    let (east, north) = (512_000.0, 5_412_000.0);
+    let pgm = std::fs::read(super::fixtures().join("ros/warehouse.pgm")).unwrap();
+    let yaml = std::fs::read_to_string(super::fixtures().join("ros/warehouse.yaml")).unwrap();
+    let moved = yaml.replace("origin: [0.0, 0.0, 0.0]", &format!("origin: [{east:.1}, {north:.1}, 0.0]"));
+    assert_ne!(moved, yaml, "the fixture's origin line");
+    super::scratch("far", "warehouse.pgm", &pgm);
+    let far = super::scratch("far", "warehouse.yaml", moved.as_bytes());
+    let run = |source: &str, dx: f64, dy: f64| {
+        let options = LoadOptions {
+            start: Some(Pose2::new(dx + 2.5, dy + 7.0, 1.57)),
+            goal: Some(Pose2::new(dx + 21.5, dy + 7.0, -1.57)),
+            vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
+        };
+        pipeline::run(&load::load_world(source, &options).unwrap()).unwrap()
+    };
+    let (near, far) = (run(&super::fixture("ros/warehouse.yaml"), 0.0, 0.0), run(&far, east, north));
+    let (a, b) = (near.smoothed.as_ref().unwrap(), far.smoothed.as_ref().unwrap());
+    assert_eq!(a.poses.len(), b.poses.len());
+    assert_eq!(a.stats.pulled_back_vertices, b.stats.pulled_back_vertices);
+    for (p, q) in a.poses.iter().zip(&b.poses) {
+        let moved = Pose2::new(q.pose.x() - east, q.pose.y() - north, q.pose.theta());
+        assert!(p.pose.distance_to(&moved) < 1e-6, "{:?} vs {:?}", p.pose, moved);
+        assert!((p.kappa - q.kappa).abs() < 1e-6, "{} vs {}", p.kappa, q.kappa);
+    }
+    let (a, b) = (&near.driven.unwrap().drive.metrics, &far.driven.unwrap().drive.metrics);
+    assert_eq!(a.direction_corrections, b.direction_corrections);
+    assert!((a.max_cross_track_m - b.max_cross_track_m).abs() < 1e-3, "{a:?} vs {b:?}");
 }
