@@ -47,8 +47,9 @@
 //!    heading at the ends of every pooled run, and the positions are rebuilt
 //!    from it arc by arc and closed on the last pose. The result is checked
 //!    as in step 5, and what is given is always a curve that passed it. In
-//!    the first round the shaped curve is checked before the spline itself,
-//!    and where it passes it is taken (one check serves, and the rounds of
+//!    the first round, unless the spline already turns too tightly, the
+//!    shaped curve is checked before the spline itself, and where it passes
+//!    it is taken (one check serves, and the rounds of
 //!    step 5 are not needed even if the spline would have failed); later,
 //!    once a spline passes, stretches about each failure of its shaped
 //!    version keep the spline's curvature (their positions still follow the
@@ -668,7 +669,8 @@ fn smooth_segment(
 /// as sampled where that passes; or the intervals where the sampled curve
 /// fails (all of them when it could not be sampled). With `shape_first`, the
 /// shaped curve is checked before the sampled one, so that where it passes
-/// one check serves.
+/// one check serves, unless the sampled curve already turns too tightly
+/// (over the 22 scenes of the README this skips only attempts that fail).
 fn checked_curve(
     samples: Option<Vec<Sample>>,
     shape_first: bool,
@@ -681,7 +683,10 @@ fn checked_curve(
         return Err((0..limit.curvature.len()).map(|j| Failure { interval: j, collides: true }).collect());
     };
     let shaper = Shaper::new(&samples, segment, check, limit, tube);
-    let first = shaper.as_ref().filter(|_| shape_first).map(|s| s.attempt(tube, &s.unfrozen()));
+    // Where the spline turns too tightly the shaped curve mostly does too:
+    // then the spline's own failures are what the next round needs.
+    let tight = || samples.iter().any(|a| a.kappa.is_nan() || a.kappa.abs() > limit.curvature[a.interval]);
+    let first = shaper.as_ref().filter(|_| shape_first && !tight()).map(|s| s.attempt(tube, &s.unfrozen()));
     let first = match first {
         Some(Attempt::Passed(shaped)) => return Ok(shaped),
         other => other,
