@@ -685,7 +685,7 @@ fn checked_curve(
     let shaper = Shaper::new(&samples, segment, check, limit, tube);
     // Where the spline turns too tightly the shaped curve mostly does too:
     // then the spline's own failures are what the next round needs.
-    let tight = || samples.iter().any(|a| a.kappa.is_nan() || a.kappa.abs() > limit.curvature[a.interval]);
+    let tight = || samples.iter().any(|a| limit.too_tight(a));
     let first = shaper.as_ref().filter(|_| shape_first && !tight()).map(|s| s.attempt(tube, &s.unfrozen()));
     let first = match first {
         Some(Attempt::Passed(shaped)) => return Ok(shaped),
@@ -879,6 +879,13 @@ struct Limits {
     clearance: Vec<Real>,
 }
 
+impl Limits {
+    /// Whether a sample turns tighter than its interval may (a NaN curvature does).
+    fn too_tight(&self, a: &Sample) -> bool {
+        a.kappa.is_nan() || a.kappa.abs() > self.curvature[a.interval]
+    }
+}
+
 /// The clearance each vertex interval must keep: the floor, or the input's
 /// own least clearance about that interval if lower (less a centimetre, so
 /// an output pose beside an input pose is not failed by sampling alone).
@@ -910,7 +917,7 @@ fn failing_intervals(samples: &[Sample], segment: &Segment, check: &Check<'_>, l
     let clearance = check.clearance.below_along(needs, true);
     for (k, w) in samples.windows(2).enumerate() {
         let (a, b) = (&w[0], &w[1]);
-        let tight = !(a.kappa.abs() <= limit.curvature[a.interval] && b.kappa.abs() <= limit.curvature[b.interval]);
+        let tight = limit.too_tight(a) || limit.too_tight(b);
         let need = limit.clearance[a.interval];
         let collides = !(a.pose.is_finite() && free[k] && (need <= 0.0 || clearance[k] >= need));
         if tight || collides {
