@@ -216,7 +216,14 @@ fn summary(world: &kinopath::World, outcome: &pipeline::Outcome, report: &pipeli
         row(&mut s, "max curvature", format!("{:8.3} 1/m (raw {:.3})", a.max_curvature, b.max_curvature));
         row(&mut s, "min clearance", format!("{:8.3} m   (raw {:.3})", a.min_clearance_m, b.min_clearance_m));
     }
-    row(&mut s, "expanded", format!("{:8} nodes", report.search.expanded));
+    row(
+        &mut s,
+        "expanded",
+        format!(
+            "{:8} nodes, searched from the {} (the other search: {})",
+            report.search.expanded, report.search.from, report.search.other_expanded
+        ),
+    );
     if let Some(p) = &report.pocket {
         row(&mut s, "goal pocket", format!("{:8} strokes, {:.2} m, {} states", p.strokes, p.length_m, p.expanded));
     }

@@ -43,4 +43,6 @@ mod search;
 #[cfg(test)]
 mod test_support;
 
-pub use search::{FailureKind, Motion, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchStats, cusps, plan};
+pub use search::{
+    FailureKind, Motion, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchFrom, SearchStats, cusps, plan,
+};

@@ -19,6 +19,7 @@ use kinopath_vehicle_model::{
 use kinopath_voronoi_field::VoronoiField;
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
+use std::sync::atomic::{AtomicUsize, Ordering as AtomicOrdering};
 use std::time::{Duration, Instant};
 
 /// Which ways the vehicle may drive.
@@ -29,6 +30,33 @@ pub enum Motion {
     ForwardAndReverse,
     /// Forwards only: Dubins curves.
     ForwardOnly,
+}
+
+/// Which end the search starts from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum SearchFrom {
+    /// From the start pose forwards in time to the goal.
+    Start,
+    /// From the goal pose back to the start: the search drives the path
+    /// backwards in time, so each of its motions is driven the other way (its
+    /// forward motions pay the reverse penalty), and the path it finds is
+    /// turned round. Where the goal is tightly enclosed and the start is in the
+    /// open, the search from the goal finds its way out at once and its
+    /// analytic expansions reach the start easily. So easily that the first
+    /// shot that gets through is often a poor one (a long way driven in
+    /// reverse, from far off): this search keeps looking after it, trying
+    /// shots on, until no open node's weighted estimate is below the cheapest
+    /// path found. (From the start, shots into a tight goal get through only
+    /// late and from well-placed nodes, and the first is taken.)
+    Goal,
+    /// Both searches at once (on two threads where the pool has them); the one
+    /// that needs fewer expansions gives the path, the one from the start on a
+    /// tie. The other stops as soon as it can no longer win, so on two threads
+    /// the wall time is that of the quicker one, and the result does not depend
+    /// on how the threads are scheduled.
+    #[default]
+    Both,
 }
 
 /// Settings of the search. Lengths in metres, angles in radians; penalties
@@ -50,6 +78,10 @@ pub struct SearchConfig {
     pub step_m: Option<Real>,
     /// Which ways the vehicle may drive.
     pub motion: Motion,
+    /// Which end the search starts from. A vehicle that only drives forwards
+    /// is searched from the start only: `Goal` is refused with
+    /// [`Motion::ForwardOnly`], and `Both` runs the search from the start alone.
+    pub search_from: SearchFrom,
     /// ν: extra cost per metre driven in reverse (1 doubles it).
     pub reverse_penalty: Real,
     /// ρ: extra cost per metre per unit of Voronoi field.
@@ -102,6 +134,7 @@ impl Default for SearchConfig {
             steering_steps: 2,
             step_m: None,
             motion: Motion::ForwardAndReverse,
+            search_from: SearchFrom::Both,
             reverse_penalty: 1.0,
             voronoi_penalty: 2.0,
             switch_penalty_m: 5.0,
@@ -144,6 +177,12 @@ pub struct SearchStats {
     pub generated: usize,
     /// Analytic expansions attempted.
     pub analytic_attempts: usize,
+    /// Whether the path came from the search from the goal
+    /// ([`SearchFrom::Goal`]); every other count here is that search's.
+    pub from_goal: bool,
+    /// Expansions of the other search of [`SearchFrom::Both`] before it
+    /// stopped (0 when one search ran).
+    pub other_expanded: usize,
     /// Time to build the 2-D heuristic.
     pub heuristic_time: Duration,
     /// Time of the search proper.
@@ -368,6 +407,13 @@ impl SearchConfig {
         if self.steering_steps == 0 || self.steering_steps > 16 {
             return Err(invalid("steering_steps", self.steering_steps, "must be in 1..=16"));
         }
+        if self.search_from == SearchFrom::Goal && self.motion == Motion::ForwardOnly {
+            return Err(invalid(
+                "search_from",
+                "Goal",
+                "needs motion ForwardAndReverse: a forward-only vehicle is searched from the start",
+            ));
+        }
         non_negative("reverse_penalty", self.reverse_penalty)?;
         non_negative("voronoi_penalty", self.voronoi_penalty)?;
         non_negative("switch_penalty_m", self.switch_penalty_m)?;
@@ -405,7 +451,14 @@ impl SearchConfig {
 /// One search: the borrowed problem, the settings, and the per-query state
 /// (cleared by dropping it, in time proportional to what it touched).
 struct Search<'a> {
+    /// The problem as this search sees it: from the goal to the start when
+    /// `backward`.
     problem: Problem<'a>,
+    /// Whether this is the search from the goal, whose motions are driven the
+    /// other way.
+    backward: bool,
+    /// The other search of [`SearchFrom::Both`], when it runs.
+    race: Option<&'a Race>,
     config: &'a SearchConfig,
     resolved: Resolved,
     checker: CollisionChecker<'a>,
@@ -423,6 +476,35 @@ type Segments = Vec<(bool, Real, Real)>;
 enum Shot {
     ReedsShepp(reeds_shepp::Path),
     Dubins(dubins::Path),
+}
+
+/// The two searches of [`SearchFrom::Both`]: how many expansions each needed
+/// to find its path, `usize::MAX` until it has one.
+struct Race {
+    found_after: [AtomicUsize; 2],
+}
+
+impl Race {
+    /// The most expansions the search from `backward`'s end may make in all
+    /// and still win: as many as the other needed (ties go to the search
+    /// from the start), or one fewer for the search from the goal.
+    fn limit(&self, backward: bool) -> usize {
+        let other = self.found_after[usize::from(!backward)].load(AtomicOrdering::Relaxed);
+        if backward { other.saturating_sub(1) } else { other }
+    }
+
+    fn finish(&self, backward: bool, expanded: usize) {
+        self.found_after[usize::from(backward)].store(expanded, AtomicOrdering::Relaxed);
+    }
+}
+
+/// Why one search stopped without a path.
+enum Halt {
+    /// It failed on its own.
+    Failed(FailureKind),
+    /// The other search of the race found its path in fewer expansions than
+    /// this one could.
+    Outrun,
 }
 
 /// Plans a path from `problem.start` to exactly `problem.goal`.
@@ -447,18 +529,81 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
         return Err(fail(FailureKind::GoalInCollision { x: goal.x(), y: goal.y() }, SearchStats::default()));
     }
     let started = Instant::now();
-    let factor = (config.heuristic_cell_m / problem.grid.spec().resolution_m()).round().max(1.0) as usize;
+    let one = |backward, race| search_one(problem, config, &checker, started, backward, race);
+    let (outcome, other_expanded) = match (config.search_from, config.motion) {
+        (SearchFrom::Start, _) | (SearchFrom::Both, Motion::ForwardOnly) => (one(false, None), 0),
+        (SearchFrom::Goal, _) => (one(true, None), 0),
+        (SearchFrom::Both, Motion::ForwardAndReverse) => {
+            let race = Race { found_after: [AtomicUsize::new(usize::MAX), AtomicUsize::new(usize::MAX)] };
+            let (forward, backward) = rayon::join(|| one(false, Some(&race)), || one(true, Some(&race)));
+            race_winner(&race, forward, backward)
+        }
+    };
+    match outcome {
+        Ok(mut found) => {
+            found.stats.other_expanded = other_expanded;
+            Ok(found)
+        }
+        Err((Halt::Failed(kind), mut stats)) => {
+            stats.other_expanded = other_expanded;
+            Err(fail(kind, stats))
+        }
+        // Only a search that lost to a found path is outrun, and then the
+        // found path is the outcome.
+        Err((Halt::Outrun, stats)) => Err(fail(FailureKind::Exhausted, stats)),
+    }
+}
+
+/// One search's outcome: its path, or why it stopped and what it had done.
+type Outcome = Result<Plan, (Halt, SearchStats)>;
+
+/// The outcome of [`SearchFrom::Both`] and the expansions of the other search:
+/// the path of fewer expansions (the one from the start on a tie), else the
+/// failure of the search from the start. The other's expansions are counted
+/// up to where it could no longer win, so the count does not depend on how
+/// far it got before it saw that.
+fn race_winner(race: &Race, forward: Outcome, backward: Outcome) -> (Outcome, usize) {
+    let expanded = |o: &Outcome| match o {
+        Ok(p) => p.stats.expanded,
+        Err((_, stats)) => stats.expanded,
+    };
+    let (f, b) = (expanded(&forward), expanded(&backward));
+    let backward_wins = match (&forward, &backward) {
+        (Ok(_), Ok(_)) => b < f,
+        (Err(_), Ok(_)) | (Err((Halt::Outrun, _)), Err(_)) => true,
+        (Ok(_) | Err(_), Err(_)) => false,
+    };
+    if backward_wins { (backward, f.min(race.limit(false))) } else { (forward, b.min(race.limit(true))) }
+}
+
+/// The search from one end, refinements included; a path found from the goal
+/// is returned turned round, from the start.
+// The failure carries its statistics, as `plan`'s does.
+#[allow(clippy::result_large_err)]
+fn search_one(
+    problem: &Problem<'_>,
+    config: &SearchConfig,
+    checker: &CollisionChecker<'_>,
+    started: Instant,
+    backward: bool,
+    race: Option<&Race>,
+) -> Outcome {
+    let seen = if backward { Problem { start: problem.goal, goal: problem.start, ..*problem } } else { *problem };
+    let t = Instant::now();
+    let factor = (config.heuristic_cell_m / seen.grid.spec().resolution_m()).round().max(1.0) as usize;
     let clearance = crate::heuristic::rear_axle_clearance_m(checker.footprint());
     let heuristic =
-        HolonomicHeuristic::new(problem.grid, problem.field.obstacle_distances(), goal.position(), factor, clearance);
-    let mut stats = SearchStats { heuristic_time: started.elapsed(), ..SearchStats::default() };
+        HolonomicHeuristic::new(seen.grid, seen.field.obstacle_distances(), seen.goal.position(), factor, clearance);
+    let mut stats = SearchStats { heuristic_time: t.elapsed(), from_goal: backward, ..SearchStats::default() };
     let t = Instant::now();
-    let mut resolved = config.resolve(problem.vehicle);
+    let mut resolved = config.resolve(seen.vehicle);
     let mut heuristic = Some(heuristic);
     let mut round = 0;
     loop {
         let mut search = Search {
-            problem: *problem,
+            problem: seen,
+            backward,
+            race,
             config,
             resolved: resolved.clone(),
             checker: checker.clone(),
@@ -480,19 +625,45 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
                 let found = search.assemble(node, &shot, stats);
                 if found.poses.len() > config.max_path_poses {
                     let kind = FailureKind::PathTooLong { poses: found.poses.len(), limit: config.max_path_poses };
-                    return Err(fail(kind, found.stats));
+                    return Err((Halt::Failed(kind), found.stats));
                 }
-                return Ok(found);
+                // Only a path that is returned counts in the race.
+                if let Some(race) = race {
+                    race.finish(backward, found.stats.expanded);
+                }
+                return Ok(if backward { turned_round(found, problem) } else { found });
             }
-            Err(FailureKind::Exhausted) if round < config.refinements => {
+            Err(Halt::Failed(FailureKind::Exhausted)) if round < config.refinements => {
                 round += 1;
                 resolved.cell_m *= 0.5;
                 resolved.step_m *= 0.5;
                 heuristic = Some(search.heuristic);
             }
-            Err(kind) => return Err(fail(kind, stats)),
+            Err(halt) => return Err((halt, stats)),
         }
     }
+}
+
+/// A path found from the goal back to the start, as the path from the start:
+/// the poses in the opposite order, each motion driven the other way (the
+/// motion into pose `k` is the one that left pose `k` in the search's path).
+/// The ends are the problem's own poses exactly.
+fn turned_round(found: Plan, problem: &Problem<'_>) -> Plan {
+    let q = &found.poses;
+    let m = q.len();
+    let mut poses: Vec<PathPose> =
+        (0..m).map(|k| PathPose { pose: q[m - 1 - k].pose, reverse: k > 0 && !q[m - k].reverse }).collect();
+    if let Some(first) = poses.first_mut() {
+        first.pose = problem.start;
+    }
+    if let Some(last) = poses.last_mut() {
+        last.pose = problem.goal;
+    }
+    if poses.len() > 1 {
+        poses[0].reverse = poses[1].reverse;
+    }
+    let cusps = cusps(&poses);
+    Plan { poses, cusps, ..found }
 }
 
 impl Search<'_> {
@@ -537,7 +708,7 @@ impl Search<'_> {
         self.open.push(Open { f, g: node.g, node: index, full: false });
     }
 
-    fn run(&mut self, started: Instant) -> Result<(u32, Shot), FailureKind> {
+    fn run(&mut self, started: Instant) -> Result<(u32, Shot), Halt> {
         let start = self.problem.start;
         // Both directions at the start: the first motion may go either way
         // without a switch penalty.
@@ -552,7 +723,17 @@ impl Search<'_> {
         // A budget beyond what a Duration holds (about 5.8e11 years) is no budget.
         let budget = Duration::try_from_secs_f64(self.config.time_budget_s).unwrap_or(Duration::MAX);
         let near_goal = 2.0 * self.resolved.radius_m;
+        // The search from the goal keeps looking after its first shot (see
+        // `SearchFrom::Goal`): the cheapest path through a shot so far, as
+        // (cost, node, shot).
+        let keep_looking = self.backward;
+        let mut found: Option<(Real, u32, Shot)> = None;
         while let Some(Open { f, g, node, full }) = self.open.pop() {
+            if let Some((cost, _, _)) = &found
+                && f >= *cost
+            {
+                break;
+            }
             let current = self.nodes[node as usize];
             // Skip entries superseded by a cheaper arrival in the same cell.
             if g > current.g || self.best.get(&current.key) != Some(&node) {
@@ -565,11 +746,23 @@ impl Search<'_> {
                     continue;
                 }
             }
+            // Out of budget with a path in hand, the path is the answer.
             if self.stats.expanded >= self.config.max_expansions {
-                return Err(FailureKind::ExpansionLimit(self.config.max_expansions));
+                if found.is_some() {
+                    break;
+                }
+                return Err(Halt::Failed(FailureKind::ExpansionLimit(self.config.max_expansions)));
             }
             if self.stats.expanded.is_multiple_of(64) && started.elapsed() > budget {
-                return Err(FailureKind::TimeLimit(self.config.time_budget_s));
+                if found.is_some() {
+                    break;
+                }
+                return Err(Halt::Failed(FailureKind::TimeLimit(self.config.time_budget_s)));
+            }
+            if let Some(race) = self.race
+                && self.stats.expanded >= race.limit(self.backward)
+            {
+                return Err(Halt::Outrun);
             }
             self.stats.expanded += 1;
             self.stats.explored.push(current.pose.position());
@@ -578,14 +771,21 @@ impl Search<'_> {
             // ten turning circles of distance), and at every expansion near the goal.
             let distance = current.pose.distance_to(&self.problem.goal);
             let interval = self.config.analytic_interval * (1 + (distance / (10.0 * self.resolved.radius_m)) as usize);
+            let ceiling = found.as_ref().map_or(Real::INFINITY, |(cost, _, _)| cost - current.g);
             if (distance < near_goal || self.stats.expanded % interval == 1)
-                && let Some(shot) = self.analytic(&current)
+                && let Some((cost, shot)) = self.analytic(&current, ceiling)
             {
-                return Ok((node, shot));
+                if !keep_looking {
+                    return Ok((node, shot));
+                }
+                found = Some((current.g + cost, node, shot));
             }
             self.expand(node, &current);
         }
-        Err(FailureKind::Exhausted)
+        match found {
+            Some((_, node, shot)) => Ok((node, shot)),
+            None => Err(Halt::Failed(FailureKind::Exhausted)),
+        }
     }
 
     fn expand(&mut self, index: u32, current: &Node) {
@@ -601,7 +801,8 @@ impl Search<'_> {
                 let distance = if reverse { -step } else { step };
                 let pose = arc_pose(current.pose, kappa, distance);
                 let switch = current.parent != NO_PARENT && reverse != current.reverse;
-                let rev = if reverse { c.reverse_penalty } else { 0.0 };
+                // Searched from the goal, a forward motion is driven in reverse.
+                let rev = if reverse == self.backward { 0.0 } else { c.reverse_penalty };
                 let g = current.g
                     + step * (1.0 + rev + c.voronoi_penalty * self.field_at(&pose) + c.steer_penalty * steer.abs())
                     + if switch { c.switch_penalty_m } else { 0.0 }
@@ -648,15 +849,18 @@ impl Search<'_> {
                 }
             }
             let steer = steer_from_curvature(self.problem.vehicle.wheelbase_m(), kappa).abs();
-            cost += length * (1.0 + if back { c.reverse_penalty } else { 0.0 } + c.steer_penalty * steer)
+            let driven_back = back != self.backward;
+            cost += length * (1.0 + if driven_back { c.reverse_penalty } else { 0.0 } + c.steer_penalty * steer)
                 + c.voronoi_penalty * field_sum * length / pieces as Real;
             pose = arc_pose(pose, kappa, signed);
         }
         cost
     }
 
-    /// Tries the analytic paths from `node` to the goal, cheapest first.
-    fn analytic(&mut self, node: &Node) -> Option<Shot> {
+    /// Tries the analytic paths from `node` to the goal, cheapest first, and
+    /// gives the first collision-free one with its cost; only those costing
+    /// less than `ceiling` are tried.
+    fn analytic(&mut self, node: &Node, ceiling: Real) -> Option<(Real, Shot)> {
         self.stats.analytic_attempts += 1;
         let r = self.resolved.radius_m;
         let goal = self.problem.goal;
@@ -682,6 +886,7 @@ impl Search<'_> {
             c.0 = self.shot_cost(node, &c.1, false);
         }
         candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+        candidates.retain(|c| c.0 < ceiling);
         let mut ranked: Vec<(Real, usize)> = Vec::new();
         let mut next = 0;
         loop {
@@ -690,7 +895,10 @@ impl Search<'_> {
                 next += 1;
             }
             let best = (0..ranked.len()).min_by(|&a, &b| ranked[a].0.total_cmp(&ranked[b].0))?;
-            let (_, i) = ranked.swap_remove(best);
+            let (cost, i) = ranked.swap_remove(best);
+            if cost >= ceiling {
+                return None;
+            }
             // The cheap certain-hit pass over the whole path first (most shots
             // fail, and often far from where they start), then the sweep.
             let shot_legs = || legs(node.pose, &candidates[i].1);
@@ -698,7 +906,7 @@ impl Search<'_> {
             if !shot_legs().any(|(pose, kappa, signed)| checker.arc_certainly_hits(&pose, kappa, signed))
                 && shot_legs().all(|(pose, kappa, signed)| checker.arc_sweep_is_free(&pose, kappa, signed))
             {
-                return Some(candidates.swap_remove(i).2);
+                return Some((cost, candidates.swap_remove(i).2));
             }
         }
     }
@@ -863,6 +1071,99 @@ mod tests {
         assert!(end.distance_to(&Pose2::new(33.0, 8.0, 3.0)) < 1e-9);
     }
 
+    /// Every motion of `p` goes the way its gear says, and it runs exactly
+    /// from `start` to `goal` on free poses.
+    fn assert_drivable(grid: &OccupancyGrid, p: &Plan, start: Pose2, goal: Pose2) {
+        assert_eq!(p.poses.first().unwrap().pose, start);
+        assert_eq!(p.poses.last().unwrap().pose, goal);
+        assert_eq!(p.cusps, cusps(&p.poses));
+        let field = VoronoiField::build(grid, &FieldConfig::default()).unwrap();
+        let car = VehicleParams::tpcap();
+        let checker = CollisionChecker::new(&car, grid, &field);
+        for pair in p.poses.windows(2) {
+            let (a, b) = (pair[0].pose, pair[1].pose);
+            assert!(checker.pose_is_free(&b));
+            let along = (b.x() - a.x()) * a.theta().cos() + (b.y() - a.y()) * a.theta().sin();
+            assert!(if pair[1].reverse { along < 0.0 } else { along > 0.0 }, "{pair:?} drives against its gear");
+        }
+    }
+
+    /// Length of `p` driven in reverse, m.
+    fn reversed_m(p: &Plan) -> Real {
+        p.poses.windows(2).filter(|w| w[1].reverse).map(|w| w[0].pose.distance_to(&w[1].pose)).sum()
+    }
+
+    #[test]
+    fn the_search_from_the_goal_is_turned_round() {
+        let grid = yard(false);
+        let from_goal = SearchConfig { search_from: SearchFrom::Goal, ..SearchConfig::default() };
+        // Into a bay backwards, and around the wall.
+        for (start, goal) in [
+            (Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 5.0, 0.0)),
+            (Pose2::new(6.0, 5.0, 0.0), Pose2::new(10.0, 12.0, -1.5)),
+            (Pose2::new(33.0, 20.0, 3.0), Pose2::new(6.0, 5.0, 1.5)),
+        ] {
+            let p = solve(&grid, start, goal, &from_goal).unwrap();
+            assert!(p.stats.from_goal);
+            assert_drivable(&grid, &p, start, goal);
+        }
+    }
+
+    #[test]
+    fn the_search_from_the_goal_charges_reversing_to_the_motions_driven_in_reverse() {
+        let grid = yard(false);
+        let (start, goal) = (Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 5.0, 0.0));
+        // Reversing dear: the vehicle drives forwards round the wall. Were the
+        // penalty charged to the search's own reverse motions, the path from
+        // the goal would be driven backwards.
+        let config = SearchConfig { search_from: SearchFrom::Goal, reverse_penalty: 20.0, ..SearchConfig::default() };
+        let p = solve(&grid, start, goal, &config).unwrap();
+        assert_drivable(&grid, &p, start, goal);
+        assert!(reversed_m(&p) < 0.05 * p.length_m, "{} of {} m reversed", reversed_m(&p), p.length_m);
+    }
+
+    #[test]
+    fn the_race_takes_the_search_of_fewer_expansions_on_any_number_of_threads() {
+        let grid = yard(false);
+        let config = |search_from| SearchConfig { search_from, ..SearchConfig::default() };
+        for (start, goal) in [
+            (Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 5.0, 0.0)),
+            (Pose2::new(6.0, 5.0, 0.0), Pose2::new(10.0, 12.0, -1.5)),
+            (Pose2::new(33.0, 20.0, 3.0), Pose2::new(6.0, 5.0, 1.5)),
+        ] {
+            let one = |search_from| solve(&grid, start, goal, &config(search_from)).unwrap();
+            let (forward, backward) = (one(SearchFrom::Start), one(SearchFrom::Goal));
+            let on = |threads| {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+                pool.install(|| one(SearchFrom::Both))
+            };
+            let raced = on(2);
+            let mut expected = if backward.stats.expanded < forward.stats.expanded { backward } else { forward };
+            assert_eq!(raced.stats.from_goal, expected.stats.from_goal);
+            assert_eq!(
+                (&raced.poses, raced.cost, raced.stats.expanded),
+                (&expected.poses, expected.cost, expected.stats.expanded)
+            );
+            expected = on(1);
+            assert_eq!(
+                (&raced.poses, raced.stats.expanded, raced.stats.other_expanded),
+                (&expected.poses, expected.stats.expanded, expected.stats.other_expanded)
+            );
+        }
+    }
+
+    #[test]
+    fn a_forward_only_vehicle_is_searched_from_the_start() {
+        let grid = yard(false);
+        let (start, goal) = (Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 8.0, 3.0));
+        let only = |search_from| SearchConfig { motion: Motion::ForwardOnly, search_from, ..SearchConfig::default() };
+        let error = only(SearchFrom::Goal).validate().unwrap_err().to_string();
+        assert!(error.contains("search_from") && error.contains("Goal"), "{error}");
+        let p = solve(&grid, start, goal, &only(SearchFrom::Both)).unwrap();
+        assert!(!p.stats.from_goal && p.stats.other_expanded == 0);
+        assert_eq!(p.poses, solve(&grid, start, goal, &only(SearchFrom::Start)).unwrap().poses);
+    }
+
     #[test]
     fn bad_poses_are_typed_outcomes() {
         let grid = yard(false);
@@ -910,14 +1211,23 @@ mod tests {
     fn a_path_longer_than_the_pose_limit_is_refused() {
         let grid = yard(false);
         let (start, goal) = (Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 5.0, 0.0));
-        let found = solve(&grid, start, goal, &SearchConfig::default()).unwrap();
+        let from_start = SearchConfig { search_from: SearchFrom::Start, ..SearchConfig::default() };
+        let found = solve(&grid, start, goal, &from_start).unwrap();
         let limit = found.poses.len() - 1;
-        let short = SearchConfig { max_path_poses: limit, ..SearchConfig::default() };
+        let short = SearchConfig { max_path_poses: limit, ..from_start.clone() };
         let failure = solve(&grid, start, goal, &short).unwrap_err();
         assert_eq!(failure.kind, FailureKind::PathTooLong { poses: found.poses.len(), limit });
         assert_eq!(failure.stats.expanded, found.stats.expanded);
-        let exact = SearchConfig { max_path_poses: found.poses.len(), ..SearchConfig::default() };
+        let exact = SearchConfig { max_path_poses: found.poses.len(), ..from_start };
         assert_eq!(solve(&grid, start, goal, &exact).unwrap().poses, found.poses);
+        // In the race, a path refused as too long does not win: the other
+        // search's path is returned where it fits.
+        let both = SearchConfig { max_path_poses: limit, ..SearchConfig::default() };
+        let from_goal = SearchConfig { search_from: SearchFrom::Goal, ..both.clone() };
+        let (raced, alone) =
+            (solve(&grid, start, goal, &both).unwrap(), solve(&grid, start, goal, &from_goal).unwrap());
+        assert!(raced.stats.from_goal && raced.poses.len() <= limit);
+        assert_eq!((raced.poses, raced.stats.expanded), (alone.poses, alone.stats.expanded));
         let config = SearchConfig { max_path_poses: 1, ..SearchConfig::default() };
         assert!(config.validate().unwrap_err().to_string().contains("max_path_poses"));
     }

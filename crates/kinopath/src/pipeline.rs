@@ -446,6 +446,12 @@ pub struct JsonSearch {
     pub generated: usize,
     /// Analytic expansions tried.
     pub analytic_attempts: usize,
+    /// Which end the search that gave these counts started from: `start` or
+    /// `goal` (with `search_from: Both`, the one of fewer expansions).
+    pub from: &'static str,
+    /// Expansions of the other search of `search_from: Both`, up to where it
+    /// could no longer win (0 when one search ran).
+    pub other_expanded: usize,
     /// Path cost under the paper's equation (2), when found.
     pub cost: Option<Real>,
     /// Path length, m, when found.
@@ -606,6 +612,8 @@ impl PlanJson {
                 expanded: stats.expanded,
                 generated: stats.generated,
                 analytic_attempts: stats.analytic_attempts,
+                from: if stats.from_goal { "goal" } else { "start" },
+                other_expanded: stats.other_expanded,
                 cost,
                 length_m,
                 cusps,
