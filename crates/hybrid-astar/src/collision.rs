@@ -7,11 +7,18 @@
 //! clear by more than a cell diagonal (the distance map measures between cell
 //! centres), the body is clear too and the exact test is skipped.
 //!
-//! A motion is checked at samples close enough that no point of the body moves
-//! more than `s` between two of them, each sample with the rectangle grown by
-//! `s / 2` (`s` is 0.1 m, or half a cell on coarser grids): any point of the swept body lies within `s / 2` of the same body
-//! point at the nearer sample, so the grown rectangles cover the whole sweep
-//! and nothing slips between samples.
+//! A motion is checked with the body grown by a margin `m` (half the sweep
+//! step: 5 cm, or a quarter of a cell on coarser grids): the whole swept body,
+//! grown by `m`, must meet no occupied cell. Far from obstacles the check
+//! strides along the arc by the distance map's clearance bound. Near them it
+//! cuts the arc into pieces short enough that every body point's own arc over
+//! a piece stays within a sagitta `e` of its chord (1 cm, from the body corner
+//! farthest from the turning centre), and tests one convex polygon per piece:
+//! the hull of the two end rectangles, each grown by `m + e`. Every chord lies
+//! in the hull of the end rectangles, so the grown hull holds the swept body
+//! grown by `m`, exactly with respect to the grid; a straight piece is swept
+//! exactly. A full-lock step of the search is three such polygons where it
+//! was twenty grown rectangles.
 
 use kinopath_grid::OccupancyGrid;
 use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams, arc_pose};
@@ -167,11 +174,83 @@ impl<'a> CollisionChecker<'a> {
             || !self.grid.convex_polygon_hits(&corners)
     }
 
-    /// Spacing of samples along a motion of curvature `kappa` so that no body
-    /// point moves more than the sweep step between samples.
+    /// The largest distance a body point's arc over a piece of `piece_m` of
+    /// curvature `kappa` strays from its chord, m: `ρ (1 − cos(|κ| s / 2))`
+    /// for the body corner farthest (`ρ`) from the turning centre; 0 straight.
     #[must_use]
-    pub fn sample_spacing_m(&self, kappa: Real) -> Real {
-        self.sweep_step_m / (1.0 + kappa.abs() * self.footprint.bounding_radius_m())
+    pub fn sagitta_m(&self, kappa: Real, piece_m: Real) -> Real {
+        if kappa == 0.0 {
+            return 0.0;
+        }
+        let turn = (kappa.abs() * piece_m).min(std::f64::consts::TAU);
+        self.farthest_from_turn_centre_m(kappa) * (1.0 - (0.5 * turn).cos())
+    }
+
+    /// Distance from the turning centre of curvature `kappa` (≠ 0) to the
+    /// farthest body corner, m.
+    fn farthest_from_turn_centre_m(&self, kappa: Real) -> Real {
+        let (f, r, w) = (self.footprint.front_m(), self.footprint.rear_m(), 0.5 * self.footprint.width_m());
+        // The centre is at (0, 1/κ) in the vehicle's frame; the farther side
+        // is the one away from it.
+        f.max(r).hypot(w + 1.0 / kappa.abs())
+    }
+
+    /// The longest piece of an arc of curvature `kappa` that
+    /// [`Self::arc_is_free`] tests as one polygon, m: at most
+    /// [`Self::MAX_PIECE_M`], with a sagitta of at most [`Self::SAGITTA_M`]
+    /// (longer, at [`Self::MIN_PIECE_M`], only for curvatures far beyond any
+    /// vehicle's, where the sagitta then grows the polygon instead).
+    #[must_use]
+    pub fn piece_length_m(&self, kappa: Real) -> Real {
+        if kappa == 0.0 {
+            return Self::MAX_PIECE_M;
+        }
+        let rho = self.farthest_from_turn_centre_m(kappa);
+        let turn = 2.0 * (1.0 - Self::SAGITTA_M / rho).max(-1.0).acos();
+        (turn / kappa.abs()).clamp(Self::MIN_PIECE_M, Self::MAX_PIECE_M)
+    }
+
+    /// Longest piece of a motion tested as one polygon, m.
+    pub const MAX_PIECE_M: Real = 1.0;
+    /// Shortest piece, m: a floor on the work of a motion however sharp its turn.
+    pub const MIN_PIECE_M: Real = 0.02;
+    /// Largest sagitta of a piece, m, by which its polygon is grown beyond the margin.
+    pub const SAGITTA_M: Real = 0.01;
+
+    /// The margin the swept body is grown by, m: half the sweep step.
+    #[must_use]
+    pub fn sweep_margin_m(&self) -> Real {
+        0.5 * self.sweep_step_m
+    }
+
+    /// Whether the body, grown by the margin, meets nothing over one piece of
+    /// an arc of curvature `kappa` and length `piece_m` from `a` to `b`.
+    fn piece_is_free(&self, a: &Pose2, b: &Pose2, kappa: Real, piece_m: Real, stretch: Real) -> bool {
+        let margin = self.sweep_margin_m();
+        // Every body point stays within `stretch × piece / 2` of where it is at
+        // the nearer end, so room at both ends clears the piece.
+        let reach = 0.5 * stretch * piece_m;
+        if self.cover_bound_m(&self.rows, a).min(self.cover_bound_m(&self.rows, b)) - reach
+            > std::f64::consts::SQRT_2 * margin
+        {
+            return true;
+        }
+        let grow = margin + self.sagitta_m(kappa, piece_m);
+        let mut points = [Point2::origin(); 8];
+        points[..4].copy_from_slice(&self.grown_corners(a, grow));
+        points[4..].copy_from_slice(&self.grown_corners(b, grow));
+        let (hull, n) = convex_hull(points);
+        !self.grid.convex_polygon_hits(&hull[..n])
+    }
+
+    /// How far the body must stay from every occupied cell and the grid's
+    /// edge along a motion of curvature `kappa` for [`Self::arc_is_free`] to
+    /// pass it whatever its pieces: a polygon reaches at most √2 × (margin +
+    /// sagitta) past the hull of its end bodies, which reaches at most a
+    /// sagitta past the sweep.
+    fn room_needed_m(&self, kappa: Real) -> Real {
+        let sagitta = self.sagitta_m(kappa, self.piece_length_m(kappa));
+        std::f64::consts::SQRT_2 * (self.sweep_margin_m() + sagitta) + sagitta
     }
 
     /// Whether the motion from `start` along an arc of curvature `kappa` for
@@ -218,7 +297,6 @@ impl<'a> CollisionChecker<'a> {
     /// [`Self::arc_is_free`] would test is clear: the verdicts are the same.
     #[must_use]
     pub fn motions_are_free(&self, motions: impl IntoIterator<Item = ArcMotion>) -> Vec<bool> {
-        let room_needed = std::f64::consts::SQRT_2 * 0.5 * self.sweep_step_m;
         let radius = self.footprint.bounding_radius_m();
         // The clearance bound at the last anchor less the displacement since.
         let mut room = Real::NEG_INFINITY;
@@ -237,6 +315,7 @@ impl<'a> CollisionChecker<'a> {
                     room -= self.footprint.displacement_bound_m(&p, &start);
                 }
                 previous = Some(start);
+                let room_needed = self.room_needed_m(kappa);
                 if room - reach > room_needed {
                     return true;
                 }
@@ -255,37 +334,63 @@ impl<'a> CollisionChecker<'a> {
             return false;
         }
         let sign = distance_m.signum();
-        let margin = 0.5 * self.sweep_step_m;
+        let margin = self.sweep_margin_m();
         // Arc length per metre that any body point may move.
         let stretch = 1.0 + kappa.abs() * self.footprint.bounding_radius_m();
-        let fine = self.sample_spacing_m(kappa);
+        let piece = self.piece_length_m(kappa);
         let mut s = 0.0;
         loop {
             let pose = arc_pose(*start, kappa, sign * s);
-            if !pose.is_finite() {
+            if !pose.is_finite() || !self.on_grid(&self.grown_corners(&pose, margin)) {
                 return false;
             }
-            let corners = self.grown_corners(&pose, margin);
-            if !self.on_grid(&corners) {
-                return false;
-            }
-            let clear = self.clearance_bound_m(&pose);
-            let advance = if clear > margin {
-                // Free here with room to spare: no body point can come
-                // nearer than the margin before moving `clear − margin`; at
-                // least a fine step, which the grown checks at both ends cover.
-                ((clear - margin) / stretch).max(fine)
-            } else if !self.rows_clear_of(&pose, margin) && self.grid.convex_polygon_hits(&corners) {
-                return false;
-            } else {
-                fine
-            };
             if s >= length {
                 return true;
             }
-            s = (s + advance).min(length);
+            let step = piece.min(length - s);
+            // Free here with room to spare: no body point comes nearer than the
+            // margin before moving `clear − margin`. Taken when it goes at
+            // least a piece, so the check cannot creep up on an obstacle.
+            let stride = (self.clearance_bound_m(&pose) - margin) / stretch;
+            if stride >= step {
+                s = (s + stride).min(length);
+                continue;
+            }
+            let end = arc_pose(*start, kappa, sign * (s + step));
+            if !end.is_finite() || !self.piece_is_free(&pose, &end, kappa, step, stretch) {
+                return false;
+            }
+            s += step;
         }
     }
+}
+
+/// The convex hull of eight points, counter-clockwise (Andrew's monotone
+/// chain), and its number of vertices; points on an edge are dropped.
+fn convex_hull(mut points: [Point2; 8]) -> ([Point2; 8], usize) {
+    points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    let cross = |o: Point2, a: Point2, b: Point2| (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+    // Lower chain left to right, then upper chain right to left, in one
+    // buffer of room for both (each at most all eight points).
+    let mut chain = [Point2::origin(); 17];
+    let mut n = 0;
+    for pass in 0..2 {
+        let floor = n;
+        for i in 0..8 {
+            let p = if pass == 0 { points[i] } else { points[7 - i] };
+            while n >= floor + 2 && cross(chain[n - 2], chain[n - 1], p) <= 0.0 {
+                n -= 1;
+            }
+            chain[n] = p;
+            n += 1;
+        }
+        // Each chain's last point is the next one's first.
+        n -= 1;
+    }
+    let mut hull = [Point2::origin(); 8];
+    let n = n.min(8);
+    hull[..n].copy_from_slice(&chain[..n]);
+    (hull, n)
 }
 
 #[cfg(test)]
@@ -357,7 +462,67 @@ mod tests {
         assert!(check.arc_is_free(&Pose2::new(10.0, 15.0, std::f64::consts::PI), 0.2, turn));
     }
 
+    #[test]
+    fn the_hull_holds_every_point_and_drops_none_of_the_corners() {
+        let a = Pose2::new(3.0, 2.0, 0.3);
+        let (car, grid) = (VehicleParams::tpcap(), world().0);
+        let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+        let check = CollisionChecker::new(&car, &grid, &field);
+        for (kappa, ds) in [(0.0, 0.5), (0.3, 0.35), (-0.3, 0.1), (0.1, 1e-9)] {
+            let b = arc_pose(a, kappa, ds);
+            let mut points = [Point2::origin(); 8];
+            points[..4].copy_from_slice(&check.grown_corners(&a, 0.05));
+            points[4..].copy_from_slice(&check.grown_corners(&b, 0.05));
+            let (hull, n) = convex_hull(points);
+            assert!((4..=8).contains(&n), "{n} vertices");
+            // Counter-clockwise, and every point inside or on it.
+            for i in 0..n {
+                let (p, q) = (hull[i], hull[(i + 1) % n]);
+                for x in points {
+                    let cross = (q.x - p.x) * (x.y - p.y) - (q.y - p.y) * (x.x - p.x);
+                    assert!(cross >= -1e-9, "{x:?} outside edge {p:?} → {q:?}");
+                }
+            }
+        }
+    }
+
     proptest::proptest! {
+        /// Arcs of any curvature the car can steer, forwards and back, among
+        /// posts of random sizes. A motion the check passes has its whole
+        /// sweep clear by the margin: every 2 mm of body motion the rectangle
+        /// grown by margin / √2 (inside the body grown by the margin) is free.
+        /// And a motion clear by far more than its polygons reach past the
+        /// sweep (the rectangle grown by 0.15 m free all along) is passed.
+        #[test]
+        fn the_sweep_passes_the_motions_clear_by_the_margin_and_no_others(
+            posts in proptest::collection::vec((1.0..29.0_f64, 1.0..19.0_f64, 0.05..0.6_f64), 1..12),
+            start in (3.0..27.0_f64, 3.0..17.0_f64, -3.2..3.2_f64),
+            steer in -1.0..1.0_f64,
+            distance in -3.0..3.0_f64,
+        ) {
+            let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 300, 200).unwrap());
+            for (x, y, r) in posts {
+                grid.fill_circle(Point2::new(x, y), r).unwrap();
+            }
+            let car = VehicleParams::tpcap();
+            let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+            let check = CollisionChecker::new(&car, &grid, &field);
+            let start = Pose2::new(start.0, start.1, start.2);
+            let kappa = steer / car.min_turning_radius_m();
+            let stretch = 1.0 + kappa.abs() * check.footprint().bounding_radius_m();
+            let samples = (distance.abs() * stretch / 0.002).ceil() as usize + 1;
+            let along = |i: usize| arc_pose(start, kappa, distance * i as Real / samples as Real);
+            let margin = check.sweep_margin_m();
+            if check.arc_is_free(&start, kappa, distance) {
+                for i in 0..=samples {
+                    proptest::prop_assert!(check.grown_is_free(&along(i), margin / std::f64::consts::SQRT_2), "sample {i} of {samples}");
+                }
+            }
+            if (0..=samples).all(|i| check.grown_is_free(&along(i), 0.15)) {
+                proptest::prop_assert!(check.arc_is_free(&start, kappa, distance));
+            }
+        }
+
         /// Chains of short arcs wandering over the map (now and then jumping
         /// to a fresh pose, or off the map): the carried bound gives every
         /// motion the verdict it gets alone.

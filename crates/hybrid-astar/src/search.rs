@@ -43,12 +43,7 @@ pub enum SearchFrom {
     /// forward motions pay the reverse penalty), and the path it finds is
     /// turned round. Where the goal is tightly enclosed and the start is in the
     /// open, the search from the goal finds its way out at once and its
-    /// analytic expansions reach the start easily. So easily that the first
-    /// shot that gets through is often a poor one (a long way driven in
-    /// reverse, from far off): this search keeps looking after it, trying
-    /// shots on, until no open node's weighted estimate is below the cheapest
-    /// path found. (From the start, shots into a tight goal get through only
-    /// late and from well-placed nodes, and the first is taken.)
+    /// analytic expansions reach the start easily.
     Goal,
     /// Both searches at once (on two threads where the pool has them); the one
     /// that needs fewer expansions gives the path, the one from the start on a
@@ -92,6 +87,17 @@ pub struct SearchConfig {
     pub steer_penalty: Real,
     /// Cost per radian of change in steering between motions, m.
     pub steer_change_penalty_m: Real,
+    /// How long the search goes on after the first analytic shot that gets
+    /// through, as a multiple of the expansions it took to find it: it keeps
+    /// trying shots, and stops when no open node's estimate is below the
+    /// cheapest path found or after this many times as many expansions again
+    /// (≥ 0; 0 takes the first shot; infinite waits for the estimates). The
+    /// first shot is the cheapest from its node, not the cheapest path: on
+    /// open maps it is often a long stretch in reverse from far off, which a
+    /// few more expansions replace (`random-100` seeds 1–20: 8 paths with
+    /// reversing, 744 m of it, with 0; 1 path, 149 m, with 1, for 1.6 % more
+    /// expansions).
+    pub shot_patience: Real,
     /// Analytic expansions are tried every this many expansions (times one
     /// more for every ten turning radii of distance to the goal), and at every
     /// expansion within two turning radii of it.
@@ -140,6 +146,7 @@ impl Default for SearchConfig {
             switch_penalty_m: 5.0,
             steer_penalty: 0.05,
             steer_change_penalty_m: 0.2,
+            shot_patience: 1.0,
             analytic_interval: 10,
             min_segment_m: 0.0,
             max_expansions: 200_000,
@@ -420,6 +427,9 @@ impl SearchConfig {
         non_negative("steer_penalty", self.steer_penalty)?;
         non_negative("steer_change_penalty_m", self.steer_change_penalty_m)?;
         non_negative("min_segment_m", self.min_segment_m)?;
+        if self.shot_patience.is_nan() || self.shot_patience < 0.0 {
+            return Err(invalid("shot_patience", self.shot_patience, "must be >= 0 (infinite allowed)"));
+        }
         if self.analytic_interval == 0 {
             return Err(invalid("analytic_interval", 0, "must be at least 1"));
         }
@@ -723,14 +733,15 @@ impl Search<'_> {
         // A budget beyond what a Duration holds (about 5.8e11 years) is no budget.
         let budget = Duration::try_from_secs_f64(self.config.time_budget_s).unwrap_or(Duration::MAX);
         let near_goal = 2.0 * self.resolved.radius_m;
-        // The search from the goal keeps looking after its first shot (see
-        // `SearchFrom::Goal`): the cheapest path through a shot so far, as
-        // (cost, node, shot).
-        let keep_looking = self.backward;
+        // After the first shot that gets through, the search goes on for a
+        // cheaper path (see `SearchConfig::shot_patience`): the cheapest so
+        // far, as (cost, node, shot), and when to stop looking.
+        let patience = self.config.shot_patience;
         let mut found: Option<(Real, u32, Shot)> = None;
+        let mut give_up_at = usize::MAX;
         while let Some(Open { f, g, node, full }) = self.open.pop() {
             if let Some((cost, _, _)) = &found
-                && f >= *cost
+                && (f >= *cost || self.stats.expanded >= give_up_at)
             {
                 break;
             }
@@ -775,8 +786,9 @@ impl Search<'_> {
             if (distance < near_goal || self.stats.expanded % interval == 1)
                 && let Some((cost, shot)) = self.analytic(&current, ceiling)
             {
-                if !keep_looking {
-                    return Ok((node, shot));
+                if found.is_none() {
+                    let more = patience * self.stats.expanded as Real;
+                    give_up_at = if more.is_finite() { self.stats.expanded + more.ceil() as usize } else { usize::MAX };
                 }
                 found = Some((current.g + cost, node, shot));
             }
@@ -960,6 +972,10 @@ impl Search<'_> {
             ),
         };
         poses.extend(shot_poses);
+        // The shot ends on the goal up to rounding; the path ends on it exactly.
+        if let Some(last) = poses.last_mut() {
+            last.pose = self.problem.goal;
+        }
         length += shot_len;
         // The first pose drives the way the path first moves.
         if poses.len() > 1 {
@@ -1116,10 +1132,45 @@ mod tests {
         // Reversing dear: the vehicle drives forwards round the wall. Were the
         // penalty charged to the search's own reverse motions, the path from
         // the goal would be driven backwards.
-        let config = SearchConfig { search_from: SearchFrom::Goal, reverse_penalty: 20.0, ..SearchConfig::default() };
+        let config = SearchConfig {
+            search_from: SearchFrom::Goal,
+            reverse_penalty: 20.0,
+            shot_patience: Real::INFINITY,
+            ..SearchConfig::default()
+        };
         let p = solve(&grid, start, goal, &config).unwrap();
         assert_drivable(&grid, &p, start, goal);
         assert!(reversed_m(&p) < 0.05 * p.length_m, "{} of {} m reversed", reversed_m(&p), p.length_m);
+    }
+
+    #[test]
+    fn a_patient_search_costs_no_more_and_stops_in_time() {
+        // (On a real map it passes over a first shot that reverses a long
+        // way: the facade's `patience_spares_random_100_its_reversing`.)
+        let grid = yard(false);
+        for (start, goal) in [
+            (Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 5.0, 0.0)),
+            (Pose2::new(6.0, 5.0, 0.3), Pose2::new(10.0, 12.0, -1.5)),
+        ] {
+            let with = |shot_patience| SearchConfig {
+                search_from: SearchFrom::Start,
+                shot_patience,
+                ..SearchConfig::default()
+            };
+            let hasty = solve(&grid, start, goal, &with(0.0)).unwrap();
+            for patience in [0.5, 1.0, Real::INFINITY] {
+                let patient = solve(&grid, start, goal, &with(patience)).unwrap();
+                assert_drivable(&grid, &patient, start, goal);
+                assert!(patient.cost <= hasty.cost, "{patience}: {} against {}", patient.cost, hasty.cost);
+                let limit = (1.0 + patience) * hasty.stats.expanded as Real;
+                assert!(patient.stats.expanded as Real <= limit.ceil() + 1.0, "{patience}: {}", patient.stats.expanded);
+            }
+        }
+        for bad in [-0.5, Real::NAN] {
+            let error =
+                SearchConfig { shot_patience: bad, ..SearchConfig::default() }.validate().unwrap_err().to_string();
+            assert!(error.contains("shot_patience"), "{error}");
+        }
     }
 
     #[test]
@@ -1221,13 +1272,21 @@ mod tests {
         let exact = SearchConfig { max_path_poses: found.poses.len(), ..from_start };
         assert_eq!(solve(&grid, start, goal, &exact).unwrap().poses, found.poses);
         // In the race, a path refused as too long does not win: the other
-        // search's path is returned where it fits.
+        // search's path is returned where it fits, else the refusal of the
+        // search from the start.
         let both = SearchConfig { max_path_poses: limit, ..SearchConfig::default() };
         let from_goal = SearchConfig { search_from: SearchFrom::Goal, ..both.clone() };
-        let (raced, alone) =
-            (solve(&grid, start, goal, &both).unwrap(), solve(&grid, start, goal, &from_goal).unwrap());
-        assert!(raced.stats.from_goal && raced.poses.len() <= limit);
-        assert_eq!((raced.poses, raced.stats.expanded), (alone.poses, alone.stats.expanded));
+        match (solve(&grid, start, goal, &both), solve(&grid, start, goal, &from_goal)) {
+            (Ok(raced), Ok(alone)) => {
+                assert!(raced.stats.from_goal && raced.poses.len() <= limit);
+                assert_eq!((raced.poses, raced.stats.expanded), (alone.poses, alone.stats.expanded));
+            }
+            (Err(raced), Err(alone)) => {
+                assert!(matches!(alone.kind, FailureKind::PathTooLong { .. }));
+                assert_eq!(raced.kind, FailureKind::PathTooLong { poses: found.poses.len(), limit });
+            }
+            (raced, alone) => panic!("the race gave {raced:?}, the search from the goal {alone:?}"),
+        }
         let config = SearchConfig { max_path_poses: 1, ..SearchConfig::default() };
         assert!(config.validate().unwrap_err().to_string().contains("max_path_poses"));
     }

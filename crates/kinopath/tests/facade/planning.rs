@@ -275,3 +275,27 @@ fn a_map_far_from_the_origin_plans_as_it_does_at_the_origin() {
     assert_eq!(a.direction_corrections, b.direction_corrections);
     assert!((a.max_cross_track_m - b.max_cross_track_m).abs() < 1e-3, "{a:?} vs {b:?}");
 }
+
+#[test]
+fn patience_spares_random_100_its_reversing() {
+    // Open maps, where the first Reeds–Shepp shot to get through often backs
+    // a long way from far off: with `shot_patience` 0 (take the first shot)
+    // the paths of these seeds reverse tens of metres; with the default they
+    // drive forwards only, at a lower cost.
+    for seed in [1, 3] {
+        let mut world = load::load_world(&format!("random-100:{seed}"), &LoadOptions::default()).unwrap();
+        let patient = pipeline::run(&world).unwrap().result.unwrap();
+        world.scenario.planner.search.shot_patience = 0.0;
+        let hasty = pipeline::run(&world).unwrap().result.unwrap();
+        let reversed = |p: &kinopath::hybrid_astar::Plan| -> f64 {
+            p.poses.windows(2).filter(|w| w[1].reverse).map(|w| w[0].pose.distance_to(&w[1].pose)).sum()
+        };
+        assert!(reversed(&hasty) > 20.0, "seed {seed}: the first shot reversed only {} m", reversed(&hasty));
+        assert!(
+            reversed(&patient) == 0.0 && patient.cusps.is_empty(),
+            "seed {seed}: {} m reversed",
+            reversed(&patient)
+        );
+        assert!(patient.cost < hasty.cost, "seed {seed}: {} against {}", patient.cost, hasty.cost);
+    }
+}
