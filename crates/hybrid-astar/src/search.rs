@@ -87,17 +87,24 @@ pub struct SearchConfig {
     pub steer_penalty: Real,
     /// Cost per radian of change in steering between motions, m.
     pub steer_change_penalty_m: Real,
-    /// How long the search goes on after the first analytic shot that gets
-    /// through, as a multiple of the expansions it took to find it: it keeps
-    /// trying shots, and stops when no open node's estimate is below the
-    /// cheapest path found or after this many times as many expansions again
-    /// (≥ 0; 0 takes the first shot; infinite waits for the estimates). The
-    /// first shot is the cheapest from its node, not the cheapest path: on
-    /// open maps it is often a long stretch in reverse from far off, which a
-    /// few more expansions replace (`random-100` seeds 1–20: 8 paths with
-    /// reversing, 744 m of it, with 0; 1 path, 149 m, with 1, for 1.6 % more
-    /// expansions).
+    /// How long the search from the start goes on after the first analytic
+    /// shot that gets through, as a multiple of the expansions it took to find
+    /// it: it keeps trying shots, and stops when no open node's estimate is
+    /// below the cheapest path found or after this many times as many
+    /// expansions again (≥ 0; 0 takes the first shot; infinite waits for the
+    /// estimates). The first shot is the cheapest from its node, not the
+    /// cheapest path: on open maps it is often a long stretch in reverse from
+    /// far off, which a few more expansions replace (`random-100` seeds 1–20:
+    /// 8 paths with reversing, 744 m of it, with 0; 1 path, 149 m, with 1, for
+    /// 1.6 % more expansions).
     pub shot_patience: Real,
+    /// The same for the search from the goal (infinite by default: it waits
+    /// for the estimates). Its shots aim at a start in the open and get
+    /// through early and from poor places; waiting, the race of
+    /// [`SearchFrom::Both`] gives paths as cheap as the search from the start
+    /// alone (TPCAP and `parking`: 1 098 against 1 098 in all, in 65 % of the
+    /// time), where with 1 they cost 7 % more.
+    pub shot_patience_from_goal: Real,
     /// Analytic expansions are tried every this many expansions (times one
     /// more for every ten turning radii of distance to the goal), and at every
     /// expansion within two turning radii of it.
@@ -147,6 +154,7 @@ impl Default for SearchConfig {
             steer_penalty: 0.05,
             steer_change_penalty_m: 0.2,
             shot_patience: 1.0,
+            shot_patience_from_goal: Real::INFINITY,
             analytic_interval: 10,
             min_segment_m: 0.0,
             max_expansions: 200_000,
@@ -427,8 +435,12 @@ impl SearchConfig {
         non_negative("steer_penalty", self.steer_penalty)?;
         non_negative("steer_change_penalty_m", self.steer_change_penalty_m)?;
         non_negative("min_segment_m", self.min_segment_m)?;
-        if self.shot_patience.is_nan() || self.shot_patience < 0.0 {
-            return Err(invalid("shot_patience", self.shot_patience, "must be >= 0 (infinite allowed)"));
+        for (field, patience) in
+            [("shot_patience", self.shot_patience), ("shot_patience_from_goal", self.shot_patience_from_goal)]
+        {
+            if patience.is_nan() || patience < 0.0 {
+                return Err(invalid(field, patience, "must be >= 0 (infinite allowed)"));
+            }
         }
         if self.analytic_interval == 0 {
             return Err(invalid("analytic_interval", 0, "must be at least 1"));
@@ -736,7 +748,7 @@ impl Search<'_> {
         // After the first shot that gets through, the search goes on for a
         // cheaper path (see `SearchConfig::shot_patience`): the cheapest so
         // far, as (cost, node, shot), and when to stop looking.
-        let patience = self.config.shot_patience;
+        let patience = if self.backward { self.config.shot_patience_from_goal } else { self.config.shot_patience };
         let mut found: Option<(Real, u32, Shot)> = None;
         let mut give_up_at = usize::MAX;
         while let Some(Open { f, g, node, full }) = self.open.pop() {
@@ -1132,12 +1144,7 @@ mod tests {
         // Reversing dear: the vehicle drives forwards round the wall. Were the
         // penalty charged to the search's own reverse motions, the path from
         // the goal would be driven backwards.
-        let config = SearchConfig {
-            search_from: SearchFrom::Goal,
-            reverse_penalty: 20.0,
-            shot_patience: Real::INFINITY,
-            ..SearchConfig::default()
-        };
+        let config = SearchConfig { search_from: SearchFrom::Goal, reverse_penalty: 20.0, ..SearchConfig::default() };
         let p = solve(&grid, start, goal, &config).unwrap();
         assert_drivable(&grid, &p, start, goal);
         assert!(reversed_m(&p) < 0.05 * p.length_m, "{} of {} m reversed", reversed_m(&p), p.length_m);
@@ -1170,6 +1177,8 @@ mod tests {
             let error =
                 SearchConfig { shot_patience: bad, ..SearchConfig::default() }.validate().unwrap_err().to_string();
             assert!(error.contains("shot_patience"), "{error}");
+            let config = SearchConfig { shot_patience_from_goal: bad, ..SearchConfig::default() };
+            assert!(config.validate().unwrap_err().to_string().contains("shot_patience_from_goal"));
         }
     }
 
