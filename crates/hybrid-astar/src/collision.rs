@@ -224,15 +224,15 @@ impl<'a> CollisionChecker<'a> {
     }
 
     /// Whether the body, grown by the margin, meets nothing over one piece of
-    /// an arc of curvature `kappa` and length `piece_m` from `a` to `b`.
-    fn piece_is_free(&self, a: &Pose2, b: &Pose2, kappa: Real, piece_m: Real, stretch: Real) -> bool {
+    /// an arc of curvature `kappa` from `a` to `b`, `signed_m` long (negative
+    /// in reverse); `stretch` is the most a body point moves per metre of arc.
+    fn piece_is_free(&self, a: &Pose2, b: &Pose2, kappa: Real, signed_m: Real, stretch: Real) -> bool {
         let margin = self.sweep_margin_m();
-        // Every body point stays within `stretch × piece / 2` of where it is at
-        // the nearer end, so room at both ends clears the piece.
-        let reach = 0.5 * stretch * piece_m;
-        if self.cover_bound_m(&self.rows, a).min(self.cover_bound_m(&self.rows, b)) - reach
-            > std::f64::consts::SQRT_2 * margin
-        {
+        let piece_m = signed_m.abs();
+        // Every body point stays within `stretch × piece / 2` of where it is
+        // halfway, so room there clears the piece.
+        let halfway = arc_pose(*a, kappa, 0.5 * signed_m);
+        if self.cover_bound_m(&self.rows, &halfway) - 0.5 * stretch * piece_m > std::f64::consts::SQRT_2 * margin {
             return true;
         }
         let grow = margin + self.sagitta_m(kappa, piece_m);
@@ -244,12 +244,12 @@ impl<'a> CollisionChecker<'a> {
     }
 
     /// How far the body must stay from every occupied cell and the grid's
-    /// edge along a motion of curvature `kappa` for [`Self::arc_is_free`] to
+    /// edge along a motion of curvature `kappa`, `length_m` long, for [`Self::arc_is_free`] to
     /// pass it whatever its pieces: a polygon reaches at most √2 × (margin +
     /// sagitta) past the hull of its end bodies, which reaches at most a
     /// sagitta past the sweep.
-    fn room_needed_m(&self, kappa: Real) -> Real {
-        let sagitta = self.sagitta_m(kappa, self.piece_length_m(kappa));
+    fn room_needed_m(&self, kappa: Real, length_m: Real) -> Real {
+        let sagitta = self.sagitta_m(kappa, self.piece_length_m(kappa).min(length_m));
         std::f64::consts::SQRT_2 * (self.sweep_margin_m() + sagitta) + sagitta
     }
 
@@ -315,7 +315,7 @@ impl<'a> CollisionChecker<'a> {
                     room -= self.footprint.displacement_bound_m(&p, &start);
                 }
                 previous = Some(start);
-                let room_needed = self.room_needed_m(kappa);
+                let room_needed = self.room_needed_m(kappa, distance_m.abs());
                 if room - reach > room_needed {
                     return true;
                 }
@@ -357,7 +357,7 @@ impl<'a> CollisionChecker<'a> {
                 continue;
             }
             let end = arc_pose(*start, kappa, sign * (s + step));
-            if !end.is_finite() || !self.piece_is_free(&pose, &end, kappa, step, stretch) {
+            if !end.is_finite() || !self.piece_is_free(&pose, &end, kappa, sign * step, stretch) {
                 return false;
             }
             s += step;
