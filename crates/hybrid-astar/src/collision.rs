@@ -13,12 +13,15 @@
 //! strides along the arc by the distance map's clearance bound. Near them it
 //! cuts the arc into pieces short enough that every body point's own arc over
 //! a piece stays within a sagitta `e` of its chord (1 cm, from the body corner
-//! farthest from the turning centre), and tests one convex polygon per piece:
-//! the hull of the two end rectangles, each grown by `m + e`. Every chord lies
-//! in the hull of the end rectangles, so the grown hull holds the swept body
-//! grown by `m`, exactly with respect to the grid; a straight piece is swept
-//! exactly. A full-lock step of the search is three such polygons where it
-//! was twenty grown rectangles.
+//! farthest from the turning centre), and tests two convex polygons per piece,
+//! one for the body ahead of the rear axle and one for the body behind it:
+//! the hull of the slice's two end rectangles, each grown by `m + e`. Every
+//! chord lies in the hull of the end rectangles, so the grown hulls hold the
+//! swept body grown by `m`, exactly with respect to the grid; a straight piece
+//! is swept exactly. On the inside of a turn the hull cuts across the sweep's
+//! inward-curving edge, by about 2 cm for a car at full lock (a hull of the
+//! whole body would by 10 cm). A full-lock step of the search is three pieces
+//! where it was twenty grown rectangles.
 
 use kinopath_grid::OccupancyGrid;
 use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams, arc_pose};
@@ -46,7 +49,7 @@ pub struct CollisionChecker<'a> {
     cover: DiscCover,
     /// Smaller discs in two rows, for a tighter bound near obstacles.
     rows: DiscCover,
-    /// Largest displacement of any body point between two motion samples, m.
+    /// Twice the margin motions are checked with, m.
     sweep_step_m: Real,
     /// Centres (vehicle frame) of discs of radius half the width that lie
     /// inside the body: an obstacle cell centre in one of them is a certain hit.
@@ -54,9 +57,8 @@ pub struct CollisionChecker<'a> {
 }
 
 impl<'a> CollisionChecker<'a> {
-    /// A checker whose motion samples are at most [`Self::SWEEP_STEP_M`] or half
-    /// a cell apart, whichever is more, for every point of the body, so motions
-    /// are checked with rectangles grown by half that.
+    /// A checker whose motions are checked with the body grown by half of
+    /// [`Self::SWEEP_STEP_M`] or a quarter of a cell, whichever is more.
     #[must_use]
     pub fn new(vehicle: &VehicleParams, grid: &'a OccupancyGrid, field: &'a VoronoiField) -> Self {
         let footprint = Footprint::of(vehicle);
@@ -206,7 +208,9 @@ impl<'a> CollisionChecker<'a> {
             return Self::MAX_PIECE_M;
         }
         let rho = self.farthest_from_turn_centre_m(kappa);
-        let turn = 2.0 * (1.0 - Self::SAGITTA_M / rho).max(-1.0).acos();
+        // ρ (1 − cos(t/2)) = 2ρ sin²(t/4) = e, in a form that keeps its
+        // precision for the slightest curvatures (huge ρ).
+        let turn = 4.0 * (Self::SAGITTA_M / (2.0 * rho)).sqrt().min(1.0).asin();
         (turn / kappa.abs()).clamp(Self::MIN_PIECE_M, Self::MAX_PIECE_M)
     }
 
@@ -236,21 +240,40 @@ impl<'a> CollisionChecker<'a> {
             return true;
         }
         let grow = margin + self.sagitta_m(kappa, piece_m);
-        let mut points = [Point2::origin(); 8];
-        points[..4].copy_from_slice(&self.grown_corners(a, grow));
-        points[4..].copy_from_slice(&self.grown_corners(b, grow));
-        let (hull, n) = convex_hull(points);
-        !self.grid.convex_polygon_hits(&hull[..n])
+        // The body in two, ahead of the rear axle and behind it: on the inside
+        // of a turn the sweep's edge curves in, and one hull of the whole body
+        // would cut across the curve, up to 10 cm past the sweep for a car at
+        // full lock; the hull of either half stays within about 2 cm.
+        let (front, rear) = (self.footprint.front_m(), self.footprint.rear_m());
+        [(0.0_f64.max(-rear), front), (-rear, 0.0_f64.min(front))].into_iter().filter(|(x0, x1)| x1 > x0).all(
+            |(x0, x1)| {
+                let mut points = [Point2::origin(); 8];
+                points[..4].copy_from_slice(&self.grown_slice(a, x0, x1, grow));
+                points[4..].copy_from_slice(&self.grown_slice(b, x0, x1, grow));
+                let (hull, n) = convex_hull(points);
+                !self.grid.convex_polygon_hits(&hull[..n])
+            },
+        )
     }
 
-    /// How far the body must stay from every occupied cell and the grid's
-    /// edge along a motion of curvature `kappa`, `length_m` long, for [`Self::arc_is_free`] to
-    /// pass it whatever its pieces: a polygon reaches at most √2 × (margin +
-    /// sagitta) past the hull of its end bodies, which reaches at most a
-    /// sagitta past the sweep.
+    /// The corners of the slice of the body from `x0` to `x1` along its axis
+    /// (vehicle frame, from the rear axle), grown by `margin_m` on every side.
+    fn grown_slice(&self, pose: &Pose2, x0: Real, x1: Real, margin_m: Real) -> [Point2; 4] {
+        let w = 0.5 * self.footprint.width_m() + margin_m;
+        let (x0, x1) = (x0 - margin_m, x1 + margin_m);
+        [Point2::new(x0, -w), Point2::new(x1, -w), Point2::new(x1, w), Point2::new(x0, w)].map(pose.point_transform())
+    }
+
+    /// How far the body at a motion's start must stay from every occupied
+    /// cell and the grid's edge, beyond the most any body point moves over
+    /// the motion, for [`Self::arc_is_free`] to pass it whatever its pieces,
+    /// the motion being `length_m` long at curvature `kappa`: each polygon is
+    /// the hull of two grown slices, each within √2 × (margin + sagitta) of a
+    /// body that is within that motion of the start's, and the start's body
+    /// so dilated is convex.
     fn room_needed_m(&self, kappa: Real, length_m: Real) -> Real {
         let sagitta = self.sagitta_m(kappa, self.piece_length_m(kappa).min(length_m));
-        std::f64::consts::SQRT_2 * (self.sweep_margin_m() + sagitta) + sagitta
+        std::f64::consts::SQRT_2 * (self.sweep_margin_m() + sagitta)
     }
 
     /// Whether the motion from `start` along an arc of curvature `kappa` for
@@ -272,11 +295,12 @@ impl<'a> CollisionChecker<'a> {
     /// Whether the whole motion from `start` along an arc of curvature `kappa`
     /// for `distance_m` (negative in reverse) is collision-free.
     ///
-    /// Where the body is far from obstacles the check advances by the
-    /// clearance itself (no body point can move farther than that before
-    /// anything is touched); near obstacles it falls back to samples at the
-    /// sweep spacing, each checked exactly with the body grown by half a sweep
-    /// step.
+    /// Passed when the whole swept body, grown by [`Self::sweep_margin_m`],
+    /// meets no occupied cell and stays on the grid. Where the body is far
+    /// from obstacles the check advances by the clearance itself (no body point
+    /// can move farther than that before anything is touched); near them it
+    /// tests each piece of the arc ([`Self::piece_length_m`]) exactly, as two
+    /// convex polygons that hold the piece's grown sweep.
     #[must_use]
     pub fn arc_is_free(&self, start: &Pose2, kappa: Real, distance_m: Real) -> bool {
         // A coarse pass first: a certain hit anywhere ends the check cheaply.
@@ -291,10 +315,10 @@ impl<'a> CollisionChecker<'a> {
     /// the arc's length stretched by its turn), and a motion is checked on its
     /// own only where that runs out. The motions need not join up.
     ///
-    /// A motion is passed on the carried bound only when the body stays more
-    /// than √2 · the sweep margin from every occupied cell and the grid's
-    /// edge all along it, so that every grown sample rectangle
-    /// [`Self::arc_is_free`] would test is clear: the verdicts are the same.
+    /// A motion is passed on the carried bound only when the bound, less the
+    /// most any body point moves over the motion, still exceeds √2 × (margin +
+    /// sagitta), so that every polygon [`Self::arc_is_free`] would test is
+    /// clear: the verdicts are the same.
     #[must_use]
     pub fn motions_are_free(&self, motions: impl IntoIterator<Item = ArcMotion>) -> Vec<bool> {
         let radius = self.footprint.bounding_radius_m();

@@ -95,8 +95,8 @@ pub struct SearchConfig {
     /// estimates). The first shot is the cheapest from its node, not the
     /// cheapest path: on open maps it is often a long stretch in reverse from
     /// far off, which a few more expansions replace (`random-100` seeds 1–20:
-    /// 8 paths with reversing, 744 m of it, with 0; 1 path, 149 m, with 1, for
-    /// 1.6 % more expansions).
+    /// 8 paths with reversing, 702 m of it, with 0; 2 paths, 150 m, with 1,
+    /// for 1.3 % more expansions and 11 % less cost).
     pub shot_patience: Real,
     /// The same for the search from the goal (infinite by default: it waits
     /// for the estimates). Its shots aim at a start in the open and get
@@ -800,7 +800,8 @@ impl Search<'_> {
             {
                 if found.is_none() {
                     let more = patience * self.stats.expanded as Real;
-                    give_up_at = if more.is_finite() { self.stats.expanded + more.ceil() as usize } else { usize::MAX };
+                    // A float beyond usize saturates in the cast; the sum too.
+                    give_up_at = self.stats.expanded.saturating_add(more.ceil() as usize);
                 }
                 found = Some((current.g + cost, node, shot));
             }
@@ -827,8 +828,11 @@ impl Search<'_> {
                 let switch = current.parent != NO_PARENT && reverse != current.reverse;
                 // Searched from the goal, a forward motion is driven in reverse.
                 let rev = if reverse == self.backward { 0.0 } else { c.reverse_penalty };
+                // The field is charged where the driven motion ends: here, for
+                // a motion of the search from the goal.
+                let driven_to = if self.backward { &current.pose } else { &pose };
                 let g = current.g
-                    + step * (1.0 + rev + c.voronoi_penalty * self.field_at(&pose) + c.steer_penalty * steer.abs())
+                    + step * (1.0 + rev + c.voronoi_penalty * self.field_at(driven_to) + c.steer_penalty * steer.abs())
                     + if switch { c.switch_penalty_m } else { 0.0 }
                     + c.steer_change_penalty_m * (steer - current.steer).abs();
                 let key = self.key(&pose, reverse);
@@ -868,7 +872,10 @@ impl Search<'_> {
             let signed = if back { -length } else { length };
             let mut field_sum = 0.0;
             if with_field {
-                for j in 1..=pieces {
+                // At the end of each piece as it is driven: from the goal,
+                // the pieces are driven towards their start.
+                let ends = if self.backward { 0..pieces } else { 1..pieces + 1 };
+                for j in ends {
                     field_sum += self.field_at(&arc_pose(pose, kappa, signed * j as Real / pieces as Real));
                 }
             }

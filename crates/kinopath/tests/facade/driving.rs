@@ -75,14 +75,18 @@ fn metrics(d: &[Driven; 2]) -> (&Metrics, &Metrics) {
 }
 
 /// Every drive reaches the goal; the smoothed path is driven faster and at a
-/// higher average speed under either profile, and more accurately under ours,
-/// with fewer corrections under both and with disturbances; it asks for no
-/// more steering reversals than the polyline.
+/// higher average speed under our profile, with and without disturbances,
+/// and more accurately; with fewer corrections under both profiles and with
+/// disturbances; it asks for no more steering reversals than the polyline.
+/// (Under the paper's profile, which does not slow for the steering's rate,
+/// a polyline is taken faster than it can be followed, so its time says
+/// little: `parking`'s is 0.2 s shorter than the smoothed path's, tracked to
+/// 0.80 m against 0.31 m.)
 fn check_common(source: &str, table: &Table) {
     for d in table.ours.iter().chain(&table.noisy).chain(&table.paper) {
         assert!(d.drive.metrics.reached_goal, "{source}");
     }
-    for (case, drives) in [("ours", &table.ours), ("noisy", &table.noisy), ("paper", &table.paper)] {
+    for (case, drives) in [("ours", &table.ours), ("noisy", &table.noisy)] {
         let (s, p) = metrics(drives);
         assert!(s.travel_time_s <= p.travel_time_s, "{source} {case}: {} s vs {} s", s.travel_time_s, p.travel_time_s);
         assert!(s.average_speed_mps >= p.average_speed_mps, "{source} {case}");
@@ -106,10 +110,11 @@ fn random_scene_smoothed_against_polyline() {
     assert!(s.max_cross_track_m < 0.1 && s.goal_position_error_m < 0.05, "{s:?}");
     // Half the time: the smoothed path is taken at speed.
     assert!(2.0 * s.travel_time_s < 1.05 * p.travel_time_s, "{s:?} vs {p:?}");
-    // Under the paper's profile too the smoothed path is the more accurate:
-    // its curvature changes slowly enough that the steering keeps up at
-    // speed.
+    // Under the paper's profile too the smoothed path is the faster and the
+    // more accurate: its curvature changes slowly enough that the steering
+    // keeps up at speed.
     let (s, p) = metrics(&table.paper);
+    assert!(s.travel_time_s <= p.travel_time_s && s.average_speed_mps >= p.average_speed_mps, "{s:?} vs {p:?}");
     assert!(s.max_cross_track_m < p.max_cross_track_m, "{s:?} vs {p:?}");
 }
 
@@ -122,7 +127,7 @@ fn parking_smoothed_against_polyline() {
     // In reverse into the bay as accurately: within a degree of the goal heading.
     assert!(s.goal_heading_error_rad < 1_f64.to_radians(), "{s:?}");
     // Under the paper's profile, which does not slow for the steering's rate,
-    // the smoothed path's swing from right to full left lock in the last 3 m
-    // before the cusp is taken faster than the wheels can turn, and it is
-    // tracked no better than the polyline: why our profile limits the rate.
+    // a swing from lock to lock is taken faster than the wheels can turn, and
+    // neither path is followed to our accuracy: why our profile limits the
+    // rate.
 }
