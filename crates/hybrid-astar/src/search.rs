@@ -48,8 +48,11 @@ pub enum SearchFrom {
     /// Both searches at once (on two threads where the pool has them); the one
     /// that needs fewer expansions gives the path, the one from the start on a
     /// tie. The other stops as soon as it can no longer win, so on two threads
-    /// the wall time is that of the quicker one, and the result does not depend
-    /// on how the threads are scheduled.
+    /// the wall time is about that of the quicker one (the two share the
+    /// machine while both run), and the result does not depend on how the
+    /// threads are scheduled. On one thread the search from the start runs
+    /// first, to its end, and the other after it, up to the first's count:
+    /// up to twice the work of `Start` alone, for the same result as on two.
     #[default]
     Both,
 }
