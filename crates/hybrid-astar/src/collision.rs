@@ -101,12 +101,7 @@ impl<'a> CollisionChecker<'a> {
 
     /// The footprint grown by `margin_m` on every side, at `pose`.
     fn grown_corners(&self, pose: &Pose2, margin_m: Real) -> [Point2; 4] {
-        let (f, r, w) = (
-            self.footprint.front_m() + margin_m,
-            self.footprint.rear_m() + margin_m,
-            0.5 * self.footprint.width_m() + margin_m,
-        );
-        [Point2::new(-r, -w), Point2::new(f, -w), Point2::new(f, w), Point2::new(-r, w)].map(pose.point_transform())
+        self.grown_slice(pose, -self.footprint.rear_m(), self.footprint.front_m(), margin_m)
     }
 
     /// Whether the footprint at `pose` lies wholly on the grid (finite poses only).
@@ -363,8 +358,10 @@ impl<'a> CollisionChecker<'a> {
         let stretch = 1.0 + kappa.abs() * self.footprint.bounding_radius_m();
         let piece = self.piece_length_m(kappa);
         let mut s = 0.0;
+        // The end of the piece last tested, which is where the next begins.
+        let mut reached: Option<Pose2> = None;
         loop {
-            let pose = arc_pose(*start, kappa, sign * s);
+            let pose = reached.take().unwrap_or_else(|| arc_pose(*start, kappa, sign * s));
             if !pose.is_finite() || !self.on_grid(&self.grown_corners(&pose, margin)) {
                 return false;
             }
@@ -384,6 +381,7 @@ impl<'a> CollisionChecker<'a> {
             if !end.is_finite() || !self.piece_is_free(&pose, &end, kappa, sign * step, stretch) {
                 return false;
             }
+            reached = Some(end);
             s += step;
         }
     }
