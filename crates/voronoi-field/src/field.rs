@@ -76,6 +76,15 @@ struct Stencil {
     ty: Real,
 }
 
+/// `n` zeros, written on the current rayon pool: a fresh buffer's pages are
+/// first touched (and a recycled one's cleared) on every thread at once,
+/// where `vec![0; n]` does it on one.
+fn zeroed<T: Copy + Default + Send + Sync>(n: usize) -> Vec<T> {
+    let mut v = Vec::with_capacity(n);
+    v.par_extend(rayon::iter::repeat_n(T::default(), n));
+    v
+}
+
 /// Rows of the GVD marked per parallel task.
 const GVD_BAND: usize = 32;
 
@@ -148,10 +157,10 @@ impl VoronoiField {
         let mut field = Self {
             spec: *grid.spec(),
             config: *config,
-            obstacle_distance_m: vec![0.0; n],
-            nearest_obstacle: vec![0; n],
-            voronoi_distance_m: vec![0.0; n],
-            field: vec![0.0; n],
+            obstacle_distance_m: zeroed(n),
+            nearest_obstacle: zeroed(n),
+            voronoi_distance_m: zeroed(n),
+            field: zeroed(n),
             gvd_words_per_row: 0,
             gvd: Vec::new(),
             inverse_resolution: 1.0 / grid.spec().resolution_m(),

@@ -167,17 +167,16 @@ impl FieldConfig {
 
     /// `ρ_V` from `d_O` and `d_V` (m), Dolgov's equation 1, as `f32`.
     #[must_use]
+    #[inline]
     pub fn rho(&self, occupied: bool, d_o_m: f32, d_v_m: f32) -> f32 {
-        if occupied {
-            return 1.0;
-        }
         let (d_o, d_v) = (f64::from(d_o_m), f64::from(d_v_m));
-        if d_o > self.d_o_max_m {
-            return 0.0;
-        }
+        // Every case is computed and the right one picked, without branches, so
+        // a loop over cells vectorises; NaN from a case not picked is harmless.
         // Without a GVD (one obstacle), d_V is infinite and d_V/(d_O + d_V) → 1.
         let share = if d_v.is_finite() { d_v / (d_o + d_v) } else { 1.0 };
         let reach = (d_o - self.d_o_max_m) / self.d_o_max_m;
-        (self.alpha_m / (self.alpha_m + d_o) * share * reach * reach) as f32
+        let inside = (self.alpha_m / (self.alpha_m + d_o) * share * reach * reach) as f32;
+        let free = if d_o > self.d_o_max_m { 0.0 } else { inside };
+        if occupied { 1.0 } else { free }
     }
 }
