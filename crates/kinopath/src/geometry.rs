@@ -108,28 +108,21 @@ impl Body {
         dx * dx + dy * dy
     }
 
-    /// Whether the segment `ab` meets the box (Liang–Barsky clipping).
+    /// The squared distance from the bounding box of the segment `ab` to the
+    /// box: a lower bound on the segment's.
+    fn box_gap_sq(self, a: Point2, b: Point2) -> Real {
+        let gap = |lo: Real, hi: Real, half: Real| (lo - half).max(-half - hi).max(0.0);
+        let (gx, gy) = (gap(a.x.min(b.x), a.x.max(b.x), self.hx), gap(a.y.min(b.y), a.y.max(b.y), self.hy));
+        gx * gx + gy * gy
+    }
+
+    /// Whether the segment `ab` meets the box, by separating axes: the box's
+    /// two (the segment's bounding box meets it) and the segment's normal
+    /// (the box's projection on it reaches the segment's line).
     fn meets(self, a: Point2, b: Point2) -> bool {
         let d = b - a;
-        let (mut t0, mut t1) = (0.0, 1.0);
-        for (p, q) in [(-d.x, a.x + self.hx), (d.x, self.hx - a.x), (-d.y, a.y + self.hy), (d.y, self.hy - a.y)] {
-            if p == 0.0 {
-                if q < 0.0 {
-                    return false;
-                }
-            } else {
-                let r = q / p;
-                if p < 0.0 {
-                    t0 = Real::max(t0, r);
-                } else {
-                    t1 = Real::min(t1, r);
-                }
-                if t0 > t1 {
-                    return false;
-                }
-            }
-        }
-        true
+        let reach = self.hx * d.y.abs() + self.hy * d.x.abs();
+        self.box_gap_sq(a, b) == 0.0 && (d.x * a.y - d.y * a.x).abs() <= reach
     }
 
     /// The squared distance from the segment `ab` to the box, 0 when they
@@ -182,9 +175,16 @@ impl ExactObstacles {
     /// than the least distance so far is not measured.
     #[must_use]
     pub fn clearance_m(&self, footprint: &Footprint, pose: &Pose2) -> Real {
+        self.clearance_at_m(footprint, &footprint.world_from_body(pose))
+    }
+
+    /// [`ExactObstacles::clearance_m`] with the body placed by
+    /// `world_from_body` (`Footprint::world_from_body` of the pose), for a
+    /// caller that needs the placement too.
+    #[must_use]
+    pub fn clearance_at_m(&self, footprint: &Footprint, world_from_body: &Isometry2) -> Real {
         let half = footprint.cuboid().half_extents;
         let body = Body { hx: half.x, hy: half.y };
-        let world_from_body = footprint.world_from_body(pose);
         let to_body = world_from_body.inverse();
         let centre = world_from_body.translation.vector;
         let radius = half.norm();
@@ -192,7 +192,9 @@ impl ExactObstacles {
         for (shape, lo, hi) in &self.shapes {
             let (dx, dy) =
                 ((lo.x - centre.x).max(centre.x - hi.x).max(0.0), (lo.y - centre.y).max(centre.y - hi.y).max(0.0));
-            if dx.hypot(dy) - radius >= best {
+            // The box is within `radius` of its centre: compared squared,
+            // `hypot(dx, dy) − radius ≥ best`.
+            if best.is_finite() && dx * dx + dy * dy >= (best + radius) * (best + radius) {
                 continue;
             }
             let d = match shape {
@@ -202,7 +204,12 @@ impl ExactObstacles {
                     let mut d2 = Real::INFINITY;
                     for v in vertices {
                         let b = to_body * v;
-                        d2 = d2.min(body.to_segment_sq(a, b));
+                        // An edge whose bounding box is, in the body's frame,
+                        // no nearer the body than the least distance so far
+                        // cannot lower it.
+                        if body.box_gap_sq(a, b) < d2.min(best * best) {
+                            d2 = d2.min(body.to_segment_sq(a, b));
+                        }
                         a = b;
                     }
                     // No edge meets the body: it is wholly inside the polygon or wholly out.

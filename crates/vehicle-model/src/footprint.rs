@@ -93,9 +93,11 @@ impl Footprint {
     /// Where the [`Footprint::cuboid`] sits when the rear axle is at `pose`.
     #[must_use]
     pub fn world_from_body(&self, pose: &Pose2) -> Isometry2 {
-        let centre_in_vehicle = Point2::new(0.5 * (self.front_m - self.rear_m), 0.0);
-        let c = pose.transform_point(centre_in_vehicle);
-        Isometry2::new(Vector2::new(c.x, c.y), pose.theta())
+        // One sine and cosine serve the centre and the rotation.
+        let (s, c) = pose.theta().sin_cos();
+        let ahead = 0.5 * (self.front_m - self.rear_m);
+        let centre = Vector2::new(pose.x() + c * ahead, pose.y() + s * ahead);
+        Isometry2::from_parts(centre.into(), nalgebra::UnitComplex::from_cos_sin_unchecked(c, s))
     }
 
     /// The radius of the smallest disc about the rear axle containing the body, m.
