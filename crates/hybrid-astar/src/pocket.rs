@@ -154,6 +154,8 @@ struct Node {
     cost: Real,
     parent: usize,
     stroke: Option<Stroke>,
+    /// The exact clearance at `pose`, measured once.
+    clearance_m: Real,
 }
 
 /// An open-list entry, lowest priority first.
@@ -247,7 +249,8 @@ pub fn escape(
         )
     };
     let missing = |c: Real| (config.exit_clearance_m - c).max(0.0);
-    let mut nodes = vec![Node { pose: *goal, reverse: None, cost: 0.0, parent: usize::MAX, stroke: None }];
+    let mut nodes =
+        vec![Node { pose: *goal, reverse: None, cost: 0.0, parent: usize::MAX, stroke: None, clearance_m: clearance(goal) }];
     let mut seen = HashMap::from([(key(goal, None), 0.0)]);
     let mut open = BinaryHeap::from([Open { priority: 0.0, node: 0 }]);
     let mut expanded = 0;
@@ -255,13 +258,12 @@ pub fn escape(
         if expanded >= config.max_expansions {
             return None;
         }
-        let (pose, reverse, cost) = (nodes[node].pose, nodes[node].reverse, nodes[node].cost);
+        let (pose, reverse, cost, here) = (nodes[node].pose, nodes[node].reverse, nodes[node].cost, nodes[node].clearance_m);
         // Superseded by a cheaper entry into the same lattice state.
         if seen.get(&key(&pose, reverse)).is_some_and(|&held| held < cost) {
             continue;
         }
         expanded += 1;
-        let here = clearance(&pose);
         if node != 0 && here >= config.exit_clearance_m && !goal_is_pocketed(checker, vehicle, &pose, config.probe_m) {
             return Some(unwind(&nodes, node, goal, expanded, path_spacing_m));
         }
@@ -277,19 +279,16 @@ pub fn escape(
                     if s < config.min_stroke_m {
                         continue;
                     }
-                    let (end, c) = if quarters == 4 {
-                        (end_of_sweep, c_end)
-                    } else {
-                        let end = arc_pose(pose, kappa, sign * s);
-                        (end, clearance(&end))
-                    };
+                    let end = if quarters == 4 { end_of_sweep } else { arc_pose(pose, kappa, sign * s) };
                     let change = if reverse.is_some_and(|r| r != back) { config.gear_change_penalty_m } else { 0.0 };
                     let cost = cost + s + change;
-                    // A lattice state is entered again only more cheaply.
+                    // A lattice state is entered again only more cheaply:
+                    // that is known before the clearance there is measured.
                     let kk = key(&end, Some(back));
                     if seen.get(&kk).is_some_and(|&held| held <= cost + REENTRY_GAIN_M) {
                         continue;
                     }
+                    let c = if quarters == 4 { c_end } else { clearance(&end) };
                     let id = nodes.len();
                     seen.insert(kk, cost);
                     nodes.push(Node {
@@ -298,6 +297,7 @@ pub fn escape(
                         cost,
                         parent: node,
                         stroke: Some(Stroke { reverse: back, kappa, length_m: s }),
+                        clearance_m: c,
                     });
                     open.push(Open { priority: cost + config.guidance_weight * missing(c), node: id });
                 }

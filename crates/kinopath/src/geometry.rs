@@ -186,42 +186,60 @@ impl ExactObstacles {
         let half = footprint.cuboid().half_extents;
         let body = Body { hx: half.x, hy: half.y };
         let to_body = world_from_body.inverse();
-        let centre = world_from_body.translation.vector;
+        let centre = Point2::from(world_from_body.translation.vector);
         let radius = half.norm();
-        let mut best = Real::INFINITY;
-        for (shape, lo, hi) in &self.shapes {
+        // The squared distance from the body's centre to a shape's bounding
+        // box; the body is within `radius` of its centre.
+        let gap_sq = |lo: &Point2, hi: &Point2| {
             let (dx, dy) =
                 ((lo.x - centre.x).max(centre.x - hi.x).max(0.0), (lo.y - centre.y).max(centre.y - hi.y).max(0.0));
-            // The box is within `radius` of its centre: compared squared,
-            // `hypot(dx, dy) − radius ≥ best`.
-            if best.is_finite() && dx * dx + dy * dy >= (best + radius) * (best + radius) {
+            dx * dx + dy * dy
+        };
+        // The distance to one shape, where it is below `best`.
+        let measure = |shape: &Shape, lo: &Point2, hi: &Point2, best: Real| match shape {
+            Shape::Polygon(vertices) => {
+                let n = vertices.len();
+                let mut a = to_body * vertices[n - 1];
+                let mut d2 = Real::INFINITY;
+                for v in vertices {
+                    let b = to_body * v;
+                    // An edge whose bounding box is, in the body's frame, no
+                    // nearer the body than the least distance so far cannot lower it.
+                    if body.box_gap_sq(a, b) < d2.min(best * best) {
+                        d2 = d2.min(body.to_segment_sq(a, b));
+                    }
+                    a = b;
+                }
+                // No edge meets the body: it is wholly inside the polygon or
+                // wholly out (and out when its centre is off the polygon's box).
+                let inside = d2 > 0.0
+                    && (lo.x..=hi.x).contains(&centre.x)
+                    && (lo.y..=hi.y).contains(&centre.y)
+                    && point_in_polygon(vertices, centre);
+                if inside { 0.0 } else { d2.sqrt() }
+            }
+            Shape::Segment(a, b) => body.to_segment_sq(to_body * a, to_body * b).sqrt(),
+            Shape::Circle(c, r) => (body.to_point_sq(to_body * c).sqrt() - r).max(0.0),
+        };
+        // The shape of the nearest bounding box first, so that the least
+        // distance so far rules out the others early.
+        let Some(first) = (0..self.shapes.len())
+            .min_by(|&i, &j| gap_sq(&self.shapes[i].1, &self.shapes[i].2).total_cmp(&gap_sq(&self.shapes[j].1, &self.shapes[j].2)))
+        else {
+            return Real::INFINITY;
+        };
+        let (shape, lo, hi) = &self.shapes[first];
+        let mut best = measure(shape, lo, hi, Real::INFINITY);
+        for (i, (shape, lo, hi)) in self.shapes.iter().enumerate() {
+            // `hypot(gap) − radius ≥ best`, compared squared.
+            if i == first || gap_sq(lo, hi) >= (best + radius) * (best + radius) {
                 continue;
             }
-            let d = match shape {
-                Shape::Polygon(vertices) => {
-                    let n = vertices.len();
-                    let mut a = to_body * vertices[n - 1];
-                    let mut d2 = Real::INFINITY;
-                    for v in vertices {
-                        let b = to_body * v;
-                        // An edge whose bounding box is, in the body's frame,
-                        // no nearer the body than the least distance so far
-                        // cannot lower it.
-                        if body.box_gap_sq(a, b) < d2.min(best * best) {
-                            d2 = d2.min(body.to_segment_sq(a, b));
-                        }
-                        a = b;
-                    }
-                    // No edge meets the body: it is wholly inside the polygon or wholly out.
-                    if d2 > 0.0 && point_in_polygon(vertices, Point2::from(centre)) { 0.0 } else { d2.sqrt() }
-                }
-                Shape::Segment(a, b) => body.to_segment_sq(to_body * a, to_body * b).sqrt(),
-                Shape::Circle(c, r) => (body.to_point_sq(to_body * c).sqrt() - r).max(0.0),
-            };
-            best = best.min(d);
+            best = best.min(measure(shape, lo, hi, best));
         }
         best
     }
+
 }
 
 #[cfg(test)]
