@@ -249,8 +249,14 @@ pub fn escape(
         )
     };
     let missing = |c: Real| (config.exit_clearance_m - c).max(0.0);
-    let mut nodes =
-        vec![Node { pose: *goal, reverse: None, cost: 0.0, parent: usize::MAX, stroke: None, clearance_m: clearance(goal) }];
+    let mut nodes = vec![Node {
+        pose: *goal,
+        reverse: None,
+        cost: 0.0,
+        parent: usize::MAX,
+        stroke: None,
+        clearance_m: clearance(goal),
+    }];
     let mut seen = HashMap::from([(key(goal, None), 0.0)]);
     let mut open = BinaryHeap::from([Open { priority: 0.0, node: 0 }]);
     let mut expanded = 0;
@@ -258,7 +264,8 @@ pub fn escape(
         if expanded >= config.max_expansions {
             return None;
         }
-        let (pose, reverse, cost, here) = (nodes[node].pose, nodes[node].reverse, nodes[node].cost, nodes[node].clearance_m);
+        let (pose, reverse, cost, here) =
+            (nodes[node].pose, nodes[node].reverse, nodes[node].cost, nodes[node].clearance_m);
         // Superseded by a cheaper entry into the same lattice state.
         if seen.get(&key(&pose, reverse)).is_some_and(|&held| held < cost) {
             continue;

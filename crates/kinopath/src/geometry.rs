@@ -223,9 +223,9 @@ impl ExactObstacles {
         };
         // The shape of the nearest bounding box first, so that the least
         // distance so far rules out the others early.
-        let Some(first) = (0..self.shapes.len())
-            .min_by(|&i, &j| gap_sq(&self.shapes[i].1, &self.shapes[i].2).total_cmp(&gap_sq(&self.shapes[j].1, &self.shapes[j].2)))
-        else {
+        let Some(first) = (0..self.shapes.len()).min_by(|&i, &j| {
+            gap_sq(&self.shapes[i].1, &self.shapes[i].2).total_cmp(&gap_sq(&self.shapes[j].1, &self.shapes[j].2))
+        }) else {
             return Real::INFINITY;
         };
         let (shape, lo, hi) = &self.shapes[first];
@@ -239,7 +239,6 @@ impl ExactObstacles {
         }
         best
     }
-
 }
 
 #[cfg(test)]
