@@ -116,13 +116,28 @@ impl Body {
         gx * gx + gy * gy
     }
 
-    /// Whether the segment `ab` meets the box, by separating axes: the box's
-    /// two (the segment's bounding box meets it) and the segment's normal
-    /// (the box's projection on it reaches the segment's line).
+    /// Whether the segment `ab` meets the box (Liang–Barsky clipping).
     fn meets(self, a: Point2, b: Point2) -> bool {
         let d = b - a;
-        let reach = self.hx * d.y.abs() + self.hy * d.x.abs();
-        self.box_gap_sq(a, b) == 0.0 && (d.x * a.y - d.y * a.x).abs() <= reach
+        let (mut t0, mut t1) = (0.0, 1.0);
+        for (p, q) in [(-d.x, a.x + self.hx), (d.x, self.hx - a.x), (-d.y, a.y + self.hy), (d.y, self.hy - a.y)] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return false;
+                }
+            } else {
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = Real::max(t0, r);
+                } else {
+                    t1 = Real::min(t1, r);
+                }
+                if t0 > t1 {
+                    return false;
+                }
+            }
+        }
+        true
     }
 
     /// The squared distance from the segment `ab` to the box, 0 when they
@@ -171,18 +186,13 @@ impl ExactObstacles {
 
     /// The least distance from the footprint at `pose` to the obstacles, m;
     /// 0 on overlap, infinite without obstacles, as [`footprint_clearance_m`].
-    /// A shape whose bounding box is farther from the body's bounding circle
-    /// than the least distance so far is not measured.
+    /// The shape of the nearest bounding box is measured first; then a shape
+    /// whose bounding box is farther from the body's bounding circle than
+    /// the least distance so far, or a polygon edge whose bounding box (in
+    /// the body's frame) is, is not measured.
     #[must_use]
     pub fn clearance_m(&self, footprint: &Footprint, pose: &Pose2) -> Real {
-        self.clearance_at_m(footprint, &footprint.world_from_body(pose))
-    }
-
-    /// [`ExactObstacles::clearance_m`] with the body placed by
-    /// `world_from_body` (`Footprint::world_from_body` of the pose), for a
-    /// caller that needs the placement too.
-    #[must_use]
-    pub fn clearance_at_m(&self, footprint: &Footprint, world_from_body: &Isometry2) -> Real {
+        let world_from_body = footprint.world_from_body(pose);
         let half = footprint.cuboid().half_extents;
         let body = Body { hx: half.x, hy: half.y };
         let to_body = world_from_body.inverse();

@@ -16,7 +16,7 @@ use kinopath_hybrid_astar::pocket::{self, Escape};
 use kinopath_hybrid_astar::{FailureKind, Plan, PlanFailure, Problem, SearchConfig, SearchStats, plan};
 use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, SmootherConfig, smooth};
 use kinopath_tracker::{Drive, DrivenState, Metrics, TrackError, TrackerConfig, track};
-use kinopath_vehicle_model::{Footprint, Point2, Pose2, Real, VehicleSpec};
+use kinopath_vehicle_model::{Footprint, Pose2, Real, VehicleSpec};
 use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, TrajectoryPoint, profile};
 use kinopath_voronoi_field::{FieldError, VoronoiField};
 use serde::Serialize;
@@ -260,14 +260,9 @@ impl<'w> Planner<'w> {
         // The scenario's own margin is kept from the obstacles as given too,
         // and the map's edge counts as an obstacle (the body is convex, so its
         // corners come nearest to it).
-        let half = footprint.cuboid().half_extents;
         let clearance = |p: &Pose2| {
-            let placed = footprint.world_from_body(p);
-            let edge = [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)]
-                .map(|(sx, sy)| placed * Point2::new(sx * half.x, sy * half.y))
-                .iter()
-                .fold(Real::INFINITY, |m, &c| m.min(spec.edge_distance_m(c)));
-            (exact.clearance_at_m(&footprint, &placed) - settings.margin_m).min(edge.max(0.0))
+            let edge = footprint.corners_at(p).iter().fold(Real::INFINITY, |m, &c| m.min(spec.edge_distance_m(c)));
+            (exact.clearance_m(&footprint, p) - settings.margin_m).min(edge.max(0.0))
         };
         let found = pocket::escape(&checker, &world.vehicle, goal, pocket, settings.search.path_spacing_m, clearance);
         debug!(found = found.is_some(), strokes = found.as_ref().map(|e| e.strokes.len()), "goal pocket");

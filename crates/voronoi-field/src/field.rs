@@ -76,9 +76,11 @@ struct Stencil {
     ty: Real,
 }
 
-/// `n` zeros, written on the current rayon pool: a fresh buffer's pages are
-/// first touched (and a recycled one's cleared) on every thread at once,
-/// where `vec![0; n]` does it on one.
+/// `n` zeros, written on the current rayon pool. `vec![0; n]` asks the
+/// allocator for zeroed memory: fresh pages from the system come zeroed as
+/// they are first touched, but memory it hands out again (a field built
+/// after another was dropped) is cleared by one thread's `memset`. Here
+/// either is cleared, or first touched, on every thread at once.
 fn zeroed<T: Copy + Default + Send + Sync>(n: usize) -> Vec<T> {
     let mut v = Vec::with_capacity(n);
     v.par_extend(rayon::iter::repeat_n(T::default(), n));
