@@ -233,9 +233,13 @@ impl ExactObstacles {
         };
         // The shape of the nearest bounding box first, so that the least
         // distance so far rules out the others early.
-        let Some(first) = (0..self.shapes.len()).min_by(|&i, &j| {
-            gap_sq(&self.shapes[i].1, &self.shapes[i].2).total_cmp(&gap_sq(&self.shapes[j].1, &self.shapes[j].2))
-        }) else {
+        let Some((_, first)) = self
+            .shapes
+            .iter()
+            .enumerate()
+            .map(|(i, (_, lo, hi))| (gap_sq(lo, hi), i))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+        else {
             return Real::INFINITY;
         };
         let (shape, lo, hi) = &self.shapes[first];
