@@ -829,8 +829,7 @@ impl Search<'_> {
                 let distance = if reverse { -step } else { step };
                 let pose = arc_pose(current.pose, kappa, distance);
                 let switch = current.parent != NO_PARENT && reverse != current.reverse;
-                // Searched from the goal, a forward motion is driven in reverse.
-                let rev = if reverse == self.backward { 0.0 } else { c.reverse_penalty };
+                let rev = self.reverse_charge(reverse);
                 // The field is charged where the driven motion ends: here, for
                 // a motion of the search from the goal.
                 let driven_to = if self.backward { &current.pose } else { &pose };
@@ -854,6 +853,12 @@ impl Search<'_> {
                 self.push(Node { pose, reverse, steer, g, parent: index, key });
             }
         }
+    }
+
+    /// The reverse penalty per metre of a motion this search makes in gear
+    /// `reverse`: searched from the goal, every motion is driven the other way.
+    fn reverse_charge(&self, reverse: bool) -> Real {
+        if reverse == self.backward { 0.0 } else { self.config.reverse_penalty }
     }
 
     /// Cost of an analytic path from `from` under the search's cost; without
@@ -883,8 +888,7 @@ impl Search<'_> {
                 }
             }
             let steer = steer_from_curvature(self.problem.vehicle.wheelbase_m(), kappa).abs();
-            let driven_back = back != self.backward;
-            cost += length * (1.0 + if driven_back { c.reverse_penalty } else { 0.0 } + c.steer_penalty * steer)
+            cost += length * (1.0 + self.reverse_charge(back) + c.steer_penalty * steer)
                 + c.voronoi_penalty * field_sum * length / pieces as Real;
             pose = arc_pose(pose, kappa, signed);
         }
