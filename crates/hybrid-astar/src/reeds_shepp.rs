@@ -299,6 +299,38 @@ fn normalised_goal(start: &Pose2, goal: &Pose2, radius_m: Real) -> Option<LocalG
 }
 
 /// The shortest candidate word; on a tie the first one found.
+/// The least cost of the Reeds–Shepp candidate paths from `start` to `goal`
+/// (every word [`all_paths`] gives), when a metre driven forwards costs
+/// `forward_per_m` and a metre backwards `backward_per_m`, without building
+/// the paths. With both rates 1 it is the shortest length, as
+/// [`distance_m`] gives it (to rounding: the residue [`all_paths`] drops is
+/// counted here). The cheapest path under unequal rates need not be one of
+/// these words (a forward-only detour can be cheaper than any of them), so
+/// this is not a proven lower bound on it. `None` for invalid input, as for
+/// [`distance_m`].
+#[must_use]
+pub fn cheapest_m(
+    start: &Pose2,
+    goal: &Pose2,
+    radius_m: Real,
+    forward_per_m: Real,
+    backward_per_m: Real,
+) -> Option<Real> {
+    let goal_local = normalised_goal(start, goal, radius_m)?;
+    if goal_local.is_origin() {
+        return Some(0.0);
+    }
+    let mut best: Option<Real> = None;
+    for_each_word(goal_local, |word| {
+        let cost =
+            word.parts().map(|(_, l)| l.abs() * if l > 0.0 { forward_per_m } else { backward_per_m }).sum::<Real>();
+        if best.is_none_or(|b| cost < b) {
+            best = Some(cost);
+        }
+    });
+    best.map(|radii| radii * radius_m)
+}
+
 fn shortest_word(goal: LocalGoal) -> Option<Word> {
     let mut best: Option<Word> = None;
     for_each_word(goal, |word| {
@@ -779,6 +811,21 @@ mod tests {
     }
 
     #[test]
+    fn a_dearer_reverse_makes_a_goal_behind_cost_more() {
+        let start = Pose2::new(1.0, 1.0, 0.5);
+        let behind = arc_pose(start, 0.0, -7.0);
+        assert!((cheapest_m(&start, &behind, 3.0, 1.0, 1.0).unwrap() - 7.0).abs() < 1e-12);
+        // Straight back at twice the rate, or some word with less reversing.
+        let dear = cheapest_m(&start, &behind, 3.0, 1.0, 2.0).unwrap();
+        assert!(dear > 7.0 + 1e-6 && dear <= 14.0 + 1e-12, "{dear}");
+        // A goal ahead is driven forwards at the forward rate.
+        let ahead = arc_pose(start, 0.0, 7.0);
+        assert!((cheapest_m(&start, &ahead, 3.0, 1.0, 2.0).unwrap() - 7.0).abs() < 1e-12);
+        assert_eq!(cheapest_m(&start, &start, 3.0, 1.0, 2.0), Some(0.0));
+        assert_eq!(cheapest_m(&start, &ahead, Real::NAN, 1.0, 2.0), None);
+    }
+
+    #[test]
     fn invalid_input_gives_none() {
         let a = Pose2::new(0.0, 0.0, 0.0);
         let b = Pose2::new(3.0, 1.0, 1.0);
@@ -867,6 +914,23 @@ mod tests {
                 prop_assert!(end.distance_to(&b) <= 1e-9 && end.heading_error_to(&b) <= 1e-9,
                     "{} ends at {end:?}, not {b:?}", path.word());
             }
+        }
+
+        #[test]
+        fn the_cheapest_word_is_the_least_cost_of_all_paths(
+            a in pose(), b in pose(), r in radius(), forward in 1.0..3.0_f64, backward in 1.0..3.0_f64,
+        ) {
+            let cost = |p: &Path| -> Real {
+                p.segments.iter().map(|s| s.length_m * if s.gear == Gear::Forward { forward } else { backward }).sum()
+            };
+            let least = all_paths(&a, &b, r).iter().map(cost).fold(Real::INFINITY, Real::min);
+            let cheapest = cheapest_m(&a, &b, r, forward, backward).expect("valid input");
+            // all_paths drops rounding residue that cheapest_m counts.
+            prop_assert!((cheapest - least).abs() <= 1e-9 * (1.0 + least), "{cheapest} vs {least}");
+            let shortest = distance_m(&a, &b, r).expect("valid input");
+            let unit = cheapest_m(&a, &b, r, 1.0, 1.0).expect("valid input");
+            prop_assert!((unit - shortest).abs() <= 1e-9 * (1.0 + shortest), "{unit} vs {shortest}");
+            prop_assert!(cheapest >= shortest * forward.min(backward) - 1e-9 * (1.0 + shortest));
         }
 
         #[test]

@@ -5,6 +5,9 @@
 //! [`SearchConfig::cell_size_m`] × heading bins × direction, and a cell is
 //! reopened when it is reached more cheaply. Successors are arcs at a set of
 //! steering angles, forwards and in reverse, long enough to leave the cell.
+//! The heuristic is the larger of the obstacle-aware 2-D distance and the
+//! obstacle-free Reeds–Shepp (or Dubins) path's cost with each metre charged
+//! at its gear's rate, as the search charges it.
 //! Every few expansions (every one near the goal) the Reeds–Shepp (or Dubins)
 //! candidates to the exact goal are tried, cheapest first under the same cost,
 //! and the first collision-free one ends the search.
@@ -709,10 +712,20 @@ impl Search<'_> {
         self.problem.field.voronoi_field(centre).value
     }
 
-    /// The analytic heuristic: the obstacle-free Reeds–Shepp (or Dubins) length.
+    /// The analytic heuristic: the obstacle-free Reeds–Shepp (or Dubins) path
+    /// to the goal, each metre charged at its gear's rate as the search
+    /// charges it (a metre in reverse costs `1 + reverse_penalty`), the
+    /// cheapest of the Reeds–Shepp words ([`reeds_shepp::cheapest_m`]). Gear
+    /// changes are not charged: a longer path can often do without them.
     fn h_analytic(&self, pose: &Pose2) -> Real {
         let analytic = match self.config.motion {
-            Motion::ForwardAndReverse => reeds_shepp::distance_m(pose, &self.problem.goal, self.resolved.radius_m),
+            Motion::ForwardAndReverse => reeds_shepp::cheapest_m(
+                pose,
+                &self.problem.goal,
+                self.resolved.radius_m,
+                1.0 + self.reverse_charge(false),
+                1.0 + self.reverse_charge(true),
+            ),
             Motion::ForwardOnly => dubins::distance_m(pose, &self.problem.goal, self.resolved.radius_m),
         };
         analytic.unwrap_or(0.0)
@@ -1101,6 +1114,40 @@ mod tests {
         assert!(p.poses.iter().all(|q| check.pose_is_free(&q.pose)));
         assert!(p.length_m > (goal.position() - Point2::new(6.0, 5.0)).norm());
         assert!(p.cost >= p.length_m);
+    }
+
+    #[test]
+    fn the_analytic_heuristic_charges_reversing_as_the_search_does() {
+        let grid = yard(false);
+        let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+        let car = VehicleParams::tpcap();
+        let from = Pose2::new(12.0, 10.0, 0.0);
+        let behind = Pose2::new(4.0, 10.0, 0.0);
+        let config = SearchConfig::default();
+        let checker = CollisionChecker::new(&car, &grid, &field);
+        let h = |backward: bool| {
+            let heuristic = HolonomicHeuristic::new(&grid, field.obstacle_distances(), behind.position(), 10, 0.0);
+            let search = Search {
+                problem: Problem { vehicle: &car, grid: &grid, field: &field, start: from, goal: behind },
+                backward,
+                race: None,
+                config: &config,
+                resolved: config.resolve(&car),
+                checker: checker.clone(),
+                heuristic,
+                nodes: Vec::new(),
+                best: KeyMap::default(),
+                open: BinaryHeap::new(),
+                stats: SearchStats::default(),
+            };
+            search.h_analytic(&from)
+        };
+        // 8 m straight back: dear for the search from the start, which
+        // reverses; the search from the goal's reverse motions are driven
+        // forwards, at the plain rate.
+        assert!(h(false) > 8.0 + 1e-6, "{}", h(false));
+        assert!(h(false) <= (1.0 + config.reverse_penalty) * 8.0 + 1e-9);
+        assert!((h(true) - 8.0).abs() < 1e-9, "{}", h(true));
     }
 
     #[test]
