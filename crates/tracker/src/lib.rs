@@ -14,8 +14,10 @@
 //! lengths), lowered at speed so that `ω v` stays under 1 rad/s and the
 //! rate-limited steering can keep up (gain scheduling), and `ζ = 0.9`. `de/ds`
 //! is the sine of the heading error against the path's interpolated tangent.
-//! The integral term is small, runs only within 0.1 m of the path and is
-//! clamped (anti-windup). In reverse the rear axle leads and the
+//! The integral term is small, `K_i ∫e ds` with `K_i` a fixed fraction of
+//! the scheduled `K_p` (so it is lowered at speed with the other gains),
+//! integrates only within 0.1 m of the path, and its state is held where the
+//! term meets its limit (anti-windup). In reverse the rear axle leads and the
 //! steered wheels trail: in the frame of travel the model is the forward one
 //! with the steering angle negated, so the same law runs with `δ` flipped.
 //!
@@ -94,7 +96,7 @@ pub struct TrackerConfig {
     pub max_natural_frequency_radps: Real,
     /// Damping ratio ζ of the lateral loop.
     pub damping: Real,
-    /// Integral gain as a fraction of the proportional gain, 1/m.
+    /// Integral gain as a fraction of the (scheduled) proportional gain, 1/m.
     pub integral_ratio_per_m: Real,
     /// The integral term is clamped to ± this, rad (anti-windup).
     pub integral_limit_rad: Real,
@@ -477,10 +479,20 @@ pub fn track_from(
             let travel_heading = if reverse { measured.theta() + std::f64::consts::PI } else { measured.theta() };
             let de_ds = normalize_angle(travel_heading - path_heading).sin();
             // Integrate only near the path, so joining it from afar winds nothing up.
+            // The state is `∫e ds` and the term is scheduled with the gains,
+            // `K_i ∫e ds` with `K_i` the ratio times this step's `K_p`: a term
+            // wound up at low speed does not outlast the proportional gain it
+            // was sized against when the gains are lowered at speed. The
+            // state is held where the term meets its limit (anti-windup).
+            let ki = config.integral_ratio_per_m * kp;
             if e.abs() < 0.1 {
-                integral = (integral + config.integral_ratio_per_m * kp * e * ds)
-                    .clamp(-config.integral_limit_rad, config.integral_limit_rad);
+                integral += e * ds;
             }
+            if ki > 0.0 {
+                let most = config.integral_limit_rad / ki;
+                integral = integral.clamp(-most, most);
+            }
+            let integral_term = ki * integral;
             // The profile's curvature (signed per signed distance), interpolated
             // along the step, so the wheels turn as the profile timed them; the
             // segment's first point takes the segment's own (a cusp carries
@@ -489,7 +501,7 @@ pub fn track_from(
             let kappa_ref = kappa_at(i) + frac.clamp(0.0, 1.0) * (kappa_at((i + 1).min(hi)) - kappa_at(i));
             // In the frame of travel the heading turns by `sign·κ` per metre.
             let feed_forward = sign * steer_from_curvature(vehicle.wheelbase_m(), kappa_ref);
-            let travel_steer = feed_forward - (kp * e + integral + kd * de_ds);
+            let travel_steer = feed_forward - (kp * e + integral_term + kd * de_ds);
             let command = (sign * travel_steer).clamp(-vehicle.max_steer_rad(), vehicle.max_steer_rad());
             // The actuator: delayed, rate-limited, held at its stops.
             pending.push_back(command);
