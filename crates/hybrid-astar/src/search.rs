@@ -6,8 +6,9 @@
 //! reopened when it is reached more cheaply. Successors are arcs at a set of
 //! steering angles, forwards and in reverse, long enough to leave the cell.
 //! The heuristic is the larger of the obstacle-aware 2-D distance and the
-//! obstacle-free Reeds–Shepp (or Dubins) path's cost with each metre charged
-//! at its gear's rate, as the search charges it.
+//! obstacle-free Reeds–Shepp (or Dubins) length; in the search from the goal,
+//! by default, the Reeds–Shepp path's cost with each metre charged at its
+//! gear's rate, as the search charges it.
 //! Every few expansions (every one near the goal) the Reeds–Shepp (or Dubins)
 //! candidates to the exact goal are tried, cheapest first under the same cost,
 //! and the first collision-free one ends the search.
@@ -111,6 +112,25 @@ pub struct SearchConfig {
     /// alone (TPCAP and `parking`: 1 098 against 1 098 in all, in 65 % of the
     /// time), where with 1 they cost 7 % more.
     pub shot_patience_from_goal: Real,
+    /// Whether the search from the goal's Reeds–Shepp heuristic charges each
+    /// metre at its gear's rate, as its cost does (a metre driven in reverse
+    /// at `1 + reverse_penalty`; [`reeds_shepp::cheapest_m`]), rather than
+    /// counting length alone. The length prices a reverse metre as a forward
+    /// one, so the search floods the motions that pay the penalty: over the
+    /// 19 TPCAP cases it searches from end to end (case 7 is left by the
+    /// pocket search first), the search from the goal expands 67 974 nodes
+    /// instead of 133 047 (case 9 3 366 instead of 12 437, case 19 3 980
+    /// instead of 7 876) for paths of the same cost in all (791.0); on
+    /// `parking` 331 instead of 121.
+    pub gear_rate_heuristic_from_goal: bool,
+    /// The same for the search from the start; off by default. With it, the
+    /// search reaches a bay it must reverse into with an estimate close to
+    /// the truth but for the gear change, which the heuristic does not charge,
+    /// and under the weight it expands the whole approach before paying it:
+    /// on `parking` 9 206 nodes instead of 176. Over those TPCAP cases it
+    /// exhausts case 20's cells at every refinement, and expands 52 831 nodes
+    /// on the other 18 where it expanded 63 114.
+    pub gear_rate_heuristic_from_start: bool,
     /// Analytic expansions are tried every this many expansions (times one
     /// more for every ten turning radii of distance to the goal), and at every
     /// expansion within two turning radii of it.
@@ -161,6 +181,8 @@ impl Default for SearchConfig {
             steer_change_penalty_m: 0.2,
             shot_patience: 1.0,
             shot_patience_from_goal: Real::INFINITY,
+            gear_rate_heuristic_from_goal: true,
+            gear_rate_heuristic_from_start: false,
             analytic_interval: 10,
             min_segment_m: 0.0,
             max_expansions: 200_000,
@@ -712,13 +734,23 @@ impl Search<'_> {
         self.problem.field.voronoi_field(centre).value
     }
 
-    /// The analytic heuristic: the obstacle-free Reeds–Shepp (or Dubins) path
-    /// to the goal, each metre charged at its gear's rate as the search
-    /// charges it (a metre in reverse costs `1 + reverse_penalty`), the
-    /// cheapest of the Reeds–Shepp words ([`reeds_shepp::cheapest_m`]). Gear
-    /// changes are not charged: a longer path can often do without them.
+    /// The analytic heuristic: the obstacle-free Reeds–Shepp (or Dubins)
+    /// length to the goal; or, where this search's
+    /// `gear_rate_heuristic_from_*` says so, the cheapest Reeds–Shepp word
+    /// with each metre charged at its gear's rate as the search charges it (a
+    /// metre in reverse costs `1 + reverse_penalty`;
+    /// [`reeds_shepp::cheapest_m`]). Gear changes are not charged: a longer
+    /// path can often do without them.
     fn h_analytic(&self, pose: &Pose2) -> Real {
+        let rates = if self.backward {
+            self.config.gear_rate_heuristic_from_goal
+        } else {
+            self.config.gear_rate_heuristic_from_start
+        };
         let analytic = match self.config.motion {
+            Motion::ForwardAndReverse if !rates => {
+                reeds_shepp::distance_m(pose, &self.problem.goal, self.resolved.radius_m)
+            }
             Motion::ForwardAndReverse => reeds_shepp::cheapest_m(
                 pose,
                 &self.problem.goal,
@@ -1123,15 +1155,16 @@ mod tests {
         let car = VehicleParams::tpcap();
         let from = Pose2::new(12.0, 10.0, 0.0);
         let behind = Pose2::new(4.0, 10.0, 0.0);
-        let config = SearchConfig::default();
         let checker = CollisionChecker::new(&car, &grid, &field);
-        let h = |backward: bool| {
-            let heuristic = HolonomicHeuristic::new(&grid, field.obstacle_distances(), behind.position(), 10, 0.0);
+        // The analytic heuristic at `at` of a search of `config` to `goal`,
+        // from the goal when `backward`.
+        let h = |at: Pose2, goal: Pose2, backward: bool, config: &SearchConfig| {
+            let heuristic = HolonomicHeuristic::new(&grid, field.obstacle_distances(), goal.position(), 10, 0.0);
             let search = Search {
-                problem: Problem { vehicle: &car, grid: &grid, field: &field, start: from, goal: behind },
+                problem: Problem { vehicle: &car, grid: &grid, field: &field, start: at, goal },
                 backward,
                 race: None,
-                config: &config,
+                config,
                 resolved: config.resolve(&car),
                 checker: checker.clone(),
                 heuristic,
@@ -1140,14 +1173,24 @@ mod tests {
                 open: BinaryHeap::new(),
                 stats: SearchStats::default(),
             };
-            search.h_analytic(&from)
+            search.h_analytic(&at)
         };
+        let both = SearchConfig { gear_rate_heuristic_from_start: true, ..SearchConfig::default() };
         // 8 m straight back: dear for the search from the start, which
         // reverses; the search from the goal's reverse motions are driven
         // forwards, at the plain rate.
-        assert!(h(false) > 8.0 + 1e-6, "{}", h(false));
-        assert!(h(false) <= (1.0 + config.reverse_penalty) * 8.0 + 1e-9);
-        assert!((h(true) - 8.0).abs() < 1e-9, "{}", h(true));
+        let back = h(from, behind, false, &both);
+        assert!(back > 8.0 + 1e-6 && back <= (1.0 + both.reverse_penalty) * 8.0 + 1e-9, "{back}");
+        assert!((h(from, behind, true, &both) - 8.0).abs() < 1e-9);
+        // 8 m straight ahead: the search from the goal's forward motions are
+        // driven in reverse, and charged; by default only that search charges.
+        let defaults = SearchConfig::default();
+        assert!(h(behind, from, true, &defaults) > 8.0 + 1e-6);
+        assert!((h(behind, from, false, &defaults) - 8.0).abs() < 1e-9);
+        assert!((h(from, behind, false, &defaults) - 8.0).abs() < 1e-9);
+        // Off, the length alone, whichever search.
+        let off = SearchConfig { gear_rate_heuristic_from_goal: false, ..SearchConfig::default() };
+        assert!((h(behind, from, true, &off) - 8.0).abs() < 1e-9);
     }
 
     #[test]

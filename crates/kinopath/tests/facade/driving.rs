@@ -76,9 +76,8 @@ fn metrics(d: &[Driven; 2]) -> (&Metrics, &Metrics) {
 
 /// Every drive reaches the goal; the smoothed path is driven faster and at a
 /// higher average speed under our profile, with and without disturbances,
-/// and more accurately; with fewer corrections under both profiles (and no
-/// more with disturbances); it asks for no more steering reversals than the
-/// polyline.
+/// and more accurately; with fewer corrections under both profiles and with
+/// disturbances; it asks for no more steering reversals than the polyline.
 /// (Under the paper's profile, which does not slow for the steering's rate,
 /// a polyline is taken faster than it can be followed, so its time says
 /// little: `parking`'s is 0.2 s shorter than the smoothed path's, tracked to
@@ -94,15 +93,10 @@ fn check_common(source: &str, table: &Table) {
     }
     let (s, p) = metrics(&table.ours);
     assert!(s.max_cross_track_m < p.max_cross_track_m, "{source}: {s:?} vs {p:?}");
-    for drives in [&table.ours, &table.paper] {
+    for drives in [&table.ours, &table.noisy, &table.paper] {
         let (s, p) = metrics(drives);
         assert!(s.direction_corrections < p.direction_corrections, "{source}: {s:?} vs {p:?}");
     }
-    // Under the disturbances most corrections answer the noise, not the path:
-    // `parking`'s search path asks for two steering reversals, and both its
-    // drives make 31 corrections.
-    let (s, p) = metrics(&table.noisy);
-    assert!(s.direction_corrections <= p.direction_corrections, "{source}: {s:?} vs {p:?}");
     // The smoothed path asks for no more steering reversals than the search's.
     let asked = table.asked;
     assert!(asked[0] <= asked[1], "{source}: the smoothed path asks {} reversals, the polyline {}", asked[0], asked[1]);
