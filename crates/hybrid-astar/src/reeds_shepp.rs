@@ -298,7 +298,6 @@ fn normalised_goal(start: &Pose2, goal: &Pose2, radius_m: Real) -> Option<LocalG
     (x.is_finite() && y.is_finite()).then_some(LocalGoal { x, y, phi })
 }
 
-/// The shortest candidate word; on a tie the first one found.
 /// The least cost of the Reeds–Shepp candidate paths from `start` to `goal`
 /// (every word [`all_paths`] gives), when a metre driven forwards costs
 /// `forward_per_m` and a metre backwards `backward_per_m`, without building
@@ -331,6 +330,7 @@ pub fn cheapest_m(
     best.map(|radii| radii * radius_m)
 }
 
+/// The shortest candidate word; on a tie the first one found.
 fn shortest_word(goal: LocalGoal) -> Option<Word> {
     let mut best: Option<Word> = None;
     for_each_word(goal, |word| {
