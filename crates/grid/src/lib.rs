@@ -26,11 +26,13 @@
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
 mod bresenham;
+mod coarse;
 mod occupancy;
 mod raster;
 mod spec;
 
 pub use bresenham::{BresenhamLine, bresenham_line};
+pub use coarse::CoarseOccupancy;
 pub use occupancy::{OccupancyGrid, Row, set_bits};
 pub use raster::Outline;
 pub use spec::{Cell, GridSpec};

@@ -33,7 +33,12 @@ pub struct Row<'a> {
     width: usize,
 }
 
-impl Row<'_> {
+impl<'a> Row<'a> {
+    /// A row of `width` columns over `words` (at least `width / 64` rounded up).
+    pub(crate) fn new(words: &'a [u64], width: usize) -> Self {
+        Self { words, width }
+    }
+
     /// Whether column `ix` of this row is occupied (`false` past the end).
     #[must_use]
     pub fn is_occupied(&self, ix: usize) -> bool {

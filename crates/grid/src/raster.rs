@@ -16,7 +16,7 @@
 //! Circles are ours (the paper draws only outlines of polygons): every cell the
 //! closed disc touches is marked, whatever the outline mode.
 
-use crate::{GridError, OccupancyGrid, bresenham_line};
+use crate::{GridError, GridSpec, OccupancyGrid, bresenham_line};
 use kinopath_vehicle_model::{Point2, Real};
 
 /// How obstacle outlines are traced onto the grid.
@@ -396,20 +396,55 @@ mod tests {
     }
 }
 
-impl OccupancyGrid {
-    /// Whether any occupied cell, or any cell outside the grid, meets the
-    /// closed convex polygon (vertices in order, either winding). Exact with
-    /// respect to the grid: within each row strip the polygon covers one
-    /// interval of x, and a cell of that row meets the polygon exactly when its
-    /// closed x-range meets that interval. Reaching past the grid's edge counts
-    /// as a hit, since the world beyond is unknown.
-    #[must_use]
-    pub fn convex_polygon_hits(&self, vertices_in_world: &[Point2]) -> bool {
-        let spec = *self.spec();
+/// One edge of a convex polygon in cell units, for row scans: its v range,
+/// u at its lower and upper end, and du/dv; a horizontal edge keeps the least
+/// and greatest u of its ends instead, with a NaN slope.
+#[derive(Clone, Copy, Debug, Default)]
+struct Edge {
+    v0: Real,
+    v1: Real,
+    u0: Real,
+    u1: Real,
+    slope: Real,
+}
+
+/// A floor by truncation, for coordinates already known to be in
+/// `[0, 2⁶³)`: the baseline target has no rounding instruction, and calls
+/// into libm were a tenth of the polygon test's time.
+#[inline]
+pub(crate) fn floor_nonnegative(x: Real) -> i64 {
+    x as i64
+}
+
+/// A ceiling by truncation, for coordinates above −1 (exact there).
+#[inline]
+pub(crate) fn ceil_above_minus_one(x: Real) -> i64 {
+    let t = x as i64;
+    t + i64::from((t as Real) < x)
+}
+
+/// A closed convex polygon in cell units, ready for row scans: its edges and
+/// the rows of cells it can meet. Footprints and their swept hulls have at
+/// most eight vertices and stay on the stack.
+#[derive(Clone, Debug)]
+pub(crate) struct CellPolygon {
+    stack: [Edge; 8],
+    heap: Vec<Edge>,
+    n: usize,
+    /// The least and greatest v of the vertices, cell units.
+    pub(crate) v_range: (Real, Real),
+    /// The rows of cells the polygon can meet, clipped to the grid.
+    pub(crate) rows: (i64, i64),
+}
+
+impl CellPolygon {
+    /// The polygon of `vertices_in_world` on the grid of `spec`, or the
+    /// verdict outright: no hit for no vertices, a hit for a vertex that is not
+    /// finite or lies off the grid.
+    pub(crate) fn on_grid(spec: &GridSpec, vertices_in_world: &[Point2]) -> Result<Self, bool> {
         if vertices_in_world.is_empty() {
-            return false;
+            return Err(false);
         }
-        // Footprints have four vertices: keep them on the stack.
         let mut stack = [(0.0, 0.0); 8];
         let heap: Vec<(Real, Real)>;
         let pts: &[(Real, Real)] = if vertices_in_world.len() <= stack.len() {
@@ -425,7 +460,7 @@ impl OccupancyGrid {
             (Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY);
         for &(u, v) in pts {
             if !(u.is_finite() && v.is_finite()) {
-                return true;
+                return Err(true);
             }
             vmin = vmin.min(v);
             vmax = vmax.max(v);
@@ -434,68 +469,88 @@ impl OccupancyGrid {
         }
         let (w, h) = (spec.width() as Real, spec.height() as Real);
         if umin < 0.0 || vmin < 0.0 || umax > w || vmax > h {
-            return true;
+            return Err(true);
         }
-        // Every coordinate is now in [0, w] × [0, h]: floors and ceilings by
-        // truncation, not by calls into libm (the baseline target has no
-        // rounding instruction), which were a tenth of the test's time.
-        let floor = |x: Real| x as i64;
-        let ceil = |x: Real| {
-            let t = x as i64;
-            t + i64::from((t as Real) < x)
-        };
-        let row_lo = (ceil(vmin) - 1).max(0);
-        let row_hi = floor(vmax).min(spec.height() as i64 - 1);
         let n = pts.len();
-        // Each edge as (v range, u at its lower v, du/dv); horizontal edges
-        // keep both ends' u instead.
-        let mut edges = [(0.0, 0.0, 0.0, 0.0, 0.0); 8];
-        let edge_heap: Vec<(Real, Real, Real, Real, Real)>;
         let edge = |i: usize| {
             let (p, q) = (pts[i], pts[(i + 1) % n]);
             let (a, b) = if p.1 <= q.1 { (p, q) } else { (q, p) };
             let dv = b.1 - a.1;
             if dv == 0.0 {
-                (a.1, b.1, a.0.min(b.0), a.0.max(b.0), Real::NAN)
+                Edge { v0: a.1, v1: b.1, u0: a.0.min(b.0), u1: a.0.max(b.0), slope: Real::NAN }
             } else {
-                (a.1, b.1, a.0, b.0, (b.0 - a.0) / dv)
+                Edge { v0: a.1, v1: b.1, u0: a.0, u1: b.0, slope: (b.0 - a.0) / dv }
             }
         };
-        let edges: &[(Real, Real, Real, Real, Real)] = if n <= edges.len() {
-            for (i, slot) in edges.iter_mut().enumerate().take(n) {
+        let mut polygon = Self {
+            stack: [Edge::default(); 8],
+            heap: Vec::new(),
+            n,
+            v_range: (vmin, vmax),
+            // Every coordinate is now in [0, w] × [0, h].
+            rows: ((ceil_above_minus_one(vmin) - 1).max(0), floor_nonnegative(vmax).min(spec.height() as i64 - 1)),
+        };
+        if n <= polygon.stack.len() {
+            for (i, slot) in polygon.stack.iter_mut().enumerate().take(n) {
                 *slot = edge(i);
             }
-            &edges[..n]
         } else {
-            edge_heap = (0..n).map(edge).collect();
-            &edge_heap
-        };
-        for iy in row_lo..=row_hi {
-            let (lo, hi) = (iy as Real, iy as Real + 1.0);
-            let (mut xa, mut xb) = (Real::INFINITY, Real::NEG_INFINITY);
-            for &(v0, v1, u0, u1, slope) in edges {
-                if v1 < lo || v0 > hi {
-                    continue;
-                }
-                let (ua, ub) = if slope.is_nan() {
-                    (u0, u1)
-                } else {
-                    (u0 + slope * (lo.max(v0) - v0), u0 + slope * (hi.min(v1) - v0))
-                };
-                xa = xa.min(ua.min(ub));
-                xb = xb.max(ua.max(ub));
-            }
-            if xa > xb {
+            polygon.heap = (0..n).map(edge).collect();
+        }
+        Ok(polygon)
+    }
+
+    fn edges(&self) -> &[Edge] {
+        if self.heap.is_empty() { &self.stack[..self.n] } else { &self.heap }
+    }
+
+    /// The interval of u the polygon covers between `v = lo` and `v = hi`:
+    /// `(xa, xb)`, empty (`xa > xb`) when it does not reach that strip.
+    #[inline]
+    pub(crate) fn span(&self, lo: Real, hi: Real) -> (Real, Real) {
+        let (mut xa, mut xb) = (Real::INFINITY, Real::NEG_INFINITY);
+        for &Edge { v0, v1, u0, u1, slope } in self.edges() {
+            if v1 < lo || v0 > hi {
                 continue;
             }
-            // Closed cells [ix, ix + 1] meeting [xa, xb].
-            let c0 = (ceil(xa) - 1).max(0) as usize;
-            let c1 = floor(xb).min(spec.width() as i64 - 1) as usize;
-            if c0 <= c1 && self.row(iy as usize).is_some_and(|row| row.any_occupied(c0, c1)) {
-                return true;
-            }
+            let (ua, ub) = if slope.is_nan() {
+                (u0, u1)
+            } else {
+                (u0 + slope * (lo.max(v0) - v0), u0 + slope * (hi.min(v1) - v0))
+            };
+            xa = xa.min(ua.min(ub));
+            xb = xb.max(ua.max(ub));
         }
-        false
+        (xa, xb)
+    }
+}
+
+impl OccupancyGrid {
+    /// Whether any occupied cell, or any cell outside the grid, meets the
+    /// closed convex polygon (vertices in order, either winding). Exact with
+    /// respect to the grid: within each row strip the polygon covers one
+    /// interval of x, and a cell of that row meets the polygon exactly when its
+    /// closed x-range meets that interval. Reaching past the grid's edge counts
+    /// as a hit, since the world beyond is unknown.
+    #[must_use]
+    pub fn convex_polygon_hits(&self, vertices_in_world: &[Point2]) -> bool {
+        match CellPolygon::on_grid(self.spec(), vertices_in_world) {
+            Ok(polygon) => (polygon.rows.0..=polygon.rows.1).any(|iy| self.polygon_meets_row(&polygon, iy)),
+            Err(verdict) => verdict,
+        }
+    }
+
+    /// Whether `polygon` meets an occupied cell of row `iy` (a row of the grid).
+    #[inline]
+    pub(crate) fn polygon_meets_row(&self, polygon: &CellPolygon, iy: i64) -> bool {
+        let (xa, xb) = polygon.span(iy as Real, iy as Real + 1.0);
+        if xa > xb {
+            return false;
+        }
+        // Closed cells [ix, ix + 1] meeting [xa, xb].
+        let c0 = (ceil_above_minus_one(xa) - 1).max(0) as usize;
+        let c1 = floor_nonnegative(xb).min(self.spec().width() as i64 - 1) as usize;
+        c0 <= c1 && self.row(iy as usize).is_some_and(|row| row.any_occupied(c0, c1))
     }
 }
 

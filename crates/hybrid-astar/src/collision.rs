@@ -2,7 +2,10 @@
 //!
 //! A pose is free when no occupied cell (and no point off the grid) meets the
 //! footprint rectangle: exact with respect to the grid
-//! ([`OccupancyGrid::convex_polygon_hits`]). Most poses are far from obstacles,
+//! ([`OccupancyGrid::convex_polygon_hits`], scanned first on a coarse layer of
+//! 8 × 8 cells, [`CoarseOccupancy`], with the same verdict: a footprint at
+//! 5 cm cells spans about a hundred rows, of which a nearby obstacle reaches a
+//! few). Most poses are far from obstacles,
 //! so a disc cover is tried first against the distance map: when every disc is
 //! clear by more than a cell diagonal (the distance map measures between cell
 //! centres), the body is clear too and the exact test is skipped.
@@ -23,9 +26,10 @@
 //! whole body would by 10 cm). A full-lock step of the search is three pieces
 //! where it was twenty grown rectangles.
 
-use kinopath_grid::OccupancyGrid;
+use kinopath_grid::{CoarseOccupancy, OccupancyGrid};
 use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams, arc_pose};
 use kinopath_voronoi_field::VoronoiField;
+use std::num::NonZeroUsize;
 
 /// A motion from `start` along an arc of curvature `kappa` (1/m) for
 /// `distance_m` (negative in reverse), as [`CollisionChecker::arc_is_free`]
@@ -44,6 +48,8 @@ pub struct ArcMotion {
 #[derive(Clone, Debug)]
 pub struct CollisionChecker<'a> {
     grid: &'a OccupancyGrid,
+    /// The grid's coarse layer, for the exact polygon tests.
+    coarse: CoarseOccupancy<'a>,
     field: &'a VoronoiField,
     footprint: Footprint,
     cover: DiscCover,
@@ -73,8 +79,18 @@ impl<'a> CollisionChecker<'a> {
             .collect();
         // Slices of a quarter of the width: discs of about 0.56 of the half width.
         let rows = footprint.two_row_disc_cover((2.0 * footprint.length_m() / half_width).ceil() as usize);
-        Self { grid, field, cover: footprint.default_disc_cover(), rows, footprint, sweep_step_m, inscribed }
+        let coarse = CoarseOccupancy::new(grid, Self::COARSE_FACTOR);
+        Self { grid, coarse, field, cover: footprint.default_disc_cover(), rows, footprint, sweep_step_m, inscribed }
     }
+
+    /// Grid cells per side of the coarse cells the exact polygon tests scan
+    /// first ([`CoarseOccupancy`]): 0.4 m at TPCAP's 5 cm cells. Measured on
+    /// TPCAP cases 7, 9, 19 and 20 searched from the goal (2026-12-17, least of
+    /// 11 runs, three alternated rounds): 418–441 ms with the grid's own test,
+    /// 295–350 ms at 4, 302–320 ms at 8, 312–333 ms at 16; on `random-100`
+    /// seeds 1, 2, 3, 5 and `parking` 624–649 ms, 545–552 ms at 4 and
+    /// 531–564 ms at 8.
+    pub const COARSE_FACTOR: NonZeroUsize = NonZeroUsize::new(8).expect("8 is not 0");
 
     /// The smallest sweep step, m: motions are checked with the body grown by
     /// half of it (5 cm), a margin well inside the tightest TPCAP clearances
@@ -168,7 +184,7 @@ impl<'a> CollisionChecker<'a> {
         }
         self.clearance_bound_m(pose) > margin_m
             || self.rows_clear_of(pose, margin_m)
-            || !self.grid.convex_polygon_hits(&corners)
+            || !self.coarse.convex_polygon_hits(&corners)
     }
 
     /// The largest distance a body point's arc over a piece of `piece_m` of
@@ -246,7 +262,7 @@ impl<'a> CollisionChecker<'a> {
                 points[..4].copy_from_slice(&self.grown_slice(a, x0, x1, grow));
                 points[4..].copy_from_slice(&self.grown_slice(b, x0, x1, grow));
                 let (hull, n) = convex_hull(points);
-                !self.grid.convex_polygon_hits(&hull[..n])
+                !self.coarse.convex_polygon_hits(&hull[..n])
             },
         )
     }

@@ -875,20 +875,28 @@ impl Search<'_> {
                 let pose = arc_pose(current.pose, kappa, distance);
                 let switch = current.parent != NO_PARENT && reverse != current.reverse;
                 let rev = self.reverse_charge(reverse);
+                let switch_m = if switch { c.switch_penalty_m } else { 0.0 };
+                let steer_change_m = c.steer_change_penalty_m * (steer - current.steer).abs();
+                // A successor no cheaper than what its cell holds is dropped
+                // whether or not it collides: test that first, as the motion's
+                // collision check costs a hundred times more. The cost without
+                // the field's term is tested before the field is sampled (the
+                // term is never negative, and rounding keeps the order).
+                let key = self.key(&pose, reverse);
+                let held = self.best.get(&key).map(|&other| self.nodes[other as usize].g);
+                let g_without_field =
+                    current.g + step * (1.0 + rev + c.steer_penalty * steer.abs()) + switch_m + steer_change_m;
+                if held.is_some_and(|held| held <= g_without_field) {
+                    continue;
+                }
                 // The field is charged where the driven motion ends: here, for
                 // a motion of the search from the goal.
                 let driven_to = if self.backward { &current.pose } else { &pose };
                 let g = current.g
                     + step * (1.0 + rev + c.voronoi_penalty * self.field_at(driven_to) + c.steer_penalty * steer.abs())
-                    + if switch { c.switch_penalty_m } else { 0.0 }
-                    + c.steer_change_penalty_m * (steer - current.steer).abs();
-                let key = self.key(&pose, reverse);
-                // A successor no cheaper than what its cell holds is dropped
-                // whether or not it collides: test that first, as the motion's
-                // collision check costs a hundred times more.
-                if let Some(&other) = self.best.get(&key)
-                    && self.nodes[other as usize].g <= g
-                {
+                    + switch_m
+                    + steer_change_m;
+                if held.is_some_and(|held| held <= g) {
                     continue;
                 }
                 if !self.checker.arc_is_free(&current.pose, kappa, distance) {
