@@ -20,10 +20,12 @@
 //! than `margin_m` to an obstacle along the way.
 
 use crate::collision::CollisionChecker;
+use crate::search::KeyHasher;
 use crate::search::PathPose;
 use kinopath_vehicle_model::{Footprint, Pose2, Real, VehicleParams, arc_pose};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
+use std::hash::BuildHasherDefault;
 
 /// Settings of the pocket check and of the escape search. Lengths in metres.
 #[derive(Clone, Debug, PartialEq)]
@@ -231,7 +233,7 @@ pub fn escape(
     goal: &Pose2,
     config: &PocketConfig,
     path_spacing_m: Real,
-    clearance: impl Fn(&Pose2) -> Real,
+    clearance: impl Fn(&Pose2) -> Real + Sync,
 ) -> Option<Escape> {
     if !(path_spacing_m.is_finite() && path_spacing_m > 0.0) {
         return None;
@@ -257,7 +259,8 @@ pub fn escape(
         stroke: None,
         clearance_m: clearance(goal),
     }];
-    let mut seen = HashMap::from([(key(goal, None), 0.0)]);
+    let mut seen: HashMap<_, _, BuildHasherDefault<KeyHasher>> = HashMap::default();
+    seen.insert(key(goal, None), 0.0);
     let mut open = BinaryHeap::from([Open { priority: 0.0, node: 0 }]);
     let mut expanded = 0;
     while let Some(Open { node, .. }) = open.pop() {
@@ -274,10 +277,16 @@ pub fn escape(
         if node != 0 && here >= config.exit_clearance_m && !goal_is_pocketed(checker, vehicle, &pose, config.probe_m) {
             return Some(unwind(&nodes, node, goal, expanded, path_spacing_m));
         }
-        for back in [false, true] {
-            for (kappa, rate) in arcs {
+        // The six sweeps, forwards on one thread and in reverse on another
+        // (most of the search's time); what is made of them, in order.
+        let sweeps = |back: bool| {
+            let sign = if back { -1.0 } else { 1.0 };
+            arcs.map(|arc| sweep(pose, here, arc, sign, config.max_stroke_m, config.margin_m, &clearance))
+        };
+        let (ahead, behind) = rayon::join(|| sweeps(false), || sweeps(true));
+        for (back, swept) in [(false, ahead), (true, behind)] {
+            for ((kappa, _), swept) in arcs.into_iter().zip(swept) {
                 let sign = if back { -1.0 } else { 1.0 };
-                let swept = sweep(pose, here, (kappa, rate), sign, config.max_stroke_m, config.margin_m, &clearance);
                 let Some((full, end_of_sweep, c_end)) = swept else { continue };
                 // The whole stroke, and three, two and one quarter of it: every
                 // part of a free sweep is free.

@@ -384,7 +384,7 @@ type Key = (i32, i32, u16, bool);
 
 /// A small, fast, deterministic hasher for closed-set keys (the `FxHash` mix).
 #[derive(Default, Clone, Copy)]
-struct KeyHasher(u64);
+pub(crate) struct KeyHasher(u64);
 
 impl std::hash::Hasher for KeyHasher {
     fn finish(&self) -> u64 {
@@ -400,6 +400,15 @@ impl std::hash::Hasher for KeyHasher {
     }
     fn write_i32(&mut self, v: i32) {
         self.write_u64(u64::from(v as u32));
+    }
+    fn write_i64(&mut self, v: i64) {
+        self.write_u64(v as u64);
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+    fn write_isize(&mut self, v: isize) {
+        self.write_u64(v as u64);
     }
     fn write_u16(&mut self, v: u16) {
         self.write_u64(u64::from(v));
