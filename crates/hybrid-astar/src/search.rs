@@ -980,35 +980,43 @@ impl Search<'_> {
         let mut candidates: Vec<(Real, Segments, Shot)> =
             shots.into_iter().map(|shot| (0.0, shot_segments(&shot, r), shot)).collect();
         // The cost without the Voronoi term is a lower bound on the full cost:
-        // rank by it, and compute full costs only while a candidate could
-        // still be the cheapest. Candidates then come out in full-cost order.
+        // candidates are taken in its order until it reaches the full cost of
+        // the cheapest free one so far (or the ceiling). Most attempts find
+        // none free, so until one is found a candidate is checked first and
+        // costed (sampling the field along it) only when free; after, it is
+        // costed first and checked only when it would be cheaper. Either way
+        // the outcome is the free candidate of least full cost.
         for c in &mut candidates {
             c.0 = self.shot_cost(node, &c.1, false);
         }
         candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
-        candidates.retain(|c| c.0 < ceiling);
-        let mut ranked: Vec<(Real, usize)> = Vec::new();
-        let mut next = 0;
-        loop {
-            while next < candidates.len() && ranked.iter().all(|&(full, _)| candidates[next].0 < full) {
-                ranked.push((self.shot_cost(node, &candidates[next].1, true), next));
-                next += 1;
+        let checker = &self.checker;
+        // The cheap certain-hit pass over the whole path first (most shots
+        // fail, and often far from where they start), then the sweep.
+        let is_free = |segments: &Segments| {
+            !legs(node.pose, segments).any(|(pose, kappa, signed)| checker.arc_certainly_hits(&pose, kappa, signed))
+                && legs(node.pose, segments)
+                    .all(|(pose, kappa, signed)| checker.arc_sweep_is_free(&pose, kappa, signed))
+        };
+        let mut best: Option<(Real, usize)> = None;
+        for (i, (bound, segments, _)) in candidates.iter().enumerate() {
+            let beat = best.map_or(ceiling, |(cost, _)| cost);
+            if *bound >= beat {
+                break;
             }
-            let best = (0..ranked.len()).min_by(|&a, &b| ranked[a].0.total_cmp(&ranked[b].0))?;
-            let (cost, i) = ranked.swap_remove(best);
-            if cost >= ceiling {
-                return None;
-            }
-            // The cheap certain-hit pass over the whole path first (most shots
-            // fail, and often far from where they start), then the sweep.
-            let shot_legs = || legs(node.pose, &candidates[i].1);
-            let checker = &self.checker;
-            if !shot_legs().any(|(pose, kappa, signed)| checker.arc_certainly_hits(&pose, kappa, signed))
-                && shot_legs().all(|(pose, kappa, signed)| checker.arc_sweep_is_free(&pose, kappa, signed))
-            {
-                return Some((cost, candidates.swap_remove(i).2));
+            if best.is_some() {
+                let cost = self.shot_cost(node, segments, true);
+                if cost < beat && is_free(segments) {
+                    best = Some((cost, i));
+                }
+            } else if is_free(segments) {
+                let cost = self.shot_cost(node, segments, true);
+                if cost < beat {
+                    best = Some((cost, i));
+                }
             }
         }
+        best.map(|(cost, i)| (cost, candidates.swap_remove(i).2))
     }
 
     /// The path from the start through `last` and the analytic shot, sampled.
