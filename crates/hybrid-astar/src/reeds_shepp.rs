@@ -505,7 +505,15 @@ fn for_each_symmetry(formula: Formula, goal: Goal, visit: &mut impl FnMut(Word))
 
 /// Polar coordinates (radius, angle) of a vector.
 fn polar(x: Real, y: Real) -> (Real, Real) {
-    (x.hypot(y), y.atan2(x))
+    (norm(x, y), y.atan2(x))
+}
+
+/// `√(x² + y²)` without `hypot`'s guard against overflow, which the
+/// formulas' arguments (goal coordinates in turning radii, normalised first)
+/// never come near; libm's `hypot` was a twentieth of a search's time.
+#[inline]
+fn norm(x: Real, y: Real) -> Real {
+    (x * x + y * y).sqrt()
 }
 
 /// The angle wrapped into (−π, π]; the formulas read arc lengths this way.
@@ -568,7 +576,7 @@ fn lp_rup_lum_rm(goal: Goal) -> Option<Word> {
     let Goal { x, y, phi, sin_phi, cos_phi } = goal;
     let xi = x + sin_phi;
     let eta = y - 1.0 - cos_phi;
-    let rho = 0.25 * (2.0 + xi.hypot(eta));
+    let rho = 0.25 * (2.0 + norm(xi, eta));
     if rho > 1.0 {
         return None;
     }
@@ -631,7 +639,7 @@ fn lp_rm_s_lm_rp(goal: Goal) -> Option<Word> {
     let Goal { x, y, phi, sin_phi, cos_phi } = goal;
     let xi = x + sin_phi;
     let eta = y - 1.0 - cos_phi;
-    let rho = xi.hypot(eta);
+    let rho = norm(xi, eta);
     if rho < 2.0 {
         return None;
     }
