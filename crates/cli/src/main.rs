@@ -7,7 +7,7 @@ use kinopath::npy;
 use kinopath::pipeline;
 use kinopath::vehicle_model::Pose2;
 use kinopath::voronoi_field::VoronoiField;
-use kinopath::{LoadOptions, VehicleChoice};
+use kinopath::{LoadOptions, PlannerPreset, VehicleChoice};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -95,6 +95,11 @@ struct ScenarioArgs {
     /// Replace the vehicle with a preset: `gaz_a65r32` or `tpcap`.
     #[arg(long, value_name = "PRESET")]
     vehicle: Option<String>,
+    /// Replace the planner settings with a preset: `default`, or `parking`
+    /// (which also grids a map of obstacles at 5 cm; an image map keeps its
+    /// cells). TPCAP cases and the built-in `parking` are planned with `parking`.
+    #[arg(long, value_name = "PRESET")]
+    preset: Option<String>,
 }
 
 fn parse_pose(flag: &str, text: &str) -> Result<Pose2> {
@@ -119,6 +124,15 @@ impl ScenarioArgs {
             start: self.start.as_deref().map(|s| parse_pose("start", s)).transpose()?,
             goal: self.goal.as_deref().map(|s| parse_pose("goal", s)).transpose()?,
             vehicle: self.vehicle.clone().map(VehicleChoice::Preset),
+            preset: self
+                .preset
+                .as_deref()
+                .map(|name| {
+                    PlannerPreset::from_name(name).with_context(|| {
+                        format!("--preset `{name}`: no such preset; expected one of {}", PlannerPreset::names())
+                    })
+                })
+                .transpose()?,
         })
     }
 }
@@ -309,7 +323,7 @@ fn reeds_shepp(radius: f64, poses: &[f64]) -> Result<()> {
 
 fn run(cli: Cli) -> Result<Ended> {
     let command = cli.command.unwrap_or_else(|| Command::Plan {
-        scenario: ScenarioArgs { source: "parking".into(), start: None, goal: None, vehicle: None },
+        scenario: ScenarioArgs { source: "parking".into(), start: None, goal: None, vehicle: None, preset: None },
         out: PathBuf::from("out"),
     });
     match command {

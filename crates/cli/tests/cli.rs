@@ -76,6 +76,12 @@ fn errors_name_the_file_and_the_value_and_exit_non_zero() {
 
     let output = kinopath(&["render", "parking", "--vehicle", "tank", "--out", &dir.join("z.svg").to_string_lossy()]);
     assert!(String::from_utf8_lossy(&output.stderr).contains("tank"));
+
+    let output = kinopath(&["render", "parking", "--preset", "valet", "--out", &dir.join("p.svg").to_string_lossy()]);
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("--preset `valet`") && stderr.contains("`parking`"), "{stderr}");
+    assert!(!dir.join("p.svg").exists());
 }
 
 #[test]

@@ -5,6 +5,7 @@
 //! produces the same scenario, bit for bit.
 
 use crate::load::LoadError;
+use crate::preset::{PARKING_RESOLUTION_M, PlannerPreset};
 use crate::scenario::{Bounds, MapSource, Obstacle, PlannerSettings, Scenario, VehicleChoice};
 use kinopath_vehicle_model::{Pose2, Real, VehicleParams};
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -275,13 +276,13 @@ pub fn parking() -> Scenario {
         name: "parking".into(),
         map: MapSource::Obstacles {
             bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: LENGTH, max_y: WIDTH },
-            resolution_m: 0.05,
+            resolution_m: PARKING_RESOLUTION_M,
             obstacles,
         },
         start,
         goal,
         vehicle: VehicleChoice::Preset("gaz_a65r32".into()),
-        planner: PlannerSettings::default(),
+        planner: PlannerPreset::Parking.settings(),
         source_offset_m: None,
     }
 }

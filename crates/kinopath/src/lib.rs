@@ -31,9 +31,11 @@ pub mod geometry;
 pub mod load;
 pub mod npy;
 pub mod pipeline;
+pub mod preset;
 pub mod render;
 pub mod scenario;
 pub mod soak;
 
 pub use load::{LoadError, LoadOptions, Loaded, load_world};
+pub use preset::PlannerPreset;
 pub use scenario::{Bounds, MapSource, Obstacle, PlannerSettings, Scenario, ScenarioError, VehicleChoice, World};

@@ -7,6 +7,7 @@ pub mod rosmap;
 pub mod tpcap;
 
 use crate::generate;
+use crate::preset::PlannerPreset;
 use crate::scenario::{Scenario, ScenarioError, VehicleChoice, World};
 use kinopath_vehicle_model::Pose2;
 use std::path::{Path, PathBuf};
@@ -111,7 +112,8 @@ pub enum LoadError {
 }
 
 /// Overrides applied on top of whatever the source says (the CLI's `--start`,
-/// `--goal` and `--vehicle`). A ROS map has none of these of its own, so it needs all three.
+/// `--goal`, `--vehicle` and `--preset`). A ROS map has no poses or vehicle of
+/// its own, so it needs the first three.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LoadOptions {
     /// Replaces the start pose.
@@ -120,6 +122,9 @@ pub struct LoadOptions {
     pub goal: Option<Pose2>,
     /// Replaces the vehicle.
     pub vehicle: Option<VehicleChoice>,
+    /// Replaces the planner settings, and a map of obstacles' grid
+    /// resolution, with a preset's ([`PlannerPreset::apply`]).
+    pub preset: Option<PlannerPreset>,
 }
 
 /// A loaded scenario and the folder its relative paths start from.
@@ -170,12 +175,12 @@ pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded, LoadError> {
             let start = options.start.ok_or_else(|| missing("start"))?;
             let goal = options.goal.ok_or_else(|| missing("goal"))?;
             let vehicle = options.vehicle.clone().ok_or_else(|| missing("vehicle"))?;
+            let mut scenario = rosmap::scenario_for_map(&path, start, goal, vehicle)?;
+            if let Some(preset) = options.preset {
+                preset.apply(&mut scenario);
+            }
             // Paths inside are then relative to the working directory, like the path given.
-            return Ok(Loaded {
-                scenario: rosmap::scenario_for_map(&path, start, goal, vehicle)?,
-                base_dir: PathBuf::new(),
-                source: path,
-            });
+            return Ok(Loaded { scenario, base_dir: PathBuf::new(), source: path });
         }
         _ if !path.exists() => match generate::builtin(source) {
             Some(result) => result?,
@@ -191,6 +196,9 @@ pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded, LoadError> {
     }
     if let Some(vehicle) = &options.vehicle {
         scenario.vehicle = vehicle.clone();
+    }
+    if let Some(preset) = options.preset {
+        preset.apply(&mut scenario);
     }
     Ok(Loaded { scenario, base_dir, source: path })
 }

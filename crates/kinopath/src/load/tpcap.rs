@@ -8,13 +8,14 @@
 //! and the offset is kept in [`Scenario::source_offset_m`].
 
 use super::LoadError;
-use crate::scenario::{Bounds, MapSource, Obstacle, PlannerSettings, Scenario, VehicleChoice};
+use crate::preset::{PARKING_RESOLUTION_M, PlannerPreset};
+use crate::scenario::{Bounds, MapSource, Obstacle, Scenario, VehicleChoice};
 use kinopath_vehicle_model::{Footprint, Pose2, Real, VehicleParams};
 use std::path::Path;
 
-/// Grid resolution for TPCAP cases, m. Goal footprints clear their obstacles by
-/// as little as 0.17 m, so cells must be a fraction of that.
-pub const RESOLUTION_M: Real = 0.05;
+/// The preset TPCAP cases are planned with, all 20 alike: its settings, on a
+/// grid of [`PARKING_RESOLUTION_M`] (its resolution).
+pub const PRESET: PlannerPreset = PlannerPreset::Parking;
 
 /// Free space around the obstacles and both footprints, m: about a vehicle
 /// length, room for a manoeuvre that swings past the outermost obstacle.
@@ -116,11 +117,11 @@ pub fn parse(path: &Path, text: &str) -> Result<Scenario, LoadError> {
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("tpcap").to_owned();
     Ok(Scenario {
         name,
-        map: MapSource::Obstacles { bounds, resolution_m: RESOLUTION_M, obstacles },
+        map: MapSource::Obstacles { bounds, resolution_m: PARKING_RESOLUTION_M, obstacles },
         start,
         goal,
         vehicle: VehicleChoice::Preset("tpcap".into()),
-        planner: PlannerSettings::default(),
+        planner: PRESET.settings(),
         source_offset_m: (offset != [0.0, 0.0]).then_some(offset),
     })
 }

@@ -110,6 +110,45 @@ fn all_tpcap_cases_load_and_match_their_published_summary() {
 }
 
 #[test]
+fn presets_replace_the_planner_settings_and_grid_an_obstacle_map_finer() {
+    use kinopath::PlannerPreset;
+    let resolution = |s: &Scenario| match &s.map {
+        MapSource::Obstacles { resolution_m, .. } => Some(*resolution_m),
+        MapSource::RosMap { .. } => None,
+    };
+    // TPCAP cases and the built-in `parking` come with the parking preset.
+    let case = load::load(&fixture("tpcap/Case3.csv"), &LoadOptions::default()).unwrap().scenario;
+    assert_eq!(case.planner, PlannerPreset::Parking.settings());
+    assert_eq!(resolution(&case), PlannerPreset::Parking.resolution_m());
+    assert_eq!(resolution(&generate::parking()), PlannerPreset::Parking.resolution_m());
+    // Asked for, a preset replaces what the scenario said, and nothing else.
+    let mut own = generate::random_100(3);
+    own.planner.search.heading_bins = 36;
+    own.planner.query_budget_s = 0.5;
+    let path = scratch("preset", "own.ron", own.to_ron().as_bytes());
+    let as_given = load::load(&path, &LoadOptions::default()).unwrap().scenario;
+    assert_eq!((as_given.planner.search.heading_bins, resolution(&as_given)), (36, Some(0.2)));
+    let options = LoadOptions { preset: Some(PlannerPreset::Parking), ..LoadOptions::default() };
+    let parked = load::load(&path, &options).unwrap().scenario;
+    assert_eq!(parked.planner, PlannerPreset::Parking.settings());
+    assert_eq!(resolution(&parked), Some(0.05));
+    assert_eq!((parked.start, parked.goal, &parked.vehicle), (own.start, own.goal, &own.vehicle));
+    let options = LoadOptions { preset: Some(PlannerPreset::Default), ..LoadOptions::default() };
+    let reset = load::load(&path, &options).unwrap().scenario;
+    assert_eq!((reset.planner.search.heading_bins, resolution(&reset)), (72, Some(0.2)));
+    // An image map keeps its cells.
+    let options = LoadOptions {
+        start: Some(Pose2::new(2.5, 7.0, 1.0)),
+        goal: Some(Pose2::new(21.5, 7.0, 0.0)),
+        vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
+        preset: Some(PlannerPreset::Parking),
+    };
+    let ros = load::load_world(&fixture("ros/warehouse.yaml"), &options).unwrap();
+    assert_eq!(ros.scenario.planner, PlannerPreset::Parking.settings());
+    assert_ne!(ros.grid.spec().resolution_m(), 0.05);
+}
+
+#[test]
 fn ros_map_loads_with_the_image_upside_down() {
     let world = load::load_world(&fixture("ros/warehouse.ron"), &LoadOptions::default()).unwrap();
     let spec = *world.grid.spec();
@@ -128,6 +167,7 @@ fn ros_map_loads_with_the_image_upside_down() {
         start: Some(Pose2::new(2.5, 7.0, 1.0)),
         goal: Some(Pose2::new(21.5, 7.0, 0.0)),
         vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
+        preset: None,
     };
     let bare = load::load_world(&yaml, &options).unwrap();
     assert_eq!(bare.grid, world.grid);
@@ -268,6 +308,7 @@ fn plain_pgm_maps_rows_top_down() {
         start: Some(Pose2::new(0.0, 0.0, 0.0)),
         goal: Some(Pose2::new(0.0, 0.0, 0.0)),
         vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
+        preset: None,
     };
     let world = load::load_world(&y, &options).unwrap();
     // Image row 0 (top) is grid row 1.
