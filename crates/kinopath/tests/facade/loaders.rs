@@ -145,7 +145,8 @@ fn presets_replace_the_planner_settings_and_grid_an_obstacle_map_finer() {
     };
     let ros = load::load_world(&fixture("ros/warehouse.yaml"), &options).unwrap();
     assert_eq!(ros.scenario.planner, PlannerPreset::Parking.settings());
-    assert_ne!(ros.grid.spec().resolution_m(), 0.05);
+    let plain = load::load_world(&fixture("ros/warehouse.yaml"), &LoadOptions { preset: None, ..options }).unwrap();
+    assert_eq!(ros.grid, plain.grid);
 }
 
 #[test]
