@@ -96,6 +96,7 @@ use kinopath_hybrid_astar::collision::{ArcMotion, CollisionChecker};
 use kinopath_hybrid_astar::{PathPose, cusps};
 use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams};
 use kinopath_voronoi_field::VoronoiField;
+use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 /// Which minimiser the smoother runs.
@@ -444,16 +445,22 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
         config.obstacle_distance_m.unwrap_or_else(|| body_reach(&footprint, &body_offsets) + config.clearance_floor_m);
     let gauge = ClearanceGauge::new(&footprint, problem.field);
     let mut segments = split(problem.path);
-    for segment in &mut segments {
+    // Segments are independent (their ends are fixed): they are measured and
+    // smoothed on the current rayon pool's threads, and joined in order, so
+    // the result does not depend on the number of threads.
+    segments.par_iter_mut().for_each(|segment| {
         segment.raw_clearance = gauge.below_along(segment.raw.iter().map(|p| (*p, config.clearance_floor_m)), false);
-    }
+    });
     let check = Check { collision: &checker, clearance: &gauge, floor_m: config.clearance_floor_m };
+    let results: Vec<SegmentResult> = segments
+        .par_iter()
+        .map(|segment| smooth_segment(segment, problem, &check, config, (d_max, deadline), &body_offsets))
+        .collect();
     let mut stats = SmoothStats { segments: segments.len(), ..SmoothStats::default() };
     let mut poses: Vec<SmoothedPose> = Vec::with_capacity(problem.path.len());
     let mut cusps = Vec::new();
     let mut input_samples: Vec<(Pose2, Real)> = Vec::with_capacity(problem.path.len());
-    for (i, segment) in segments.iter().enumerate() {
-        let result = smooth_segment(segment, problem, &check, config, (d_max, deadline), &body_offsets);
+    for (i, (segment, result)) in segments.iter().zip(results).enumerate() {
         stats.iterations += result.iterations;
         stats.free_vertices += result.free;
         stats.objective_before += result.before;
@@ -481,9 +488,11 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     let measuring = Instant::now();
     // The input's clearances are known wherever they are below the floor.
     let input_least = segments.iter().flat_map(|s| &s.raw_clearance).fold(Real::INFINITY, |a, &c| a.min(c));
-    stats.before = metrics(&input_samples, &gauge, (input_least < config.clearance_floor_m).then_some(input_least));
     let output: Vec<(Pose2, Real)> = poses.iter().map(|p| (p.pose, p.kappa)).collect();
-    stats.after = metrics(&output, &gauge, None);
+    (stats.before, stats.after) = rayon::join(
+        || metrics(&input_samples, &gauge, (input_least < config.clearance_floor_m).then_some(input_least)),
+        || metrics(&output, &gauge, None),
+    );
     stats.metrics_time = measuring.elapsed();
     Ok(Smoothed { poses, cusps, stats })
 }

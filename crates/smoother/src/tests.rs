@@ -219,6 +219,31 @@ fn levenberg_marquardt_needs_far_fewer_iterations() {
 }
 
 #[test]
+fn segments_smoothed_on_two_threads_give_what_one_thread_gives() {
+    // Three segments (two cusps), smoothed side by side on a pool of two
+    // threads and one after the other on a pool of one: the same poses, bit
+    // for bit, and the same statistics.
+    let w = world(&[(30.0, 1.0, 33.0, 6.5)]);
+    let base = arcs(Pose2::new(5.0, 15.0, 0.0), &[(0.0, 15.0), (0.1, 6.0), (0.0, -8.0), (-0.05, 10.0)]);
+    let path = wiggle(&base, 0.2, 2.5, 5);
+    assert!(is_free(&w, &base), "base");
+    assert!(is_free(&w, &path), "wiggled");
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| smooth(&problem(&w, &path), &SmootherConfig::default()).unwrap())
+    };
+    let (one, two) = (on(1), on(2));
+    assert_eq!(one.stats.segments, 3);
+    assert_eq!(one.cusps, two.cusps);
+    assert_eq!(one.poses, two.poses);
+    assert_eq!(
+        (one.stats.iterations, one.stats.objective_after.to_bits(), one.stats.after.min_clearance_m.to_bits()),
+        (two.stats.iterations, two.stats.objective_after.to_bits(), two.stats.after.min_clearance_m.to_bits())
+    );
+    check(&w, &path, &two).unwrap();
+}
+
+#[test]
 fn a_spent_time_budget_returns_the_input_checked() {
     // With no time left the minimisers take no step: the output is the
     // input resampled, and keeps every promise.
