@@ -73,7 +73,16 @@ impl SegmentCurve<'_> {
                 }
                 end_kappa = self.raw_kappa[self.vertex_raw[b] - 1];
             } else {
+                let from = out.len();
                 end_kappa = self.spline_run(&vertices[a..=b], a, step_m, &mut out)?;
+                // A run leaves a pinned vertex (the first always is) at its
+                // input pose, up to the rounding of the heading taken back from
+                // the tangent: there it is the input pose exactly.
+                if pinned[a]
+                    && let Some(start) = out.get_mut(from)
+                {
+                    start.pose = self.raw[self.vertex_raw[a]];
+                }
             }
             a = b;
         }

@@ -219,6 +219,28 @@ fn levenberg_marquardt_needs_far_fewer_iterations() {
 }
 
 #[test]
+fn the_output_starts_on_the_input_pose_exactly_at_any_heading() {
+    // The first pose's heading is not taken back from the spline's tangent,
+    // whose atan2 may differ from the given heading in the last bit (as it
+    // did at −0.189 759 322 412 322 18 rad, a TPCAP case turned by 30°).
+    let w = world(&[]);
+    for k in 0..48 {
+        let heading = -0.189_759_322_412_322_18 + 0.1309 * Real::from(k);
+        let start = Pose2::new(30.0, 15.0, heading);
+        let path = wiggle(&arcs(start, &[(0.0, 6.0), (0.05, 4.0)]), 0.1, 2.0, k as u64);
+        assert_free(&w, &path);
+        let out = smooth(&problem(&w, &path), &SmootherConfig::default()).unwrap();
+        assert_eq!(out.poses[0].pose, path[0].pose, "heading {heading}");
+        assert_eq!(out.poses.last().unwrap().pose, path.last().unwrap().pose, "heading {heading}");
+    }
+}
+
+/// Paths of the heading sweep stay in the yard's middle: free by construction.
+fn assert_free(w: &World, path: &[PathPose]) {
+    assert!(is_free(w, path), "a test path collides");
+}
+
+#[test]
 fn segments_smoothed_on_two_threads_give_what_one_thread_gives() {
     // Three segments (two cusps), smoothed side by side on a pool of two
     // threads and one after the other on a pool of one: the same poses, bit

@@ -143,6 +143,59 @@ fn a_start_in_a_tight_pocket_is_left_on_finer_cells() {
     assert!(cusps >= 1);
 }
 
+/// TPCAP case `case` turned by `degrees` about its start (mirrored first
+/// across the start's x axis when `mirror`), written as a TPCAP file: the same
+/// problem in another frame, with the polygons wound the other way when
+/// mirrored.
+fn turned_case(case: usize, degrees: f64, mirror: bool) -> String {
+    let text = std::fs::read_to_string(super::fixtures().join(format!("tpcap/Case{case}.csv"))).unwrap();
+    let v: Vec<f64> = text.trim().split(',').map(|t| t.trim().parse().unwrap()).collect();
+    let (s, c) = degrees.to_radians().sin_cos();
+    let (ox, oy) = (v[0], v[1]);
+    let flip = if mirror { -1.0 } else { 1.0 };
+    let place = |x: f64, y: f64| {
+        let (dx, dy) = (x - ox, flip * (y - oy));
+        (ox + c * dx - s * dy, oy + s * dx + c * dy)
+    };
+    let mut w = v.clone();
+    for pose in [0, 3] {
+        (w[pose], w[pose + 1]) = place(v[pose], v[pose + 1]);
+        w[pose + 2] = flip * v[pose + 2] + degrees.to_radians();
+    }
+    let m = v[6] as usize;
+    let first = 7 + m;
+    for k in 0..v[7..first].iter().map(|&n| n as usize).sum::<usize>() {
+        (w[first + 2 * k], w[first + 2 * k + 1]) = place(v[first + 2 * k], v[first + 2 * k + 1]);
+    }
+    let line = w.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(",");
+    super::scratch("turned", &format!("Case{case}_{degrees}_{mirror}.csv"), line.as_bytes())
+}
+
+#[test]
+fn tpcap_cases_turned_and_mirrored_are_planned_as_well() {
+    // The planner knows no preferred frame: quick cases (a bay entered in
+    // reverse, an angled slot, a parallel one) turned by 30° and mirrored and
+    // turned by 135° are planned with every check of the cases as given, to
+    // lengths within a tenth of the case's own.
+    for case in [4, 14, 17] {
+        let own = pipeline::run(
+            &load::load_world(&super::fixture(&format!("tpcap/Case{case}.csv")), &LoadOptions::default()).unwrap(),
+        )
+        .unwrap();
+        let own_m = own.result.as_ref().unwrap().length_m;
+        for (degrees, mirror) in [(30.0, false), (135.0, true)] {
+            let source = turned_case(case, degrees, mirror);
+            plan_and_check(&source);
+            let world = load::load_world(&source, &LoadOptions::default()).unwrap();
+            let length = pipeline::run(&world).unwrap().result.unwrap().length_m;
+            assert!(
+                (length - own_m).abs() <= 0.1 * own_m,
+                "case {case} at {degrees}° (mirrored {mirror}): {length} m against {own_m} m"
+            );
+        }
+    }
+}
+
 #[test]
 fn a_goal_in_a_tight_parallel_slot_is_reached_by_strokes_out_of_it() {
     // TPCAP case 7 ends in a parallel slot 0.5 m longer than the car, 0.17 m
