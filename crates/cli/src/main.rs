@@ -83,7 +83,8 @@ enum Command {
 #[derive(Args, Debug)]
 struct ScenarioArgs {
     /// A `.ron` scenario, a `.csv` TPCAP case, a `.yaml` ROS map (needs --start,
-    /// --goal and --vehicle), or a built-in: `parking`, `random-100`, `random-100:SEED`.
+    /// --goal and --vehicle), or a built-in: `parking`, `parking:BAY` (bay 0–23
+    /// empty), `random-100`, `random-100:SEED`.
     #[arg(value_name = "SCENARIO")]
     source: String,
     /// Replace the start pose: x,y in metres and heading in radians.

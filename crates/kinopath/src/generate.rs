@@ -11,7 +11,7 @@ use kinopath_vehicle_model::{Pose2, Real, VehicleParams};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// The built-in names, for messages.
-pub const BUILTIN_NAMES: &str = "parking, random-100, random-100:SEED";
+pub const BUILTIN_NAMES: &str = "parking, parking:BAY, random-100, random-100:SEED";
 
 /// The seed of the committed `fixtures/random-100.ron`.
 pub const DEFAULT_SEED: u64 = 1;
@@ -22,6 +22,12 @@ pub fn builtin(name: &str) -> Option<Result<Scenario, LoadError>> {
     match name {
         "parking" => Some(Ok(parking())),
         "random-100" => Some(Ok(random_100(DEFAULT_SEED))),
+        _ if name.starts_with("parking:") => name.strip_prefix("parking:").map(|bay| {
+            bay.parse::<usize>().ok().and_then(parking_bay).ok_or_else(|| LoadError::Builtin {
+                name: name.to_owned(),
+                message: format!("bay `{bay}` is not a whole number in 0..={}", 2 * depot::BAYS_PER_ROW - 1),
+            })
+        }),
         _ => name.strip_prefix("random-100:").map(|seed| {
             seed.parse::<u64>().map(random_100).map_err(|_| LoadError::Builtin {
                 name: name.to_owned(),
@@ -222,12 +228,23 @@ mod depot {
 /// 9 m deep) facing a 21.4 m central aisle, a bus-sized box in every bay but
 /// one, and pillars at the ends of both rows. The bus starts in the entrance
 /// heading along the aisle; the goal is the empty bay with the nose pointing
-/// out, so it must be entered in reverse.
+/// out, so it must be entered in reverse. The empty bay is the bottom row's
+/// sixth from the entrance ([`parking_bay`]`(5)`).
 #[must_use]
 pub fn parking() -> Scenario {
+    let mut scenario = parking_bay(depot::GOAL_BAY).expect("the default bay is a bay");
+    scenario.name = "parking".into();
+    scenario
+}
+
+/// The depot of [`parking`] with bay `bay` the empty one and the goal: bays
+/// 0–11 are the bottom row from the entrance on, 12–23 the top row; `None`
+/// for any other number. The built-in name is `parking:BAY`.
+#[must_use]
+pub fn parking_bay(bay: usize) -> Option<Scenario> {
     use depot::{
-        BACK_GAP, BAY_DEPTH, BAY_WIDTH, BAYS_PER_ROW, ENTRANCE, FIRST_BAY_X, GOAL_BAY, LENGTH, PARKED_LENGTH,
-        PARKED_WIDTH, PILLAR, WALL, WIDTH,
+        BACK_GAP, BAY_DEPTH, BAY_WIDTH, BAYS_PER_ROW, ENTRANCE, FIRST_BAY_X, LENGTH, PARKED_LENGTH, PARKED_WIDTH,
+        PILLAR, WALL, WIDTH,
     };
     let rect = |x0: Real, y0: Real, x1: Real, y1: Real| Obstacle::Polygon {
         vertices: vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]],
@@ -241,9 +258,13 @@ pub fn parking() -> Scenario {
     ];
     // Bottom row backs onto y = WALL and faces +y; the top row mirrors it.
     let rows = [(WALL, 1.0), (WIDTH - WALL, -1.0)];
+    if bay >= rows.len() * BAYS_PER_ROW {
+        return None;
+    }
+    let (goal_row, goal_bay) = (bay / BAYS_PER_ROW, bay % BAYS_PER_ROW);
     for (row, &(back_y, facing)) in rows.iter().enumerate() {
         for bay in 0..BAYS_PER_ROW {
-            if row == 0 && bay == GOAL_BAY {
+            if (row, bay) == (goal_row, goal_bay) {
                 continue;
             }
             let x = FIRST_BAY_X + (bay as Real + 0.5) * BAY_WIDTH;
@@ -266,14 +287,15 @@ pub fn parking() -> Scenario {
             });
         }
     }
-    let goal_x = FIRST_BAY_X + (GOAL_BAY as Real + 0.5) * BAY_WIDTH;
+    let goal_x = FIRST_BAY_X + (goal_bay as Real + 0.5) * BAY_WIDTH;
     // The bus's rear bumper sits BACK_GAP from the wall: the rear axle is a
-    // rear overhang further in.
+    // rear overhang further in; the nose points out of the bay.
     let rear_overhang = VehicleParams::gaz_a65r32().rear_overhang_m();
-    let goal = Pose2::new(goal_x, WALL + BACK_GAP + rear_overhang, FRAC_PI_2);
+    let (back_y, facing) = rows[goal_row];
+    let goal = Pose2::new(goal_x, back_y + facing * BACK_GAP + facing * rear_overhang, facing * FRAC_PI_2);
     let start = Pose2::new(5.0, 0.5 * (ENTRANCE.0 + ENTRANCE.1), 0.0);
-    Scenario {
-        name: "parking".into(),
+    Some(Scenario {
+        name: format!("parking:{bay}"),
         map: MapSource::Obstacles {
             bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: LENGTH, max_y: WIDTH },
             resolution_m: PARKING_RESOLUTION_M,
@@ -284,7 +306,7 @@ pub fn parking() -> Scenario {
         vehicle: VehicleChoice::Preset("gaz_a65r32".into()),
         planner: PlannerPreset::Parking.settings(),
         source_offset_m: None,
-    }
+    })
 }
 
 #[cfg(test)]

@@ -172,6 +172,24 @@ fn turned_case(case: usize, degrees: f64, mirror: bool) -> String {
 }
 
 #[test]
+fn every_bay_of_the_depot_is_backed_into() {
+    // The depot with each of its 24 bays in turn the empty one (either row,
+    // from the entrance to the far wall): every one is reached exactly,
+    // entered in reverse, clear of every box and wall as given.
+    for bay in 0..24 {
+        let source = format!("parking:{bay}");
+        let cusps = plan_and_check(&source);
+        assert!(cusps >= 1, "{source}: a bay entered nose first");
+        let world = load::load_world(&source, &LoadOptions::default()).unwrap();
+        let goal = world.scenario.goal;
+        let facing = if bay < 12 { 1.0 } else { -1.0 };
+        assert!((goal.theta() - facing * std::f64::consts::FRAC_PI_2).abs() < 1e-12, "{source}");
+    }
+    let refused = load::load("parking:24", &LoadOptions::default()).unwrap_err().to_string();
+    assert!(refused.contains("parking:24") && refused.contains("0..=23"), "{refused}");
+}
+
+#[test]
 fn tpcap_cases_turned_and_mirrored_are_planned_as_well() {
     // The planner knows no preferred frame: quick cases (a bay entered in
     // reverse, an angled slot, a parallel one) turned by 30° and mirrored and
