@@ -28,18 +28,22 @@ pub struct CoarseOccupancy<'a> {
     bits: Vec<u64>,
 }
 
-/// How far, in grid cells, the coarse scan widens each strip and interval: far
-/// beyond the rounding of coordinates below 2²⁰ cells, far below a cell. It
-/// only ever makes the scan look at more grid rows, never fewer.
+/// How far, in grid cells, the coarse scan widens each strip and interval: a
+/// spare margin, far below a cell. Exactness does not rest on it (the strip
+/// bounds enter the interval's arithmetic monotonically, so a grid row's
+/// interval lies within its coarse row's as computed); it only ever makes the
+/// scan look at more grid rows, never fewer.
 const WIDEN: Real = 1e-6;
 
 impl<'a> CoarseOccupancy<'a> {
     /// The coarse layer of `grid` with coarse cells of `factor` cells a side
-    /// (the last row and column of coarse cells may stand for fewer).
+    /// (the last row and column of coarse cells may stand for fewer). A
+    /// factor beyond the grid's longer side is taken as that side: one coarse
+    /// cell covers the grid either way, and the verdicts are the same.
     #[must_use]
     pub fn new(grid: &'a OccupancyGrid, factor: NonZeroUsize) -> Self {
-        let f = factor.get();
         let spec = grid.spec();
+        let f = factor.get().min(spec.width().max(spec.height()).max(1));
         let (width, height) = (spec.width().div_ceil(f), spec.height().div_ceil(f));
         let words_per_row = width.div_ceil(64);
         let mut bits = vec![0u64; words_per_row * height];
@@ -72,7 +76,8 @@ impl<'a> CoarseOccupancy<'a> {
         self.grid
     }
 
-    /// Grid cells per coarse cell along each side.
+    /// Grid cells per coarse cell along each side (as asked for, or the grid's
+    /// longer side if that is less).
     #[must_use]
     pub fn factor(&self) -> usize {
         self.factor
@@ -115,9 +120,9 @@ impl<'a> CoarseOccupancy<'a> {
             if xa > xb {
                 return false;
             }
-            let c0 = (ceil_above_minus_one((xa - WIDEN) / f) - 1).max(0) as usize;
-            let c1 = floor_nonnegative((xb + WIDEN) / f).min(self.width as i64 - 1) as usize;
-            if c0 > c1 || !self.row(cy as usize).any_occupied(c0, c1) {
+            let c0 = (ceil_above_minus_one((xa - WIDEN) / f) - 1).max(0);
+            let c1 = floor_nonnegative((xb + WIDEN) / f).min(self.width as i64 - 1);
+            if c0 > c1 || !self.row(cy as usize).any_occupied(c0 as usize, c1 as usize) {
                 return false;
             }
             let k = self.factor as i64;
@@ -192,16 +197,37 @@ mod tests {
 
     #[test]
     fn degenerate_polygons_and_grids_agree_with_the_grid() {
-        let g = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 1.0, 10, 10).unwrap());
-        let c = CoarseOccupancy::new(&g, factor(3));
-        for poly in [
+        let polygons = [
             vec![],
             vec![Point2::new(f64::NAN, 1.0)],
             vec![Point2::new(2.0, 2.0)],
             vec![Point2::new(8.0, 1.0), Point2::new(10.5, 1.0), Point2::new(9.0, 2.0)],
             vec![Point2::new(1.0, 1.0), Point2::new(3.0, 1.0), Point2::new(3.0, 2.0)],
-        ] {
-            assert_eq!(c.convex_polygon_hits(&poly), g.convex_polygon_hits(&poly), "{poly:?}");
+            // Touching the occupied cell (2, 2) at its corner only.
+            vec![Point2::new(0.5, 0.5), Point2::new(2.0, 0.5), Point2::new(2.0, 2.0)],
+            vec![Point2::new(0.5, 0.5), Point2::new(1.9, 0.5), Point2::new(1.9, 1.9)],
+        ];
+        for (w, h) in [(10, 10), (1, 7), (7, 1), (0, 5), (5, 0)] {
+            let mut g = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 1.0, w, h).unwrap());
+            if w > 2 && h > 2 {
+                g.set(Cell { ix: 2, iy: 2 }, true);
+            }
+            // Factors of 1, 3, more than the grid's side and the largest there is.
+            for f in [1, 3, 11, usize::MAX] {
+                let c = CoarseOccupancy::new(&g, factor(f));
+                for poly in &polygons {
+                    assert_eq!(
+                        c.convex_polygon_hits(poly),
+                        g.convex_polygon_hits(poly),
+                        "{w}x{h}, factor {f}: {poly:?}"
+                    );
+                }
+            }
         }
+        // The corner-touching triangle is a hit, the one short of it is not.
+        let mut g = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 1.0, 10, 10).unwrap());
+        g.set(Cell { ix: 2, iy: 2 }, true);
+        let c = CoarseOccupancy::new(&g, factor(4));
+        assert!(c.convex_polygon_hits(&polygons[5]) && !c.convex_polygon_hits(&polygons[6]));
     }
 }

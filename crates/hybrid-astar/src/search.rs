@@ -957,9 +957,10 @@ impl Search<'_> {
         cost
     }
 
-    /// Tries the analytic paths from `node` to the goal, cheapest first, and
-    /// gives the first collision-free one with its cost; only those costing
-    /// less than `ceiling` are tried.
+    /// Tries the analytic paths from `node` to the goal and gives the
+    /// collision-free one of least cost (the first in the order of their
+    /// costs without the field, on an exact tie), with its cost; only those
+    /// costing less than `ceiling` are tried.
     fn analytic(&mut self, node: &Node, ceiling: Real) -> Option<(Real, Shot)> {
         self.stats.analytic_attempts += 1;
         let r = self.resolved.radius_m;

@@ -19,20 +19,20 @@ pub const DEFAULT_SEED: u64 = 1;
 /// The built-in scenario for a name, `None` when the name is not a built-in.
 #[must_use]
 pub fn builtin(name: &str) -> Option<Result<Scenario, LoadError>> {
+    let refuse = |message: String| LoadError::Builtin { name: name.to_owned(), message };
+    if let Some(bay) = name.strip_prefix("parking:") {
+        // Written as the scenario will name it: no sign, no leading zeros.
+        let scenario = bay.parse::<usize>().ok().filter(|n| n.to_string() == bay).and_then(parking_bay);
+        let range = 2 * depot::BAYS_PER_ROW - 1;
+        return Some(scenario.ok_or_else(|| refuse(format!("bay `{bay}` is not a whole number in 0..={range}"))));
+    }
     match name {
         "parking" => Some(Ok(parking())),
         "random-100" => Some(Ok(random_100(DEFAULT_SEED))),
-        _ if name.starts_with("parking:") => name.strip_prefix("parking:").map(|bay| {
-            bay.parse::<usize>().ok().and_then(parking_bay).ok_or_else(|| LoadError::Builtin {
-                name: name.to_owned(),
-                message: format!("bay `{bay}` is not a whole number in 0..={}", 2 * depot::BAYS_PER_ROW - 1),
-            })
-        }),
         _ => name.strip_prefix("random-100:").map(|seed| {
-            seed.parse::<u64>().map(random_100).map_err(|_| LoadError::Builtin {
-                name: name.to_owned(),
-                message: format!("seed `{seed}` is not a whole number in 0..=18446744073709551615"),
-            })
+            seed.parse::<u64>()
+                .map(random_100)
+                .map_err(|_| refuse(format!("seed `{seed}` is not a whole number in 0..=18446744073709551615")))
         }),
     }
 }
@@ -263,11 +263,11 @@ pub fn parking_bay(bay: usize) -> Option<Scenario> {
     }
     let (goal_row, goal_bay) = (bay / BAYS_PER_ROW, bay % BAYS_PER_ROW);
     for (row, &(back_y, facing)) in rows.iter().enumerate() {
-        for bay in 0..BAYS_PER_ROW {
-            if (row, bay) == (goal_row, goal_bay) {
+        for parked in 0..BAYS_PER_ROW {
+            if (row, parked) == (goal_row, goal_bay) {
                 continue;
             }
-            let x = FIRST_BAY_X + (bay as Real + 0.5) * BAY_WIDTH;
+            let x = FIRST_BAY_X + (parked as Real + 0.5) * BAY_WIDTH;
             let y = back_y + facing * (BACK_GAP + 0.5 * PARKED_LENGTH);
             obstacles.push(Obstacle::Rectangle {
                 centre: [x, y],

@@ -15,8 +15,7 @@
 //!
 //! A preset is applied on loading ([`crate::LoadOptions::preset`], the CLI's
 //! `--preset`): it replaces the scenario's planner settings and, for a map of
-//! obstacles, its grid resolution. Maps that are images (ROS maps, Moving AI
-//! grids) keep their own cells.
+//! obstacles, its grid resolution. A ROS map, an image, keeps its own cells.
 
 use crate::scenario::{MapSource, PlannerSettings, Scenario};
 use kinopath_vehicle_model::Real;
@@ -39,7 +38,7 @@ pub enum PlannerPreset {
 
 impl PlannerPreset {
     /// Every preset, in the order their names are listed.
-    pub const ALL: [Self; 2] = [Self::Default, Self::Parking];
+    pub const ALL: &'static [Self] = &[Self::Default, Self::Parking];
 
     /// The preset's name, as the CLI takes it.
     #[must_use]
@@ -53,13 +52,13 @@ impl PlannerPreset {
     /// The preset of that name, if there is one.
     #[must_use]
     pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|p| p.name() == name)
+        Self::ALL.iter().copied().find(|p| p.name() == name)
     }
 
     /// The names of all presets, for messages: "`default`, `parking`".
     #[must_use]
     pub fn names() -> String {
-        Self::ALL.map(|p| format!("`{}`", p.name())).join(", ")
+        Self::ALL.iter().map(|p| format!("`{}`", p.name())).collect::<Vec<_>>().join(", ")
     }
 
     /// The planner settings of the preset.
@@ -97,7 +96,7 @@ mod tests {
 
     #[test]
     fn names_round_trip_and_unknown_names_are_none() {
-        for p in PlannerPreset::ALL {
+        for &p in PlannerPreset::ALL {
             assert_eq!(PlannerPreset::from_name(p.name()), Some(p));
         }
         assert_eq!(PlannerPreset::from_name("Parking"), None);

@@ -160,7 +160,8 @@ fn read_text(path: &Path) -> Result<String, LoadError> {
 }
 
 /// Loads a scenario from a `.ron`, `.csv` (TPCAP) or `.yaml`/`.yml` (ROS map)
-/// file, or a built-in name (`parking`, `random-100`, `random-100:SEED`), and
+/// file, or a built-in name (`parking`, `parking:BAY`, `random-100`,
+/// `random-100:SEED`), and
 /// applies the overrides. An existing file wins over a built-in of the same name.
 pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded, LoadError> {
     let path = PathBuf::from(source);

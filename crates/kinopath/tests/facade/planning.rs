@@ -179,14 +179,18 @@ fn every_bay_of_the_depot_is_backed_into() {
     for bay in 0..24 {
         let source = format!("parking:{bay}");
         let cusps = plan_and_check(&source);
-        assert!(cusps >= 1, "{source}: a bay entered nose first");
+        assert!(cusps >= 1, "{source}: no change of gear");
         let world = load::load_world(&source, &LoadOptions::default()).unwrap();
+        let outcome = pipeline::run(&world).unwrap();
+        assert!(outcome.result.as_ref().unwrap().poses.last().unwrap().reverse, "{source}: a bay entered nose first");
         let goal = world.scenario.goal;
         let facing = if bay < 12 { 1.0 } else { -1.0 };
         assert!((goal.theta() - facing * std::f64::consts::FRAC_PI_2).abs() < 1e-12, "{source}");
     }
-    let refused = load::load("parking:24", &LoadOptions::default()).unwrap_err().to_string();
-    assert!(refused.contains("parking:24") && refused.contains("0..=23"), "{refused}");
+    for bad in ["parking:24", "parking:05", "parking:+5", "parking:"] {
+        let refused = load::load(bad, &LoadOptions::default()).unwrap_err().to_string();
+        assert!(refused.contains(bad) && refused.contains("0..=23"), "{refused}");
+    }
 }
 
 #[test]
