@@ -13,7 +13,7 @@ use crate::scenario::MapSource;
 use crate::scenario::World;
 use kinopath_hybrid_astar::collision::CollisionChecker;
 use kinopath_hybrid_astar::pocket::{self, Escape};
-use kinopath_hybrid_astar::{FailureKind, Plan, PlanFailure, Problem, SearchConfig, SearchStats, plan};
+use kinopath_hybrid_astar::{FailureKind, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchStats, plan};
 use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, SmootherConfig, smooth};
 use kinopath_tracker::{Drive, DrivenState, Metrics, TrackError, TrackerConfig, track};
 use kinopath_vehicle_model::{Footprint, Pose2, Real, VehicleSpec};
@@ -36,6 +36,11 @@ pub struct Outcome {
     /// The way out of the goal's pocket, when the goal was in one: the search
     /// planned to its exit, and `result`'s path ends with its strokes.
     pub escape: Option<Escape>,
+    /// The way out of the start's pocket, when the start was in one, as
+    /// [`pocket::escape`] gives it (driven from its exit into the start): the
+    /// search planned from its exit, and `result`'s path begins with its
+    /// strokes driven outwards, each in the other gear.
+    pub start_escape: Option<Escape>,
     /// The path, or why there is none.
     pub result: Result<Plan, PlanFailure>,
     /// The smoothed path, when a path was found.
@@ -158,15 +163,19 @@ impl<'w> Planner<'w> {
         // A goal too tightly enclosed for the search's own motions is left
         // first, by short strokes checked against the obstacles as given; the
         // search then plans to where those strokes come out.
-        let (searched, escape) = {
+        // A start so enclosed is left the same way, the strokes driven out.
+        let (searched, escape, start_escape) = {
             let _span = debug_span!("pocket").entered();
-            self.escape(&goal)
+            let (searched_goal, escape) = self.escape(&goal);
+            let (searched_start, start_escape) = self.escape(&start);
+            (searched_goal || searched_start, escape, start_escape)
         };
         let pocket_time_s = t.elapsed().as_secs_f64();
         // A pocket search's time counts against the query's budget.
         let budget_left = if searched { (budget - pocket_time_s).max(0.0) } else { budget };
         let search_goal = escape.as_ref().map_or(goal, |e| e.exit);
-        let problem = Problem { start, goal: search_goal, ..problem(world, &self.field) };
+        let search_start = start_escape.as_ref().map_or(start, |e| e.exit);
+        let problem = Problem { start: search_start, goal: search_goal, ..problem(world, &self.field) };
         let mut result = {
             let _span = debug_span!("search").entered();
             let search = SearchConfig {
@@ -182,6 +191,12 @@ impl<'w> Planner<'w> {
         };
         if let (Ok(found), Some(escape)) = (&mut result, &escape)
             && let Err(kind) = join_escape(found, escape, &settings.search)
+        {
+            let stats = found.stats.clone();
+            result = Err(PlanFailure { kind, stats });
+        }
+        if let (Ok(found), Some(escape)) = (&mut result, &start_escape)
+            && let Err(kind) = join_start_escape(found, escape, &settings.search)
         {
             let stats = found.stats.clone();
             result = Err(PlanFailure { kind, stats });
@@ -229,6 +244,7 @@ impl<'w> Planner<'w> {
             start,
             goal,
             escape,
+            start_escape,
             result,
             smoothed,
             driven,
@@ -237,8 +253,9 @@ impl<'w> Planner<'w> {
         })
     }
 
-    /// Whether `goal` is in a pocket (and the scenario allows the escape),
-    /// so that the way out was searched for, and that way when one was found.
+    /// Whether `goal` (or a start: any pose) is in a pocket (and the
+    /// scenario allows the escape), so that the way out was searched for, and
+    /// that way when one was found, driven from its exit into the pose.
     /// Only a map made of obstacles has an exact measure to check the strokes
     /// by (an occupancy image has only its cells), and only a goal wholly on
     /// the map is looked at.
@@ -271,20 +288,52 @@ impl<'w> Planner<'w> {
 }
 
 /// Appends the drive out of the goal's pocket, from its exit into the goal,
-/// to a path planned to that exit; the strokes' cost is counted as the
-/// search counts a path's (length, ν per metre in reverse, σ per change of
-/// direction, the join included), without its Voronoi and steering terms.
+/// to a path planned to that exit.
 fn join_escape(plan: &mut Plan, escape: &Escape, search: &SearchConfig) -> Result<(), FailureKind> {
     // The search ends on the exit up to rounding: the join is on it exactly.
     if let Some(last) = plan.poses.last_mut() {
         last.pose = escape.exit;
     }
+    let mut poses = std::mem::take(&mut plan.poses);
+    poses.extend_from_slice(&escape.poses[1..]);
+    let reverse_m = escape.strokes.iter().filter(|s| s.reverse).map(|s| s.length_m).sum();
+    with_strokes(plan, poses, escape.length_m, reverse_m, search)
+}
+
+/// Puts the drive out of the start's pocket before a path planned from its
+/// exit: the escape's poses in the opposite order, each motion in the other
+/// gear (the motion into pose `k` is the one that left pose `k` inwards).
+fn join_start_escape(plan: &mut Plan, escape: &Escape, search: &SearchConfig) -> Result<(), FailureKind> {
+    let q = &escape.poses;
+    let m = q.len();
+    let mut poses: Vec<PathPose> =
+        (0..m).map(|k| PathPose { pose: q[m - 1 - k].pose, reverse: k > 0 && !q[m - k].reverse }).collect();
+    if poses.len() > 1 {
+        poses[0].reverse = poses[1].reverse;
+    }
+    // The search starts on the exit exactly; the exit keeps the gear of the
+    // last stroke into it.
+    poses.extend_from_slice(plan.poses.get(1..).unwrap_or_default());
+    let reverse_m = escape.strokes.iter().filter(|s| !s.reverse).map(|s| s.length_m).sum();
+    with_strokes(plan, poses, escape.length_m, reverse_m, search)
+}
+
+/// Gives `plan` the joined `poses` and counts the strokes' `length_m`, of
+/// which `reverse_m` in reverse, as the search counts a path's cost (length,
+/// ν per metre in reverse, σ per change of direction, the join included),
+/// without its Voronoi and steering terms.
+fn with_strokes(
+    plan: &mut Plan,
+    poses: Vec<PathPose>,
+    length_m: Real,
+    reverse_m: Real,
+    search: &SearchConfig,
+) -> Result<(), FailureKind> {
     let switches_before = plan.cusps.len();
-    plan.poses.extend_from_slice(&escape.poses[1..]);
+    plan.poses = poses;
     plan.cusps = kinopath_hybrid_astar::cusps(&plan.poses);
-    let reverse_m: Real = escape.strokes.iter().filter(|s| s.reverse).map(|s| s.length_m).sum();
-    plan.length_m += escape.length_m;
-    plan.cost += escape.length_m
+    plan.length_m += length_m;
+    plan.cost += length_m
         + search.reverse_penalty * reverse_m
         + search.switch_penalty_m * (plan.cusps.len() - switches_before) as Real;
     if plan.poses.len() > search.max_path_poses {
@@ -460,17 +509,31 @@ pub struct JsonSearch {
     pub cusps: Vec<usize>,
 }
 
-/// The way out of a goal pocket in `plan.json`.
+/// The way out of a goal's (or a start's) pocket in `plan.json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct JsonPocket {
-    /// Where the strokes out of the pocket end: the search planned to here.
+    /// Where the strokes out of the pocket end: the search planned to here
+    /// (from here, for the start's).
     pub exit: JsonPose,
-    /// Strokes from the exit into the goal.
+    /// Strokes between the exit and the goal (or the start).
     pub strokes: usize,
     /// Their length, m.
     pub length_m: Real,
     /// States the pocket search expanded.
     pub expanded: usize,
+}
+
+impl JsonPocket {
+    /// The record of `escape`, with `reverse` the gear given at its exit.
+    fn of(escape: &Escape, reverse: bool) -> Self {
+        let exit = escape.exit;
+        Self {
+            exit: JsonPose { x: exit.x(), y: exit.y(), theta: exit.theta(), reverse },
+            strokes: escape.strokes.len(),
+            length_m: escape.length_m,
+            expanded: escape.expanded,
+        }
+    }
 }
 
 /// One point of `trajectory` in `plan.json`: the speed profile of the smoothed path.
@@ -565,6 +628,8 @@ pub struct PlanJson {
     pub search: JsonSearch,
     /// The way out of the goal's pocket, when the goal was in one.
     pub pocket: Option<JsonPocket>,
+    /// The way out of the start's pocket, when the start was in one.
+    pub start_pocket: Option<JsonPocket>,
     /// The planned path; empty when none was found.
     pub path: Vec<JsonPose>,
     /// Smoothing statistics, when a path was found.
@@ -618,17 +683,13 @@ impl PlanJson {
                 length_m,
                 cusps,
             },
-            pocket: outcome.escape.as_ref().map(|e| JsonPocket {
-                exit: JsonPose {
-                    x: e.exit.x(),
-                    y: e.exit.y(),
-                    theta: e.exit.theta(),
-                    reverse: e.poses.first().is_some_and(|p| p.reverse),
-                },
-                strokes: e.strokes.len(),
-                length_m: e.length_m,
-                expanded: e.expanded,
-            }),
+            pocket: outcome.escape.as_ref().map(|e| JsonPocket::of(e, e.poses.first().is_some_and(|p| p.reverse))),
+            // Driven outwards, the last stroke into the exit is the first
+            // stroke of the escape, in the other gear.
+            start_pocket: outcome
+                .start_escape
+                .as_ref()
+                .map(|e| JsonPocket::of(e, e.strokes.first().is_some_and(|s| !s.reverse))),
             path,
             smoothing: outcome.smoothed.as_ref().map(|s| JsonSmoothing {
                 method: world.scenario.planner.smoother.method,

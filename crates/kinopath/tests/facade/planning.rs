@@ -219,6 +219,44 @@ fn tpcap_cases_turned_and_mirrored_are_planned_as_well() {
 }
 
 #[test]
+fn a_start_in_a_tight_parallel_slot_is_left_by_strokes_out_of_it() {
+    // TPCAP case 7 the other way round: the car starts in the slot, where
+    // no motion of the search leaves it on the grid. The pipeline finds the
+    // strokes out (as for a goal), plans from their exit and drives them
+    // outwards first.
+    let source = super::fixture("tpcap/Case7.csv");
+    let case = load::load_world(&source, &LoadOptions::default()).unwrap();
+    let options =
+        LoadOptions { start: Some(case.scenario.goal), goal: Some(case.scenario.start), ..LoadOptions::default() };
+    let world = load::load_world(&source, &options).unwrap();
+    let outcome = pipeline::run(&world).unwrap();
+    assert!(outcome.escape.is_none());
+    let escape = outcome.start_escape.as_ref().expect("the start is in a pocket");
+    let plan = outcome.result.as_ref().unwrap();
+    assert_eq!(plan.poses[0].pose, world.scenario.start);
+    let end = plan.poses.last().unwrap().pose;
+    assert!(end.distance_to(&world.scenario.goal) < 1e-6 && end.heading_error_to(&world.scenario.goal) < 1e-6);
+    // The strokes begin the path, up to their exit, each clear by the margin.
+    assert_eq!(plan.poses[escape.poses.len() - 1].pose, escape.exit);
+    let fp = Footprint::of(&world.vehicle);
+    let margin = world.scenario.planner.pocket.margin_m;
+    for p in &plan.poses[..escape.poses.len()] {
+        let c = clearance(&world.obstacles, &fp, &p.pose);
+        assert!(c >= margin - 1e-9, "stroke pose {:?} is {c} m from the polygons", p.pose);
+    }
+    for (i, p) in plan.poses.iter().enumerate() {
+        assert!(clearance(&world.obstacles, &fp, &p.pose) > 0.0, "pose {i} touches");
+    }
+    // Each stroke is driven out in the gear opposite to the one it is driven in by.
+    let first_out = escape.strokes.last().unwrap();
+    assert_eq!(plan.poses[1].reverse, !first_out.reverse);
+    check_smoothed(&source, &world, &outcome);
+    let json = serde_json::to_value(pipeline::PlanJson::new(&world, &outcome)).unwrap();
+    assert_eq!(json["start_pocket"]["strokes"], escape.strokes.len());
+    assert!(json["pocket"].is_null());
+}
+
+#[test]
 fn a_goal_in_a_tight_parallel_slot_is_reached_by_strokes_out_of_it() {
     // TPCAP case 7 ends in a parallel slot 0.5 m longer than the car, 0.17 m
     // from the curb: on the conservative grid no motion of the search gets
