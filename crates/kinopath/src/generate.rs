@@ -294,7 +294,8 @@ pub fn parking_bay(bay: usize) -> Option<Scenario> {
     let (back_y, facing) = rows[goal_row];
     let goal = Pose2::new(goal_x, back_y + facing * BACK_GAP + facing * rear_overhang, facing * FRAC_PI_2);
     let start = Pose2::new(5.0, 0.5 * (ENTRANCE.0 + ENTRANCE.1), 0.0);
-    Some(Scenario {
+    // The grid's resolution and the planner's settings are the preset's.
+    let mut scenario = Scenario {
         name: format!("parking:{bay}"),
         map: MapSource::Obstacles {
             bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: LENGTH, max_y: WIDTH },
@@ -304,9 +305,11 @@ pub fn parking_bay(bay: usize) -> Option<Scenario> {
         start,
         goal,
         vehicle: VehicleChoice::Preset("gaz_a65r32".into()),
-        planner: PlannerPreset::Parking.settings(),
+        planner: PlannerSettings::default(),
         source_offset_m: None,
-    })
+    };
+    PlannerPreset::Parking.apply(&mut scenario);
+    Some(scenario)
 }
 
 #[cfg(test)]

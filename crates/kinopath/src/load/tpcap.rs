@@ -9,12 +9,12 @@
 
 use super::LoadError;
 use crate::preset::{PARKING_RESOLUTION_M, PlannerPreset};
-use crate::scenario::{Bounds, MapSource, Obstacle, Scenario, VehicleChoice};
+use crate::scenario::{Bounds, MapSource, Obstacle, PlannerSettings, Scenario, VehicleChoice};
 use kinopath_vehicle_model::{Footprint, Pose2, Real, VehicleParams};
 use std::path::Path;
 
-/// The preset TPCAP cases are planned with, all 20 alike: its settings, on a
-/// grid of [`PARKING_RESOLUTION_M`] (its resolution).
+/// The preset TPCAP cases are planned with, all 20 alike: its settings, and
+/// its grid resolution.
 pub const PRESET: PlannerPreset = PlannerPreset::Parking;
 
 /// Free space around the obstacles and both footprints, m: about a vehicle
@@ -96,32 +96,40 @@ pub fn parse(path: &Path, text: &str) -> Result<Scenario, LoadError> {
         obstacles.push(Obstacle::Polygon { vertices });
     }
 
-    let footprint = Footprint::of(&VehicleParams::tpcap());
-    let points = obstacles
-        .iter()
-        .filter_map(Obstacle::polygon)
-        .flatten()
-        .chain(footprint.corners_at(&start))
-        .chain(footprint.corners_at(&goal));
-    let (mut min, mut max) = ([Real::INFINITY; 2], [Real::NEG_INFINITY; 2]);
-    for p in points {
-        min = [min[0].min(p.x), min[1].min(p.y)];
-        max = [max[0].max(p.x), max[1].max(p.y)];
-    }
-    let bounds = Bounds {
-        min_x: min[0] - PADDING_M,
-        min_y: min[1] - PADDING_M,
-        max_x: max[0] + PADDING_M,
-        max_y: max[1] + PADDING_M,
-    };
+    let bounds = bounds_around(&obstacles, &start, &goal);
     let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("tpcap").to_owned();
-    Ok(Scenario {
+    // The grid's resolution and the planner's settings are the preset's.
+    let mut scenario = Scenario {
         name,
         map: MapSource::Obstacles { bounds, resolution_m: PARKING_RESOLUTION_M, obstacles },
         start,
         goal,
         vehicle: VehicleChoice::Preset("tpcap".into()),
-        planner: PRESET.settings(),
+        planner: PlannerSettings::default(),
         source_offset_m: (offset != [0.0, 0.0]).then_some(offset),
-    })
+    };
+    PRESET.apply(&mut scenario);
+    Ok(scenario)
+}
+
+/// Every obstacle and both footprints, with [`PADDING_M`] to spare.
+fn bounds_around(obstacles: &[Obstacle], start: &Pose2, goal: &Pose2) -> Bounds {
+    let footprint = Footprint::of(&VehicleParams::tpcap());
+    let points = obstacles
+        .iter()
+        .filter_map(Obstacle::polygon)
+        .flatten()
+        .chain(footprint.corners_at(start))
+        .chain(footprint.corners_at(goal));
+    let (mut min, mut max) = ([Real::INFINITY; 2], [Real::NEG_INFINITY; 2]);
+    for p in points {
+        min = [min[0].min(p.x), min[1].min(p.y)];
+        max = [max[0].max(p.x), max[1].max(p.y)];
+    }
+    Bounds {
+        min_x: min[0] - PADDING_M,
+        min_y: min[1] - PADDING_M,
+        max_x: max[0] + PADDING_M,
+        max_y: max[1] + PADDING_M,
+    }
 }
