@@ -44,5 +44,6 @@ mod search;
 mod test_support;
 
 pub use search::{
-    FailureKind, Motion, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchFrom, SearchStats, cusps, plan,
+    FailureKind, Motion, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchFrom, SearchStats, cusps,
+    driven_backwards, plan,
 };

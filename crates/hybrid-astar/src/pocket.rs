@@ -279,14 +279,11 @@ pub fn escape(
         }
         // The six sweeps, forwards on one thread and in reverse on another
         // (most of the search's time); what is made of them, in order.
-        let sweeps = |back: bool| {
-            let sign = if back { -1.0 } else { 1.0 };
-            arcs.map(|arc| sweep(pose, here, arc, sign, config.max_stroke_m, config.margin_m, &clearance))
-        };
-        let (ahead, behind) = rayon::join(|| sweeps(false), || sweeps(true));
-        for (back, swept) in [(false, ahead), (true, behind)] {
+        let sweeps =
+            |sign: Real| arcs.map(|arc| sweep(pose, here, arc, sign, config.max_stroke_m, config.margin_m, &clearance));
+        let (ahead, behind) = rayon::join(|| sweeps(1.0), || sweeps(-1.0));
+        for (back, sign, swept) in [(false, 1.0, ahead), (true, -1.0, behind)] {
             for ((kappa, _), swept) in arcs.into_iter().zip(swept) {
-                let sign = if back { -1.0 } else { 1.0 };
                 let Some((full, end_of_sweep, c_end)) = swept else { continue };
                 // The whole stroke, and three, two and one quarter of it: every
                 // part of a free sweep is free.

@@ -250,6 +250,20 @@ pub fn cusps(poses: &[PathPose]) -> Vec<usize> {
     (1..poses.len().saturating_sub(1)).filter(|&k| poses[k].reverse != poses[k + 1].reverse).collect()
 }
 
+/// `poses` driven the other way: in the opposite order, each motion in the
+/// other gear (the motion into pose `k` is the one that left pose `k`), the
+/// first pose flagged with the gear of the first motion, as a path's is.
+#[must_use]
+pub fn driven_backwards(poses: &[PathPose]) -> Vec<PathPose> {
+    let m = poses.len();
+    let mut out: Vec<PathPose> =
+        (0..m).map(|k| PathPose { pose: poses[m - 1 - k].pose, reverse: k > 0 && !poses[m - k].reverse }).collect();
+    if out.len() > 1 {
+        out[0].reverse = out[1].reverse;
+    }
+    out
+}
+
 /// A found path.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
@@ -708,18 +722,12 @@ fn search_one(
 /// motion into pose `k` is the one that left pose `k` in the search's path).
 /// The ends are the problem's own poses exactly.
 fn turned_round(found: Plan, problem: &Problem<'_>) -> Plan {
-    let q = &found.poses;
-    let m = q.len();
-    let mut poses: Vec<PathPose> =
-        (0..m).map(|k| PathPose { pose: q[m - 1 - k].pose, reverse: k > 0 && !q[m - k].reverse }).collect();
+    let mut poses = driven_backwards(&found.poses);
     if let Some(first) = poses.first_mut() {
         first.pose = problem.start;
     }
     if let Some(last) = poses.last_mut() {
         last.pose = problem.goal;
-    }
-    if poses.len() > 1 {
-        poses[0].reverse = poses[1].reverse;
     }
     let cusps = cusps(&poses);
     Plan { poses, cusps, ..found }

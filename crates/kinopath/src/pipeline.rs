@@ -13,7 +13,9 @@ use crate::scenario::MapSource;
 use crate::scenario::World;
 use kinopath_hybrid_astar::collision::CollisionChecker;
 use kinopath_hybrid_astar::pocket::{self, Escape};
-use kinopath_hybrid_astar::{FailureKind, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchStats, plan};
+use kinopath_hybrid_astar::{
+    FailureKind, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchStats, driven_backwards, plan,
+};
 use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, SmootherConfig, smooth};
 use kinopath_tracker::{Drive, DrivenState, Metrics, TrackError, TrackerConfig, track};
 use kinopath_vehicle_model::{Footprint, Pose2, Real, VehicleSpec};
@@ -304,13 +306,7 @@ fn join_escape(plan: &mut Plan, escape: &Escape, search: &SearchConfig) -> Resul
 /// exit: the escape's poses in the opposite order, each motion in the other
 /// gear (the motion into pose `k` is the one that left pose `k` inwards).
 fn join_start_escape(plan: &mut Plan, escape: &Escape, search: &SearchConfig) -> Result<(), FailureKind> {
-    let q = &escape.poses;
-    let m = q.len();
-    let mut poses: Vec<PathPose> =
-        (0..m).map(|k| PathPose { pose: q[m - 1 - k].pose, reverse: k > 0 && !q[m - k].reverse }).collect();
-    if poses.len() > 1 {
-        poses[0].reverse = poses[1].reverse;
-    }
+    let mut poses = driven_backwards(&escape.poses);
     // The search starts on the exit exactly; the exit keeps the gear of the
     // last stroke into it.
     poses.extend_from_slice(plan.poses.get(1..).unwrap_or_default());
