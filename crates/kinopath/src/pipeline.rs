@@ -168,8 +168,9 @@ impl<'w> Planner<'w> {
         // A start so enclosed is left the same way, the strokes driven out.
         let (searched, escape, start_escape) = {
             let _span = debug_span!("pocket").entered();
-            let (searched_goal, escape) = self.escape(&goal);
-            let (searched_start, start_escape) = self.escape(&start);
+            let checker = CollisionChecker::new(&world.vehicle, &world.grid, &self.field);
+            let (searched_goal, escape) = self.escape(&checker, &goal);
+            let (searched_start, start_escape) = self.escape(&checker, &start);
             (searched_goal || searched_start, escape, start_escape)
         };
         let pocket_time_s = t.elapsed().as_secs_f64();
@@ -261,15 +262,14 @@ impl<'w> Planner<'w> {
     /// Only a map made of obstacles has an exact measure to check the strokes
     /// by (an occupancy image has only its cells), and only a goal wholly on
     /// the map is looked at.
-    fn escape(&self, goal: &Pose2) -> (bool, Option<Escape>) {
+    fn escape(&self, checker: &CollisionChecker<'_>, goal: &Pose2) -> (bool, Option<Escape>) {
         let (world, settings) = (self.world, &self.world.scenario.planner);
         let pocket = &settings.pocket;
-        let checker = CollisionChecker::new(&world.vehicle, &world.grid, &self.field);
         let exact_map = matches!(world.scenario.map, MapSource::Obstacles { .. });
         if !pocket.enabled
             || !exact_map
             || !checker.footprint_on_grid(goal)
-            || !pocket::goal_is_pocketed(&checker, &world.vehicle, goal, pocket.probe_m)
+            || !pocket::goal_is_pocketed(checker, &world.vehicle, goal, pocket.probe_m)
         {
             return (false, None);
         }
@@ -283,7 +283,7 @@ impl<'w> Planner<'w> {
             let edge = footprint.corners_at(p).iter().fold(Real::INFINITY, |m, &c| m.min(spec.edge_distance_m(c)));
             (exact.clearance_m(&footprint, p) - settings.margin_m).min(edge.max(0.0))
         };
-        let found = pocket::escape(&checker, &world.vehicle, goal, pocket, settings.search.path_spacing_m, clearance);
+        let found = pocket::escape(checker, &world.vehicle, goal, pocket, settings.search.path_spacing_m, clearance);
         debug!(found = found.is_some(), strokes = found.as_ref().map(|e| e.strokes.len()), "goal pocket");
         (true, found)
     }
