@@ -158,9 +158,10 @@ fn field(scenario: &ScenarioArgs, out: &Path, threads: Option<usize>) -> Result<
     let (rows, cols) = (spec.height(), spec.width());
     let occupancy: Vec<u8> = world.grid.to_cells().into_iter().map(u8::from).collect();
     write(&out.join("occupancy.npy"), &npy::encode_2d(rows, cols, &occupancy).map_err(anyhow::Error::msg)?)?;
+    let voronoi_distances = field.voronoi_distances();
     for (name, data) in [
         ("obstacle_distance.npy", field.obstacle_distances()),
-        ("voronoi_distance.npy", field.voronoi_distances()),
+        ("voronoi_distance.npy", &voronoi_distances),
         ("voronoi_field.npy", field.field_values()),
     ] {
         write(&out.join(name), &npy::encode_2d(rows, cols, data).map_err(anyhow::Error::msg)?)?;

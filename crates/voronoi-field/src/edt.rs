@@ -241,17 +241,26 @@ fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32
 /// still in cache, it saves a pass over the whole grid.
 pub(crate) type Derive<'a> = (&'a mut [f32], &'a (dyn Fn(usize, &[f32], &mut [f32]) + Sync));
 
+/// Each band's share of an optional buffer, `None` where not asked for.
+fn shares<T>(buffer: Option<&mut [T]>, chunk: usize, bands: usize) -> Vec<Option<&mut [T]>> {
+    match buffer {
+        Some(b) => b.chunks_mut(chunk).map(Some).collect(),
+        None => (0..bands).map(|_| None).collect(),
+    }
+}
+
 /// The exact distance transform of `sites` into `distance` (and the feature
 /// transform into `feature`, and `derived`'s values, when given), on the
 /// current rayon pool. Every buffer holds `width × height` values; every value
-/// is overwritten, so they can be reused from an earlier transform. Distances
-/// are multiplied by `scale` (the cell size, for metres) in double precision
-/// and rounded to `f32` once. Both sides must be at most [`MAX_SIDE`]; callers
-/// check.
+/// is overwritten, so they can be reused from an earlier transform. Without
+/// `distance`, each band's distances go to a band-sized buffer of its thread,
+/// for `derived` to read. Distances are multiplied by `scale` (the cell size,
+/// for metres) in double precision and rounded to `f32` once. Both sides must
+/// be at most [`MAX_SIDE`]; callers check.
 pub(crate) fn transform_into(
     sites: Sites<'_>,
     scale: f64,
-    distance: &mut [f32],
+    distance: Option<&mut [f32]>,
     feature: Option<&mut [u32]>,
     derived: Option<Derive<'_>>,
 ) {
@@ -262,19 +271,26 @@ pub(crate) fn transform_into(
     let (below, above) = band_edges(sites);
     let chunk = BAND * w;
     let bands = h.div_ceil(BAND);
-    // Each band's share of the optional buffers, `None` where not asked for.
-    let feature: Vec<Option<&mut [u32]>> = match feature {
-        Some(f) => f.chunks_mut(chunk).map(Some).collect(),
-        None => (0..bands).map(|_| None).collect(),
+    let (derived, derive) = match derived {
+        Some((out, derive)) => (Some(out), Some(derive)),
+        None => (None, None),
     };
-    let (derived, derive): (Vec<Option<&mut [f32]>>, _) = match derived {
-        Some((out, derive)) => (out.chunks_mut(chunk).map(Some).collect(), Some(derive)),
-        None => ((0..bands).map(|_| None).collect(), None),
-    };
-    distance.par_chunks_mut(chunk).zip(feature).zip(derived).enumerate().for_each_init(
-        || Scratch::new(w),
-        |s, (b, ((dist, mut feat), mut out))| {
+    let work: Vec<_> = shares(distance, chunk, bands)
+        .into_iter()
+        .zip(shares(feature, chunk, bands))
+        .zip(shares(derived, chunk, bands))
+        .enumerate()
+        .collect();
+    work.into_par_iter().for_each_init(
+        || (Scratch::new(w), Vec::new()),
+        |(s, own_distance), (b, ((dist, mut feat), mut out))| {
             let rows = column_pass(sites, b, &below, &above, s);
+            let dist = if let Some(d) = dist {
+                d
+            } else {
+                own_distance.resize(rows * w, 0.0);
+                &mut own_distance[..rows * w]
+            };
             for r in 0..rows {
                 let cells = r * w..(r + 1) * w;
                 let f = feat.as_deref_mut().map(|f| &mut f[cells.clone()]);
@@ -292,7 +308,7 @@ pub(crate) fn transform(sites: Sites<'_>, scale: f64, with_feature: bool) -> Tra
     let n = sites.width * sites.height;
     let mut distance = vec![0f32; n];
     let mut feature = if with_feature { vec![0u32; n] } else { Vec::new() };
-    transform_into(sites, scale, &mut distance, with_feature.then_some(feature.as_mut_slice()), None);
+    transform_into(sites, scale, Some(&mut distance), with_feature.then_some(feature.as_mut_slice()), None);
     Transform { distance, feature }
 }
 

@@ -36,7 +36,6 @@ pub struct VoronoiField {
     config: FieldConfig,
     obstacle_distance_m: Vec<f32>,
     nearest_obstacle: Vec<u32>,
-    voronoi_distance_m: Vec<f32>,
     field: Vec<f32>,
     gvd_words_per_row: usize,
     gvd: Vec<u64>,
@@ -161,7 +160,6 @@ impl VoronoiField {
             config: *config,
             obstacle_distance_m: zeroed(n),
             nearest_obstacle: zeroed(n),
-            voronoi_distance_m: zeroed(n),
             field: zeroed(n),
             gvd_words_per_row: 0,
             gvd: Vec::new(),
@@ -200,7 +198,7 @@ impl VoronoiField {
         let words_per_row = w.div_ceil(64);
         let mut timings = FieldTimings::default();
         // Every value of these buffers is overwritten below.
-        for buf in [&mut self.obstacle_distance_m, &mut self.voronoi_distance_m, &mut self.field] {
+        for buf in [&mut self.obstacle_distance_m, &mut self.field] {
             buf.resize(n, 0.0);
         }
         self.nearest_obstacle.resize(n, 0);
@@ -210,9 +208,9 @@ impl VoronoiField {
         let start = Instant::now();
         let sites = Sites { width: w, height: h, words_per_row: grid.words_per_row(), bits: grid.words() };
         // Each occupied cell's obstacle label is needed only until the GVD is
-        // marked, and `d_V` is written only after: the labels borrow its buffer.
+        // marked, and `ρ_V` is written only after: the labels borrow its buffer.
         let (d_o, features) = (&mut self.obstacle_distance_m, &mut self.nearest_obstacle);
-        let cell_labels: &mut [u32] = bytemuck::cast_slice_mut(&mut self.voronoi_distance_m[..]);
+        let cell_labels: &mut [u32] = bytemuck::cast_slice_mut(&mut self.field[..]);
         let (labels, ()) = rayon::join(
             || {
                 let t = Instant::now();
@@ -223,7 +221,7 @@ impl VoronoiField {
             },
             || {
                 let t = Instant::now();
-                transform_into(sites, res, d_o, Some(features), None);
+                transform_into(sites, res, Some(d_o), Some(features), None);
                 timings.obstacle_distance = t.elapsed();
             },
         );
@@ -240,7 +238,7 @@ impl VoronoiField {
         // With fewer than two obstacles no cell has two nearest obstacles.
         if w > 0 && labels.count >= 2 {
             let (d_o, features) = (&self.obstacle_distance_m, &self.nearest_obstacle);
-            let cell_labels: &[u32] = bytemuck::cast_slice(&self.voronoi_distance_m[..]);
+            let cell_labels: &[u32] = bytemuck::cast_slice(&self.field[..]);
             let label_row = |y: usize, out: &mut [u32]| nearest_labels(&features[y * w..(y + 1) * w], cell_labels, out);
             let d_row = |y: usize| &d_o[y * w..(y + 1) * w];
             self.gvd.par_chunks_mut(words_per_row * GVD_BAND).enumerate().for_each_init(
@@ -269,7 +267,8 @@ impl VoronoiField {
         }
         timings.gvd = t.elapsed();
 
-        // ρ_V is computed from each row of d_V as the transform finishes it.
+        // ρ_V is computed from each row of d_V as the transform finishes it;
+        // d_V itself is not kept (see `voronoi_distances`).
         let t = Instant::now();
         let d_o = &self.obstacle_distance_m;
         let rho_row = |y: usize, d_v: &[f32], out: &mut [f32]| {
@@ -281,7 +280,7 @@ impl VoronoiField {
         transform_into(
             Sites { width: w, height: h, words_per_row, bits: &self.gvd },
             res,
-            &mut self.voronoi_distance_m,
+            None,
             None,
             Some((&mut self.field, &rho_row)),
         );
@@ -330,10 +329,19 @@ impl VoronoiField {
     }
 
     /// Distance from each cell centre to the nearest GVD cell centre, m,
-    /// row-major; `f32::INFINITY` when the grid has no GVD (fewer than two obstacles).
+    /// row-major; `f32::INFINITY` when the grid has no GVD (fewer than two
+    /// obstacles). The build computes it row by row for `ρ_V` but does not
+    /// keep it (the planner reads only `d_O` and `ρ_V`, and a 4-byte buffer
+    /// per cell costs the build its pages): this runs the same transform
+    /// again on the kept GVD, on the current rayon pool, and returns the
+    /// values the build used, bit for bit.
     #[must_use]
-    pub fn voronoi_distances(&self) -> &[f32] {
-        &self.voronoi_distance_m
+    pub fn voronoi_distances(&self) -> Vec<f32> {
+        let (w, h) = (self.spec.width(), self.spec.height());
+        let sites = Sites { width: w, height: h, words_per_row: self.gvd_words_per_row, bits: &self.gvd };
+        let mut out = vec![0.0; w * h];
+        transform_into(sites, self.spec.resolution_m(), Some(&mut out), None, None);
+        out
     }
 
     /// `ρ_V` at each cell centre, in [0, 1], row-major.
@@ -396,12 +404,6 @@ impl VoronoiField {
             m.min(map.min(edge))
         });
         nearest - radius_m
-    }
-
-    /// `d_V` at a cell, m.
-    #[must_use]
-    pub fn voronoi_distance_at(&self, cell: Cell) -> Real {
-        self.spec.index_of(cell).map_or(0.0, |i| Real::from(self.voronoi_distance_m[i]))
     }
 
     /// `ρ_V` at a cell (1 off the grid).
@@ -477,11 +479,11 @@ impl VoronoiField {
         self.interpolate(&self.field, point_in_world, 1.0)
     }
 
-    /// Bytes the field keeps per cell: `d_O`, `d_V` and `ρ_V` as `f32`, the
-    /// nearest obstacle cell as `u32` and one GVD bit. The build's one
-    /// per-cell scratch, each occupied cell's obstacle label, lives in the
-    /// `d_V` buffer until `d_V` is written.
-    pub const BYTES_PER_CELL: f64 = 16.125;
+    /// Bytes the field keeps per cell: `d_O` and `ρ_V` as `f32`, the
+    /// nearest obstacle cell as `u32` and one GVD bit (`d_V` is computed
+    /// again on demand). The build's one per-cell scratch, each occupied
+    /// cell's obstacle label, lives in the `ρ_V` buffer until `ρ_V` is written.
+    pub const BYTES_PER_CELL: f64 = 12.125;
 }
 
 #[cfg(test)]
@@ -575,11 +577,12 @@ mod tests {
             let grid = grid_from(w, h, 0.25, &cells);
             let config = FieldConfig { alpha_m: alpha, d_o_max_m: dmax };
             let f = VoronoiField::build(&grid, &config).unwrap();
+            let d_vs = f.voronoi_distances();
             for (i, &rho) in f.field_values().iter().enumerate() {
                 let cell = f.spec().cell_at_index(i).unwrap();
                 prop_assert!((0.0..=1.0).contains(&rho), "rho = {rho}");
                 // Each cell's value is Dolgov's formula of that cell's own distances.
-                let (d_o, d_v) = (f.obstacle_distances()[i], f.voronoi_distances()[i]);
+                let (d_o, d_v) = (f.obstacle_distances()[i], d_vs[i]);
                 prop_assert_eq!(rho.to_bits(), config.rho(cells[i], d_o, d_v).to_bits());
                 if cells[i] {
                     prop_assert_eq!(rho, 1.0);
@@ -589,7 +592,7 @@ mod tests {
                 }
                 if f.is_gvd(cell) {
                     prop_assert_eq!(rho, 0.0);
-                    prop_assert_eq!(f.voronoi_distances()[i], 0.0);
+                    prop_assert_eq!(d_vs[i], 0.0);
                 }
                 if f64::from(f.obstacle_distances()[i]) > dmax {
                     prop_assert_eq!(rho, 0.0);
@@ -662,7 +665,7 @@ mod tests {
         let (a, b) = (two_walls(1), two_walls(2));
         let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(a.obstacle_distances()), bits(b.obstacle_distances()));
-        assert_eq!(bits(a.voronoi_distances()), bits(b.voronoi_distances()));
+        assert_eq!(bits(&a.voronoi_distances()), bits(&b.voronoi_distances()));
         assert_eq!(bits(a.field_values()), bits(b.field_values()));
         assert_eq!(a.gvd, b.gvd);
         assert_eq!(a.nearest_obstacle, b.nearest_obstacle);
@@ -684,7 +687,7 @@ mod tests {
         reused.rebuild(&grid, &FieldConfig::default()).unwrap();
         let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(reused.field_values()), bits(fresh.field_values()));
-        assert_eq!(bits(reused.voronoi_distances()), bits(fresh.voronoi_distances()));
+        assert_eq!(bits(&reused.voronoi_distances()), bits(&fresh.voronoi_distances()));
         assert_eq!(reused.gvd, fresh.gvd);
         assert_eq!(reused.spec(), fresh.spec());
         assert_eq!(reused.obstacle_count(), 2);

@@ -14,12 +14,16 @@
 //!
 //! The result is the same bit for bit on any number of threads.
 //!
-//! **Memory.** The finished field keeps 16.125 bytes per cell
-//! ([`VoronoiField::BYTES_PER_CELL`]): `d_O`, `d_V` and `ρ_V` as `f32`, the nearest
-//! obstacle cell as `u32` and a GVD bit; 16 MB for a 1000 × 1000 grid. Building
-//! needs only small per-thread buffers beyond that (a band of 32 rows): the
-//! obstacle labels of the occupied cells borrow the `d_V` buffer until `d_V` is
-//! written, so a rebuild on the same size of grid allocates no per-cell memory. Distances are computed exactly in integers, scaled to metres in `f64`
+//! **Memory.** The finished field keeps 12.125 bytes per cell
+//! ([`VoronoiField::BYTES_PER_CELL`]): `d_O` and `ρ_V` as `f32`, the nearest
+//! obstacle cell as `u32` and a GVD bit; 12 MB for a 1000 × 1000 grid. `d_V`
+//! is computed a band of rows at a time for `ρ_V` and not kept
+//! ([`VoronoiField::voronoi_distances`] computes it again, bit for bit, when
+//! asked): fewer fresh pages make a fresh build faster. Building needs only
+//! small per-thread buffers beyond that (a band of 32 rows): the obstacle
+//! labels of the occupied cells borrow the `ρ_V` buffer until `ρ_V` is
+//! written, so a rebuild on the same size of grid allocates no per-cell
+//! memory. Distances are computed exactly in integers, scaled to metres in `f64`
 //! and rounded once to `f32`: a relative error of at most 2⁻²⁴ (6·10⁻⁸), under
 //! 0.1 mm for any distance below 1.6 km.
 //!
