@@ -168,6 +168,7 @@ fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32
         if dy.unsigned_abs() > MAX_SIDE as u64 { far } else { dy * dy }
     };
     let mut n = 0;
+    let mut inside = false;
     let (mut f_left, mut f_here) = (far, if w > 0 { f_of(0) } else { far });
     for q in 0..w {
         let f_right = if q + 1 < w { f_of(q + 1) } else { far };
@@ -184,6 +185,14 @@ fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32
         // so 2t + 1 = a, and q + 1 higher means b < 1 − 2t = 2 − a: a + b < 2.
         // A missing neighbour counts as infinitely high, so the ends are kept.
         if (fq - fl) + (fq - f_right) >= 2 {
+            continue;
+        }
+        // A site with sites either side in the row (inside an obstacle) is
+        // the lowest only on its own column, where its distance is 0: its
+        // neighbours are lower everywhere else. It is left out, and its cell
+        // written below.
+        if fq == 0 && fl == 0 && f_right == 0 {
+            inside = true;
             continue;
         }
         let q = q as i64;
@@ -233,6 +242,19 @@ fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32
             fr[lo..=hi].fill(rows[q as usize] as u32 * w as u32 + q as u32);
         }
         x_start = x_end + 1;
+    }
+    // The sites left out: distance 0, and each its own feature.
+    if inside {
+        let y = y as i32;
+        for (out, &row) in dist_row.iter_mut().zip(rows) {
+            *out = if row == y { 0.0 } else { *out };
+        }
+        if let Some(fr) = feat_row {
+            let own = y as u32 * w as u32;
+            for (x, (out, &row)) in fr.iter_mut().zip(rows).enumerate() {
+                *out = if row == y { own + x as u32 } else { *out };
+            }
+        }
     }
 }
 
