@@ -90,15 +90,12 @@ fn zeroed<T: Copy + Default + Send + Sync>(n: usize) -> Vec<T> {
 const GVD_BAND: usize = 32;
 
 /// The label of each cell's nearest obstacle, from the cells' features and the
-/// occupied cells' labels. Runs of one feature cost one comparison per cell.
+/// occupied cells' labels: one load per cell and no branch (a feature that
+/// changes every few cells would mispredict one), the grid having obstacles,
+/// so that every feature is a cell.
 fn nearest_labels(features: &[u32], cell_labels: &[u32], out: &mut [u32]) {
-    let (mut last_feature, mut last_label) = (NONE, NONE);
     for (out, &f) in out.iter_mut().zip(features) {
-        if f != last_feature {
-            last_feature = f;
-            last_label = if f == NONE { NONE } else { cell_labels[f as usize] };
-        }
-        *out = last_label;
+        *out = cell_labels.get(f as usize).copied().unwrap_or(NONE);
     }
 }
 
