@@ -439,7 +439,8 @@ type Formula = fn(Goal) -> Option<Word>;
 
 /// A normalised goal as the formulas take it: position, heading, and the
 /// heading's sine and cosine, taken once for all the formulas and their
-/// symmetries (which only flip their signs).
+/// symmetries (which only flip their signs); and the values several formulas
+/// compute alike, taken once per goal ([`Goal::new`]).
 #[derive(Clone, Copy, Debug)]
 struct Goal {
     x: Real,
@@ -447,6 +448,31 @@ struct Goal {
     phi: Real,
     sin_phi: Real,
     cos_phi: Real,
+    /// Polar coordinates of `(x − sin φ, y − 1 + cos φ)`, the CSC, CCC and
+    /// CCSC words' left circle.
+    left: (Real, Real),
+    /// The length of `(x + sin φ, y − 1 − cos φ)`, the right circle's.
+    right_rho: Real,
+}
+
+impl Goal {
+    fn new(x: Real, y: Real, phi: Real, sin_phi: Real, cos_phi: Real) -> Self {
+        let left = polar(x - sin_phi, y - 1.0 + cos_phi);
+        let right_rho = norm(x + sin_phi, y - 1.0 - cos_phi);
+        Self { x, y, phi, sin_phi, cos_phi, left, right_rho }
+    }
+
+    /// The goal and its timeflip, reflection and both, in that order.
+    fn symmetries(self) -> [Self; 4] {
+        let Self { x, y, phi, sin_phi, cos_phi, .. } = self;
+        // sin(−φ) = −sin φ and cos(−φ) = cos φ, exactly.
+        [
+            self,
+            Self::new(-x, y, -phi, -sin_phi, cos_phi),
+            Self::new(x, -y, -phi, -sin_phi, cos_phi),
+            Self::new(-x, -y, phi, sin_phi, cos_phi),
+        ]
+    }
 }
 
 /// The formulas with whether their backwards variants are distinct words. The CSC, CCCC
@@ -473,32 +499,30 @@ fn for_each_word(goal: LocalGoal, mut visit: impl FnMut(Word)) {
             visit(word);
         }
     };
-    let ahead = Goal { x, y, phi, sin_phi, cos_phi };
-    let back = Goal { x: x_back, y: y_back, ..ahead };
+    let ahead = Goal::new(x, y, phi, sin_phi, cos_phi).symmetries();
+    let back = Goal::new(x_back, y_back, phi, sin_phi, cos_phi).symmetries();
     for (formula, has_backwards) in FORMULAS {
-        for_each_symmetry(formula, ahead, &mut keep);
+        for_each_symmetry(formula, &ahead, &mut keep);
         if has_backwards {
-            for_each_symmetry(formula, back, &mut |w| keep(w.reversed()));
+            for_each_symmetry(formula, &back, &mut |w| keep(w.reversed()));
         }
     }
 }
 
-/// Runs one formula on the goal and on its timeflip, reflection and both, mapping each
-/// solution back to a word for the original goal.
-fn for_each_symmetry(formula: Formula, goal: Goal, visit: &mut impl FnMut(Word)) {
-    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
-    // sin(−φ) = −sin φ and cos(−φ) = cos φ, exactly.
-    let flipped = Goal { phi: -phi, sin_phi: -sin_phi, ..goal };
+/// Runs one formula on a goal's [`Goal::symmetries`], mapping each solution
+/// back to a word for the original goal.
+fn for_each_symmetry(formula: Formula, goals: &[Goal; 4], visit: &mut impl FnMut(Word)) {
+    let [goal, timeflip, reflection, both] = *goals;
     if let Some(word) = formula(goal) {
         visit(word);
     }
-    if let Some(word) = formula(Goal { x: -x, ..flipped }) {
+    if let Some(word) = formula(timeflip) {
         visit(word.timeflipped());
     }
-    if let Some(word) = formula(Goal { y: -y, ..flipped }) {
+    if let Some(word) = formula(reflection) {
         visit(word.reflected());
     }
-    if let Some(word) = formula(Goal { x: -x, y: -y, phi, sin_phi, cos_phi }) {
+    if let Some(word) = formula(both) {
         visit(word.timeflipped().reflected());
     }
 }
@@ -523,8 +547,7 @@ fn wrap(angle: Real) -> Real {
 
 /// Formula 8.1: L+ S+ L+.
 fn lp_sp_lp(goal: Goal) -> Option<Word> {
-    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
-    let (u, t) = polar(x - sin_phi, y - 1.0 + cos_phi);
+    let Goal { phi, left: (u, t), .. } = goal;
     if t < -ZERO {
         return None;
     }
@@ -534,12 +557,12 @@ fn lp_sp_lp(goal: Goal) -> Option<Word> {
 
 /// Formula 8.2: L+ S+ R+.
 fn lp_sp_rp(goal: Goal) -> Option<Word> {
-    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
-    let (rho, theta) = polar(x + sin_phi, y - 1.0 - cos_phi);
+    let Goal { x, y, phi, sin_phi, cos_phi, right_rho: rho, .. } = goal;
     let rho_sq = rho * rho;
     if rho_sq < 4.0 {
         return None;
     }
+    let theta = (y - 1.0 - cos_phi).atan2(x + sin_phi);
     let u = (rho_sq - 4.0).sqrt();
     let t = wrap(theta + 2.0_f64.atan2(u));
     let v = wrap(t - phi);
@@ -549,8 +572,7 @@ fn lp_sp_rp(goal: Goal) -> Option<Word> {
 /// Formulas 8.3 and 8.4 (with the paper's typo corrected): L+ R− L, where the last arc
 /// may go either way (C|C|C or C|CC).
 fn lp_rm_l(goal: Goal) -> Option<Word> {
-    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
-    let (rho, theta) = polar(x - sin_phi, y - 1.0 + cos_phi);
+    let Goal { phi, left: (rho, theta), .. } = goal;
     if rho > 4.0 {
         return None;
     }
@@ -573,10 +595,10 @@ fn tau_omega(u: Real, v: Real, xi: Real, eta: Real, phi: Real) -> (Real, Real) {
 
 /// Formula 8.7: L+ R+ L− R− (CC|CC), the two middle arcs equal.
 fn lp_rup_lum_rm(goal: Goal) -> Option<Word> {
-    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
+    let Goal { x, y, phi, sin_phi, cos_phi, right_rho, .. } = goal;
     let xi = x + sin_phi;
     let eta = y - 1.0 - cos_phi;
-    let rho = 0.25 * (2.0 + norm(xi, eta));
+    let rho = 0.25 * (2.0 + right_rho);
     if rho > 1.0 {
         return None;
     }
@@ -588,7 +610,7 @@ fn lp_rup_lum_rm(goal: Goal) -> Option<Word> {
 
 /// Formula 8.8: L+ R− L− R+ (C|CC|C), the two middle arcs equal.
 fn lp_rum_lum_rp(goal: Goal) -> Option<Word> {
-    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
+    let Goal { x, y, phi, sin_phi, cos_phi, .. } = goal;
     let xi = x + sin_phi;
     let eta = y - 1.0 - cos_phi;
     let rho = (20.0 - xi * xi - eta * eta) / 16.0;
@@ -604,8 +626,7 @@ fn lp_rum_lum_rp(goal: Goal) -> Option<Word> {
 
 /// Formula 8.9: L+ R−(π/2) S− L− (C|C₍π/2₎SC).
 fn lp_rm_sm_lm(goal: Goal) -> Option<Word> {
-    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
-    let (rho, theta) = polar(x - sin_phi, y - 1.0 + cos_phi);
+    let Goal { phi, left: (rho, theta), .. } = goal;
     if rho < 2.0 {
         return None;
     }
@@ -619,14 +640,12 @@ fn lp_rm_sm_lm(goal: Goal) -> Option<Word> {
 
 /// Formula 8.10: L+ R−(π/2) S− R− (C|C₍π/2₎SC).
 fn lp_rm_sm_rm(goal: Goal) -> Option<Word> {
-    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
-    let xi = x + sin_phi;
-    let eta = y - 1.0 - cos_phi;
-    let (rho, theta) = polar(-eta, xi);
+    let Goal { x, y, phi, sin_phi, cos_phi, right_rho: rho, .. } = goal;
     if rho < 2.0 {
         return None;
     }
-    let t = theta;
+    // The angle of (−η, ξ), ξ and η as in the CCSC words' right circle.
+    let t = (x + sin_phi).atan2(-(y - 1.0 - cos_phi));
     let u = 2.0 - rho;
     let v = wrap(t + FRAC_PI_2 - phi);
     (t >= -ZERO && u <= ZERO && v <= ZERO)
@@ -636,10 +655,9 @@ fn lp_rm_sm_rm(goal: Goal) -> Option<Word> {
 /// Formula 8.11 (with the paper's typo corrected): L+ R−(π/2) S− L−(π/2) R+
 /// (C|C₍π/2₎SC₍π/2₎|C).
 fn lp_rm_s_lm_rp(goal: Goal) -> Option<Word> {
-    let Goal { x, y, phi, sin_phi, cos_phi } = goal;
+    let Goal { x, y, phi, sin_phi, cos_phi, right_rho: rho, .. } = goal;
     let xi = x + sin_phi;
     let eta = y - 1.0 - cos_phi;
-    let rho = norm(xi, eta);
     if rho < 2.0 {
         return None;
     }
