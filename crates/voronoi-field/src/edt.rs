@@ -137,14 +137,23 @@ fn column_pass(sites: Sites<'_>, b: usize, below: &[i32], above: &[i32], s: &mut
         for x in sites.columns(y0 + r) {
             s.sweep[x] = y;
         }
-        for (slot, &up) in s.nearest_row[r * w..(r + 1) * w].iter_mut().zip(&s.sweep) {
-            // Strictly nearer above replaces the site below.
-            if up - y < y - *slot {
-                *slot = up;
-            }
-        }
+        keep_nearer(&mut s.nearest_row[r * w..(r + 1) * w], &s.sweep, y);
     }
     rows
+}
+
+/// Row `y` of pass 1: where the site above (`up`) is strictly nearer than the
+/// site below already in `nearest`, it replaces it. `up − y < y − below` is
+/// tested as `up + below < 2y` (the sentinels keep the sum in range), a
+/// select over the whole row, so the loop vectorises; a function of its own,
+/// so the compiler knows the rows do not overlap.
+#[inline(never)]
+fn keep_nearer(nearest: &mut [i32], up: &[i32], y: i32) {
+    let twice_y = 2 * y;
+    for (slot, &up) in nearest.iter_mut().zip(up) {
+        let below = *slot;
+        *slot = if up + below < twice_y { up } else { below };
+    }
 }
 
 /// `a/b ≤ c/d` for positive denominators, exactly: products fit `i64` for
