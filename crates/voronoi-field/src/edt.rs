@@ -94,6 +94,9 @@ struct Scratch {
     nearest_row: Vec<i32>,
     /// The running nearest row during a sweep.
     sweep: Vec<i32>,
+    /// Pass 2: the squared column distance of each column of the row, with
+    /// a column of "no site" at either end.
+    squared: Vec<i64>,
     /// The parabolas on a row's envelope, left to right.
     envelope: Vec<Parabola>,
 }
@@ -114,7 +117,12 @@ struct Parabola {
 
 impl Scratch {
     fn new(w: usize) -> Self {
-        Self { nearest_row: vec![0; BAND * w], sweep: vec![0; w], envelope: vec![Parabola::default(); w] }
+        Self {
+            nearest_row: vec![0; BAND * w],
+            sweep: vec![0; w],
+            squared: vec![0; w + 2],
+            envelope: vec![Parabola::default(); w],
+        }
     }
 }
 
@@ -156,6 +164,17 @@ fn keep_nearer(nearest: &mut [i32], up: &[i32], y: i32) {
     }
 }
 
+/// The squared distance from row `y` to each column's nearest site row: at
+/// least 2⁵⁹ for the sentinel rows, below 2⁴⁰ for real ones. A function of
+/// its own, so that the loop vectorises.
+#[inline(never)]
+fn squared_distances(rows: &[i32], y: i32, out: &mut [i64]) {
+    for (out, &row) in out.iter_mut().zip(rows) {
+        let dy = i64::from(row - y);
+        *out = dy * dy;
+    }
+}
+
 /// `a/b ≤ c/d` for positive denominators, exactly: products fit `i64` for
 /// sides up to [`MAX_SIDE`].
 #[inline]
@@ -169,20 +188,17 @@ fn frac_le(a: i64, b: i64, c: i64, d: i64) -> bool {
 fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32], feat_row: Option<&mut [u32]>) {
     let w = dist_row.len();
     let rows = &s.nearest_row[r * w..(r + 1) * w];
-    // Squared column distance of column q, or "infinite" (a value no real one
-    // reaches, with room to add to it) where the column has no site.
+    // Squared column distance of each column, "infinite" (at least `far`, a
+    // value no real one reaches, with room to add to it) where the column
+    // has no site and beyond either end.
     let far = 1i64 << 50;
-    let f_of = |q: usize| {
-        let dy = i64::from(rows[q]) - y as i64;
-        if dy.unsigned_abs() > MAX_SIDE as u64 { far } else { dy * dy }
-    };
+    let squared = &mut s.squared[..w + 2];
+    squared_distances(rows, y as i32, &mut squared[1..=w]);
+    (squared[0], squared[w + 1]) = (far, far);
     let mut n = 0;
     let mut inside = false;
-    let (mut f_left, mut f_here) = (far, if w > 0 { f_of(0) } else { far });
     for q in 0..w {
-        let f_right = if q + 1 < w { f_of(q + 1) } else { far };
-        let (fq, fl) = (f_here, f_left);
-        (f_left, f_here) = (f_here, f_right);
+        let (fl, fq, f_right) = (squared[q], squared[q + 1], squared[q + 2]);
         if fq >= far {
             continue;
         }

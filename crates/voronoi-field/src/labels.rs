@@ -20,14 +20,14 @@ pub(crate) struct Labels {
 }
 
 impl Labels {
-    /// Writes every cell's label into `per_cell` (row-major, `width` wide):
-    /// the obstacle's label on occupied cells, [`crate::edt::NONE`] elsewhere.
+    /// Writes each occupied cell's obstacle label into `per_cell` (row-major,
+    /// `width` wide); free cells are left as they are (the field reads the
+    /// labels only of occupied cells, the features).
     pub fn fill_cells(&self, width: usize, per_cell: &mut [u32]) {
         if width == 0 {
             return;
         }
         per_cell.par_chunks_mut(width).enumerate().for_each(|(y, row)| {
-            row.fill(crate::edt::NONE);
             for (i, &(a, b)) in self.runs[y].iter().enumerate() {
                 row[a as usize..=b as usize].fill(self.run_label[self.first_id[y] + i]);
             }
@@ -171,6 +171,13 @@ mod tests {
                 }
             }
             prop_assert_eq!(map.len(), labels.count);
+            // Per cell: the label on occupied cells, free cells untouched.
+            let untouched = u32::MAX - 1;
+            let mut per_cell = vec![untouched; w * h];
+            labels.fill_cells(w, &mut per_cell);
+            for i in 0..w * h {
+                prop_assert_eq!(per_cell[i], if cells[i] { got[i] } else { untouched });
+            }
         }
     }
 
