@@ -101,7 +101,7 @@ fn nearest_labels(features: &[u32], cell_labels: &[u32], out: &mut [u32]) {
 
 /// Marks the GVD cells of one row, given each cell's nearest-obstacle label
 /// and distance on the row and the rows below and above; `flags` is scratch of
-/// the row's length.
+/// the row's words' 64 cells a word (zero past the row's end).
 #[allow(clippy::needless_bitwise_bool, reason = "eager `&` keeps the loop free of branches, so it vectorises")]
 fn mark_gvd_row(
     here: (&[u32], &[f32]),
@@ -139,8 +139,15 @@ fn mark_gvd_row(
             *flag = on(lm[i], dm[i], [(ll[i], dl[i]), (lr[i], dr[i]), (lb[i], db[i]), (la[i], da[i])]);
         }
     }
-    for (word, chunk) in out.iter_mut().zip(flags.chunks(64)) {
-        *word = chunk.iter().enumerate().fold(0u64, |bits, (i, &f)| bits | u64::from(f) << i);
+    // Eight 0/1 bytes to eight bits at once: the product puts byte i's bit
+    // at bit 56 + i, and every other partial product below 56 (at distinct
+    // bits, so without carries) or past 63.
+    const GATHER: u64 = 0x0102_0408_1020_4080;
+    for (word, chunk) in out.iter_mut().zip(flags.chunks_exact(64)) {
+        *word = chunk.chunks_exact(8).enumerate().fold(0u64, |bits, (j, eight)| {
+            let bytes = u64::from_le_bytes(eight.try_into().unwrap_or_default());
+            bits | (bytes.wrapping_mul(GATHER) >> 56) << (8 * j)
+        });
     }
 }
 
@@ -239,7 +246,7 @@ impl VoronoiField {
             let label_row = |y: usize, out: &mut [u32]| nearest_labels(&features[y * w..(y + 1) * w], cell_labels, out);
             let d_row = |y: usize| &d_o[y * w..(y + 1) * w];
             self.gvd.par_chunks_mut(words_per_row * GVD_BAND).enumerate().for_each_init(
-                || (vec![0; w], vec![0; w], vec![0; w], vec![0; w]),
+                || (vec![0; w], vec![0; w], vec![0; w], vec![0; 64 * words_per_row]),
                 |(below, here, above, flags), (b, out)| {
                     // A rolling window of three rows of nearest-obstacle labels.
                     let y0 = b * GVD_BAND;
