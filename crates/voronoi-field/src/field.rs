@@ -99,6 +99,11 @@ fn nearest_labels(features: &[u32], cell_labels: &[u32], out: &mut [u32]) {
     }
 }
 
+/// Eight 0/1 bytes to eight bits at once: multiplied by this, byte i's bit
+/// lands at bit 56 + i, and every other partial product below 56 (at distinct
+/// bits, so without carries) or past 63.
+const GATHER: u64 = 0x0102_0408_1020_4080;
+
 /// Marks the GVD cells of one row, given each cell's nearest-obstacle label
 /// and distance on the row and the rows below and above; `flags` is scratch of
 /// the row's words' 64 cells a word (zero past the row's end).
@@ -139,10 +144,6 @@ fn mark_gvd_row(
             *flag = on(lm[i], dm[i], [(ll[i], dl[i]), (lr[i], dr[i]), (lb[i], db[i]), (la[i], da[i])]);
         }
     }
-    // Eight 0/1 bytes to eight bits at once: the product puts byte i's bit
-    // at bit 56 + i, and every other partial product below 56 (at distinct
-    // bits, so without carries) or past 63.
-    const GATHER: u64 = 0x0102_0408_1020_4080;
     for (word, chunk) in out.iter_mut().zip(flags.chunks_exact(64)) {
         *word = chunk.chunks_exact(8).enumerate().fold(0u64, |bits, (j, eight)| {
             let bytes = u64::from_le_bytes(eight.try_into().unwrap_or_default());
