@@ -209,6 +209,7 @@ fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32
         // left out, q + 1 being higher at x would make q − 1 tie with q there,
         // so 2t + 1 = a, and q + 1 higher means b < 1 − 2t = 2 − a: a + b < 2.
         // A missing neighbour counts as infinitely high, so the ends are kept.
+        // (Inside an obstacle, below, the column's own cell is written after.)
         if (fq - fl) + (fq - f_right) >= 2 {
             continue;
         }
@@ -437,6 +438,21 @@ mod tests {
         let (a, b) = (run(1), run(2));
         assert_eq!(a.feature, b.feature);
         assert!(a.distance.iter().zip(&b.distance).all(|(x, y)| x.to_bits() == y.to_bits()));
+    }
+
+    /// The longest side allowed, one site at either end: the sentinel rows
+    /// and squared distances stay in range (the test profile checks overflow).
+    #[test]
+    fn the_longest_side_is_exact() {
+        let h = MAX_SIDE;
+        for site in [0, h - 1] {
+            let bits: Vec<u64> = (0..h).map(|y| u64::from(y == site)).collect();
+            let t = transform(Sites { width: 1, height: h, words_per_row: 1, bits: &bits }, 1.0, true);
+            let far_end = if site == 0 { h - 1 } else { 0 };
+            assert_eq!(t.distance[far_end], (h - 1) as f32);
+            assert_eq!(t.feature[far_end], site as u32);
+            assert_eq!(t.distance[site], 0.0);
+        }
     }
 
     #[test]

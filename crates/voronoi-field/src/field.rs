@@ -144,6 +144,7 @@ fn mark_gvd_row(
             *flag = on(lm[i], dm[i], [(ll[i], dl[i]), (lr[i], dr[i]), (lb[i], db[i]), (la[i], da[i])]);
         }
     }
+    debug_assert_eq!(flags.len(), 64 * out.len(), "a flag for every bit of the row's words");
     for (word, chunk) in out.iter_mut().zip(flags.chunks_exact(64)) {
         *word = chunk.chunks_exact(8).enumerate().fold(0u64, |bits, (j, eight)| {
             let bytes = u64::from_le_bytes(eight.try_into().unwrap_or_default());
@@ -339,7 +340,8 @@ impl VoronoiField {
     /// keep it (the planner reads only `d_O` and `ρ_V`, and a 4-byte buffer
     /// per cell costs the build its pages): this runs the same transform
     /// again on the kept GVD, on the current rayon pool, and returns the
-    /// values the build used, bit for bit.
+    /// values the build used, bit for bit. It allocates 4 bytes a cell and
+    /// runs a whole transform: call it once for the map, not per query.
     #[must_use]
     pub fn voronoi_distances(&self) -> Vec<f32> {
         let (w, h) = (self.spec.width(), self.spec.height());
@@ -504,7 +506,8 @@ mod tests {
     /// Random grids of a few random rectangles, so there are several obstacles.
     fn scene() -> impl Strategy<Value = (usize, usize, Vec<bool>)> {
         (
-            2..64_usize,
+            // Up to three words of GVD bits a row.
+            2..150_usize,
             2..64_usize,
             proptest::collection::vec((0.0..1.0_f64, 0.0..1.0_f64, 0..12_usize, 0..12_usize), 0..8),
         )
