@@ -1,7 +1,7 @@
 //! The Voronoi field over a grid: building it in parallel, and querying it at
 //! any world point.
 
-use crate::edt::{MAX_SIDE, NONE, Sites, transform_into};
+use crate::edt::{MAX_SIDE, NONE, Sites, transform, transform_into};
 use crate::labels::label;
 use crate::{FieldConfig, FieldError};
 use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
@@ -146,10 +146,10 @@ fn mark_gvd_row(
     }
     debug_assert_eq!(flags.len(), 64 * out.len(), "a flag for every bit of the row's words");
     for (word, chunk) in out.iter_mut().zip(flags.chunks_exact(64)) {
-        *word = chunk.chunks_exact(8).enumerate().fold(0u64, |bits, (j, eight)| {
-            let bytes = u64::from_le_bytes(eight.try_into().unwrap_or_default());
-            bits | (bytes.wrapping_mul(GATHER) >> 56) << (8 * j)
-        });
+        *word =
+            chunk.as_chunks::<8>().0.iter().enumerate().fold(0u64, |bits, (j, &eight)| {
+                bits | (u64::from_le_bytes(eight).wrapping_mul(GATHER) >> 56) << (8 * j)
+            });
     }
 }
 
@@ -346,9 +346,7 @@ impl VoronoiField {
     pub fn voronoi_distances(&self) -> Vec<f32> {
         let (w, h) = (self.spec.width(), self.spec.height());
         let sites = Sites { width: w, height: h, words_per_row: self.gvd_words_per_row, bits: &self.gvd };
-        let mut out = vec![0.0; w * h];
-        transform_into(sites, self.spec.resolution_m(), Some(&mut out), None, None);
-        out
+        transform(sites, self.spec.resolution_m(), false).distance
     }
 
     /// `ρ_V` at each cell centre, in [0, 1], row-major.
