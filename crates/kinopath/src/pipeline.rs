@@ -192,17 +192,14 @@ impl<'w> Planner<'w> {
                 Err(PlanFailure { kind: FailureKind::TimeLimit(budget), stats: SearchStats::default() })
             }
         };
-        if let (Ok(found), Some(escape)) = (&mut result, &escape)
-            && let Err(kind) = join_escape(found, escape, &settings.search)
-        {
-            let stats = found.stats.clone();
-            result = Err(PlanFailure { kind, stats });
-        }
-        if let (Ok(found), Some(escape)) = (&mut result, &start_escape)
-            && let Err(kind) = join_start_escape(found, escape, &settings.search)
-        {
-            let stats = found.stats.clone();
-            result = Err(PlanFailure { kind, stats });
+        // The goal's strokes are joined after the path, then the start's before it.
+        for (escape, join) in [(&escape, join_escape as Join), (&start_escape, join_start_escape)] {
+            if let (Ok(found), Some(escape)) = (&mut result, escape)
+                && let Err(kind) = join(found, escape, &settings.search)
+            {
+                let stats = found.stats.clone();
+                result = Err(PlanFailure { kind, stats });
+            }
         }
         let stats = stats_of(&result);
         debug!(
@@ -288,6 +285,9 @@ impl<'w> Planner<'w> {
         (true, found)
     }
 }
+
+/// Joins a pocket's strokes to a path planned to (or from) its exit.
+type Join = fn(&mut Plan, &Escape, &SearchConfig) -> Result<(), FailureKind>;
 
 /// Appends the drive out of the goal's pocket, from its exit into the goal,
 /// to a path planned to that exit.
