@@ -24,7 +24,7 @@
 //! axle alone: a bus is 7 m long, and a path centred at its rear axle can
 //! still put its front into a kerb.
 
-use crate::banded::BandedSpd;
+use crate::banded::Band;
 use kinopath_vehicle_model::Point2;
 use kinopath_voronoi_field::VoronoiField;
 
@@ -99,7 +99,7 @@ pub struct Objective<'a> {
 /// Where the evaluation puts its derivatives.
 struct Sink<'s> {
     gradient: Option<&'s mut [f64]>,
-    hessian: Option<&'s mut BandedSpd>,
+    hessian: Option<&'s mut Band>,
 }
 
 /// The unknown index of coordinate `c` of inner point `p`.
@@ -153,7 +153,7 @@ impl Objective<'_> {
     /// `J`, its gradient and the Gauss–Newton matrix `2·JᵣᵀJᵣ` of its
     /// squared residuals; a pinned vertex's rows are the identity, with a zero
     /// gradient, so its step is zero.
-    pub fn normal_equations(&self, pts: &[P], gradient: &mut [f64], hessian: &mut BandedSpd) -> f64 {
+    pub fn normal_equations(&self, pts: &[P], gradient: &mut [f64], hessian: &mut Band) -> f64 {
         gradient.fill(0.0);
         hessian.clear();
         let value = self.evaluate(pts, Sink { gradient: Some(&mut *gradient), hessian: Some(&mut *hessian) });
@@ -569,10 +569,10 @@ mod tests {
         let (pinned, tangents) = pinned_at(pts.len(), 5, [1.0, 0.0]);
         let objective = test_objective(&field, &pinned, &tangents);
         let m = unknowns(pts.len());
-        let mut a = BandedSpd::new(m).unwrap();
+        let mut a = Band::new(m);
         let mut g = vec![0.0; m];
         objective.normal_equations(&pts, &mut g, &mut a);
-        a.solve(&mut g).unwrap();
+        crate::banded::BandedSpd::new(m).unwrap().solve(&a, &mut g).unwrap();
         assert!(g.iter().all(|v| v.is_finite()));
     }
 }

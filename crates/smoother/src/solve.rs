@@ -4,7 +4,7 @@
 //! (so `J` never rises), and stop when an accepted step improves `J` by less
 //! than the relative tolerance, at the iteration cap, or at the deadline.
 
-use crate::banded::{BandedSpd, SolveFailure};
+use crate::banded::{Band, BandedSpd, SolveFailure};
 use crate::objective::{Objective, P, unknowns};
 use std::time::Instant;
 
@@ -96,6 +96,8 @@ pub const GD_WINDOW: usize = 50;
 /// the Gauss–Newton matrix of the squared residuals (banded, factorised by
 /// faer's sparse Cholesky); λ falls by 3 after an accepted step (but stays
 /// after one that followed a rejection) and rises by 4 after a rejected one.
+/// A trial point is evaluated with its normal equations, which an accepted
+/// step then keeps, rather than evaluated once for `J` and again for them.
 /// Returns the iterations taken (accepted or not).
 pub fn levenberg_marquardt(
     objective: &Objective<'_>,
@@ -107,8 +109,12 @@ pub fn levenberg_marquardt(
     if m == 0 {
         return Ok(0);
     }
-    let mut system = BandedSpd::new(m)?;
+    let mut solver = BandedSpd::new(m)?;
+    // The normal equations at `pts`, and at the trial point: a step that is
+    // accepted has its own already.
+    let (mut system, mut at_trial) = (Band::new(m), Band::new(m));
     let mut gradient = vec![0.0; m];
+    let mut trial_gradient = vec![0.0; m];
     let mut step = vec![0.0; m];
     let mut diagonal = vec![0.0; m];
     let mut trial = Vec::with_capacity(pts.len());
@@ -126,7 +132,7 @@ pub fn levenberg_marquardt(
             system.add_diagonal(i, lambda * d.max(floor));
         }
         step.copy_from_slice(&gradient);
-        let solved = system.solve(&mut step);
+        let solved = solver.solve(&system, &mut step);
         for (i, &d) in diagonal.iter().enumerate() {
             system.add_diagonal(i, -lambda * d.max(floor));
         }
@@ -134,14 +140,16 @@ pub fn levenberg_marquardt(
         // diagonal; treat it as a rejected step, with more damping.
         let f_trial = if solved.is_ok() {
             apply(pts, &step, 1.0, &mut trial);
-            objective.value(&trial)
+            objective.normal_equations(&trial, &mut trial_gradient, &mut at_trial)
         } else {
             f64::INFINITY
         };
         if f_trial < f {
             std::mem::swap(pts, &mut trial);
+            std::mem::swap(&mut gradient, &mut trial_gradient);
+            std::mem::swap(&mut system, &mut at_trial);
             let done = converged(f, f_trial, tolerance);
-            f = objective.normal_equations(pts, &mut gradient, &mut system);
+            f = f_trial;
             // After a rejection, the damping that just worked is kept for
             // the next step: lowering it at once is mostly rejected again.
             if !after_rejection {
