@@ -1047,8 +1047,13 @@ impl<'a> ClearanceGauge<'a> {
     /// The least outline distance under `cap` (or `cap`), the bound already
     /// found below it; giving up at the first point under `cap` when `first`.
     /// A point at distance `d` vouches for the points within `(d − best)/√2`
-    /// along the outline, so only the others are looked up — when the whole
-    /// outline is on the grid, as the map's slope bound needs.
+    /// of it along the outline, either way, so only the others are looked up
+    /// — when the whole outline is on the grid, as the map's slope bound
+    /// needs. Each stretch not yet vouched for is looked up at its middle and
+    /// what that leaves of it either side is taken in turn, so each look-up
+    /// vouches for both its sides (a scan in order would use only the side
+    /// ahead): about half the look-ups where the outline runs close to an
+    /// obstacle, as along a bay's sides.
     fn outline_min(&self, to_world: impl Fn(Point2) -> Point2, cap: Real, first: bool) -> Real {
         let spec = self.field.spec();
         // On the grid as the map reads it: the corners' cells exist.
@@ -1058,8 +1063,14 @@ impl<'a> ClearanceGauge<'a> {
         let per_metre = if on_grid && res > 0.0 { 1.0 / (MAP_SLOPE * self.step) } else { 0.0 };
         let n = self.outline.len();
         let mut best = cap;
-        let mut k = 0;
-        while k < n {
+        // Stretches `lo..hi` still to vouch for; the left part of a split is
+        // taken first, so the stack holds at most one stretch per halving.
+        let mut open: Vec<(usize, usize)> = Vec::with_capacity(2 * (usize::BITS - n.leading_zeros()) as usize + 2);
+        if n > 0 {
+            open.push((0, n));
+        }
+        while let Some((lo, hi)) = open.pop() {
+            let k = lo + (hi - lo) / 2;
             let d = self.field.obstacle_distance(to_world(self.outline[k])).value;
             if d < best {
                 best = d;
@@ -1067,17 +1078,22 @@ impl<'a> ClearanceGauge<'a> {
                     break;
                 }
             }
-            // At least the next point; `d − best` is never negative here. An
-            // infinite distance (a map without obstacles) vouches for every
-            // point on the grid, and off it for none.
-            let skip = if d.is_finite() {
+            // `d − best` is never negative here. An infinite distance (a map
+            // without obstacles) vouches for every point on the grid, and off
+            // it for none.
+            let reach = if d.is_finite() {
                 ((d - best) * per_metre).min(n as Real) as usize
             } else if per_metre > 0.0 {
                 n
             } else {
                 0
             };
-            k += 1 + skip;
+            if k + 1 + reach < hi {
+                open.push((k + 1 + reach, hi));
+            }
+            if lo + reach < k {
+                open.push((lo, k - reach));
+            }
         }
         best
     }
