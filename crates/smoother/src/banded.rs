@@ -66,12 +66,24 @@ impl Band {
         self.values.fill(0.0);
     }
 
+    /// Copies the entries of `other`, a band of the same order.
+    pub fn copy_from(&mut self, other: &Band) {
+        self.values.copy_from_slice(&other.values);
+    }
+
     /// Adds `value` to entry `(row, col)` of the lower band and so to its
     /// mirror (`row ≥ col`, `row − col ≤` [`HALF_BANDWIDTH`]).
     pub fn add(&mut self, row: usize, col: usize, value: f64) {
         debug_assert!(row >= col && row - col <= HALF_BANDWIDTH && row < self.n);
         // Stored as (col, row) of the upper band: column `row` from row `row − 5`.
         self.values[Self::start(row) + col - row.saturating_sub(HALF_BANDWIDTH)] += value;
+    }
+
+    /// Entry `(row, col)` of the lower band (`row ≥ col`, `row − col ≤`
+    /// [`HALF_BANDWIDTH`]).
+    #[cfg(test)]
+    pub fn entry(&self, row: usize, col: usize) -> f64 {
+        self.values[Self::start(row) + col - row.saturating_sub(HALF_BANDWIDTH)]
     }
 
     /// Entry `(i, i)`.

@@ -100,6 +100,22 @@ pub struct Objective<'a> {
 struct Sink<'s> {
     gradient: Option<&'s mut [f64]>,
     hessian: Option<&'s mut Band>,
+    /// The residuals whose Gauss–Newton terms go into `hessian`.
+    part: Part,
+}
+
+/// A share of the residuals. The smoothness residuals and the pinned
+/// vertices' tangent lines are linear in the points, so their Gauss–Newton
+/// terms are the same at every point: a minimiser adds them once
+/// ([`Objective::linear_hessian`]) and then only the others.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Part {
+    /// Every residual.
+    All,
+    /// The linear residuals alone (and `J` is not wanted).
+    Linear,
+    /// The residuals that are not linear.
+    Nonlinear,
 }
 
 /// The unknown index of coordinate `c` of inner point `p`.
@@ -119,12 +135,15 @@ impl Sink<'_> {
     }
 
     /// Adds a squared residual `r²` whose derivatives are `jac` (unknown
-    /// index, ∂r/∂z; fixed points already left out).
-    fn residual(&mut self, r: f64, jac: &[(usize, f64)]) {
+    /// index, ∂r/∂z; fixed points already left out), of the `part` given.
+    fn residual(&mut self, r: f64, jac: &[(usize, f64)], part: Part) {
         if let Some(g) = self.gradient.as_deref_mut() {
             for &(i, d) in jac {
                 g[i] += 2.0 * r * d;
             }
+        }
+        if self.part != Part::All && self.part != part {
+            return;
         }
         if let Some(h) = self.hessian.as_deref_mut() {
             for &(i, di) in jac {
@@ -141,29 +160,38 @@ impl Sink<'_> {
 impl Objective<'_> {
     /// `J` at `pts`.
     pub fn value(&self, pts: &[P]) -> f64 {
-        self.evaluate(pts, Sink { gradient: None, hessian: None })
+        self.evaluate(pts, Sink { gradient: None, hessian: None, part: Part::All })
     }
 
     /// `J` at `pts`, with its gradient written to `gradient`.
     pub fn value_and_gradient(&self, pts: &[P], gradient: &mut [f64]) -> f64 {
         gradient.fill(0.0);
-        self.evaluate(pts, Sink { gradient: Some(gradient), hessian: None })
+        self.evaluate(pts, Sink { gradient: Some(gradient), hessian: None, part: Part::All })
     }
 
-    /// `J`, its gradient and the Gauss–Newton matrix `2·JᵣᵀJᵣ` of its
-    /// squared residuals; a pinned vertex's rows are the identity, with a zero
-    /// gradient, so its step is zero.
-    pub fn normal_equations(&self, pts: &[P], gradient: &mut [f64], hessian: &mut Band) -> f64 {
-        gradient.fill(0.0);
+    /// The share of the Gauss–Newton matrix that does not depend on the
+    /// points (those of the residuals linear in them, [`Part::Linear`]), with
+    /// a pinned vertex's rows the identity, for [`Self::normal_equations`]:
+    /// the same for every `pts` of this length while the pinned vertices stay.
+    pub fn linear_hessian(&self, pts: &[P], hessian: &mut Band) {
         hessian.clear();
-        let value = self.evaluate(pts, Sink { gradient: Some(&mut *gradient), hessian: Some(&mut *hessian) });
+        self.evaluate(pts, Sink { gradient: None, hessian: Some(&mut *hessian), part: Part::Linear });
         for p in 2..pts.len().saturating_sub(2) {
             if self.pinned[p] {
                 hessian.add_diagonal(2 * (p - 2), 1.0);
                 hessian.add_diagonal(2 * (p - 2) + 1, 1.0);
             }
         }
-        value
+    }
+
+    /// `J`, its gradient and the Gauss–Newton matrix `2·JᵣᵀJᵣ` of its
+    /// squared residuals, `linear` ([`Self::linear_hessian`]) plus the rest;
+    /// a pinned vertex's rows are the identity, with a zero gradient, so its
+    /// step is zero.
+    pub fn normal_equations(&self, pts: &[P], linear: &Band, gradient: &mut [f64], hessian: &mut Band) -> f64 {
+        gradient.fill(0.0);
+        hessian.copy_from(linear);
+        self.evaluate(pts, Sink { gradient: Some(&mut *gradient), hessian: Some(&mut *hessian), part: Part::Nonlinear })
     }
 
     /// The unknown index of coordinate `c` of point `p`, if it may move.
@@ -253,7 +281,7 @@ impl Objective<'_> {
                 }
             }
         }
-        sink.residual(r, jac);
+        sink.residual(r, jac, Part::Nonlinear);
         r * r
     }
 
@@ -278,7 +306,7 @@ impl Objective<'_> {
                 jac.clear();
                 jac.extend(self.free(q, 0, len).map(|i| (i, -t.smoothness * d[1])));
                 jac.extend(self.free(q, 1, len).map(|i| (i, t.smoothness * d[0])));
-                sink.residual(r, &jac);
+                sink.residual(r, &jac, Part::Linear);
             }
         }
         // Smoothness and curvature at every vertex, ends included (the ghosts
@@ -294,13 +322,14 @@ impl Objective<'_> {
                 }
                 jac.clear();
                 jac.extend(weights.iter().filter_map(|&(q, w)| self.free(q, k, len).map(|i| (i, t.smoothness * w))));
-                sink.residual(r, &jac);
+                sink.residual(r, &jac, Part::Linear);
             }
             // At an end the ghost's chord is the fixed tangent, not a chord: a
             // circle leaves its tangent at half the angle it turns over the
             // next chord, so the turn there stands for twice the curvature.
             let scale = if p == 1 || p == len - 2 { 2.0 } else { 1.0 };
             if t.curvature > 0.0
+                && sink.part != Part::Linear
                 && let Some((kappa, d_prev, d_here, d_next)) = turn_curvature(a, b, c, t.kappa_target / scale)
                 && scale * kappa > t.kappa_target
             {
@@ -317,11 +346,14 @@ impl Objective<'_> {
                         }
                     }
                 }
-                sink.residual(r, &jac);
+                sink.residual(r, &jac, Part::Nonlinear);
             }
         }
         // The field terms at the free vertices: the Voronoi term at the rear
         // axle, the obstacle term at each point along the body.
+        if sink.part == Part::Linear {
+            return total;
+        }
         for p in 2..len.saturating_sub(2) {
             if self.pinned[p] {
                 continue;
@@ -563,15 +595,48 @@ mod tests {
     }
 
     #[test]
+    fn the_linear_share_and_the_rest_make_the_whole_matrix() {
+        let field = field();
+        let pts = wavy(24);
+        let (pinned, tangents) = pinned_at(pts.len(), 9, [0.6, 0.8]);
+        let objective = test_objective(&field, &pinned, &tangents);
+        let m = unknowns(pts.len());
+        let (mut whole, mut linear, mut split) = (Band::new(m), Band::new(m), Band::new(m));
+        let (mut g_whole, mut g_split) = (vec![0.0; m], vec![0.0; m]);
+        let sink = Sink { gradient: Some(&mut g_whole), hessian: Some(&mut whole), part: Part::All };
+        let value = objective.evaluate(&pts, sink);
+        for p in [0, 1, 9, pts.len() - 2, pts.len() - 1] {
+            if (2..pts.len() - 2).contains(&p) {
+                whole.add_diagonal(2 * (p - 2), 1.0);
+                whole.add_diagonal(2 * (p - 2) + 1, 1.0);
+            }
+        }
+        objective.linear_hessian(&pts, &mut linear);
+        assert_eq!(objective.normal_equations(&pts, &linear, &mut g_split, &mut split), value);
+        assert_eq!(g_split, g_whole);
+        let mut differs = false;
+        for row in 0..m {
+            for col in row.saturating_sub(crate::banded::HALF_BANDWIDTH)..=row {
+                let (w, s) = (whole.entry(row, col), split.entry(row, col));
+                assert!((w - s).abs() <= 1e-12 * w.abs().max(1.0), "({row}, {col}): {w} vs {s}");
+                differs |= (w - linear.entry(row, col)).abs() > 1e-6;
+            }
+        }
+        // The field and curvature terms count: the linear share alone is not the matrix.
+        assert!(differs);
+    }
+
+    #[test]
     fn normal_equations_are_positive_definite_with_fixed_ends() {
         let field = field();
         let pts = wavy(10);
         let (pinned, tangents) = pinned_at(pts.len(), 5, [1.0, 0.0]);
         let objective = test_objective(&field, &pinned, &tangents);
         let m = unknowns(pts.len());
-        let mut a = Band::new(m);
+        let (mut linear, mut a) = (Band::new(m), Band::new(m));
         let mut g = vec![0.0; m];
-        objective.normal_equations(&pts, &mut g, &mut a);
+        objective.linear_hessian(&pts, &mut linear);
+        objective.normal_equations(&pts, &linear, &mut g, &mut a);
         crate::banded::BandedSpd::new(m).unwrap().solve(&a, &mut g).unwrap();
         assert!(g.iter().all(|v| v.is_finite()));
     }
