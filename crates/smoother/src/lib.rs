@@ -367,9 +367,10 @@ pub struct SmoothStats {
     /// The output path.
     pub after: PathMetrics,
     /// Wall time of the smoothing: optimisation, curves and safety checks.
+    /// `before` is measured beside it, on the pool's other threads, and so
+    /// counts here only where it takes longer.
     pub time: Duration,
-    /// Wall time of measuring `before` and `after` (their clearances), not
-    /// included in `time`.
+    /// Wall time of measuring `after` (its clearance), not included in `time`.
     pub metrics_time: Duration,
 }
 
@@ -452,14 +453,29 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
         segment.raw_clearance = gauge.below_along(segment.raw.iter().map(|p| (*p, config.clearance_floor_m)), false);
     });
     let check = Check { collision: &checker, clearance: &gauge, floor_m: config.clearance_floor_m };
-    let results: Vec<SegmentResult> = segments
-        .par_iter()
-        .map(|segment| smooth_segment(segment, problem, &check, config, (d_max, deadline), &body_offsets))
-        .collect();
-    let mut stats = SmoothStats { segments: segments.len(), ..SmoothStats::default() };
+    let mut input_samples: Vec<(Pose2, Real)> = Vec::with_capacity(problem.path.len());
+    for (i, segment) in segments.iter().enumerate() {
+        let skip = usize::from(i > 0);
+        input_samples.extend(segment.raw.iter().zip(&segment.raw_kappa).skip(skip).map(|(p, k)| (*p, *k)));
+    }
+    // The input is measured beside the smoothing, on the pool's other
+    // threads: a path of one segment leaves them idle otherwise.
+    let (results, before): (Vec<SegmentResult>, PathMetrics) = rayon::join(
+        || {
+            segments
+                .par_iter()
+                .map(|segment| smooth_segment(segment, problem, &check, config, (d_max, deadline), &body_offsets))
+                .collect()
+        },
+        || {
+            // The input's clearances are known wherever they are below the floor.
+            let input_least = segments.iter().flat_map(|s| &s.raw_clearance).fold(Real::INFINITY, |a, &c| a.min(c));
+            metrics(&input_samples, &gauge, (input_least < config.clearance_floor_m).then_some(input_least))
+        },
+    );
+    let mut stats = SmoothStats { segments: segments.len(), before, ..SmoothStats::default() };
     let mut poses: Vec<SmoothedPose> = Vec::with_capacity(problem.path.len());
     let mut cusps = Vec::new();
-    let mut input_samples: Vec<(Pose2, Real)> = Vec::with_capacity(problem.path.len());
     for (i, (segment, result)) in segments.iter().zip(results).enumerate() {
         stats.iterations += result.iterations;
         stats.free_vertices += result.free;
@@ -476,7 +492,6 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
             reverse: segment.reverse,
             kappa: s.kappa,
         }));
-        input_samples.extend(segment.raw.iter().zip(&segment.raw_kappa).skip(skip).map(|(p, k)| (*p, *k)));
     }
     if poses.len() > config.max_poses {
         return Err(too_many(poses.len() as Real));
@@ -486,13 +501,8 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     }
     stats.time = started.elapsed();
     let measuring = Instant::now();
-    // The input's clearances are known wherever they are below the floor.
-    let input_least = segments.iter().flat_map(|s| &s.raw_clearance).fold(Real::INFINITY, |a, &c| a.min(c));
     let output: Vec<(Pose2, Real)> = poses.iter().map(|p| (p.pose, p.kappa)).collect();
-    (stats.before, stats.after) = rayon::join(
-        || metrics(&input_samples, &gauge, (input_least < config.clearance_floor_m).then_some(input_least)),
-        || metrics(&output, &gauge, None),
-    );
+    stats.after = metrics(&output, &gauge, None);
     stats.metrics_time = measuring.elapsed();
     Ok(Smoothed { poses, cusps, stats })
 }
@@ -970,6 +980,9 @@ struct ClearanceGauge<'a> {
     step: Real,
 }
 
+/// Paths of at least this many poses are measured in two halves at once.
+const LEAST_SPLIT_POSES: usize = 1024;
+
 /// The bilinear distance map's largest slope, with a little room for the
 /// rounding of its `f32` values.
 const MAP_SLOPE: Real = std::f64::consts::SQRT_2 * (1.0 + 1e-3);
@@ -1099,8 +1112,20 @@ impl<'a> ClearanceGauge<'a> {
     }
 
     /// The least clearance over `path`: poses in order of their lower
-    /// bounds, until no bound can beat the best found.
+    /// bounds, until no bound can beat the best found; a long path in two
+    /// halves, side by side on the pool's threads (the least of the two is
+    /// the same number whichever finds it).
     fn least(&self, path: &[(Pose2, Real)]) -> Real {
+        if path.len() >= LEAST_SPLIT_POSES {
+            let (a, b) = path.split_at(path.len() / 2);
+            let (a, b) = rayon::join(|| self.least_of(a), || self.least_of(b));
+            return a.min(b);
+        }
+        self.least_of(path)
+    }
+
+    /// [`Self::least`] on one thread.
+    fn least_of(&self, path: &[(Pose2, Real)]) -> Real {
         let mut bounds: Vec<(Real, usize)> =
             path.iter().enumerate().map(|(i, (pose, _))| (self.lower_bound(pose), i)).collect();
         bounds.sort_by(|a, b| a.0.total_cmp(&b.0));
