@@ -367,10 +367,9 @@ pub struct SmoothStats {
     /// The output path.
     pub after: PathMetrics,
     /// Wall time of the smoothing: optimisation, curves and safety checks.
-    /// `before` is measured beside it, on the pool's other threads, and so
-    /// counts here only where it takes longer.
     pub time: Duration,
-    /// Wall time of measuring `after` (its clearance), not included in `time`.
+    /// Wall time of measuring `before` and `after` (their clearances), not
+    /// included in `time`.
     pub metrics_time: Duration,
 }
 
@@ -400,8 +399,6 @@ const PIN_REACH: usize = 1;
 struct Segment {
     raw: Vec<Pose2>,
     raw_kappa: Vec<Real>,
-    /// Per raw pose, its clearance if below the floor, else at least the floor.
-    raw_clearance: Vec<Real>,
     reverse: bool,
 }
 
@@ -414,6 +411,8 @@ struct SegmentResult {
     after: Real,
     pulled_back: usize,
     unchanged: bool,
+    /// The input's least clearance if below the floor, else at least the floor.
+    input_least: Real,
 }
 
 /// Smooths `problem.path`. The output starts and ends at the input's first
@@ -445,35 +444,23 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     let d_max =
         config.obstacle_distance_m.unwrap_or_else(|| body_reach(&footprint, &body_offsets) + config.clearance_floor_m);
     let gauge = ClearanceGauge::new(&footprint, problem.field);
-    let mut segments = split(problem.path);
-    // Segments are independent (their ends are fixed): they are measured and
-    // smoothed on the current rayon pool's threads, and joined in order, so
-    // the result does not depend on the number of threads.
-    segments.par_iter_mut().for_each(|segment| {
-        segment.raw_clearance = gauge.below_along(segment.raw.iter().map(|p| (*p, config.clearance_floor_m)), false);
-    });
+    let segments = split(problem.path);
     let check = Check { collision: &checker, clearance: &gauge, floor_m: config.clearance_floor_m };
     let mut input_samples: Vec<(Pose2, Real)> = Vec::with_capacity(problem.path.len());
     for (i, segment) in segments.iter().enumerate() {
         let skip = usize::from(i > 0);
         input_samples.extend(segment.raw.iter().zip(&segment.raw_kappa).skip(skip).map(|(p, k)| (*p, *k)));
     }
-    // The input is measured beside the smoothing, on the pool's other
-    // threads: a path of one segment leaves them idle otherwise.
-    let (results, before): (Vec<SegmentResult>, PathMetrics) = rayon::join(
-        || {
-            segments
-                .par_iter()
-                .map(|segment| smooth_segment(segment, problem, &check, config, (d_max, deadline), &body_offsets))
-                .collect()
-        },
-        || {
-            // The input's clearances are known wherever they are below the floor.
-            let input_least = segments.iter().flat_map(|s| &s.raw_clearance).fold(Real::INFINITY, |a, &c| a.min(c));
-            metrics(&input_samples, &gauge, (input_least < config.clearance_floor_m).then_some(input_least))
-        },
-    );
-    let mut stats = SmoothStats { segments: segments.len(), before, ..SmoothStats::default() };
+    // Segments are independent (their ends are fixed): they are smoothed on
+    // the current rayon pool's threads, and joined in order, so the result
+    // does not depend on the number of threads.
+    let results: Vec<SegmentResult> = segments
+        .par_iter()
+        .map(|segment| smooth_segment(segment, problem, &check, config, (d_max, deadline), &body_offsets))
+        .collect();
+    // The input's clearances are known wherever they are below the floor.
+    let input_least = results.iter().fold(Real::INFINITY, |a, r| a.min(r.input_least));
+    let mut stats = SmoothStats { segments: segments.len(), ..SmoothStats::default() };
     let mut poses: Vec<SmoothedPose> = Vec::with_capacity(problem.path.len());
     let mut cusps = Vec::new();
     for (i, (segment, result)) in segments.iter().zip(results).enumerate() {
@@ -502,7 +489,10 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     stats.time = started.elapsed();
     let measuring = Instant::now();
     let output: Vec<(Pose2, Real)> = poses.iter().map(|p| (p.pose, p.kappa)).collect();
-    stats.after = metrics(&output, &gauge, None);
+    (stats.before, stats.after) = rayon::join(
+        || metrics(&input_samples, &gauge, (input_least < config.clearance_floor_m).then_some(input_least)),
+        || metrics(&output, &gauge, None),
+    );
     stats.metrics_time = measuring.elapsed();
     Ok(Smoothed { poses, cusps, stats })
 }
@@ -531,12 +521,7 @@ fn split(path: &[PathPose]) -> Vec<Segment> {
     match path {
         [] => return Vec::new(),
         [only] => {
-            return vec![Segment {
-                raw: vec![only.pose],
-                raw_kappa: vec![0.0],
-                raw_clearance: Vec::new(),
-                reverse: only.reverse,
-            }];
+            return vec![Segment { raw: vec![only.pose], raw_kappa: vec![0.0], reverse: only.reverse }];
         }
         _ => {}
     }
@@ -549,7 +534,7 @@ fn split(path: &[PathPose]) -> Vec<Segment> {
             let raw: Vec<Pose2> = path[lo..=hi].iter().map(|p| p.pose).collect();
             let mut raw_kappa: Vec<Real> = raw.windows(2).map(|w| arc_curvature(&w[0], &w[1], reverse)).collect();
             raw_kappa.push(raw_kappa.last().copied().unwrap_or(0.0));
-            Segment { raw, raw_kappa, raw_clearance: Vec::new(), reverse }
+            Segment { raw, raw_kappa, reverse }
         })
         .collect()
 }
@@ -577,7 +562,10 @@ fn smooth_segment(
     let m = raw.len();
     let length: Real = raw.windows(2).map(|w| w[0].distance_to(&w[1])).sum();
     let intervals = ((length / config.vertex_spacing_m).round() as usize).clamp(1, m.saturating_sub(1).max(1));
-    let unchanged = |before: Real, iterations: usize, free: usize, pulled_back: usize| SegmentResult {
+    // Each input pose's clearance if below the floor, else at least the floor.
+    let measure_input = || check.clearance.below_along(raw.iter().map(|p| (*p, check.floor_m)), false);
+    let least = |clearance: &[Real]| clearance.iter().fold(Real::INFINITY, |a, &c| a.min(c));
+    let unchanged = |before: Real, iterations: usize, free: usize, pulled_back: usize, input_least| SegmentResult {
         samples: raw
             .iter()
             .zip(&segment.raw_kappa)
@@ -590,9 +578,10 @@ fn smooth_segment(
         after: before,
         pulled_back,
         unchanged: true,
+        input_least,
     };
     if m < 3 || intervals < 2 {
-        return unchanged(0.0, 0, 0, 0);
+        return unchanged(0.0, 0, 0, 0, least(&measure_input()));
     }
     let vertex_raw: Vec<usize> = (0..=intervals).map(|i| (i * (m - 1) + intervals / 2) / intervals).collect();
     let input: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
@@ -616,25 +605,33 @@ fn smooth_segment(
     let stopping =
         solve::Stopping { max_iterations: config.iteration_cap(), tolerance: config.stopping_tolerance(), deadline };
     let free = intervals - 1;
+    let minimise = |solving: Terms, pinned: &[bool], pts: &mut Vec<P>| {
+        let objective = Objective { field: problem.field, terms: solving, pinned, tangents: &tangents, body };
+        match config.method {
+            Method::GradientDescent => solve::gradient_descent(&objective, pts, stopping),
+            // Not positive definite cannot happen (JᵀJ plus the pinned
+            // identity rows, with fixed ends); should faer fail to set up,
+            // the vertices stay where they are and the checks decide.
+            Method::LevenbergMarquardt => solve::levenberg_marquardt(&objective, pts, stopping).unwrap_or(0),
+        }
+    };
+    // The check first needs the input's clearances after the first
+    // minimisation: they are measured beside it, on the pool's other threads.
+    let (mut iterations, input_clearance) = rayon::join(|| minimise(terms, &pinned, &mut pts), measure_input);
+    let input_least = least(&input_clearance);
     let limit = Limits {
         curvature: curvature_limits(segment, &vertex_raw, problem.vehicle.kappa_max()),
-        clearance: clearance_limits(&segment.raw_clearance, &vertex_raw, check.floor_m),
+        clearance: clearance_limits(&input_clearance, &vertex_raw, check.floor_m),
     };
-    let mut iterations = 0;
     // The terms the solver minimises: the configured ones, with the curvature
     // weight raised when the result turns too tightly (judged always by `terms`).
     let (mut solving, mut stiffenings) = (terms, 0);
     // Where the unstiffened path was too tight, kept while stiffening is tried.
     let mut tight: Vec<Failure> = Vec::new();
     for round in 0..=MAX_PIN_ROUNDS + MAX_STIFFENINGS {
-        let objective = Objective { field: problem.field, terms: solving, pinned: &pinned, tangents: &tangents, body };
-        iterations += match config.method {
-            Method::GradientDescent => solve::gradient_descent(&objective, &mut pts, stopping),
-            // Not positive definite cannot happen (JᵀJ plus the pinned
-            // identity rows, with fixed ends); should faer fail to set up,
-            // the vertices stay where they are and the checks decide.
-            Method::LevenbergMarquardt => solve::levenberg_marquardt(&objective, &mut pts, stopping).unwrap_or(0),
-        };
+        if round > 0 {
+            iterations += minimise(solving, &pinned, &mut pts);
+        }
         let vertices = &pts[1..=intervals + 1];
         let samples = curve
             .dense(vertices, &pinned[1..=intervals + 1], 0.5 * config.output_spacing_m)
@@ -647,9 +644,10 @@ fn smooth_segment(
                     Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents, body }.value(&pts);
                 let pulled_back = pinned[2..=intervals].iter().filter(|&&p| p).count();
                 if after > before {
-                    return unchanged(before, iterations, free, pulled_back);
+                    return unchanged(before, iterations, free, pulled_back, input_least);
                 }
-                return SegmentResult { samples, iterations, free, before, after, pulled_back, unchanged: false };
+                let unchanged = false;
+                return SegmentResult { samples, iterations, free, before, after, pulled_back, unchanged, input_least };
             }
             Err(bad) => bad,
         };
@@ -681,7 +679,7 @@ fn smooth_segment(
             break;
         }
     }
-    unchanged(before, iterations, free, free)
+    unchanged(before, iterations, free, free, input_least)
 }
 
 /// The curve to give, shaped where that passes the check ([`Shaper`]), else
