@@ -402,6 +402,37 @@ struct Segment {
     reverse: bool,
 }
 
+impl Segment {
+    /// The segment as it was given, with the objective there and the counts.
+    fn as_given(&self, before: Real, counts: Counts, input_least: Real) -> SegmentResult {
+        let Counts { iterations, free, pulled_back } = counts;
+        SegmentResult {
+            samples: self
+                .raw
+                .iter()
+                .zip(&self.raw_kappa)
+                .enumerate()
+                .map(|(k, (p, kappa))| Sample { pose: *p, kappa: *kappa, interval: k })
+                .collect(),
+            iterations,
+            free,
+            before,
+            after: before,
+            pulled_back,
+            unchanged: true,
+            input_least,
+        }
+    }
+}
+
+/// Iterations, free vertices and vertices pulled back of one segment.
+#[derive(Clone, Copy)]
+struct Counts {
+    iterations: usize,
+    free: usize,
+    pulled_back: usize,
+}
+
 /// What smoothing one segment gave.
 struct SegmentResult {
     samples: Vec<Sample>,
@@ -565,20 +596,9 @@ fn smooth_segment(
     // Each input pose's clearance if below the floor, else at least the floor.
     let measure_input = || check.clearance.below_along(raw.iter().map(|p| (*p, check.floor_m)), false);
     let least = |clearance: &[Real]| clearance.iter().fold(Real::INFINITY, |a, &c| a.min(c));
-    let unchanged = |before: Real, iterations: usize, free: usize, pulled_back: usize, input_least| SegmentResult {
-        samples: raw
-            .iter()
-            .zip(&segment.raw_kappa)
-            .enumerate()
-            .map(|(k, (p, kappa))| Sample { pose: *p, kappa: *kappa, interval: k })
-            .collect(),
-        iterations,
-        free,
-        before,
-        after: before,
-        pulled_back,
-        unchanged: true,
-        input_least,
+    let unchanged = |before, iterations, free, pulled_back, input_least| {
+        let counts = Counts { iterations, free, pulled_back };
+        segment.as_given(before, counts, input_least)
     };
     if m < 3 || intervals < 2 {
         return unchanged(0.0, 0, 0, 0, least(&measure_input()));
