@@ -97,6 +97,8 @@ use kinopath_hybrid_astar::{PathPose, cusps};
 use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams};
 use kinopath_voronoi_field::VoronoiField;
 use rayon::prelude::*;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 use std::time::{Duration, Instant};
 
 /// Which minimiser the smoother runs.
@@ -949,9 +951,10 @@ fn failing_intervals(samples: &[Sample], segment: &Segment, check: &Check<'_>, l
         let step = w[0].pose.distance_to(&w[1].pose);
         ArcMotion { start: w[0].pose, kappa: w[0].kappa, distance_m: if segment.reverse { -step } else { step } }
     });
-    let free = check.collision.motions_are_free(motions);
     let needs = samples.iter().map(|a| (a.pose, limit.clearance[a.interval]));
-    let clearance = check.clearance.below_along(needs, true);
+    // The two checks are independent: side by side on the pool's threads.
+    let (free, clearance) =
+        rayon::join(|| check.collision.motions_are_free(motions), || check.clearance.below_along(needs, true));
     for (k, w) in samples.windows(2).enumerate() {
         let (a, b) = (&w[0], &w[1]);
         let tight = limit.too_tight(a) || limit.too_tight(b);
@@ -996,6 +999,30 @@ struct ClearanceGauge<'a> {
     outline: Vec<Point2>,
     /// Their spacing, m.
     step: Real,
+}
+
+/// A pose's index with its lower bound, ordered by the bound.
+#[derive(Clone, Copy, Debug)]
+struct Bounded(Real, usize);
+
+impl PartialEq for Bounded {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other).is_eq()
+    }
+}
+
+impl Eq for Bounded {}
+
+impl PartialOrd for Bounded {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Bounded {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0).then(self.1.cmp(&other.1))
+    }
 }
 
 /// Paths of at least this many poses are measured in two halves at once.
@@ -1144,11 +1171,12 @@ impl<'a> ClearanceGauge<'a> {
 
     /// [`Self::least`] on one thread.
     fn least_of(&self, path: &[(Pose2, Real)]) -> Real {
-        let mut bounds: Vec<(Real, usize)> =
-            path.iter().enumerate().map(|(i, (pose, _))| (self.lower_bound(pose), i)).collect();
-        bounds.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // A heap, built in linear time: only the poses whose bounds come
+        // under the best are taken from it, mostly a few.
+        let mut bounds: BinaryHeap<Reverse<Bounded>> =
+            path.iter().enumerate().map(|(i, (pose, _))| Reverse(Bounded(self.lower_bound(pose), i))).collect();
         let mut best = Real::INFINITY;
-        for (bound, i) in bounds {
+        while let Some(Reverse(Bounded(bound, i))) = bounds.pop() {
             if bound >= best {
                 break;
             }
