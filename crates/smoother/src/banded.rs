@@ -71,6 +71,13 @@ impl Band {
         self.values.copy_from_slice(&other.values);
     }
 
+    /// Adds the entries of `other`, a band of the same order.
+    pub fn add_from(&mut self, other: &Band) {
+        for (a, b) in self.values.iter_mut().zip(&other.values) {
+            *a += b;
+        }
+    }
+
     /// Adds `value` to entry `(row, col)` of the lower band and so to its
     /// mirror (`row ≥ col`, `row − col ≤` [`HALF_BANDWIDTH`]).
     pub fn add(&mut self, row: usize, col: usize, value: f64) {

@@ -27,6 +27,7 @@
 use crate::banded::Band;
 use kinopath_vehicle_model::Point2;
 use kinopath_voronoi_field::VoronoiField;
+use std::ops::Range;
 
 /// The floor under `ρ_V` in the Voronoi term's Gauss–Newton curvature.
 const RHO_EPSILON: f64 = 1e-3;
@@ -94,6 +95,26 @@ pub struct Objective<'a> {
     pub tangents: &'a [P],
     /// Where the obstacle term looks.
     pub body: Body<'a>,
+}
+
+/// Segments of at least this many points (ghosts included) evaluate their
+/// normal equations in two halves at once ([`Objective::normal_equations`]):
+/// a hundred-odd vertices take about as long as handing half of them to
+/// another thread.
+pub const SPLIT_POINTS: usize = 128;
+
+/// Where the second half of a split evaluation goes before it is added in.
+#[derive(Clone, Debug)]
+pub struct Half {
+    gradient: Vec<f64>,
+    hessian: Band,
+}
+
+impl Half {
+    /// Room for `m` unknowns.
+    pub fn new(m: usize) -> Self {
+        Self { gradient: vec![0.0; m], hessian: Band::new(m) }
+    }
 }
 
 /// Where the evaluation puts its derivatives.
@@ -188,10 +209,44 @@ impl Objective<'_> {
     /// squared residuals, `linear` ([`Self::linear_hessian`]) plus the rest;
     /// a pinned vertex's rows are the identity, with a zero gradient, so its
     /// step is zero.
-    pub fn normal_equations(&self, pts: &[P], linear: &Band, gradient: &mut [f64], hessian: &mut Band) -> f64 {
+    /// A segment of at least [`SPLIT_POINTS`] points is evaluated in two
+    /// halves side by side on the pool's threads, the second into `half`,
+    /// which is then added in.
+    pub fn normal_equations(
+        &self,
+        pts: &[P],
+        linear: &Band,
+        gradient: &mut [f64],
+        hessian: &mut Band,
+        half: &mut Half,
+    ) -> f64 {
         gradient.fill(0.0);
         hessian.copy_from(linear);
-        self.evaluate(pts, Sink { gradient: Some(&mut *gradient), hessian: Some(&mut *hessian), part: Part::Nonlinear })
+        let part = Part::Nonlinear;
+        let len = pts.len();
+        if len < SPLIT_POINTS {
+            return self.evaluate_over(pts, 0..len, Sink { gradient: Some(gradient), hessian: Some(hessian), part });
+        }
+        half.gradient.fill(0.0);
+        half.hessian.clear();
+        let (first, second) = rayon::join(
+            || {
+                self.evaluate_over(
+                    pts,
+                    0..len / 2,
+                    Sink { gradient: Some(&mut *gradient), hessian: Some(&mut *hessian), part },
+                )
+            },
+            || {
+                let sink = Sink { gradient: Some(&mut half.gradient), hessian: Some(&mut half.hessian), part };
+                self.evaluate_over(pts, len / 2..len, sink)
+            },
+        );
+        for (g, h) in gradient.iter_mut().zip(&half.gradient) {
+            *g += h;
+        }
+        hessian.add_from(&half.hessian);
+        first + second
     }
 
     /// The unknown index of coordinate `c` of point `p`, if it may move.
@@ -285,13 +340,20 @@ impl Objective<'_> {
         r * r
     }
 
-    fn evaluate(&self, pts: &[P], mut sink: Sink<'_>) -> f64 {
+    fn evaluate(&self, pts: &[P], sink: Sink<'_>) -> f64 {
+        self.evaluate_over(pts, 0..pts.len(), sink)
+    }
+
+    /// The residuals of the points `points` of `pts` (each residual belongs
+    /// to the point it is centred on): [`Self::evaluate`] over a stretch.
+    fn evaluate_over(&self, pts: &[P], points: Range<usize>, mut sink: Sink<'_>) -> f64 {
         let len = pts.len();
         let t = &self.terms;
+        let within = |r: Range<usize>| r.start.max(points.start)..r.end.min(points.end);
         let mut total = 0.0;
         let mut jac: Vec<(usize, f64)> = Vec::with_capacity(6);
         // A pinned inner vertex holds its neighbours on its heading's line.
-        for p in 2..len.saturating_sub(2) {
+        for p in within(2..len.saturating_sub(2)) {
             if !self.pinned[p] {
                 continue;
             }
@@ -311,7 +373,7 @@ impl Objective<'_> {
         }
         // Smoothness and curvature at every vertex, ends included (the ghosts
         // give them neighbours).
-        for p in 1..len - 1 {
+        for p in within(1..len - 1) {
             let (a, b, c) = (pts[p - 1], pts[p], pts[p + 1]);
             let weights = [(p - 1, 1.0), (p, -2.0), (p + 1, 1.0)];
             for k in 0..2 {
@@ -354,7 +416,7 @@ impl Objective<'_> {
         if sink.part == Part::Linear {
             return total;
         }
-        for p in 2..len.saturating_sub(2) {
+        for p in within(2..len.saturating_sub(2)) {
             if self.pinned[p] {
                 continue;
             }
@@ -596,8 +658,15 @@ mod tests {
 
     #[test]
     fn the_linear_share_and_the_rest_make_the_whole_matrix() {
+        // Short enough to be evaluated in one piece, and long enough for two halves.
+        for n in [24, 2 * SPLIT_POINTS] {
+            the_linear_share_and_the_rest_make_the_whole_matrix_at(n);
+        }
+    }
+
+    fn the_linear_share_and_the_rest_make_the_whole_matrix_at(n: usize) {
         let field = field();
-        let pts = wavy(24);
+        let pts = wavy(n);
         let (pinned, tangents) = pinned_at(pts.len(), 9, [0.6, 0.8]);
         let objective = test_objective(&field, &pinned, &tangents);
         let m = unknowns(pts.len());
@@ -612,8 +681,11 @@ mod tests {
             }
         }
         objective.linear_hessian(&pts, &mut linear);
-        assert_eq!(objective.normal_equations(&pts, &linear, &mut g_split, &mut split), value);
-        assert_eq!(g_split, g_whole);
+        let value_split = objective.normal_equations(&pts, &linear, &mut g_split, &mut split, &mut Half::new(m));
+        assert!((value_split - value).abs() <= 1e-12 * value, "{value_split} vs {value}");
+        for (a, b) in g_split.iter().zip(&g_whole) {
+            assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{a} vs {b}");
+        }
         let mut differs = false;
         for row in 0..m {
             for col in row.saturating_sub(crate::banded::HALF_BANDWIDTH)..=row {
@@ -636,7 +708,7 @@ mod tests {
         let (mut linear, mut a) = (Band::new(m), Band::new(m));
         let mut g = vec![0.0; m];
         objective.linear_hessian(&pts, &mut linear);
-        objective.normal_equations(&pts, &linear, &mut g, &mut a);
+        objective.normal_equations(&pts, &linear, &mut g, &mut a, &mut Half::new(m));
         crate::banded::BandedSpd::new(m).unwrap().solve(&a, &mut g).unwrap();
         assert!(g.iter().all(|v| v.is_finite()));
     }

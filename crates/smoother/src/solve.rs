@@ -5,7 +5,7 @@
 //! than the relative tolerance, at the iteration cap, or at the deadline.
 
 use crate::banded::{Band, BandedSpd, SolveFailure};
-use crate::objective::{Objective, P, unknowns};
+use crate::objective::{Half, Objective, P, unknowns};
 use std::time::Instant;
 
 /// When a minimiser stops: at the iteration cap, when an accepted step gains
@@ -115,13 +115,14 @@ pub fn levenberg_marquardt(
     let (mut system, mut at_trial) = (Band::new(m), Band::new(m));
     // The share of the normal equations that is the same at every point.
     let mut linear = Band::new(m);
+    let mut half = Half::new(m);
     objective.linear_hessian(pts, &mut linear);
     let mut gradient = vec![0.0; m];
     let mut trial_gradient = vec![0.0; m];
     let mut step = vec![0.0; m];
     let mut diagonal = vec![0.0; m];
     let mut trial = Vec::with_capacity(pts.len());
-    let mut f = objective.normal_equations(pts, &linear, &mut gradient, &mut system);
+    let mut f = objective.normal_equations(pts, &linear, &mut gradient, &mut system, &mut half);
     let mut lambda = 1e-3;
     let mut after_rejection = false;
     let mut iteration = 0;
@@ -143,7 +144,7 @@ pub fn levenberg_marquardt(
         // diagonal; treat it as a rejected step, with more damping.
         let f_trial = if solved.is_ok() {
             apply(pts, &step, 1.0, &mut trial);
-            objective.normal_equations(&trial, &linear, &mut trial_gradient, &mut at_trial)
+            objective.normal_equations(&trial, &linear, &mut trial_gradient, &mut at_trial, &mut half)
         } else {
             f64::INFINITY
         };
