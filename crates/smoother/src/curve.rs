@@ -136,14 +136,19 @@ impl SegmentCurve<'_> {
                 cubic(i, s)
             }
         };
-        for i in 0..k {
-            let pieces = (h[i] / step_m).ceil().max(2.0) as usize;
-            for j in 0..pieces {
-                let s = j as Real / pieces as Real;
-                let (at, d1, d2) = piece(i, s);
-                out.push(Sample { pose: self.pose(at, d1), kappa: signed(d1, d2)?, interval: first + i });
+        let sampled = in_halves(k, |range| {
+            let mut out = Vec::new();
+            for i in range {
+                let pieces = (h[i] / step_m).ceil().max(2.0) as usize;
+                for j in 0..pieces {
+                    let s = j as Real / pieces as Real;
+                    let (at, d1, d2) = piece(i, s);
+                    out.push(Sample { pose: self.pose(at, d1), kappa: signed(d1, d2)?, interval: first + i });
+                }
             }
-        }
+            Some(out)
+        })?;
+        out.extend(sampled);
         let (_, d1, d2) = piece(k - 1, 1.0);
         signed(d1, d2)
     }
@@ -309,32 +314,62 @@ impl Arc {
 /// curvature linearly. The first and last samples are kept exactly.
 pub fn resample(dense: &[Sample], spacing_m: Real) -> Vec<Sample> {
     let Some(last) = dense.last() else { return Vec::new() };
-    let arcs: Vec<Arc> = dense.windows(2).map(|w| Arc::new(&w[0].pose, &w[1].pose)).collect();
+    let arcs: Vec<(Arc, Real)> = in_halves(dense.len() - 1, |range| {
+        let arcs = range.map(|i| Arc::new(&dense[i].pose, &dense[i + 1].pose)).map(|a| {
+            let length = a.length_m();
+            (a, length)
+        });
+        Some(arcs.collect())
+    })
+    .unwrap_or_default();
     let mut s = Vec::with_capacity(dense.len());
     s.push(0.0);
-    for arc in &arcs {
-        s.push(s.last().copied().unwrap_or(0.0) + arc.length_m());
+    for (_, length) in &arcs {
+        s.push(s.last().copied().unwrap_or(0.0) + length);
     }
     let total = s[s.len() - 1];
     if total.is_nan() || total <= 0.0 {
         return vec![*last];
     }
     let count = (total / spacing_m - 1e-9).ceil().max(1.0) as usize;
-    let mut out = Vec::with_capacity(count + 1);
-    let mut j = 0;
-    for q in 0..count {
-        let at = total * q as Real / count as Real;
-        while j + 2 < s.len() && s[j + 1] <= at {
-            j += 1;
+    let mut out = in_halves(count, |range| {
+        let at = |q: usize| total * q as Real / count as Real;
+        // The arc each output pose lies on: the last starting at or before
+        // it (arc lengths never fall), the last arc at the most.
+        let mut j = s[1..].partition_point(|&x| x <= at(range.start)).min(s.len() - 2);
+        let mut out = Vec::with_capacity(range.len() + 1);
+        for q in range {
+            let at = at(q);
+            while j + 2 < s.len() && s[j + 1] <= at {
+                j += 1;
+            }
+            let (a, b) = (&dense[j], &dense[j + 1]);
+            let span = s[j + 1] - s[j];
+            let f = if span > 0.0 { ((at - s[j]) / span).clamp(0.0, 1.0) } else { 0.0 };
+            out.push(Sample { pose: arcs[j].0.at(f), kappa: a.kappa + f * (b.kappa - a.kappa), interval: a.interval });
         }
-        let (a, b) = (&dense[j], &dense[j + 1]);
-        let span = s[j + 1] - s[j];
-        let f = if span > 0.0 { ((at - s[j]) / span).clamp(0.0, 1.0) } else { 0.0 };
-        out.push(Sample { pose: arcs[j].at(f), kappa: a.kappa + f * (b.kappa - a.kappa), interval: a.interval });
-    }
+        Some(out)
+    })
+    .unwrap_or_default();
     out[0] = dense[0];
     out.push(*last);
     out
+}
+
+/// Items of a curve's work from which it is done in two halves side by
+/// side on the pool's threads.
+const SPLIT_ITEMS: usize = 256;
+
+/// `work` over `0..n`, in order: in two halves side by side on the pool's
+/// threads when `n` is at least [`SPLIT_ITEMS`]. `None` if either half is.
+fn in_halves<T: Send>(n: usize, work: impl Fn(std::ops::Range<usize>) -> Option<Vec<T>> + Sync) -> Option<Vec<T>> {
+    if n < SPLIT_ITEMS {
+        return work(0..n);
+    }
+    let (first, second) = rayon::join(|| work(0..n / 2), || work(n / 2..n));
+    let mut first = first?;
+    first.extend(second?);
+    Some(first)
 }
 
 #[cfg(test)]
@@ -371,6 +406,27 @@ mod tests {
         for (o, r) in out.iter().zip(&raw) {
             assert!(o.pose.distance_to(r) < 1e-4 && o.pose.heading_error_to(r).abs() < 1e-3);
         }
+    }
+
+    #[test]
+    fn a_long_spline_is_sampled_in_order() {
+        // Enough vertex intervals to be sampled in two halves ([`SPLIT_ITEMS`]).
+        let kappa = 0.05;
+        let (raw, raw_kappa) = arc_input(Pose2::new(-4.0, 7.0, -0.4), kappa, 0.1, 3000);
+        let vertex_raw: Vec<usize> = (0..=600).map(|i| i * 5).collect();
+        let curve =
+            SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: false, kappa_cap: 1.0 };
+        let vertices: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
+        let mut pinned = vec![false; vertices.len()];
+        pinned[0] = true;
+        pinned[600] = true;
+        let dense = curve.dense(&vertices, &pinned, 0.05).unwrap();
+        assert_eq!(dense.len(), 600 * 10 + 1);
+        for w in dense.windows(2) {
+            assert!(w[0].interval <= w[1].interval && w[1].interval <= w[0].interval + 1);
+            assert!((w[0].pose.distance_to(&w[1].pose) - 0.05).abs() < 1e-4);
+        }
+        assert!(dense.iter().all(|s| (s.kappa - kappa).abs() < 1e-3));
     }
 
     #[test]
@@ -423,7 +479,8 @@ mod tests {
         // spacings (interpolating along chords wobbles it by about 4 %).
         for (kappa, step) in [(0.187, 0.0954), (-0.084, -0.0954)] {
             let start = Pose2::new(3.0, -1.0, 0.7);
-            let dense: Vec<Sample> = (0..=120)
+            // Long enough to be resampled in two halves ([`SPLIT_ITEMS`]).
+            let dense: Vec<Sample> = (0..=600)
                 .map(|i| Sample { pose: arc_pose(start, kappa, step * Real::from(i)), kappa, interval: 0 })
                 .collect();
             let centre = start.transform_point(Point2::new(0.0, 1.0 / kappa));
@@ -431,7 +488,10 @@ mod tests {
             for o in &out {
                 assert!(((o.pose.position() - centre).norm() - 1.0 / kappa.abs()).abs() < 1e-9);
             }
+            let spacing = out[0].pose.distance_to(&out[1].pose);
+            assert!(out.len() > 2 * SPLIT_ITEMS && spacing <= 0.1);
             for w in out.windows(2) {
+                assert!((w[0].pose.distance_to(&w[1].pose) - spacing).abs() < 1e-9);
                 let turn = normalize_angle(w[1].pose.theta() - w[0].pose.theta());
                 let sign = step.signum();
                 let length = 0.5 * turn.abs() / (0.5 * turn).sin().abs() * w[0].pose.distance_to(&w[1].pose);
