@@ -634,7 +634,9 @@ fn smooth_segment(
             // Not positive definite cannot happen (JᵀJ plus the pinned
             // identity rows, with fixed ends); should faer fail to set up,
             // the vertices stay where they are and the checks decide.
-            Method::LevenbergMarquardt => solve::levenberg_marquardt(&objective, pts, stopping).unwrap_or(0),
+            Method::LevenbergMarquardt => {
+                solve::levenberg_marquardt(&objective, pts, stopping).map_or(0, |done| done.iterations)
+            }
         }
     };
     // The check first needs the input's clearances after the first

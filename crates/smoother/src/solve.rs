@@ -98,18 +98,23 @@ pub const GD_WINDOW: usize = 50;
 /// after one that followed a rejection) and rises by 4 after a rejected one.
 /// A trial point is evaluated with its normal equations, which an accepted
 /// step then keeps, rather than evaluated once for `J` and again for them.
-/// Returns the iterations taken (accepted or not).
+/// Each solve offers the one a rejection would need next (four times the
+/// damping, the same matrix) to the pool's other threads; one that takes it
+/// up while the first solve runs saves that solve, otherwise it is not made.
+/// Either way the steps are the same.
 pub fn levenberg_marquardt(
     objective: &Objective<'_>,
     pts: &mut Vec<P>,
     stopping: Stopping,
-) -> Result<usize, SolveFailure> {
+) -> Result<Minimised, SolveFailure> {
     let Stopping { max_iterations, tolerance, .. } = stopping;
     let m = unknowns(pts.len());
+    let mut done = Minimised { iterations: 0, solved_beside: 0 };
     if m == 0 {
-        return Ok(0);
+        return Ok(done);
     }
-    let mut solver = BandedSpd::new(m)?;
+    let mut solve = DampedSolve::new(m)?;
+    let mut next = DampedSolve::new(m)?;
     // The normal equations at `pts`, and at the trial point: a step that is
     // accepted has its own already.
     let (mut system, mut at_trial) = (Band::new(m), Band::new(m));
@@ -119,31 +124,29 @@ pub fn levenberg_marquardt(
     objective.linear_hessian(pts, &mut linear);
     let mut gradient = vec![0.0; m];
     let mut trial_gradient = vec![0.0; m];
-    let mut step = vec![0.0; m];
-    let mut diagonal = vec![0.0; m];
     let mut trial = Vec::with_capacity(pts.len());
     let mut f = objective.normal_equations(pts, &linear, &mut gradient, &mut system, &mut half);
     let mut lambda = 1e-3;
     let mut after_rejection = false;
-    let mut iteration = 0;
-    while iteration < max_iterations && !stopping.out_of_time() {
-        iteration += 1;
-        for (i, d) in diagonal.iter_mut().enumerate() {
-            *d = system.diagonal(i);
-        }
-        let floor = 1e-12 * diagonal.iter().copied().fold(0.0, f64::max);
-        for (i, &d) in diagonal.iter().enumerate() {
-            system.add_diagonal(i, lambda * d.max(floor));
-        }
-        step.copy_from_slice(&gradient);
-        let solved = solver.solve(&system, &mut step);
-        for (i, &d) in diagonal.iter().enumerate() {
-            system.add_diagonal(i, -lambda * d.max(floor));
-        }
+    // Whether `solve.step` already holds the step for `lambda` at `system`.
+    let mut ready: Option<Result<(), SolveFailure>> = None;
+    while done.iterations < max_iterations && !stopping.out_of_time() {
+        done.iterations += 1;
+        let solved = if let Some(solved) = ready.take() {
+            done.solved_beside += 1;
+            solved
+        } else {
+            let (solved, more) = rayon::join_context(
+                |_| solve.run(&system, &gradient, lambda),
+                |context| context.migrated().then(|| next.run(&system, &gradient, 4.0 * lambda)),
+            );
+            next.solved = more;
+            solved
+        };
         // An indefinite matrix cannot come from JᵀJ plus a positive
         // diagonal; treat it as a rejected step, with more damping.
         let f_trial = if solved.is_ok() {
-            apply(pts, &step, 1.0, &mut trial);
+            apply(pts, &solve.step, 1.0, &mut trial);
             objective.normal_equations(&trial, &linear, &mut trial_gradient, &mut at_trial, &mut half)
         } else {
             f64::INFINITY
@@ -152,7 +155,8 @@ pub fn levenberg_marquardt(
             std::mem::swap(pts, &mut trial);
             std::mem::swap(&mut gradient, &mut trial_gradient);
             std::mem::swap(&mut system, &mut at_trial);
-            let done = converged(f, f_trial, tolerance);
+            next.solved = None;
+            let converged = converged(f, f_trial, tolerance);
             f = f_trial;
             // After a rejection, the damping that just worked is kept for
             // the next step: lowering it at once is mostly rejected again.
@@ -160,7 +164,7 @@ pub fn levenberg_marquardt(
                 lambda = (lambda / 3.0).max(1e-9);
             }
             after_rejection = false;
-            if done {
+            if converged {
                 break;
             }
         } else {
@@ -169,7 +173,114 @@ pub fn levenberg_marquardt(
             if lambda > 1e12 {
                 break;
             }
+            // The step for the raised damping, if it was made beside.
+            if let Some(solved) = next.solved.take() {
+                std::mem::swap(&mut solve.step, &mut next.step);
+                ready = Some(solved);
+            }
         }
     }
-    Ok(iteration)
+    Ok(done)
+}
+
+/// What [`levenberg_marquardt`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Minimised {
+    /// Iterations taken, accepted or not.
+    pub iterations: usize,
+    /// Of them, those whose solve was made beside the one before.
+    pub solved_beside: usize,
+}
+
+/// One damped solve's solver, matrix and step.
+struct DampedSolve {
+    solver: BandedSpd,
+    damped: Band,
+    step: Vec<f64>,
+    /// How the last solve made beside another went, if it was made.
+    solved: Option<Result<(), SolveFailure>>,
+}
+
+impl DampedSolve {
+    fn new(m: usize) -> Result<Self, SolveFailure> {
+        Ok(Self { solver: BandedSpd::new(m)?, damped: Band::new(m), step: vec![0.0; m], solved: None })
+    }
+
+    /// Solves `(system + λ·diag system) step = gradient`, the diagonal
+    /// floored at 10⁻¹² of its largest entry.
+    fn run(&mut self, system: &Band, gradient: &[f64], lambda: f64) -> Result<(), SolveFailure> {
+        let m = gradient.len();
+        let floor = 1e-12 * (0..m).map(|i| system.diagonal(i)).fold(0.0, f64::max);
+        self.damped.copy_from(system);
+        for i in 0..m {
+            self.damped.add_diagonal(i, lambda * system.diagonal(i).max(floor));
+        }
+        self.step.copy_from_slice(gradient);
+        self.solver.solve(&self.damped, &mut self.step)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::objective::{Body, Terms};
+    use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
+    use kinopath_vehicle_model::Point2;
+    use kinopath_voronoi_field::{FieldConfig, VoronoiField};
+
+    #[test]
+    fn solves_made_beside_give_the_steps_made_in_turn() {
+        // A long wavy line between two walls and past posts: minimised on
+        // one thread (nothing is made beside) and on two, the same points
+        // bit for bit and the same iterations, with some steps made beside.
+        let spec = GridSpec::new(Point2::new(0.0, 0.0), 0.2, 400, 60).unwrap();
+        let mut grid = OccupancyGrid::new_free(spec);
+        for x in 0..400 {
+            grid.set(Cell { ix: x, iy: 0 }, true);
+            grid.set(Cell { ix: x, iy: 59 }, true);
+        }
+        for post in [60, 150, 230, 310] {
+            for y in 20..38 {
+                grid.set(Cell { ix: post, iy: y }, true);
+            }
+        }
+        let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+        let start: Vec<P> = (0..150_u8)
+            .map(|p| {
+                let x = 2.037 + 0.5 * f64::from(p);
+                [x, 5.913 + 1.5 * (0.7 * x).sin() + if p % 3 == 0 { 0.21 } else { 0.0 }]
+            })
+            .collect();
+        let mut pinned = vec![false; start.len()];
+        for p in [0, 1, start.len() - 2, start.len() - 1] {
+            pinned[p] = true;
+        }
+        let tangents = vec![[1.0, 0.0]; start.len()];
+        let body = Body { offsets_m: &[-0.6, 0.8, 2.7], reverse: false };
+        let objective = Objective {
+            field: &field,
+            terms: Terms::new([1.0, 3.0, 20.0, 2.0], 0.5, 2.5, 0.1),
+            pinned: &pinned,
+            tangents: &tangents,
+            body,
+        };
+        let stopping = Stopping { max_iterations: 200, tolerance: 1e-6, deadline: None };
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let mut pts = start.clone();
+            let done = pool.install(|| levenberg_marquardt(&objective, &mut pts, stopping)).unwrap();
+            (pts, done)
+        };
+        let (alone, one) = on(1);
+        assert_eq!(one.solved_beside, 0);
+        assert!(one.iterations > 5, "{one:?}");
+        let mut beside = 0;
+        for _ in 0..10 {
+            let (pts, two) = on(2);
+            assert_eq!(pts, alone);
+            assert_eq!(two.iterations, one.iterations);
+            beside += two.solved_beside;
+        }
+        assert!(beside > 0, "no step was made beside");
+    }
 }
