@@ -595,15 +595,13 @@ fn smooth_segment(
     let m = raw.len();
     let length: Real = raw.windows(2).map(|w| w[0].distance_to(&w[1])).sum();
     let intervals = ((length / config.vertex_spacing_m).round() as usize).clamp(1, m.saturating_sub(1).max(1));
-    // Each input pose's clearance if below the floor, else at least the floor.
-    let measure_input = || check.clearance.below_along(raw.iter().map(|p| (*p, check.floor_m)), false);
     let least = |clearance: &[Real]| clearance.iter().fold(Real::INFINITY, |a, &c| a.min(c));
     let unchanged = |before, iterations, free, pulled_back, input_least| {
         let counts = Counts { iterations, free, pulled_back };
         segment.as_given(before, counts, input_least)
     };
     if m < 3 || intervals < 2 {
-        return unchanged(0.0, 0, 0, 0, least(&measure_input()));
+        return unchanged(0.0, 0, 0, 0, check.clearance.least_below(raw, check.floor_m));
     }
     let vertex_raw: Vec<usize> = (0..=intervals).map(|i| (i * (m - 1) + intervals / 2) / intervals).collect();
     let input: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
@@ -641,11 +639,17 @@ fn smooth_segment(
     };
     // The check first needs the input's clearances after the first
     // minimisation: they are measured beside it, on the pool's other threads.
+    // The input's least clearance over each vertex interval (its end poses
+    // included) if below the floor, else the floor.
+    let measure_input = || {
+        let ends = vertex_raw.windows(2);
+        ends.map(|w| check.clearance.least_below(&raw[w[0]..=w[1]], check.floor_m)).collect::<Vec<_>>()
+    };
     let (mut iterations, input_clearance) = rayon::join(|| minimise(terms, &pinned, &mut pts), measure_input);
     let input_least = least(&input_clearance);
     let limit = Limits {
         curvature: curvature_limits(segment, &vertex_raw, problem.vehicle.kappa_max()),
-        clearance: clearance_limits(&input_clearance, &vertex_raw, check.floor_m),
+        clearance: clearance_limits(&input_clearance),
     };
     // The terms the solver minimises: the configured ones, with the curvature
     // weight raised when the result turns too tightly (judged always by `terms`).
@@ -928,15 +932,16 @@ impl Limits {
 }
 
 /// The clearance each vertex interval must keep: the floor, or the input's
-/// own least clearance about that interval if lower (less a centimetre, so
-/// an output pose beside an input pose is not failed by sampling alone).
-fn clearance_limits(input: &[Real], vertex_raw: &[usize], floor_m: Real) -> Vec<Real> {
-    let intervals = vertex_raw.len() - 1;
+/// own least clearance about that interval (`input`, per interval, at most
+/// the floor) if lower, less a centimetre, so an output pose beside an input
+/// pose is not failed by sampling alone. About interval `j` is from vertex
+/// `j − 1` to vertex `j + 2`.
+fn clearance_limits(input: &[Real]) -> Vec<Real> {
+    let intervals = input.len();
     (0..intervals)
         .map(|j| {
-            let lo = vertex_raw[j.saturating_sub(1)];
-            let hi = vertex_raw[(j + 2).min(intervals)];
-            input[lo..=hi].iter().fold(floor_m, |a, &c| a.min(c)) - CLEARANCE_SLACK_M
+            let about = &input[j.saturating_sub(1)..=(j + 1).min(intervals - 1)];
+            about.iter().fold(Real::INFINITY, |a, &c| a.min(c)) - CLEARANCE_SLACK_M
         })
         .collect()
 }
@@ -1102,6 +1107,37 @@ impl<'a> ClearanceGauge<'a> {
                 if room >= cap { cap } else { self.outline_min(to_world, cap, first) }
             })
             .collect()
+    }
+
+    /// The least clearance over `poses` if below `cap`, else `cap`: as
+    /// [`Self::below_along`], but each pose only needs to beat the least
+    /// found so far, so the carried bound and the outline's points vouch
+    /// for more. A cap of 0 or less is not looked at.
+    fn least_below(&self, poses: &[Pose2], cap: Real) -> Real {
+        if cap <= 0.0 {
+            return cap;
+        }
+        let mut best = cap;
+        let mut room = Real::NEG_INFINITY;
+        let mut previous: Option<&Pose2> = None;
+        for pose in poses {
+            if !pose.is_finite() {
+                return Real::NEG_INFINITY;
+            }
+            if let Some(p) = previous {
+                room -= self.footprint.displacement_bound_m(p, pose);
+            }
+            previous = Some(pose);
+            if room >= best {
+                continue;
+            }
+            let to_world = pose.point_transform();
+            room = self.bound(to_world);
+            if room < best {
+                best = self.outline_min(to_world, best, false);
+            }
+        }
+        best
     }
 
     /// The least outline distance under `cap` (or `cap`), the bound already
