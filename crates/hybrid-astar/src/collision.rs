@@ -27,7 +27,7 @@
 //! where it was twenty grown rectangles.
 
 use kinopath_grid::{CoarseOccupancy, OccupancyGrid};
-use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams, arc_pose};
+use kinopath_vehicle_model::{DiscCover, Footprint, PlacedPose, Point2, Pose2, Real, VehicleParams};
 use kinopath_voronoi_field::VoronoiField;
 use std::num::NonZeroUsize;
 
@@ -116,7 +116,7 @@ impl<'a> CollisionChecker<'a> {
     }
 
     /// The footprint grown by `margin_m` on every side, at `pose`.
-    fn grown_corners(&self, pose: &Pose2, margin_m: Real) -> [Point2; 4] {
+    fn grown_corners(&self, pose: &PlacedPose, margin_m: Real) -> [Point2; 4] {
         self.grown_slice(pose, -self.footprint.rear_m(), self.footprint.front_m(), margin_m)
     }
 
@@ -143,7 +143,7 @@ impl<'a> CollisionChecker<'a> {
     /// measured apart: without it, a motion along an empty strip of map would
     /// skip over the stretch where the body leaves the grid. Negative means
     /// "look closer".
-    fn clearance_bound_m(&self, pose: &Pose2) -> Real {
+    fn clearance_bound_m(&self, pose: &PlacedPose) -> Real {
         self.cover_bound_m(&self.cover, pose)
     }
 
@@ -152,32 +152,32 @@ impl<'a> CollisionChecker<'a> {
     /// then the rectangle grown by `margin_m` (whose corners reach √2 ×
     /// `margin_m` from the body) meets nothing, and the exact test would say
     /// so. Tried before the exact test, where the coarse cover was not enough.
-    fn rows_clear_of(&self, pose: &Pose2, margin_m: Real) -> bool {
+    fn rows_clear_of(&self, pose: &PlacedPose, margin_m: Real) -> bool {
         self.cover_bound_m(&self.rows, pose) > std::f64::consts::SQRT_2 * margin_m
     }
 
     /// [`Self::clearance_bound_m`] from the discs of `cover`.
-    fn cover_bound_m(&self, cover: &DiscCover, pose: &Pose2) -> Real {
-        self.field.cover_bound_m(cover.centres_at(pose), cover.radius_m)
+    fn cover_bound_m(&self, cover: &DiscCover, pose: &PlacedPose) -> Real {
+        self.field.cover_bound_m(cover.centres_in_vehicle.iter().map(|&c| pose.to_world(c)), cover.radius_m)
     }
 
     /// Whether the body at `pose` certainly overlaps an obstacle: the nearest
     /// occupied cell centre to one of the inscribed discs' centres is inside
     /// that disc. The map value is between cell centres, so the true distance
     /// from the disc centre is at most the map value plus half a diagonal.
-    fn certainly_hits(&self, pose: &Pose2) -> bool {
+    fn certainly_hits(&self, pose: &PlacedPose) -> bool {
         let spec = self.grid.spec();
         let reach = 0.5 * self.footprint.width_m() - 0.5 * spec.resolution_m() * std::f64::consts::SQRT_2;
-        let to_world = pose.point_transform();
         self.inscribed
             .iter()
-            .any(|&c| spec.cell_of(to_world(c)).is_some_and(|cell| self.field.obstacle_distance_at(cell) < reach))
+            .any(|&c| spec.cell_of(pose.to_world(c)).is_some_and(|cell| self.field.obstacle_distance_at(cell) < reach))
     }
 
     fn grown_is_free(&self, pose: &Pose2, margin_m: Real) -> bool {
         if !pose.is_finite() {
             return false;
         }
+        let pose = &PlacedPose::new(*pose);
         let corners = self.grown_corners(pose, margin_m);
         if !self.on_grid(&corners) {
             return false;
@@ -241,12 +241,12 @@ impl<'a> CollisionChecker<'a> {
     /// Whether the body, grown by the margin, meets nothing over one piece of
     /// an arc of curvature `kappa` from `a` to `b`, `signed_m` long (negative
     /// in reverse); `stretch` is the most a body point moves per metre of arc.
-    fn piece_is_free(&self, a: &Pose2, b: &Pose2, kappa: Real, signed_m: Real, stretch: Real) -> bool {
+    fn piece_is_free(&self, a: &PlacedPose, b: &PlacedPose, kappa: Real, signed_m: Real, stretch: Real) -> bool {
         let margin = self.sweep_margin_m();
         let piece_m = signed_m.abs();
         // Every body point stays within `stretch × piece / 2` of where it is
         // halfway, so room there clears the piece.
-        let halfway = arc_pose(*a, kappa, 0.5 * signed_m);
+        let halfway = a.along_arc(kappa, 0.5 * signed_m);
         if self.cover_bound_m(&self.rows, &halfway) - 0.5 * stretch * piece_m > std::f64::consts::SQRT_2 * margin {
             return true;
         }
@@ -269,10 +269,10 @@ impl<'a> CollisionChecker<'a> {
 
     /// The corners of the slice of the body from `x0` to `x1` along its axis
     /// (vehicle frame, from the rear axle), grown by `margin_m` on every side.
-    fn grown_slice(&self, pose: &Pose2, x0: Real, x1: Real, margin_m: Real) -> [Point2; 4] {
+    fn grown_slice(&self, pose: &PlacedPose, x0: Real, x1: Real, margin_m: Real) -> [Point2; 4] {
         let w = 0.5 * self.footprint.width_m() + margin_m;
         let (x0, x1) = (x0 - margin_m, x1 + margin_m);
-        [Point2::new(x0, -w), Point2::new(x1, -w), Point2::new(x1, w), Point2::new(x0, w)].map(pose.point_transform())
+        [Point2::new(x0, -w), Point2::new(x1, -w), Point2::new(x1, w), Point2::new(x0, w)].map(|c| pose.to_world(c))
     }
 
     /// How far the body at a motion's start must stay from every occupied
@@ -297,9 +297,10 @@ impl<'a> CollisionChecker<'a> {
             return false;
         }
         let coarse = (length / (0.5 * self.footprint.width_m())).ceil() as usize;
+        let start = PlacedPose::new(*start);
         (0..=coarse).any(|i| {
             let s = if coarse == 0 { 0.0 } else { length * i as Real / coarse as Real };
-            self.certainly_hits(&arc_pose(*start, kappa, distance_m.signum() * s))
+            self.certainly_hits(&start.along_arc(kappa, distance_m.signum() * s))
         })
     }
 
@@ -354,7 +355,7 @@ impl<'a> CollisionChecker<'a> {
                 if room - reach > room_needed {
                     return true;
                 }
-                room = self.clearance_bound_m(&start);
+                room = self.clearance_bound_m(&PlacedPose::new(start));
                 room - reach > room_needed || self.arc_is_free(&start, kappa, distance_m)
             })
             .collect()
@@ -374,11 +375,12 @@ impl<'a> CollisionChecker<'a> {
         let stretch = 1.0 + kappa.abs() * self.footprint.bounding_radius_m();
         let piece = self.piece_length_m(kappa);
         let mut s = 0.0;
+        let start = PlacedPose::new(*start);
         // The end of the piece last tested, which is where the next begins.
-        let mut reached: Option<Pose2> = None;
+        let mut reached: Option<PlacedPose> = None;
         loop {
-            let pose = reached.take().unwrap_or_else(|| arc_pose(*start, kappa, sign * s));
-            if !pose.is_finite() || !self.on_grid(&self.grown_corners(&pose, margin)) {
+            let pose = reached.take().unwrap_or_else(|| start.along_arc(kappa, sign * s));
+            if !pose.pose.is_finite() || !self.on_grid(&self.grown_corners(&pose, margin)) {
                 return false;
             }
             if s >= length {
@@ -393,8 +395,8 @@ impl<'a> CollisionChecker<'a> {
                 s = (s + stride).min(length);
                 continue;
             }
-            let end = arc_pose(*start, kappa, sign * (s + step));
-            if !end.is_finite() || !self.piece_is_free(&pose, &end, kappa, sign * step, stretch) {
+            let end = start.along_arc(kappa, sign * (s + step));
+            if !end.pose.is_finite() || !self.piece_is_free(&pose, &end, kappa, sign * step, stretch) {
                 return false;
             }
             reached = Some(end);
@@ -435,6 +437,7 @@ fn convex_hull(mut points: [Point2; 8]) -> ([Point2; 8], usize) {
 mod tests {
     use super::*;
     use kinopath_grid::{GridSpec, Outline};
+    use kinopath_vehicle_model::arc_pose;
     use kinopath_voronoi_field::FieldConfig;
 
     fn world() -> (OccupancyGrid, VehicleParams) {
@@ -509,8 +512,8 @@ mod tests {
         for (kappa, ds) in [(0.0, 0.5), (0.3, 0.35), (-0.3, 0.1), (0.1, 1e-9)] {
             let b = arc_pose(a, kappa, ds);
             let mut points = [Point2::origin(); 8];
-            points[..4].copy_from_slice(&check.grown_corners(&a, 0.05));
-            points[4..].copy_from_slice(&check.grown_corners(&b, 0.05));
+            points[..4].copy_from_slice(&check.grown_corners(&PlacedPose::new(a), 0.05));
+            points[4..].copy_from_slice(&check.grown_corners(&PlacedPose::new(b), 0.05));
             let (hull, n) = convex_hull(points);
             assert!((4..=8).contains(&n), "{n} vertices");
             // Counter-clockwise, and every point inside or on it.

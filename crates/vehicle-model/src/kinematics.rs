@@ -1,7 +1,7 @@
 //! The kinematic bicycle model of the rear-axle centre: exact integration along
 //! constant-curvature arcs, and a fixed time step for simulation.
 
-use crate::{Pose2, Real, VehicleParams};
+use crate::{Point2, Pose2, Real, VehicleParams};
 
 /// Below this |κ·s| an arc is integrated as a straight line plus its second-order
 /// correction, which is exact to rounding there and avoids dividing by κ ≈ 0.
@@ -26,21 +26,67 @@ pub fn steer_from_curvature(wheelbase_m: Real, kappa: Real) -> Real {
 /// `arc_pose(arc_pose(p, k, s), k, -s)` is `p` again.
 #[must_use]
 pub fn arc_pose(pose: Pose2, kappa: Real, distance_m: Real) -> Pose2 {
+    let (s0, c0) = pose.theta().sin_cos();
+    arc_from(pose, (s0, c0), kappa, distance_m).0
+}
+
+/// [`arc_pose`] given the sine and cosine of the start's heading, with the
+/// sine and cosine of the end's raw heading (before it is brought into
+/// (−π, π]) where they were taken.
+fn arc_from(pose: Pose2, (s0, c0): (Real, Real), kappa: Real, distance_m: Real) -> (Pose2, Option<(Real, Real)>) {
     let theta0 = pose.theta();
     let turn = kappa * distance_m;
-    let (s0, c0) = theta0.sin_cos();
     if turn.abs() < STRAIGHT_TURN_RAD {
         // sin(θ+δ) − sin θ ≈ δ cos θ − δ²/2 sin θ, divided by κ.
         let half = 0.5 * turn;
-        return Pose2::new(
+        let end = Pose2::new(
             pose.x() + distance_m * (c0 - half * s0),
             pose.y() + distance_m * (s0 + half * c0),
             theta0 + turn,
         );
+        return (end, None);
     }
     let theta1 = theta0 + turn;
     let (s1, c1) = theta1.sin_cos();
-    Pose2::new(pose.x() + (s1 - s0) / kappa, pose.y() - (c1 - c0) / kappa, theta1)
+    let end = Pose2::new(pose.x() + (s1 - s0) / kappa, pose.y() - (c1 - c0) / kappa, theta1);
+    (end, (end.theta().to_bits() == theta1.to_bits()).then_some((s1, c1)))
+}
+
+/// A pose with the sine and cosine of its heading, taken once: for the
+/// many body points and arcs placed from one pose. Every value is the same,
+/// bit for bit, as [`Pose2::point_transform`] and [`arc_pose`] give.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlacedPose {
+    /// The pose.
+    pub pose: Pose2,
+    sin: Real,
+    cos: Real,
+}
+
+impl PlacedPose {
+    /// `pose`, its heading's sine and cosine taken.
+    #[must_use]
+    pub fn new(pose: Pose2) -> Self {
+        let (sin, cos) = pose.theta().sin_cos();
+        Self { pose, sin, cos }
+    }
+
+    /// A point of the vehicle's frame in the world, as [`Pose2::transform_point`].
+    #[must_use]
+    pub fn to_world(&self, p: Point2) -> Point2 {
+        let (s, c) = (self.sin, self.cos);
+        Point2::new(self.pose.x() + c * p.x - s * p.y, self.pose.y() + s * p.x + c * p.y)
+    }
+
+    /// [`arc_pose`] from this pose, placed: the end's sine and cosine are
+    /// those the arc took where its heading needed no bringing into range.
+    #[must_use]
+    pub fn along_arc(&self, kappa: Real, distance_m: Real) -> Self {
+        match arc_from(self.pose, (self.sin, self.cos), kappa, distance_m) {
+            (pose, Some((sin, cos))) => Self { pose, sin, cos },
+            (pose, None) => Self::new(pose),
+        }
+    }
 }
 
 /// One simulation input: the commanded front-wheel angle and the signed speed
@@ -87,6 +133,25 @@ mod tests {
             let cy = p.y() + r * p.theta().cos();
             let q = arc_pose(p, kappa, s);
             prop_assert!(((q.x() - cx).hypot(q.y() - cy) - r).abs() < 1e-8);
+        }
+
+        #[test]
+        fn a_placed_pose_gives_what_the_pose_gives_bit_for_bit(
+            p in pose(),
+            kappa in prop_oneof![Just(0.0), Just(1e-12), -0.5..0.5_f64],
+            s in -30.0..30.0_f64,
+            (u, v) in (-6.0..6.0_f64, -3.0..3.0_f64),
+        ) {
+            // Along arcs that wrap past ±π too, from a placed pose and from
+            // the end's own placing: the same poses and body points.
+            let placed = PlacedPose::new(p);
+            let point = Point2::new(u, v);
+            prop_assert_eq!(placed.to_world(point), p.transform_point(point));
+            let end = placed.along_arc(kappa, s);
+            let q = arc_pose(p, kappa, s);
+            prop_assert_eq!(end.pose, q);
+            prop_assert_eq!(end.to_world(point), q.transform_point(point));
+            prop_assert_eq!(end.along_arc(kappa, 0.5 * s), PlacedPose::new(arc_pose(q, kappa, 0.5 * s)));
         }
 
         #[test]
