@@ -29,6 +29,7 @@
 use kinopath_grid::{CoarseOccupancy, OccupancyGrid};
 use kinopath_vehicle_model::{DiscCover, Footprint, PlacedPose, Point2, Pose2, Real, VehicleParams};
 use kinopath_voronoi_field::VoronoiField;
+use std::cell::OnceCell;
 use std::num::NonZeroUsize;
 
 /// A motion from `start` along an arc of curvature `kappa` (1/m) for
@@ -42,6 +43,34 @@ pub struct ArcMotion {
     pub kappa: Real,
     /// Distance driven, m; negative in reverse.
     pub distance_m: Real,
+}
+
+/// A pose motions start from, with what each check of a motion from it
+/// finds at its start, found at the first check that needs it and kept for
+/// the others ([`CollisionChecker::arc_is_free_from`]): a search checks its
+/// every successor from the same pose.
+#[derive(Clone, Debug)]
+pub struct MotionStart {
+    placed: PlacedPose,
+    /// Whether the body there certainly meets an obstacle.
+    certainly_hits: OnceCell<bool>,
+    /// Whether the body there, grown by the sweep's margin, is on the grid.
+    on_grid: OnceCell<bool>,
+    /// The clearance bound there.
+    clearance_m: OnceCell<Real>,
+}
+
+impl MotionStart {
+    /// Motions from `pose`.
+    #[must_use]
+    pub fn new(pose: Pose2) -> Self {
+        Self {
+            placed: PlacedPose::new(pose),
+            certainly_hits: OnceCell::new(),
+            on_grid: OnceCell::new(),
+            clearance_m: OnceCell::new(),
+        }
+    }
 }
 
 /// Checks footprints and motions of one vehicle on one grid.
@@ -292,16 +321,22 @@ impl<'a> CollisionChecker<'a> {
     /// poses half the vehicle's width apart (cheap; `false` proves nothing).
     #[must_use]
     pub fn arc_certainly_hits(&self, start: &Pose2, kappa: Real, distance_m: Real) -> bool {
+        self.arc_certainly_hits_from(&MotionStart::new(*start), kappa, distance_m)
+    }
+
+    /// [`Self::arc_certainly_hits`] from a kept start.
+    fn arc_certainly_hits_from(&self, start: &MotionStart, kappa: Real, distance_m: Real) -> bool {
         let length = distance_m.abs();
         if !length.is_finite() {
             return false;
         }
         let coarse = (length / (0.5 * self.footprint.width_m())).ceil() as usize;
-        let start = PlacedPose::new(*start);
-        (0..=coarse).any(|i| {
-            let s = if coarse == 0 { 0.0 } else { length * i as Real / coarse as Real };
-            self.certainly_hits(&start.along_arc(kappa, distance_m.signum() * s))
-        })
+        // At the start itself the arc's pose is the start's (to the sign of a zero).
+        *start.certainly_hits.get_or_init(|| self.certainly_hits(&start.placed))
+            || (1..=coarse).any(|i| {
+                let s = length * i as Real / coarse as Real;
+                self.certainly_hits(&start.placed.along_arc(kappa, distance_m.signum() * s))
+            })
     }
 
     /// Whether the whole motion from `start` along an arc of curvature `kappa`
@@ -315,8 +350,15 @@ impl<'a> CollisionChecker<'a> {
     /// convex polygons that hold the piece's grown sweep.
     #[must_use]
     pub fn arc_is_free(&self, start: &Pose2, kappa: Real, distance_m: Real) -> bool {
+        self.arc_is_free_from(&MotionStart::new(*start), kappa, distance_m)
+    }
+
+    /// [`Self::arc_is_free`] from a kept start, which keeps what the check
+    /// finds there for the next motion from it: the same verdicts.
+    #[must_use]
+    pub fn arc_is_free_from(&self, start: &MotionStart, kappa: Real, distance_m: Real) -> bool {
         // A coarse pass first: a certain hit anywhere ends the check cheaply.
-        !self.arc_certainly_hits(start, kappa, distance_m) && self.arc_sweep_is_free(start, kappa, distance_m)
+        !self.arc_certainly_hits_from(start, kappa, distance_m) && self.arc_sweep_is_free_from(start, kappa, distance_m)
     }
 
     /// Whether each motion of a chain is collision-free, exactly as
@@ -365,6 +407,11 @@ impl<'a> CollisionChecker<'a> {
     /// already run [`Self::arc_certainly_hits`] over the motion.
     #[must_use]
     pub fn arc_sweep_is_free(&self, start: &Pose2, kappa: Real, distance_m: Real) -> bool {
+        self.arc_sweep_is_free_from(&MotionStart::new(*start), kappa, distance_m)
+    }
+
+    /// [`Self::arc_sweep_is_free`] from a kept start.
+    fn arc_sweep_is_free_from(&self, from: &MotionStart, kappa: Real, distance_m: Real) -> bool {
         let length = distance_m.abs();
         if !length.is_finite() {
             return false;
@@ -375,12 +422,17 @@ impl<'a> CollisionChecker<'a> {
         let stretch = 1.0 + kappa.abs() * self.footprint.bounding_radius_m();
         let piece = self.piece_length_m(kappa);
         let mut s = 0.0;
-        let start = PlacedPose::new(*start);
+        let start = &from.placed;
         // The end of the piece last tested, which is where the next begins.
         let mut reached: Option<PlacedPose> = None;
         loop {
-            let pose = reached.take().unwrap_or_else(|| start.along_arc(kappa, sign * s));
-            if !pose.pose.is_finite() || !self.on_grid(&self.grown_corners(&pose, margin)) {
+            // At the start itself the arc's pose is the start's (to the sign
+            // of a zero), and what is found there is kept.
+            let at_start = s == 0.0;
+            let pose =
+                if at_start { *start } else { reached.take().unwrap_or_else(|| start.along_arc(kappa, sign * s)) };
+            let on_grid = || pose.pose.is_finite() && self.on_grid(&self.grown_corners(&pose, margin));
+            if !(if at_start { *from.on_grid.get_or_init(on_grid) } else { on_grid() }) {
                 return false;
             }
             if s >= length {
@@ -390,7 +442,9 @@ impl<'a> CollisionChecker<'a> {
             // Free here with room to spare: no body point comes nearer than the
             // margin before moving `clear − margin`. Taken when it goes at
             // least a piece, so the check cannot creep up on an obstacle.
-            let stride = (self.clearance_bound_m(&pose) - margin) / stretch;
+            let clearance = || self.clearance_bound_m(&pose);
+            let clearance = if at_start { *from.clearance_m.get_or_init(clearance) } else { clearance() };
+            let stride = (clearance - margin) / stretch;
             if stride >= step {
                 s = (s + stride).min(length);
                 continue;
@@ -528,6 +582,34 @@ mod tests {
     }
 
     proptest::proptest! {
+        /// Motions from one start checked with what their checks found there
+        /// kept from one to the next, in any order: each verdict is the one
+        /// it gets checked alone.
+        #[test]
+        fn a_kept_start_gives_each_motion_its_own_verdict(
+            posts in proptest::collection::vec((1.0..29.0_f64, 1.0..19.0_f64, 0.05..0.6_f64), 1..12),
+            start in (3.0..27.0_f64, 3.0..17.0_f64, -3.2..3.2_f64),
+            motions in proptest::collection::vec((-1.0..1.0_f64, -3.0..3.0_f64), 1..10),
+        ) {
+            let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 300, 200).unwrap());
+            for (x, y, r) in posts {
+                grid.fill_circle(Point2::new(x, y), r).unwrap();
+            }
+            let car = VehicleParams::tpcap();
+            let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+            let check = CollisionChecker::new(&car, &grid, &field);
+            let start = Pose2::new(start.0, start.1, start.2);
+            let kept = MotionStart::new(start);
+            for (steer, distance) in motions {
+                let kappa = steer / car.min_turning_radius_m();
+                proptest::prop_assert_eq!(
+                    check.arc_is_free_from(&kept, kappa, distance),
+                    check.arc_is_free(&start, kappa, distance),
+                    "steer {} over {}", steer, distance
+                );
+            }
+        }
+
         /// Arcs of any curvature the car can steer, forwards and back, among
         /// posts of random sizes. A motion the check passes has its whole
         /// sweep clear by the margin: every 2 mm of body motion the rectangle

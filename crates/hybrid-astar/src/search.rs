@@ -13,7 +13,7 @@
 //! candidates to the exact goal are tried, cheapest first under the same cost,
 //! and the first collision-free one ends the search.
 
-use crate::collision::CollisionChecker;
+use crate::collision::{CollisionChecker, MotionStart};
 use crate::heuristic::HolonomicHeuristic;
 use crate::{dubins, reeds_shepp};
 use kinopath_grid::OccupancyGrid;
@@ -884,6 +884,8 @@ impl Search<'_> {
             Motion::ForwardAndReverse => &[false, true],
             Motion::ForwardOnly => &[false],
         };
+        // The successors all start here: what their checks find here is kept.
+        let from = MotionStart::new(current.pose);
         for &reverse in directions {
             for k in 0..self.resolved.kappas.len() {
                 let (kappa, steer) = (self.resolved.kappas[k], self.resolved.steers[k]);
@@ -916,7 +918,7 @@ impl Search<'_> {
                 if held.is_some_and(|held| held <= g) {
                     continue;
                 }
-                if !self.checker.arc_is_free(&current.pose, kappa, distance) {
+                if !self.checker.arc_is_free_from(&from, kappa, distance) {
                     continue;
                 }
                 self.stats.generated += 1;
