@@ -99,6 +99,7 @@ use kinopath_voronoi_field::VoronoiField;
 use rayon::prelude::*;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
+use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 /// Which minimiser the smoother runs.
@@ -485,12 +486,35 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
         input_samples.extend(segment.raw.iter().zip(&segment.raw_kappa).skip(skip).map(|(p, k)| (*p, *k)));
     }
     // Segments are independent (their ends are fixed): they are smoothed on
-    // the current rayon pool's threads, and joined in order, so the result
-    // does not depend on the number of threads.
-    let results: Vec<SegmentResult> = segments
-        .par_iter()
-        .map(|segment| smooth_segment(segment, problem, &check, config, (d_max, deadline), &body_offsets))
-        .collect();
+    // the current rayon pool's threads, longest first, and joined in order,
+    // so the result does not depend on the number of threads. A segment's
+    // check first needs the input's clearances after its first minimisation:
+    // they are offered to the pool first, longest first, so that a thread
+    // that is free measures them while the segments are minimised.
+    let layouts: Vec<Layout> = segments.iter().map(|s| Layout::of(s, config.vertex_spacing_m)).collect();
+    let measured: Vec<OnceLock<Vec<Real>>> = segments.iter().map(|_| OnceLock::new()).collect();
+    let mut order: Vec<usize> = (0..segments.len()).collect();
+    order.sort_by(|&a, &b| layouts[b].length.total_cmp(&layouts[a].length));
+    let input = |i: usize| &measured[i];
+    let results: Vec<SegmentResult> = rayon::scope(|scope| {
+        for &i in &order {
+            if layouts[i].vertex_raw.is_some() {
+                let (segment, layout, check) = (&segments[i], &layouts[i], &check);
+                scope.spawn(move |_| {
+                    input(i).get_or_init(|| input_clearances(segment, layout, check));
+                });
+            }
+        }
+        let mut done: Vec<(usize, SegmentResult)> = order
+            .par_iter()
+            .map(|&i| {
+                let job = SegmentJob { segment: &segments[i], layout: &layouts[i], measured: input(i) };
+                (i, smooth_segment(job, problem, &check, config, (d_max, deadline), &body_offsets))
+            })
+            .collect();
+        done.sort_by_key(|&(i, _)| i);
+        done.into_iter().map(|(_, r)| r).collect()
+    });
     // The input's clearances are known wherever they are below the floor.
     let input_least = results.iter().fold(Real::INFINITY, |a, r| a.min(r.input_least));
     let mut stats = SmoothStats { segments: segments.len(), ..SmoothStats::default() };
@@ -583,33 +607,69 @@ fn arc_curvature(a: &Pose2, b: &Pose2, reverse: bool) -> Real {
 }
 
 /// Smooths one segment and checks it; the input back on failure.
+/// Where a segment's vertices are: its length, and the index into its raw
+/// poses of each vertex, about `vertex_spacing_m` apart by length (`None`
+/// for a segment of fewer than three poses or two intervals, given as it is).
+struct Layout {
+    length: Real,
+    vertex_raw: Option<Vec<usize>>,
+}
+
+impl Layout {
+    fn of(segment: &Segment, vertex_spacing_m: Real) -> Self {
+        let (raw, m) = (&segment.raw, segment.raw.len());
+        let length: Real = raw.windows(2).map(|w| w[0].distance_to(&w[1])).sum();
+        let intervals = ((length / vertex_spacing_m).round() as usize).clamp(1, m.saturating_sub(1).max(1));
+        let vertex_raw = (m >= 3 && intervals >= 2)
+            .then(|| (0..=intervals).map(|i| (i * (m - 1) + intervals / 2) / intervals).collect());
+        Self { length, vertex_raw }
+    }
+}
+
+/// The input's least clearance over each vertex interval (its end poses
+/// included) if below the floor, else the floor; nothing for a segment given
+/// as it is.
+fn input_clearances(segment: &Segment, layout: &Layout, check: &Check<'_>) -> Vec<Real> {
+    let Some(vertex_raw) = &layout.vertex_raw else { return Vec::new() };
+    let ends = vertex_raw.windows(2);
+    ends.map(|w| check.clearance.least_below(&segment.raw[w[0]..=w[1]], check.floor_m)).collect()
+}
+
+/// A segment to smooth, where its vertices are, and where its input's
+/// clearances go once measured ([`input_clearances`]).
+#[derive(Clone, Copy)]
+struct SegmentJob<'a> {
+    segment: &'a Segment,
+    layout: &'a Layout,
+    measured: &'a OnceLock<Vec<Real>>,
+}
+
 fn smooth_segment(
-    segment: &Segment,
+    job: SegmentJob<'_>,
     problem: &Problem<'_>,
     check: &Check<'_>,
     config: &SmootherConfig,
     (d_max, deadline): (Real, Option<Instant>),
     body_offsets: &[Real],
 ) -> SegmentResult {
+    let SegmentJob { segment, layout, measured } = job;
     let raw = &segment.raw;
-    let m = raw.len();
-    let length: Real = raw.windows(2).map(|w| w[0].distance_to(&w[1])).sum();
-    let intervals = ((length / config.vertex_spacing_m).round() as usize).clamp(1, m.saturating_sub(1).max(1));
+    let length = layout.length;
     let least = |clearance: &[Real]| clearance.iter().fold(Real::INFINITY, |a, &c| a.min(c));
     let unchanged = |before, iterations, free, pulled_back, input_least| {
         let counts = Counts { iterations, free, pulled_back };
         segment.as_given(before, counts, input_least)
     };
-    if m < 3 || intervals < 2 {
+    let Some(vertex_raw) = &layout.vertex_raw else {
         return unchanged(0.0, 0, 0, 0, check.clearance.least_below(raw, check.floor_m));
-    }
-    let vertex_raw: Vec<usize> = (0..=intervals).map(|i| (i * (m - 1) + intervals / 2) / intervals).collect();
+    };
+    let intervals = vertex_raw.len() - 1;
     let input: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
     let h = length / intervals as Real;
     // The curvature the objective aims under, and the curve's cap at pinned vertices.
     let kappa_cap = config.curvature_margin * problem.vehicle.kappa_max();
     let (raw_kappa, reverse) = (&segment.raw_kappa, segment.reverse);
-    let curve = SegmentCurve { raw, raw_kappa, vertex_raw: &vertex_raw, reverse, kappa_cap };
+    let curve = SegmentCurve { raw, raw_kappa, vertex_raw, reverse, kappa_cap };
     let mut pts = with_ghosts(&curve, &input, h);
     let w = [config.voronoi_weight, config.obstacle_weight, config.curvature_weight, config.smoothness_weight];
     let terms = Terms::new(w, h, d_max, kappa_cap);
@@ -637,19 +697,13 @@ fn smooth_segment(
             }
         }
     };
-    // The check first needs the input's clearances after the first
-    // minimisation: they are measured beside it, on the pool's other threads.
-    // The input's least clearance over each vertex interval (its end poses
-    // included) if below the floor, else the floor.
-    let measure_input = || {
-        let ends = vertex_raw.windows(2);
-        ends.map(|w| check.clearance.least_below(&raw[w[0]..=w[1]], check.floor_m)).collect::<Vec<_>>()
-    };
-    let (mut iterations, input_clearance) = rayon::join(|| minimise(terms, &pinned, &mut pts), measure_input);
-    let input_least = least(&input_clearance);
+    let mut iterations = minimise(terms, &pinned, &mut pts);
+    // Measured by a free thread meanwhile, or now.
+    let input_clearance = measured.get_or_init(|| input_clearances(segment, layout, check));
+    let input_least = least(input_clearance);
     let limit = Limits {
-        curvature: curvature_limits(segment, &vertex_raw, problem.vehicle.kappa_max()),
-        clearance: clearance_limits(&input_clearance),
+        curvature: curvature_limits(segment, vertex_raw, problem.vehicle.kappa_max()),
+        clearance: clearance_limits(input_clearance),
     };
     // The terms the solver minimises: the configured ones, with the curvature
     // weight raised when the result turns too tightly (judged always by `terms`).
