@@ -331,8 +331,15 @@ impl<'a> CollisionChecker<'a> {
             return false;
         }
         let coarse = (length / (0.5 * self.footprint.width_m())).ceil() as usize;
-        // At the start itself the arc's pose is the start's (to the sign of a zero).
-        *start.certainly_hits.get_or_init(|| self.certainly_hits(&start.placed))
+        // At the start itself the arc's pose is the start's (to the sign of a
+        // zero), kept; but not for a curvature that is not finite, whose
+        // arc is not finite even there.
+        let at_start = if kappa.is_finite() {
+            *start.certainly_hits.get_or_init(|| self.certainly_hits(&start.placed))
+        } else {
+            self.certainly_hits(&start.placed.along_arc(kappa, distance_m.signum() * 0.0))
+        };
+        at_start
             || (1..=coarse).any(|i| {
                 let s = length * i as Real / coarse as Real;
                 self.certainly_hits(&start.placed.along_arc(kappa, distance_m.signum() * s))
@@ -427,8 +434,9 @@ impl<'a> CollisionChecker<'a> {
         let mut reached: Option<PlacedPose> = None;
         loop {
             // At the start itself the arc's pose is the start's (to the sign
-            // of a zero), and what is found there is kept.
-            let at_start = s == 0.0;
+            // of a zero), and what is found there is kept; not so for a
+            // curvature that is not finite, whose arc is not finite there.
+            let at_start = s == 0.0 && kappa.is_finite();
             let pose =
                 if at_start { *start } else { reached.take().unwrap_or_else(|| start.along_arc(kappa, sign * s)) };
             let on_grid = || pose.pose.is_finite() && self.on_grid(&self.grown_corners(&pose, margin));
@@ -607,6 +615,14 @@ mod tests {
                     check.arc_is_free(&start, kappa, distance),
                     "steer {} over {}", steer, distance
                 );
+            }
+            // A curvature that is not finite makes no motion, kept start or not.
+            for kappa in [Real::INFINITY, Real::NEG_INFINITY, Real::NAN] {
+                for distance in [0.0, 0.5, -0.5] {
+                    proptest::prop_assert!(!check.arc_is_free_from(&kept, kappa, distance));
+                    proptest::prop_assert!(!check.arc_is_free(&start, kappa, distance));
+                    proptest::prop_assert!(!check.arc_certainly_hits(&start, kappa, distance));
+                }
             }
         }
 

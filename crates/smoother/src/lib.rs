@@ -606,7 +606,6 @@ fn arc_curvature(a: &Pose2, b: &Pose2, reverse: bool) -> Real {
     if reverse { -kappa } else { kappa }
 }
 
-/// Smooths one segment and checks it; the input back on failure.
 /// Where a segment's vertices are: its length, and the index into its raw
 /// poses of each vertex, about `vertex_spacing_m` apart by length (`None`
 /// for a segment of fewer than three poses or two intervals, given as it is).
@@ -628,7 +627,9 @@ impl Layout {
 
 /// The input's least clearance over each vertex interval (its end poses
 /// included) if below the floor, else the floor; nothing for a segment given
-/// as it is.
+/// as it is. It runs inside a `OnceLock`'s initialisation on a pool thread,
+/// so it must not use rayon: a thread waiting in a join could take up the
+/// same segment's smoothing and wait on the same lock.
 fn input_clearances(segment: &Segment, layout: &Layout, check: &Check<'_>) -> Vec<Real> {
     let Some(vertex_raw) = &layout.vertex_raw else { return Vec::new() };
     let ends = vertex_raw.windows(2);
@@ -644,6 +645,7 @@ struct SegmentJob<'a> {
     measured: &'a OnceLock<Vec<Real>>,
 }
 
+/// Smooths one segment and checks it; the input back on failure.
 fn smooth_segment(
     job: SegmentJob<'_>,
     problem: &Problem<'_>,

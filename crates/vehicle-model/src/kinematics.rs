@@ -144,14 +144,20 @@ mod tests {
         ) {
             // Along arcs that wrap past ±π too, from a placed pose and from
             // the end's own placing: the same poses and body points.
+            // Bits, so that a zero of the other sign counts as different.
+            let bits = |q: &Pose2| [q.x().to_bits(), q.y().to_bits(), q.theta().to_bits()];
+            let point_bits = |q: Point2| [q.x.to_bits(), q.y.to_bits()];
             let placed = PlacedPose::new(p);
             let point = Point2::new(u, v);
-            prop_assert_eq!(placed.to_world(point), p.transform_point(point));
+            prop_assert_eq!(point_bits(placed.to_world(point)), point_bits(p.transform_point(point)));
             let end = placed.along_arc(kappa, s);
             let q = arc_pose(p, kappa, s);
-            prop_assert_eq!(end.pose, q);
-            prop_assert_eq!(end.to_world(point), q.transform_point(point));
-            prop_assert_eq!(end.along_arc(kappa, 0.5 * s), PlacedPose::new(arc_pose(q, kappa, 0.5 * s)));
+            prop_assert_eq!(bits(&end.pose), bits(&q));
+            prop_assert_eq!(point_bits(end.to_world(point)), point_bits(q.transform_point(point)));
+            let again = end.along_arc(kappa, 0.5 * s);
+            let r = arc_pose(q, kappa, 0.5 * s);
+            prop_assert_eq!(bits(&again.pose), bits(&r));
+            prop_assert_eq!(point_bits(again.to_world(point)), point_bits(r.transform_point(point)));
         }
 
         #[test]
