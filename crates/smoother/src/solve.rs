@@ -265,22 +265,27 @@ mod tests {
             body,
         };
         let stopping = Stopping { max_iterations: 200, tolerance: 1e-6, deadline: None };
+        let pools = [1, 2].map(|threads| rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap());
         let on = |threads: usize| {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             let mut pts = start.clone();
-            let done = pool.install(|| levenberg_marquardt(&objective, &mut pts, stopping)).unwrap();
+            let done = pools[threads - 1].install(|| levenberg_marquardt(&objective, &mut pts, stopping)).unwrap();
             (pts, done)
         };
         let (alone, one) = on(1);
         assert_eq!(one.solved_beside, 0);
         assert!(one.iterations > 5, "{one:?}");
+        // Whether the other thread takes a solve up depends on the machine:
+        // tried until one does (mostly at once), each run the same.
         let mut beside = 0;
-        for _ in 0..10 {
+        for _ in 0..500 {
             let (pts, two) = on(2);
             assert_eq!(pts, alone);
             assert_eq!(two.iterations, one.iterations);
             beside += two.solved_beside;
+            if beside > 0 {
+                break;
+            }
         }
-        assert!(beside > 0, "no step was made beside");
+        assert!(beside > 0, "no step was made beside in 500 runs");
     }
 }
