@@ -425,6 +425,10 @@ proptest! {
         let path: Vec<(Pose2, Real)> = poses.iter().map(|&(p, _)| (p, 0.0)).collect();
         let exact = path.iter().map(|(p, _)| outline_min_by_brute_force(&gauge, p)).fold(Real::INFINITY, Real::min);
         prop_assert_eq!(gauge.least(&path), exact);
+        // And under a cap, the least below it, or the cap.
+        let raw: Vec<Pose2> = poses.iter().map(|&(p, _)| p).collect();
+        let below = if cap <= 0.0 { cap } else { exact.min(cap) };
+        prop_assert_eq!(gauge.least_below(&raw, cap), below);
     }
 }
 
