@@ -22,7 +22,7 @@
 use crate::collision::CollisionChecker;
 use crate::search::KeyHasher;
 use crate::search::PathPose;
-use kinopath_vehicle_model::{Footprint, Pose2, Real, VehicleParams, arc_pose};
+use kinopath_vehicle_model::{Footprint, PlacedPose, Pose2, Real, VehicleParams, arc_pose};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 use std::hash::BuildHasherDefault;
@@ -197,13 +197,13 @@ fn body_speed(footprint: &Footprint, kappa: Real) -> Real {
 /// [`body_speed`]): the length, the pose there and its clearance; `None`
 /// when it cannot move.
 fn sweep(
-    from: Pose2,
+    from: &PlacedPose,
     mut c: Real,
     (kappa, rate): (Real, Real),
     sign: Real,
     max_m: Real,
     margin: Real,
-    clearance: &impl Fn(&Pose2) -> Real,
+    clearance: &impl Fn(&PlacedPose) -> Real,
 ) -> Option<(Real, Pose2, Real)> {
     let (mut s, mut reached) = (0.0, None);
     while s < max_m {
@@ -213,9 +213,9 @@ fn sweep(
             break;
         }
         s += step;
-        let pose = arc_pose(from, kappa, sign * s);
+        let pose = from.along_arc(kappa, sign * s);
         c = clearance(&pose);
-        reached = Some((s, pose, c));
+        reached = Some((s, pose.pose, c));
     }
     reached
 }
@@ -233,7 +233,7 @@ pub fn escape(
     goal: &Pose2,
     config: &PocketConfig,
     path_spacing_m: Real,
-    clearance: impl Fn(&Pose2) -> Real + Sync,
+    clearance: impl Fn(&PlacedPose) -> Real + Sync,
 ) -> Option<Escape> {
     if !(path_spacing_m.is_finite() && path_spacing_m > 0.0) {
         return None;
@@ -257,7 +257,7 @@ pub fn escape(
         cost: 0.0,
         parent: usize::MAX,
         stroke: None,
-        clearance_m: clearance(goal),
+        clearance_m: clearance(&PlacedPose::new(*goal)),
     }];
     let mut seen: HashMap<_, _, BuildHasherDefault<KeyHasher>> = HashMap::default();
     seen.insert(key(goal, None), 0.0);
@@ -279,8 +279,10 @@ pub fn escape(
         }
         // The six sweeps, forwards on one thread and in reverse on another
         // (most of the search's time); what is made of them, in order.
-        let sweeps =
-            |sign: Real| arcs.map(|arc| sweep(pose, here, arc, sign, config.max_stroke_m, config.margin_m, &clearance));
+        let placed = PlacedPose::new(pose);
+        let sweeps = |sign: Real| {
+            arcs.map(|arc| sweep(&placed, here, arc, sign, config.max_stroke_m, config.margin_m, &clearance))
+        };
         let (ahead, behind) = rayon::join(|| sweeps(1.0), || sweeps(-1.0));
         for (back, sign, swept) in [(false, 1.0, ahead), (true, -1.0, behind)] {
             for ((kappa, _), swept) in arcs.into_iter().zip(swept) {
@@ -292,7 +294,7 @@ pub fn escape(
                     if s < config.min_stroke_m {
                         continue;
                     }
-                    let end = if quarters == 4 { end_of_sweep } else { arc_pose(pose, kappa, sign * s) };
+                    let end = if quarters == 4 { end_of_sweep } else { placed.along_arc(kappa, sign * s).pose };
                     let change = if reverse.is_some_and(|r| r != back) { config.gear_change_penalty_m } else { 0.0 };
                     let cost = cost + s + change;
                     // A lattice state is entered again only more cheaply:
@@ -301,7 +303,7 @@ pub fn escape(
                     if seen.get(&kk).is_some_and(|&held| held <= cost + REENTRY_GAIN_M) {
                         continue;
                     }
-                    let c = if quarters == 4 { c_end } else { clearance(&end) };
+                    let c = if quarters == 4 { c_end } else { clearance(&PlacedPose::new(end)) };
                     let id = nodes.len();
                     seen.insert(kk, cost);
                     nodes.push(Node {
@@ -438,8 +440,8 @@ mod tests {
         }
         let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
         let checker = CollisionChecker::new(car, &grid, &field);
-        let exact = |p: &Pose2| {
-            let (body, at) = (fp.cuboid(), fp.world_from_body(p));
+        let exact = |p: &PlacedPose| {
+            let (body, at) = (fp.cuboid(), fp.world_from_body(&p.pose));
             boxes
                 .iter()
                 .map(|&(c, h, turn)| {
@@ -452,13 +454,18 @@ mod tests {
         assert!(goal_is_pocketed(&checker, car, &goal, config.probe_m), "{name}: not a pocket");
         let out = escape(&checker, car, &goal, &config, 0.1, exact).unwrap_or_else(|| panic!("no way out of {name}"));
         // Out: clear by the exact measure and free to move on the grid.
-        assert!(exact(&out.exit) >= config.exit_clearance_m);
+        assert!(exact(&PlacedPose::new(out.exit)) >= config.exit_clearance_m);
         assert!(!goal_is_pocketed(&checker, car, &out.exit, config.probe_m));
         // Into the goal exactly, every pose and every stroke clear, poses close.
         assert_eq!(out.poses.first().unwrap().pose, out.exit);
         assert_eq!(out.poses.last().unwrap().pose, goal);
         for p in &out.poses {
-            assert!(exact(&p.pose) >= config.margin_m - 1e-9, "{name}: {:?} at {}", p.pose, exact(&p.pose));
+            assert!(
+                exact(&PlacedPose::new(p.pose)) >= config.margin_m - 1e-9,
+                "{name}: {:?} at {}",
+                p.pose,
+                exact(&PlacedPose::new(p.pose))
+            );
         }
         for w in out.poses.windows(2) {
             assert!(w[0].pose.distance_to(&w[1].pose) <= 0.1 + 1e-9);
@@ -487,8 +494,8 @@ mod tests {
             let grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.05, 800, 800).unwrap());
             let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
             let checker = CollisionChecker::new(&car, &grid, &field);
-            let exact = |p: &Pose2| {
-                let (body, at) = (fp.cuboid(), fp.world_from_body(p));
+            let exact = |p: &PlacedPose| {
+                let (body, at) = (fp.cuboid(), fp.world_from_body(&p.pose));
                 boxes
                     .iter()
                     .map(|&(c, h, turn)| {

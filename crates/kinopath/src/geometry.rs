@@ -6,7 +6,7 @@
 use crate::scenario::Obstacle;
 use kinopath_vehicle_model::parry::query;
 use kinopath_vehicle_model::parry::shape::{Ball, Polyline};
-use kinopath_vehicle_model::{Footprint, Isometry2, Point2, Pose2, Real, Vector2};
+use kinopath_vehicle_model::{Footprint, Isometry2, PlacedPose, Point2, Pose2, Real, Vector2};
 
 /// Whether `p` lies inside the closed polygon `poly` (even–odd rule).
 #[must_use]
@@ -192,7 +192,13 @@ impl ExactObstacles {
     /// the body's frame) is, is not measured.
     #[must_use]
     pub fn clearance_m(&self, footprint: &Footprint, pose: &Pose2) -> Real {
-        let world_from_body = footprint.world_from_body(pose);
+        self.clearance_at(footprint, &PlacedPose::new(*pose))
+    }
+
+    /// [`Self::clearance_m`] at a placed pose (its sine and cosine already taken).
+    #[must_use]
+    pub fn clearance_at(&self, footprint: &Footprint, pose: &PlacedPose) -> Real {
+        let world_from_body = footprint.world_from_placed_body(pose);
         let half = footprint.cuboid().half_extents;
         let body = Body { hx: half.x, hy: half.y };
         let to_body = world_from_body.inverse();

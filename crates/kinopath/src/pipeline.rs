@@ -18,7 +18,7 @@ use kinopath_hybrid_astar::{
 };
 use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, SmootherConfig, smooth};
 use kinopath_tracker::{Drive, DrivenState, Metrics, TrackError, TrackerConfig, track};
-use kinopath_vehicle_model::{Footprint, Pose2, Real, VehicleSpec};
+use kinopath_vehicle_model::{Footprint, PlacedPose, Pose2, Real, VehicleSpec};
 use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, TrajectoryPoint, profile};
 use kinopath_voronoi_field::{FieldError, VoronoiField};
 use serde::Serialize;
@@ -276,9 +276,10 @@ impl<'w> Planner<'w> {
         // The scenario's own margin is kept from the obstacles as given too,
         // and the map's edge counts as an obstacle (the body is convex, so its
         // corners come nearest to it).
-        let clearance = |p: &Pose2| {
-            let edge = footprint.corners_at(p).iter().fold(Real::INFINITY, |m, &c| m.min(spec.edge_distance_m(c)));
-            (exact.clearance_m(&footprint, p) - settings.margin_m).min(edge.max(0.0))
+        let clearance = |p: &PlacedPose| {
+            let corners = footprint.corners_at_placed(p);
+            let edge = corners.iter().fold(Real::INFINITY, |m, &c| m.min(spec.edge_distance_m(c)));
+            (exact.clearance_at(&footprint, p) - settings.margin_m).min(edge.max(0.0))
         };
         let found = pocket::escape(checker, &world.vehicle, goal, pocket, settings.search.path_spacing_m, clearance);
         debug!(found = found.is_some(), strokes = found.as_ref().map(|e| e.strokes.len()), "goal pocket");

@@ -1,7 +1,7 @@
 //! The vehicle's footprint: the oriented rectangle of its body, exactly (corners
 //! and a parry shape), and a conservative cover of equal discs for fast checks.
 
-use crate::{Isometry2, Point2, Pose2, Real, Vector2, VehicleParams};
+use crate::{Isometry2, PlacedPose, Point2, Pose2, Real, Vector2, VehicleParams};
 use parry2d_f64::shape::Cuboid;
 
 /// The body rectangle in the vehicle frame: x forward from the rear-axle centre,
@@ -83,6 +83,12 @@ impl Footprint {
         self.corners_in_vehicle().map(pose.point_transform())
     }
 
+    /// [`Self::corners_at`] a placed pose (its sine and cosine already taken).
+    #[must_use]
+    pub fn corners_at_placed(&self, pose: &PlacedPose) -> [Point2; 4] {
+        self.corners_in_vehicle().map(|c| pose.to_world(c))
+    }
+
     /// The body as a parry shape, centred on its own origin; place it with
     /// [`Footprint::world_from_body`].
     #[must_use]
@@ -93,8 +99,14 @@ impl Footprint {
     /// Where the [`Footprint::cuboid`] sits when the rear axle is at `pose`.
     #[must_use]
     pub fn world_from_body(&self, pose: &Pose2) -> Isometry2 {
+        self.world_from_placed_body(&PlacedPose::new(*pose))
+    }
+
+    /// [`Self::world_from_body`] for a placed pose (its sine and cosine already taken).
+    #[must_use]
+    pub fn world_from_placed_body(&self, placed: &PlacedPose) -> Isometry2 {
         // One sine and cosine serve the centre and the rotation.
-        let (s, c) = pose.theta().sin_cos();
+        let ((s, c), pose) = (placed.sin_cos(), &placed.pose);
         let ahead = 0.5 * (self.front_m - self.rear_m);
         let centre = Vector2::new(pose.x() + c * ahead, pose.y() + s * ahead);
         Isometry2::from_parts(centre.into(), nalgebra::UnitComplex::from_cos_sin_unchecked(c, s))
@@ -161,6 +173,20 @@ mod tests {
     }
 
     proptest! {
+        #[test]
+        fn a_placed_pose_places_the_body_bit_for_bit(p in pose()) {
+            let fp = Footprint::of(&VehicleParams::tpcap());
+            let placed = PlacedPose::new(p);
+            let bits = |c: [Point2; 4]| c.map(|q| [q.x.to_bits(), q.y.to_bits()]);
+            prop_assert_eq!(bits(fp.corners_at_placed(&placed)), bits(fp.corners_at(&p)));
+            let (a, b) = (fp.world_from_placed_body(&placed), fp.world_from_body(&p));
+            let parts = |i: Isometry2| [i.translation.x, i.translation.y, i.rotation.re, i.rotation.im].map(Real::to_bits);
+            prop_assert_eq!(parts(a), parts(b));
+            // The old way: the heading's own sine and cosine.
+            let (s, c) = p.theta().sin_cos();
+            prop_assert_eq!([a.rotation.re.to_bits(), a.rotation.im.to_bits()], [c.to_bits(), s.to_bits()]);
+        }
+
         #[test]
         fn corners_and_parry_shape_agree(p in pose(), u in 0.0..1.0_f64, v in 0.0..1.0_f64) {
             let fp = Footprint::of(&VehicleParams::gaz_a65r32());

@@ -71,6 +71,12 @@ impl PlacedPose {
         Self { pose, sin, cos }
     }
 
+    /// The sine and cosine of the heading.
+    #[must_use]
+    pub fn sin_cos(&self) -> (Real, Real) {
+        (self.sin, self.cos)
+    }
+
     /// A point of the vehicle's frame in the world, as [`Pose2::transform_point`].
     #[must_use]
     pub fn to_world(&self, p: Point2) -> Point2 {
