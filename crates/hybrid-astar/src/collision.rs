@@ -327,19 +327,15 @@ impl<'a> CollisionChecker<'a> {
     /// [`Self::arc_certainly_hits`] from a kept start.
     fn arc_certainly_hits_from(&self, start: &MotionStart, kappa: Real, distance_m: Real) -> bool {
         let length = distance_m.abs();
-        if !length.is_finite() {
+        // A curvature that is not finite has no pose along it, the start's
+        // included: nothing is certain.
+        if !(length.is_finite() && kappa.is_finite()) {
             return false;
         }
         let coarse = (length / (0.5 * self.footprint.width_m())).ceil() as usize;
         // At the start itself the arc's pose is the start's (to the sign of a
-        // zero), kept; but not for a curvature that is not finite, whose
-        // arc is not finite even there.
-        let at_start = if kappa.is_finite() {
-            *start.certainly_hits.get_or_init(|| self.certainly_hits(&start.placed))
-        } else {
-            self.certainly_hits(&start.placed.along_arc(kappa, distance_m.signum() * 0.0))
-        };
-        at_start
+        // zero), kept.
+        *start.certainly_hits.get_or_init(|| self.certainly_hits(&start.placed))
             || (1..=coarse).any(|i| {
                 let s = length * i as Real / coarse as Real;
                 self.certainly_hits(&start.placed.along_arc(kappa, distance_m.signum() * s))
@@ -420,7 +416,9 @@ impl<'a> CollisionChecker<'a> {
     /// [`Self::arc_sweep_is_free`] from a kept start.
     fn arc_sweep_is_free_from(&self, from: &MotionStart, kappa: Real, distance_m: Real) -> bool {
         let length = distance_m.abs();
-        if !length.is_finite() {
+        // A curvature that is not finite has no pose along it, the start's
+        // included: no such motion is free.
+        if !(length.is_finite() && kappa.is_finite()) {
             return false;
         }
         let sign = distance_m.signum();
@@ -434,9 +432,8 @@ impl<'a> CollisionChecker<'a> {
         let mut reached: Option<PlacedPose> = None;
         loop {
             // At the start itself the arc's pose is the start's (to the sign
-            // of a zero), and what is found there is kept; not so for a
-            // curvature that is not finite, whose arc is not finite there.
-            let at_start = s == 0.0 && kappa.is_finite();
+            // of a zero), and what is found there is kept.
+            let at_start = s == 0.0;
             let pose =
                 if at_start { *start } else { reached.take().unwrap_or_else(|| start.along_arc(kappa, sign * s)) };
             let on_grid = || pose.pose.is_finite() && self.on_grid(&self.grown_corners(&pose, margin));
@@ -589,6 +586,16 @@ mod tests {
         }
     }
 
+    /// A 30 m × 20 m yard of 0.1 m cells with round posts `(x, y, radius)`, and its field.
+    fn among_posts(posts: &[(Real, Real, Real)]) -> (OccupancyGrid, VoronoiField) {
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 300, 200).unwrap());
+        for &(x, y, r) in posts {
+            grid.fill_circle(Point2::new(x, y), r).unwrap();
+        }
+        let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+        (grid, field)
+    }
+
     proptest::proptest! {
         /// Motions from one start checked with what their checks found there
         /// kept from one to the next, in any order: each verdict is the one
@@ -599,12 +606,8 @@ mod tests {
             start in (3.0..27.0_f64, 3.0..17.0_f64, -3.2..3.2_f64),
             motions in proptest::collection::vec((-1.0..1.0_f64, -3.0..3.0_f64), 1..10),
         ) {
-            let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 300, 200).unwrap());
-            for (x, y, r) in posts {
-                grid.fill_circle(Point2::new(x, y), r).unwrap();
-            }
+            let (grid, field) = among_posts(&posts);
             let car = VehicleParams::tpcap();
-            let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
             let check = CollisionChecker::new(&car, &grid, &field);
             let start = Pose2::new(start.0, start.1, start.2);
             let kept = MotionStart::new(start);
@@ -639,12 +642,8 @@ mod tests {
             steer in -1.0..1.0_f64,
             distance in -3.0..3.0_f64,
         ) {
-            let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 300, 200).unwrap());
-            for (x, y, r) in posts {
-                grid.fill_circle(Point2::new(x, y), r).unwrap();
-            }
+            let (grid, field) = among_posts(&posts);
             let car = VehicleParams::tpcap();
-            let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
             let check = CollisionChecker::new(&car, &grid, &field);
             let start = Pose2::new(start.0, start.1, start.2);
             let kappa = steer / car.min_turning_radius_m();
