@@ -1064,6 +1064,47 @@ struct ClearanceGauge<'a> {
     step: Real,
 }
 
+/// The lower bound on the clearance carried along a path
+/// ([`ClearanceGauge`]): taken afresh at a pose only where what is carried
+/// no longer reaches what is asked, and less the most any body point can
+/// have moved since.
+#[derive(Clone, Copy)]
+struct CarriedBound {
+    room: Real,
+    previous: Option<Pose2>,
+}
+
+impl CarriedBound {
+    /// Nothing carried.
+    const NONE: Self = Self { room: Real::NEG_INFINITY, previous: None };
+
+    /// Carries the bound on to `pose`, a finite pose.
+    fn move_to(&mut self, gauge: &ClearanceGauge<'_>, pose: Pose2) {
+        if let Some(p) = self.previous {
+            self.room -= gauge.footprint.displacement_bound_m(&p, &pose);
+        }
+        self.previous = Some(pose);
+    }
+
+    /// Whether the clearance at `pose`, the pose last moved to, may be below
+    /// `need`: `None` where the bound carried there, or else the bound taken
+    /// afresh, reaches it; else the pose's transform (one sine and cosine for
+    /// the disc centres and the outline).
+    fn may_be_below(
+        &mut self,
+        gauge: &ClearanceGauge<'_>,
+        pose: &Pose2,
+        need: Real,
+    ) -> Option<impl Fn(Point2) -> Point2 + use<>> {
+        if self.room >= need {
+            return None;
+        }
+        let to_world = pose.point_transform();
+        self.room = gauge.bound(to_world);
+        (self.room < need).then_some(to_world)
+    }
+}
+
 /// A pose's index with its lower bound, ordered by the bound.
 #[derive(Clone, Copy, Debug)]
 struct Bounded(Real, usize);
@@ -1140,27 +1181,22 @@ impl<'a> ClearanceGauge<'a> {
     /// carried from pose to pose less their displacement, and a pose is
     /// looked at only where it runs out; a cap of 0 or less is not looked at.
     fn below_along(&self, poses: impl IntoIterator<Item = (Pose2, Real)>, first: bool) -> Vec<Real> {
-        let mut room = Real::NEG_INFINITY;
-        let mut previous: Option<Pose2> = None;
+        let mut carried = CarriedBound::NONE;
         poses
             .into_iter()
             .map(|(pose, cap)| {
                 if !pose.is_finite() {
-                    previous = None;
-                    room = Real::NEG_INFINITY;
+                    carried = CarriedBound::NONE;
                     return if cap <= 0.0 { cap } else { Real::NEG_INFINITY };
                 }
-                if let Some(p) = previous {
-                    room -= self.footprint.displacement_bound_m(&p, &pose);
-                }
-                previous = Some(pose);
-                if cap <= 0.0 || room >= cap {
+                carried.move_to(self, pose);
+                if cap <= 0.0 {
                     return cap;
                 }
-                // One sine and cosine for the disc centres and the outline.
-                let to_world = pose.point_transform();
-                room = self.bound(to_world);
-                if room >= cap { cap } else { self.outline_min(to_world, cap, first) }
+                match carried.may_be_below(self, &pose, cap) {
+                    Some(to_world) => self.outline_min(to_world, cap, first),
+                    None => cap,
+                }
             })
             .collect()
     }
@@ -1174,22 +1210,13 @@ impl<'a> ClearanceGauge<'a> {
             return cap;
         }
         let mut best = cap;
-        let mut room = Real::NEG_INFINITY;
-        let mut previous: Option<&Pose2> = None;
-        for pose in poses {
+        let mut carried = CarriedBound::NONE;
+        for &pose in poses {
             if !pose.is_finite() {
                 return Real::NEG_INFINITY;
             }
-            if let Some(p) = previous {
-                room -= self.footprint.displacement_bound_m(p, pose);
-            }
-            previous = Some(pose);
-            if room >= best {
-                continue;
-            }
-            let to_world = pose.point_transform();
-            room = self.bound(to_world);
-            if room < best {
+            carried.move_to(self, pose);
+            if let Some(to_world) = carried.may_be_below(self, &pose, best) {
                 best = self.outline_min(to_world, best, false);
             }
         }
