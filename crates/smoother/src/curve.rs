@@ -385,6 +385,16 @@ mod tests {
         (raw, raw_kappa)
     }
 
+    /// The vertices at raw poses `vertex_raw`.
+    fn vertices_at(raw: &[Pose2], vertex_raw: &[usize]) -> Vec<P> {
+        vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect()
+    }
+
+    /// `n` vertices, the first and last pinned.
+    fn ends_pinned(n: usize) -> Vec<bool> {
+        (0..n).map(|i| i == 0 || i + 1 == n).collect()
+    }
+
     #[test]
     fn a_clamped_spline_through_arc_vertices_has_the_arc_curvature() {
         let kappa = 0.2;
@@ -392,10 +402,8 @@ mod tests {
         let vertex_raw: Vec<usize> = (0..=8).map(|i| i * 5).collect();
         let curve =
             SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: false, kappa_cap: 1.0 };
-        let vertices: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
-        let mut pinned = vec![false; vertices.len()];
-        pinned[0] = true;
-        pinned[8] = true;
+        let vertices = vertices_at(&raw, &vertex_raw);
+        let pinned = ends_pinned(vertices.len());
         let dense = curve.dense(&vertices, &pinned, 0.02).unwrap();
         for s in &dense {
             assert!((s.kappa - kappa).abs() < 2e-3, "kappa {}", s.kappa);
@@ -416,10 +424,8 @@ mod tests {
         let vertex_raw: Vec<usize> = (0..=600).map(|i| i * 5).collect();
         let curve =
             SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: false, kappa_cap: 1.0 };
-        let vertices: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
-        let mut pinned = vec![false; vertices.len()];
-        pinned[0] = true;
-        pinned[600] = true;
+        let vertices = vertices_at(&raw, &vertex_raw);
+        let pinned = ends_pinned(vertices.len());
         let dense = curve.dense(&vertices, &pinned, 0.05).unwrap();
         assert_eq!(dense.len(), 600 * 10 + 1);
         for w in dense.windows(2) {
@@ -458,7 +464,7 @@ mod tests {
         let cap = 0.9 * kappa;
         let curve =
             SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: false, kappa_cap: cap };
-        let mut vertices: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
+        let mut vertices = vertices_at(&raw, &vertex_raw);
         let inward = raw[20].transform_point(Point2::new(0.0, 0.15));
         vertices[2] = [inward.x, inward.y];
         let free = [true, false, false, true];
@@ -507,7 +513,7 @@ mod tests {
         let vertex_raw = [0, 10, 20];
         let curve =
             SegmentCurve { raw: &raw, raw_kappa: &raw_kappa, vertex_raw: &vertex_raw, reverse: true, kappa_cap: 1.0 };
-        let vertices: Vec<P> = vertex_raw.iter().map(|&k| [raw[k].x(), raw[k].y()]).collect();
+        let vertices = vertices_at(&raw, &vertex_raw);
         let dense = curve.dense(&vertices, &[true, true, true], 0.02).unwrap();
         assert_eq!(dense.len(), raw.len());
         assert!(dense.iter().zip(&raw).all(|(d, r)| d.pose == *r));
