@@ -40,7 +40,7 @@ fn resolve_inline(scenario: &mut Scenario) {
     }
     scenario.planner.max_grid_cells = scenario.planner.max_grid_cells.min(FUZZ_MAX_CELLS);
     if let Ok(world) = scenario.resolve(Path::new("")) {
-        let cells = world.grid.spec().width() * world.grid.spec().height();
+        let cells = world.map.grid.spec().width() * world.map.grid.spec().height();
         assert!(cells <= FUZZ_MAX_CELLS, "{cells} cells passed a limit of {FUZZ_MAX_CELLS}");
         if cells <= FUZZ_FIELD_CELLS {
             let _ = world.voronoi_field();
@@ -78,7 +78,7 @@ pub fn ros_map(data: &[u8]) {
     else {
         return;
     };
-    let Ok(grid) = rosmap::grid_of(&map, &image, Path::new("map.pgm")) else { return };
+    let Ok(grid) = rosmap::grid_of(&map, &image, Path::new("map.pgm"), &kinopath::LocalFrame::INPUT) else { return };
     let spec = grid.spec();
     assert_eq!((spec.width(), spec.height()), (image.width, image.height));
     for (i, &sample) in image.samples.iter().enumerate() {
@@ -198,6 +198,5 @@ pub fn small_world(data: &[u8]) -> Scenario {
         goal,
         vehicle: VehicleChoice::Preset(vehicle.into()),
         planner,
-        source_offset_m: None,
     }
 }

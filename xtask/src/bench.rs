@@ -273,7 +273,7 @@ fn field_scaling(settings: &Settings, out: &mut String, report: &mut serde_json:
             let times: Vec<f64> = (0..settings.repeats.min(5))
                 .map(|_| {
                     let t = Instant::now();
-                    VoronoiField::build_with_threads(&world.grid, &world.scenario.planner.field, threads)
+                    VoronoiField::build_with_threads(&world.map.grid, &world.scenario.planner.field, threads)
                         .map(|_| t.elapsed().as_secs_f64())
                 })
                 .collect::<Result<_, _>>()?;
@@ -307,7 +307,7 @@ fn replanning(settings: &Settings, out: &mut String, report: &mut serde_json::Va
     // A second goal on each map: the far end of the aisle, or the scene's own.
     for (source, goal) in [("random-100:1", None), ("parking", Some(Pose2::new(50.0, 20.0, 0.0)))] {
         let world = kinopath::load_world(source, &LoadOptions::default())?;
-        let goal = goal.unwrap_or(world.scenario.goal);
+        let goal = goal.unwrap_or(world.goal);
         // From scratch: the same scene with that goal.
         let scratch = kinopath::load_world(source, &LoadOptions { goal: Some(goal), ..LoadOptions::default() })?;
         let fresh: Vec<f64> = (0..settings.repeats)
@@ -315,7 +315,7 @@ fn replanning(settings: &Settings, out: &mut String, report: &mut serde_json::Va
             .collect::<Result<_, _>>()?;
         let planner = Planner::new(&world)?;
         let warm: Vec<f64> = (0..settings.repeats)
-            .map(|_| planner.plan(world.scenario.start, goal).map(|o| o.timings.total))
+            .map(|_| planner.plan(world.start, goal).map(|o| o.timings.total))
             .collect::<Result<_, _>>()?;
         let (f, w) = (median_p90(&fresh).0, median_p90(&warm).0);
         let _ = writeln!(out, "{source:<14}  {}     {}   {:5.1} %", ms(f), ms(w), 100.0 * (1.0 - w / f));
@@ -373,6 +373,6 @@ mod tests {
     fn a_world_is_rasterised_at_another_size() {
         let world = kinopath::load_world("random-100:1", &LoadOptions::default()).unwrap();
         let small = at_side(&world, 250).unwrap();
-        assert_eq!((small.grid.spec().width(), small.grid.spec().height()), (250, 250));
+        assert_eq!((small.map.grid.spec().width(), small.map.grid.spec().height()), (250, 250));
     }
 }

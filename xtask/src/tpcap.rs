@@ -127,10 +127,10 @@ pub fn run(repeats: u64) -> Result<()> {
         let clearance = smoothed
             .poses
             .iter()
-            .map(|p| footprint_clearance_m(&world.obstacles, &footprint, &p.pose))
+            .map(|p| footprint_clearance_m(&world.map.obstacles, &footprint, &p.pose))
             .fold(f64::INFINITY, f64::min);
         let end = smoothed.poses.last().map_or(plan.poses[0].pose, |p| p.pose);
-        let goal = world.scenario.goal;
+        let goal = world.goal;
         let m = &driven.drive.metrics;
         let gears = plan.cusps.len();
         let costs = cost_terms(&driven.drive.states, &world.vehicle, gears);

@@ -7,24 +7,39 @@ use kinopath::npy;
 use kinopath::pipeline;
 use kinopath::vehicle_model::Pose2;
 use kinopath::voronoi_field::VoronoiField;
-use kinopath::{LoadOptions, PlannerPreset, VehicleChoice};
+use kinopath::{LoadOptions, PlannerPreset, Scene, VehicleChoice};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-/// Global motion planning for car-like vehicles among obstacles. Without a
-/// command, plans the built-in `parking` scene into `./out`.
+/// Plans, smooths and drives global motion paths for car-like vehicles among
+/// obstacles (Hybrid A* over a Voronoi field, after Sinodkin et al. 2021 and
+/// Dolgov et al. 2008), on built-in scenes, RON scenarios, TPCAP parking cases
+/// and ROS maps. Without a command, plans the built-in `parking` scene into
+/// `./out`.
 #[derive(Parser, Debug)]
-#[command(name = "kinopath", version, about, long_about = None)]
+#[command(name = "kinopath", version, after_help = EXAMPLES)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
 }
 
+/// The examples `kinopath --help` ends with; a test runs each of them.
+const EXAMPLES: &str = "\
+Examples:
+  kinopath
+  kinopath plan fixtures/tpcap/Case7.csv --out case7
+  kinopath plan fixtures/ros/warehouse.yaml --start 2.5,7,1.57 --goal 21.5,7,-1.57 --vehicle tpcap --out warehouse
+  kinopath render fixtures/ros/warehouse.yaml --out warehouse.svg
+  kinopath field random-100:7 --out field
+  kinopath reeds-shepp --radius 5 0 0 0 10 3 3.14";
+
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Draw a scenario as SVG: the world, its obstacles as given, the occupied
-    /// grid cells, and the vehicle footprint at start and goal, with a scale bar.
+    /// Draw a scenario or a map as SVG: the occupied grid cells, the obstacles
+    /// as given, the vehicle footprint at start and goal (a map given without
+    /// poses has none) and a scale bar; the title gives the map's extent in
+    /// the input's coordinates.
     Render {
         #[command(flatten)]
         scenario: ScenarioArgs,
@@ -59,14 +74,16 @@ enum Command {
         poses: Vec<f64>,
     },
     /// Build the obstacle distance map, generalized Voronoi diagram and Voronoi
-    /// field, write them as NumPy arrays and a picture, and print the time of
-    /// each sub-stage.
+    /// field of a scenario's or a map's grid (no poses or vehicle needed),
+    /// write them as NumPy arrays and a picture, and print the time of each
+    /// sub-stage.
     ///
     /// Writes `occupancy.npy` (u8, 1 = occupied), `obstacle_distance.npy` and
     /// `voronoi_distance.npy` (f32, metres, inf where there is nothing to be
     /// near), `voronoi_field.npy` (f32, unitless in [0, 1]), all with row = y
-    /// index from the grid origin and column = x index, and `field.png` (the
-    /// field in colour, obstacles black, GVD white, north up).
+    /// index from the grid origin and column = x index; `grid.json` (the
+    /// grid's origin in the input's coordinates, resolution and size); and
+    /// `field.png` (the field in colour, obstacles black, GVD white, north up).
     Field {
         #[command(flatten)]
         scenario: ScenarioArgs,
@@ -82,9 +99,10 @@ enum Command {
 /// Which scenario to load, and what to override in it.
 #[derive(Args, Debug)]
 struct ScenarioArgs {
-    /// A `.ron` scenario, a `.csv` TPCAP case, a `.yaml` ROS map (needs --start,
-    /// --goal and --vehicle), or a built-in: `parking`, `parking:BAY` (bay 0–23
-    /// empty), `random-100`, `random-100:SEED`.
+    /// A `.ron` scenario, a `.csv` TPCAP case, a `.yaml` ROS map (planning
+    /// needs --start, --goal and --vehicle; `render` and `field` take it
+    /// without them), or a built-in: `parking`, `parking:BAY` (bay 0–23 empty),
+    /// `random-100`, `random-100:SEED`.
     #[arg(value_name = "SCENARIO")]
     source: String,
     /// Replace the start pose: x,y in metres and heading in radians.
@@ -148,15 +166,15 @@ fn ms(d: Duration) -> String {
 
 fn field(scenario: &ScenarioArgs, out: &Path, threads: Option<usize>) -> Result<()> {
     let t = Instant::now();
-    let world = kinopath::load_world(&scenario.source, &scenario.options()?)?;
+    let scene = kinopath::load_scene(&scenario.source, &scenario.options()?)?;
     let load_time = t.elapsed();
     let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
-    let config = world.scenario.planner.field;
-    let field = VoronoiField::build_with_threads(&world.grid, &config, threads)?;
+    let map = scene.map();
+    let field = VoronoiField::build_with_threads(&map.grid, &scene.settings().field, threads)?;
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the folder", out.display()))?;
-    let spec = world.grid.spec();
+    let spec = map.grid.spec();
     let (rows, cols) = (spec.height(), spec.width());
-    let occupancy: Vec<u8> = world.grid.to_cells().into_iter().map(u8::from).collect();
+    let occupancy: Vec<u8> = map.grid.to_cells().into_iter().map(u8::from).collect();
     write(&out.join("occupancy.npy"), &npy::encode_2d(rows, cols, &occupancy).map_err(anyhow::Error::msg)?)?;
     let voronoi_distances = field.voronoi_distances();
     for (name, data) in [
@@ -166,11 +184,13 @@ fn field(scenario: &ScenarioArgs, out: &Path, threads: Option<usize>) -> Result<
     ] {
         write(&out.join(name), &npy::encode_2d(rows, cols, data).map_err(anyhow::Error::msg)?)?;
     }
-    write(&out.join("field.png"), &kinopath::render::field_png(&world.grid, &field))?;
+    let grid_json = serde_json::to_string_pretty(&npy::GridJson::of(map)).context("encoding grid.json")?;
+    write(&out.join("grid.json"), grid_json.as_bytes())?;
+    write(&out.join("field.png"), &kinopath::render::field_png(&map.grid, &field))?;
     let timings = field.timings();
     println!(
         "{}: {cols} x {rows} cells at {} m, {} obstacles, {} GVD cells, {threads} thread(s)",
-        world.scenario.name,
+        map.name,
         spec.resolution_m(),
         field.obstacle_count(),
         field.gvd_count()
@@ -333,17 +353,21 @@ fn run(cli: Cli) -> Result<Ended> {
         Command::ReedsShepp { radius, poses } => reeds_shepp(radius, &poses).map(|()| Ended::Done),
         Command::Field { scenario, out, threads } => field(&scenario, &out, threads).map(|()| Ended::Done),
         Command::Render { scenario, out } => {
-            let world = kinopath::load_world(&scenario.source, &scenario.options()?)?;
-            let svg = kinopath::render::render_world(&world);
+            let scene = kinopath::load_scene(&scenario.source, &scenario.options()?)?;
+            let svg = match &scene {
+                Scene::World(world) => kinopath::render::render_world(world),
+                Scene::Map { map, .. } => kinopath::render::render_map(map),
+            };
             std::fs::write(&out, svg).with_context(|| format!("{}: cannot write the picture", out.display()))?;
-            let spec = world.grid.spec();
+            let map = scene.map();
+            let spec = map.grid.spec();
             println!(
                 "{}: {} x {} cells at {} m, {} occupied; wrote {}",
-                world.scenario.name,
+                map.name,
                 spec.width(),
                 spec.height(),
                 spec.resolution_m(),
-                world.grid.occupied_count(),
+                map.grid.occupied_count(),
                 out.display()
             );
             Ok(Ended::Done)

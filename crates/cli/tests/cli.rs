@@ -264,3 +264,151 @@ fn without_arguments_it_plans_parking_into_out() {
     assert!(json.contains("\"scenario\": \"parking\"") && json.contains("\"status\": \"found\""));
     assert!(dir.join("out/plan.svg").exists() && dir.join("out/profile.svg").exists());
 }
+
+/// The numbers of a TPCAP case file, read here on their own: V1..V3 start, V4..V6 goal.
+fn tpcap_values(file: &str) -> Vec<f64> {
+    std::fs::read_to_string(fixture(file)).unwrap().trim().split(',').map(|t| t.trim().parse().unwrap()).collect()
+}
+
+/// The difference of two headings, wrapped to [0, π].
+fn angle_between(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(std::f64::consts::TAU);
+    d.min(std::f64::consts::TAU - d)
+}
+
+#[test]
+fn plan_json_is_in_the_input_files_coordinates() {
+    // Case 13 lies near (4.5e9, -3.5e8) m, case 1 near the origin.
+    for case in ["tpcap/Case13.csv", "tpcap/Case1.csv"] {
+        let v = tpcap_values(case);
+        let dir = out_dir(&format!("frame-{}", case.replace('/', "-")));
+        let output = kinopath(&["plan", &fixture(case), "--out", &dir.to_string_lossy()]);
+        assert!(output.status.success(), "{case}: {}", String::from_utf8_lossy(&output.stderr));
+        let doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
+        let xyt = |p: &serde_json::Value| ["x", "y", "theta"].map(|k| p[k].as_f64().unwrap());
+        let ends = |key: &str| {
+            let poses = doc[key].as_array().unwrap();
+            (xyt(&poses[0]), xyt(poses.last().unwrap()))
+        };
+        for key in ["path", "smoothed", "trajectory"] {
+            let (first, last) = ends(key);
+            for (pose, given, what) in [(first, &v[0..3], "start"), (last, &v[3..6], "goal")] {
+                assert!(
+                    (pose[0] - given[0]).abs() <= 1e-9 && (pose[1] - given[1]).abs() <= 1e-9,
+                    "{case}: {key}'s {what} ({}, {}) is not the file's ({}, {})",
+                    pose[0],
+                    pose[1],
+                    given[0],
+                    given[1]
+                );
+                assert!(angle_between(pose[2], given[2]) <= 1e-12, "{case}: {key}'s {what} heading");
+            }
+        }
+        // The simulated drive is in the same coordinates: it ends on the goal.
+        let driven = doc["tracking"]["driven"].as_array().unwrap();
+        let end = xyt(driven.last().unwrap());
+        assert!((end[0] - v[3]).hypot(end[1] - v[4]) < 0.5, "{case}: the drive ends at {end:?}");
+    }
+}
+
+#[test]
+fn render_and_field_take_a_bare_ros_map() {
+    let dir = out_dir("bare-map");
+    let yaml = fixture("ros/warehouse.yaml");
+    let svg = dir.join("warehouse.svg");
+    let output = kinopath(&["render", &yaml, "--out", &svg.to_string_lossy()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("data:image/png;base64,") && text.contains(" m</text>"));
+    // A map alone has no footprints to draw.
+    assert!(!text.contains("start footprint") && !text.contains("arrow-start)"), "{text}");
+
+    let field = dir.join("field");
+    let output = kinopath(&["field", &yaml, "--out", &field.to_string_lossy()]);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let (_, (rows, cols), _) = read_npy(&field.join("voronoi_field.npy"));
+    let grid: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(field.join("grid.json")).unwrap()).unwrap();
+    assert_eq!((grid["height"].as_u64(), grid["width"].as_u64()), (Some(rows as u64), Some(cols as u64)));
+    // The origin is the map's own, as its YAML gives it.
+    let yaml_text = std::fs::read_to_string(&yaml).unwrap();
+    let origin_line = yaml_text.lines().find(|l| l.starts_with("origin:")).unwrap();
+    let origin: Vec<f64> = origin_line
+        .trim_start_matches("origin:")
+        .trim()
+        .trim_matches(['[', ']'])
+        .split(',')
+        .map(|t| t.trim().parse().unwrap())
+        .collect();
+    assert_eq!(grid["origin_m"][0].as_f64(), Some(origin[0]));
+    assert_eq!(grid["origin_m"][1].as_f64(), Some(origin[1]));
+
+    // Given some of the poses, a map needs them all; planning needs them all.
+    let output = kinopath(&["render", &yaml, "--start", "2.5,7,1.57", "--out", &svg.to_string_lossy()]);
+    assert_eq!(output.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&output.stderr).contains("no goal of its own; give one with --goal"));
+    let output = kinopath(&["plan", &yaml, "--out", &dir.to_string_lossy()]);
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("no start of its own; give one with --start") && stderr.lines().count() == 1, "{stderr}");
+}
+
+/// The `kinopath` commands a user is shown: the README's and `docs/*.md`'s
+/// shell blocks (`cargo run --release … -- ARGS`) and the examples that end
+/// `kinopath --help`, each as its argument list.
+fn documented_commands() -> Vec<(String, Vec<String>)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut commands = Vec::new();
+    let mut pages = vec![root.join("README.md")];
+    let mut docs: Vec<PathBuf> = std::fs::read_dir(root.join("docs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "md"))
+        .collect();
+    docs.sort();
+    pages.extend(docs);
+    for page in pages {
+        let text = std::fs::read_to_string(&page).unwrap();
+        let mut in_shell = false;
+        for line in text.lines() {
+            if line.starts_with("```") {
+                in_shell = !in_shell && line.trim_start_matches('`').trim() == "sh";
+                continue;
+            }
+            let line = line.split(" #").next().unwrap().trim();
+            if !in_shell || !line.starts_with("cargo run --release") {
+                continue;
+            }
+            let args = line.split_once(" -- ").map_or("", |(_, args)| args);
+            let where_ = format!("{}: {line}", page.file_name().unwrap().to_string_lossy());
+            commands.push((where_, args.split_whitespace().map(str::to_owned).collect()));
+        }
+    }
+    let help = String::from_utf8(kinopath(&["--help"]).stdout).unwrap();
+    let examples = help.split("Examples:").nth(1).expect("--help ends with examples");
+    for line in examples.lines().map(str::trim).filter(|l| !l.is_empty()) {
+        let args = line.strip_prefix("kinopath").expect("an example starts with `kinopath`");
+        commands.push((format!("--help: {line}"), args.split_whitespace().map(str::to_owned).collect()));
+    }
+    commands
+}
+
+#[test]
+fn every_documented_command_runs() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap();
+    let commands = documented_commands();
+    assert!(commands.iter().filter(|(w, _)| w.starts_with("README")).count() >= 4, "{commands:?}");
+    assert!(commands.iter().filter(|(w, _)| w.starts_with("--help")).count() >= 4, "{commands:?}");
+    for (i, (where_, args)) in commands.iter().enumerate() {
+        // Each runs in a folder of its own, the repository's files named as
+        // from its root.
+        let dir = out_dir(&format!("documented-{i}"));
+        let args: Vec<String> = args
+            .iter()
+            .map(|a| if a.starts_with("fixtures/") { root.join(a).to_string_lossy().into_owned() } else { a.clone() })
+            .collect();
+        let output = Command::new(env!("CARGO_BIN_EXE_kinopath")).args(&args).current_dir(&dir).output().unwrap();
+        assert!(output.status.success(), "{where_}: {}", String::from_utf8_lossy(&output.stderr));
+    }
+}

@@ -20,15 +20,17 @@ fn field(c: &mut Criterion) {
         for threads in [1, 2] {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
             c.bench_function(&format!("distance_transform/{name}/{threads}t"), |b| {
-                b.iter(|| pool.install(|| black_box(DistanceMap::of_grid(&world.grid).expect("grid fits"))));
+                b.iter(|| pool.install(|| black_box(DistanceMap::of_grid(&world.map.grid).expect("grid fits"))));
             });
             c.bench_function(&format!("voronoi_field/{name}/{threads}t"), |b| {
-                b.iter(|| pool.install(|| black_box(VoronoiField::build(&world.grid, &config).expect("valid config"))));
+                b.iter(|| {
+                    pool.install(|| black_box(VoronoiField::build(&world.map.grid, &config).expect("valid config")))
+                });
             });
             // The same work into the buffers of an existing field: no fresh pages.
-            let mut field = VoronoiField::build(&world.grid, &config).expect("valid config");
+            let mut field = VoronoiField::build(&world.map.grid, &config).expect("valid config");
             c.bench_function(&format!("voronoi_field_rebuild/{name}/{threads}t"), |b| {
-                b.iter(|| pool.install(|| field.rebuild(black_box(&world.grid), &config).expect("valid config")));
+                b.iter(|| pool.install(|| field.rebuild(black_box(&world.map.grid), &config).expect("valid config")));
             });
         }
     }

@@ -19,12 +19,12 @@ fn search(c: &mut Criterion) {
         let world = scenario.resolve(Path::new("")).expect("built-in scenes are valid");
         let field = world.voronoi_field().expect("valid field settings");
         let config = &world.scenario.planner.search;
-        let factor = (config.heuristic_cell_m / world.grid.spec().resolution_m()).round().max(1.0) as usize;
+        let factor = (config.heuristic_cell_m / world.map.grid.spec().resolution_m()).round().max(1.0) as usize;
         let clearance = rear_axle_clearance_m(&Footprint::of(&world.vehicle));
-        let goal = world.scenario.goal.position();
+        let goal = world.goal.position();
         c.bench_function(&format!("heuristic/{name}"), |b| {
             b.iter(|| {
-                black_box(HolonomicHeuristic::new(&world.grid, field.obstacle_distances(), goal, factor, clearance))
+                black_box(HolonomicHeuristic::new(&world.map.grid, field.obstacle_distances(), goal, factor, clearance))
             });
         });
         let problem = pipeline::problem(&world, &field);

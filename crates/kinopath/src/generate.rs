@@ -108,7 +108,6 @@ pub fn random_100(seed: u64) -> Scenario {
         goal,
         vehicle: VehicleChoice::Preset("gaz_a65r32".into()),
         planner: PlannerSettings::default(),
-        source_offset_m: None,
     }
 }
 
@@ -198,7 +197,6 @@ pub fn soak(seed: u64) -> Scenario {
         goal,
         vehicle: VehicleChoice::Preset(vehicle.into()),
         planner,
-        source_offset_m: None,
     }
 }
 
@@ -306,7 +304,6 @@ pub fn parking_bay(bay: usize) -> Option<Scenario> {
         goal,
         vehicle: VehicleChoice::Preset("gaz_a65r32".into()),
         planner: PlannerSettings::default(),
-        source_offset_m: None,
     };
     PlannerPreset::Parking.apply(&mut scenario);
     Some(scenario)

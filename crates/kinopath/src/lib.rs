@@ -7,8 +7,8 @@
 //! ```
 //! # fn main() -> Result<(), kinopath::LoadError> {
 //! let world = kinopath::load::load_world("parking", &kinopath::LoadOptions::default())?;
-//! assert_eq!(world.grid.spec().width(), 1200);
-//! assert!(world.grid.occupied_count() > 0);
+//! assert_eq!(world.map.grid.spec().width(), 1200);
+//! assert!(world.map.grid.occupied_count() > 0);
 //! let svg = kinopath::render::render_world(&world);
 //! assert!(svg.starts_with("<svg"));
 //! # Ok(())
@@ -26,6 +26,7 @@ pub use kinopath_vehicle_model as vehicle_model;
 pub use kinopath_velocity_profile as velocity_profile;
 pub use kinopath_voronoi_field as voronoi_field;
 
+pub mod frame;
 pub mod generate;
 pub mod geometry;
 pub mod load;
@@ -36,6 +37,7 @@ pub mod render;
 pub mod scenario;
 pub mod soak;
 
-pub use load::{LoadError, LoadOptions, Loaded, load_world};
+pub use frame::LocalFrame;
+pub use load::{LoadError, LoadOptions, Loaded, Scene, load_scene, load_world};
 pub use preset::PlannerPreset;
-pub use scenario::{Bounds, MapSource, Obstacle, PlannerSettings, Scenario, ScenarioError, VehicleChoice, World};
+pub use scenario::{Bounds, Map, MapSource, Obstacle, PlannerSettings, Scenario, ScenarioError, VehicleChoice, World};

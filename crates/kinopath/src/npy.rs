@@ -1,7 +1,48 @@
 //! NumPy `.npy` files (format version 1.0): what users load into notebooks with
 //! `numpy.load`. Arrays are written little-endian, in C (row-major) order.
+//! [`GridJson`] says where a grid's arrays lie in the input's coordinates.
 
+use crate::scenario::Map;
+use kinopath_vehicle_model::Real;
+use serde::Serialize;
 use std::fmt::Write as _;
+
+/// Where the cells of a map's arrays lie, in the input's coordinates:
+/// `kinopath field` writes it as `grid.json` beside the arrays.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GridJson {
+    /// The map's name.
+    pub name: String,
+    /// The lower-left corner of cell (row 0, column 0), m, in the input's
+    /// coordinates.
+    pub origin_m: [Real; 2],
+    /// Side of a cell, m.
+    pub resolution_m: Real,
+    /// Columns (cells along x).
+    pub width: usize,
+    /// Rows (cells along y).
+    pub height: usize,
+    /// How an array is indexed: `array[row][column]`, row along y from the
+    /// origin, column along x; north (+y) is the last row.
+    pub layout: &'static str,
+}
+
+impl GridJson {
+    /// The record of `map`'s grid.
+    #[must_use]
+    pub fn of(map: &Map) -> Self {
+        let spec = map.grid.spec();
+        let origin = map.frame.point_to_input(spec.origin());
+        Self {
+            name: map.name.clone(),
+            origin_m: [origin.x, origin.y],
+            resolution_m: spec.resolution_m(),
+            width: spec.width(),
+            height: spec.height(),
+            layout: "array[row][column]: row = y index from origin_m, column = x index; cell centre = origin_m + (column + 0.5, row + 0.5) * resolution_m",
+        }
+    }
+}
 
 /// An element type that `.npy` can hold.
 pub trait Element: Copy {

@@ -7,7 +7,12 @@
 //! planning again on the same map to another start or goal redoes only the
 //! heuristic, the search and what follows them. Each stage runs in a
 //! `tracing` span at debug level (`RUST_LOG=kinopath=debug kinopath plan …`).
+//!
+//! An [`Outcome`] is in the world's working frame (`world.map.frame`, the
+//! input's own unless the map lies far from the origin); [`PlanJson`] is in
+//! the input's.
 
+use crate::frame::LocalFrame;
 use crate::geometry::ExactObstacles;
 use crate::scenario::MapSource;
 use crate::scenario::World;
@@ -26,7 +31,7 @@ use std::sync::Arc;
 use std::time::Instant;
 use tracing::{debug, debug_span};
 
-/// Everything one planning run produced.
+/// Everything one planning run produced, in the world's working frame.
 #[derive(Debug)]
 pub struct Outcome {
     /// The Voronoi field the search used (shared with the [`Planner`]).
@@ -100,13 +105,7 @@ pub struct Timings {
 /// The search problem of `world` over its Voronoi field.
 #[must_use]
 pub fn problem<'a>(world: &'a World, field: &'a VoronoiField) -> Problem<'a> {
-    Problem {
-        vehicle: &world.vehicle,
-        grid: &world.grid,
-        field,
-        start: world.scenario.start,
-        goal: world.scenario.goal,
-    }
+    Problem { vehicle: &world.vehicle, grid: &world.map.grid, field, start: world.start, goal: world.goal }
 }
 
 /// The smoothing problem of `world`'s path over its Voronoi field.
@@ -116,7 +115,7 @@ pub fn smoothing_problem<'a>(
     field: &'a VoronoiField,
     path: &'a [kinopath_hybrid_astar::PathPose],
 ) -> kinopath_smoother::Problem<'a> {
-    kinopath_smoother::Problem { vehicle: &world.vehicle, grid: &world.grid, field, path }
+    kinopath_smoother::Problem { vehicle: &world.vehicle, grid: &world.map.grid, field, path }
 }
 
 /// Runs the whole pipeline on `world` with its scenario's settings, from its
@@ -124,7 +123,7 @@ pub fn smoothing_problem<'a>(
 pub fn run(world: &World) -> Result<Outcome, PipelineError> {
     let t = Instant::now();
     let planner = Planner::new(world)?;
-    let mut outcome = planner.plan(world.scenario.start, world.scenario.goal)?;
+    let mut outcome = planner.plan(world.start, world.goal)?;
     outcome.timings.field = planner.field_time_s;
     outcome.timings.total = t.elapsed().as_secs_f64();
     Ok(outcome)
@@ -155,8 +154,9 @@ impl<'w> Planner<'w> {
         &self.field
     }
 
-    /// Searches, smooths, profiles and drives from `start` to `goal` on the
-    /// kept field; `timings.field` is 0.
+    /// Searches, smooths, profiles and drives from `start` to `goal` (in the
+    /// world's working frame: `world.map.frame.to_working` moves a pose of
+    /// the input's there) on the kept field; `timings.field` is 0.
     pub fn plan(&self, start: Pose2, goal: Pose2) -> Result<Outcome, PipelineError> {
         let world = self.world;
         let settings = &world.scenario.planner;
@@ -168,7 +168,7 @@ impl<'w> Planner<'w> {
         // A start so enclosed is left the same way, the strokes driven out.
         let (searched, escape, start_escape) = {
             let _span = debug_span!("pocket").entered();
-            let checker = CollisionChecker::new(&world.vehicle, &world.grid, &self.field);
+            let checker = CollisionChecker::new(&world.vehicle, &world.map.grid, &self.field);
             let (searched_goal, escape) = self.escape(&checker, &goal);
             let (searched_start, start_escape) = self.escape(&checker, &start);
             (searched_goal || searched_start, escape, start_escape)
@@ -270,9 +270,9 @@ impl<'w> Planner<'w> {
         {
             return (false, None);
         }
-        let exact = ExactObstacles::new(&world.obstacles);
+        let exact = ExactObstacles::new(&world.map.obstacles);
         let footprint = Footprint::of(&world.vehicle);
-        let spec = world.grid.spec();
+        let spec = world.map.grid.spec();
         // The scenario's own margin is kept from the obstacles as given too,
         // and the map's edge counts as an obstacle (the body is convex, so its
         // corners come nearest to it).
@@ -423,7 +423,7 @@ pub fn status_name(result: &Result<Plan, PlanFailure>) -> &'static str {
 /// One pose of `path` in `plan.json`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct JsonPose {
-    /// Rear-axle x, m, world frame.
+    /// Rear-axle x, m, in the input's frame.
     pub x: Real,
     /// Rear-axle y, m.
     pub y: Real,
@@ -436,7 +436,7 @@ pub struct JsonPose {
 /// One pose of `smoothed` in `plan.json`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct JsonSmoothedPose {
-    /// Rear-axle x, m, world frame.
+    /// Rear-axle x, m, in the input's frame.
     pub x: Real,
     /// Rear-axle y, m.
     pub y: Real,
@@ -520,12 +520,19 @@ pub struct JsonPocket {
     pub expanded: usize,
 }
 
+impl JsonPose {
+    /// `pose` of the working frame, in the input's.
+    fn of(frame: &LocalFrame, pose: Pose2, reverse: bool) -> Self {
+        let p = frame.to_input(pose);
+        Self { x: p.x(), y: p.y(), theta: p.theta(), reverse }
+    }
+}
+
 impl JsonPocket {
     /// The record of `escape`, with `reverse` the gear given at its exit.
-    fn of(escape: &Escape, reverse: bool) -> Self {
-        let exit = escape.exit;
+    fn of(frame: &LocalFrame, escape: &Escape, reverse: bool) -> Self {
         Self {
-            exit: JsonPose { x: exit.x(), y: exit.y(), theta: exit.theta(), reverse },
+            exit: JsonPose::of(frame, escape.exit, reverse),
             strokes: escape.strokes.len(),
             length_m: escape.length_m,
             expanded: escape.expanded,
@@ -554,9 +561,11 @@ pub struct JsonTrajectoryPoint {
     pub reverse: bool,
 }
 
-impl From<&TrajectoryPoint> for JsonTrajectoryPoint {
-    fn from(p: &TrajectoryPoint) -> Self {
-        Self { t: p.t_s, s: p.s_m, x: p.x, y: p.y, theta: p.theta, kappa: p.kappa, v: p.v_mps, reverse: p.reverse }
+impl JsonTrajectoryPoint {
+    /// `p`, of the working frame, in the input's.
+    fn of(frame: &LocalFrame, p: &TrajectoryPoint) -> Self {
+        let [x, y] = frame.xy_to_input([p.x, p.y]);
+        Self { t: p.t_s, s: p.s_m, x, y, theta: p.theta, kappa: p.kappa, v: p.v_mps, reverse: p.reverse }
     }
 }
 
@@ -579,13 +588,15 @@ pub struct JsonDrivenState {
     pub cross_track: Real,
 }
 
-impl From<&DrivenState> for JsonDrivenState {
-    fn from(d: &DrivenState) -> Self {
+impl JsonDrivenState {
+    /// `d`, of the working frame, in the input's.
+    fn of(frame: &LocalFrame, d: &DrivenState) -> Self {
+        let pose = frame.to_input(d.pose);
         Self {
             t: d.t_s,
-            x: d.pose.x(),
-            y: d.pose.y(),
-            theta: d.pose.theta(),
+            x: pose.x(),
+            y: pose.y(),
+            theta: pose.theta(),
             v: d.speed_mps,
             steer: d.steer_rad,
             cross_track: d.cross_track_m,
@@ -602,13 +613,18 @@ pub struct JsonTracking {
     pub driven: Vec<JsonDrivenState>,
 }
 
-impl From<&Driven> for JsonTracking {
-    fn from(d: &Driven) -> Self {
-        Self { metrics: d.drive.metrics.clone(), driven: d.drive.states.iter().map(JsonDrivenState::from).collect() }
+impl JsonTracking {
+    /// The drive `d`, of the working frame, in the input's.
+    fn of(frame: &LocalFrame, d: &Driven) -> Self {
+        Self {
+            metrics: d.drive.metrics.clone(),
+            driven: d.drive.states.iter().map(|s| JsonDrivenState::of(frame, s)).collect(),
+        }
     }
 }
 
-/// The whole `plan.json` document.
+/// The whole `plan.json` document; every coordinate in it is in the input's
+/// frame.
 #[derive(Clone, Debug, Serialize)]
 pub struct PlanJson {
     /// Scenario name.
@@ -646,13 +662,11 @@ impl PlanJson {
     /// The report of one run.
     #[must_use]
     pub fn new(world: &World, outcome: &Outcome) -> Self {
+        let frame = &world.map.frame;
         let stats = stats_of(&outcome.result);
         let (path, cost, length_m, cusps, message) = match &outcome.result {
             Ok(p) => (
-                p.poses
-                    .iter()
-                    .map(|q| JsonPose { x: q.pose.x(), y: q.pose.y(), theta: q.pose.theta(), reverse: q.reverse })
-                    .collect(),
+                p.poses.iter().map(|q| JsonPose::of(frame, q.pose, q.reverse)).collect(),
                 Some(p.cost),
                 Some(p.length_m),
                 p.cusps.clone(),
@@ -680,13 +694,16 @@ impl PlanJson {
                 length_m,
                 cusps,
             },
-            pocket: outcome.escape.as_ref().map(|e| JsonPocket::of(e, e.poses.first().is_some_and(|p| p.reverse))),
+            pocket: outcome
+                .escape
+                .as_ref()
+                .map(|e| JsonPocket::of(frame, e, e.poses.first().is_some_and(|p| p.reverse))),
             // Driven outwards, the last stroke into the exit is the first
             // stroke of the escape, in the other gear.
             start_pocket: outcome
                 .start_escape
                 .as_ref()
-                .map(|e| JsonPocket::of(e, e.strokes.first().is_some_and(|s| !s.reverse))),
+                .map(|e| JsonPocket::of(frame, e, e.strokes.first().is_some_and(|s| !s.reverse))),
             path,
             smoothing: outcome.smoothed.as_ref().map(|s| JsonSmoothing {
                 method: world.scenario.planner.smoother.method,
@@ -702,21 +719,17 @@ impl PlanJson {
             smoothed: outcome.smoothed.as_ref().map_or_else(Vec::new, |s| {
                 s.poses
                     .iter()
-                    .map(|q| JsonSmoothedPose {
-                        x: q.pose.x(),
-                        y: q.pose.y(),
-                        theta: q.pose.theta(),
-                        reverse: q.reverse,
-                        kappa: q.kappa,
+                    .map(|q| {
+                        let JsonPose { x, y, theta, reverse } = JsonPose::of(frame, q.pose, q.reverse);
+                        JsonSmoothedPose { x, y, theta, reverse, kappa: q.kappa }
                     })
                     .collect()
             }),
-            trajectory: outcome
-                .driven
-                .as_ref()
-                .map_or_else(Vec::new, |d| d.trajectory.points.iter().map(JsonTrajectoryPoint::from).collect()),
-            tracking: outcome.driven.as_ref().map(JsonTracking::from),
-            polyline_tracking: outcome.polyline_driven.as_ref().map(JsonTracking::from),
+            trajectory: outcome.driven.as_ref().map_or_else(Vec::new, |d| {
+                d.trajectory.points.iter().map(|p| JsonTrajectoryPoint::of(frame, p)).collect()
+            }),
+            tracking: outcome.driven.as_ref().map(|d| JsonTracking::of(frame, d)),
+            polyline_tracking: outcome.polyline_driven.as_ref().map(|d| JsonTracking::of(frame, d)),
         }
     }
 }

@@ -1,11 +1,12 @@
 //! SVG pictures of a world: the occupancy grid (embedded as a 1-bit PNG), the
-//! obstacles as given, the vehicle's footprint at start and goal, a scale bar
-//! and a legend. The picture is built as a string; callers write it.
+//! obstacles as given, the vehicle's footprint at start and goal (a map alone
+//! has none), a scale bar and a legend. The title gives the map's extent in
+//! the input's coordinates. The picture is built as a string; callers write it.
 
-use crate::scenario::{Obstacle, World};
+use crate::scenario::{Map, Obstacle, World};
 use base64::Engine as _;
 use kinopath_grid::{Cell, OccupancyGrid};
-use kinopath_vehicle_model::{Footprint, Point2, Pose2, Real};
+use kinopath_vehicle_model::{Footprint, Point2, Pose2, Real, Vector2};
 use kinopath_voronoi_field::VoronoiField;
 use std::fmt::Write as _;
 
@@ -194,6 +195,38 @@ fn scale_bar_m(width_m: Real) -> Real {
     [1.0, 2.0, 5.0, 10.0].iter().map(|k| k * magnitude).take_while(|&v| v <= target).last().unwrap_or(magnitude)
 }
 
+/// The title line: the map's name, size, extent in the input's coordinates,
+/// occupancy and the vehicle when there is one.
+fn title_svg(out: &mut String, map: &Map, world: Option<&World>) {
+    let spec = map.grid.spec();
+    let occupied_pct = 100.0 * map.grid.occupied_count() as Real / spec.cell_count().max(1) as Real;
+    // The extent in the input's coordinates, whatever frame the map is worked in.
+    let lower = map.frame.point_to_input(spec.origin());
+    let upper = map.frame.point_to_input(spec.origin() + Vector2::new(spec.width_m(), spec.height_m()));
+    let vehicle = world.map_or_else(String::new, |w| format!(", vehicle {}", w.vehicle.name()));
+    let _ = writeln!(
+        out,
+        r#"<text x="4" y="24" font-size="16"><tspan font-weight="bold">{}</tspan> — {} × {} cells at {} m over x {} … {} m, y {} … {} m, {:.1} % occupied{}</text>"#,
+        escape(&map.name),
+        spec.width(),
+        spec.height(),
+        spec.resolution_m(),
+        metres(lower.x),
+        metres(upper.x),
+        metres(lower.y),
+        metres(upper.y),
+        occupied_pct,
+        escape(&vehicle)
+    );
+}
+
+/// A coordinate to the millimetre, without trailing zeros.
+fn metres(v: Real) -> String {
+    let text = format!("{v:.3}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" { "0".to_owned() } else { text.to_owned() }
+}
+
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
@@ -201,7 +234,13 @@ fn escape(text: &str) -> String {
 /// The world as an SVG document.
 #[must_use]
 pub fn render_world(world: &World) -> String {
-    svg_document(world, &Layers::default())
+    svg_document(&world.map, Some(world), &Layers::default())
+}
+
+/// A map alone as an SVG document: no footprints.
+#[must_use]
+pub fn render_map(map: &Map) -> String {
+    svg_document(map, None, &Layers::default())
 }
 
 /// Draws extra SVG into a picture, given its frame.
@@ -221,21 +260,22 @@ pub struct Layers<'a> {
     pub subtitle: Option<String>,
 }
 
-/// The world with extra layers, as an SVG document: title, background, the
+/// The map with extra layers, as an SVG document: title, background, the
 /// occupied cells, obstacles as given, the overlay, the start and goal
-/// footprints, a scale bar and a legend.
+/// footprints of `world` when there is one, a scale bar and a legend.
 #[must_use]
-pub fn svg_document(world: &World, layers: &Layers<'_>) -> String {
-    let grid = &world.grid;
+pub fn svg_document(map: &Map, world: Option<&World>, layers: &Layers<'_>) -> String {
+    let grid = &map.grid;
     let spec = grid.spec();
     let frame = Frame::for_grid(grid);
     let (w, h) = (frame.width_px, frame.height_px);
-    let mut legend: Vec<(&str, String)> = vec![
-        ("#444b55", "occupied cell".into()),
-        ("#c0392b", "obstacle outline".into()),
-        ("#1e8449", "start footprint".into()),
-        ("#2e86c1", "goal footprint".into()),
-    ];
+    let mut legend: Vec<(&str, String)> = vec![("#444b55", "occupied cell".into())];
+    if !map.obstacles.is_empty() {
+        legend.push(("#c0392b", "obstacle outline".into()));
+    }
+    if world.is_some() {
+        legend.extend([("#1e8449", "start footprint".into()), ("#2e86c1", "goal footprint".into())]);
+    }
     legend.extend(layers.legend.iter().map(|(c, t)| (*c, t.clone())));
     let per_row = ((w - 20.0) / 190.0).floor().max(1.0) as usize;
     let legend_rows = legend.len().div_ceil(per_row);
@@ -248,17 +288,7 @@ pub fn svg_document(world: &World, layers: &Layers<'_>) -> String {
     );
     out.push_str(r##"<defs><marker id="arrow-start" viewBox="0 0 10 10" refX="8" refY="5" markerWidth="6" markerHeight="6" orient="auto"><path d="M0,0 L10,5 L0,10 z" fill="#1e8449"/></marker><marker id="arrow-goal" viewBox="0 0 10 10" refX="8" refY="5" markerWidth="6" markerHeight="6" orient="auto"><path d="M0,0 L10,5 L0,10 z" fill="#2e86c1"/></marker></defs>"##);
     out.push('\n');
-    let occupied_pct = 100.0 * grid.occupied_count() as Real / spec.cell_count().max(1) as Real;
-    let _ = writeln!(
-        out,
-        r#"<text x="4" y="24" font-size="16"><tspan font-weight="bold">{}</tspan> — {} × {} cells at {} m, {:.1} % occupied, vehicle {}</text>"#,
-        escape(&world.scenario.name),
-        spec.width(),
-        spec.height(),
-        spec.resolution_m(),
-        occupied_pct,
-        escape(world.vehicle.name())
-    );
+    title_svg(&mut out, map, world);
     let _ = writeln!(
         out,
         r##"<rect x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}" fill="#fbfcfc" stroke="#7f8c8d"/>"##
@@ -279,16 +309,18 @@ pub fn svg_document(world: &World, layers: &Layers<'_>) -> String {
         out,
         r#"<clipPath id="map"><rect x="0" y="{HEADER_PX}" width="{w:.2}" height="{h:.2}"/></clipPath><g clip-path="url(#map)">"#
     );
-    for o in &world.obstacles {
+    for o in &map.obstacles {
         obstacle_svg(&mut out, &frame, o);
     }
     if let Some(overlay) = layers.overlay {
         overlay(&mut out, &frame);
     }
     out.push_str("</g>\n");
-    let footprint = Footprint::of(&world.vehicle);
-    footprint_svg(&mut out, &frame, &footprint, &world.scenario.start, "#1e8449", "start");
-    footprint_svg(&mut out, &frame, &footprint, &world.scenario.goal, "#2e86c1", "goal");
+    if let Some(world) = world {
+        let footprint = Footprint::of(&world.vehicle);
+        footprint_svg(&mut out, &frame, &footprint, &world.start, "#1e8449", "start");
+        footprint_svg(&mut out, &frame, &footprint, &world.goal, "#2e86c1", "goal");
+    }
     if let Some(sub) = &layers.subtitle {
         let _ = writeln!(out, r#"<text x="4" y="46" font-size="13">{}</text>"#, escape(sub));
     }
@@ -429,7 +461,7 @@ pub fn render_plan(world: &World, outcome: &crate::pipeline::Outcome) -> String 
         Err(f) => format!("{}", f.kind),
     };
     let layers = Layers {
-        background_png: Some(field_png(&world.grid, &outcome.field)),
+        background_png: Some(field_png(&world.map.grid, &outcome.field)),
         overlay: Some(&overlay),
         legend: vec![
             (FORWARD, "smoothed path, forward".into()),
@@ -444,7 +476,7 @@ pub fn render_plan(world: &World, outcome: &crate::pipeline::Outcome) -> String 
         ],
         subtitle: Some(subtitle),
     };
-    svg_document(world, &layers)
+    svg_document(&world.map, Some(world), &layers)
 }
 
 /// A tick spacing giving about `count` ticks over `range`: 1, 2 or 5 × 10ⁿ.
@@ -659,11 +691,11 @@ mod tests {
     fn field_png_marks_obstacles_black_and_the_gvd_white() {
         let world = crate::generate::parking().resolve(std::path::Path::new("")).unwrap();
         let field = world.voronoi_field().unwrap();
-        let bytes = field_png(&world.grid, &field);
+        let bytes = field_png(&world.map.grid, &field);
         let mut reader = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap();
         let mut buf = vec![0; reader.output_buffer_size().unwrap()];
         let info = reader.next_frame(&mut buf).unwrap();
-        let spec = world.grid.spec();
+        let spec = world.map.grid.spec();
         let pixel = |cell: Cell| {
             let row = spec.height() - 1 - cell.iy;
             let i = row * info.line_size + 3 * cell.ix;
@@ -678,21 +710,24 @@ mod tests {
     #[test]
     fn png_decodes_to_the_grid() {
         let world = crate::generate::parking().resolve(std::path::Path::new("")).unwrap();
-        let bytes = occupancy_png(&world.grid);
+        let bytes = occupancy_png(&world.map.grid);
         let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
         let mut reader = decoder.read_info().unwrap();
         let mut buf = vec![0; reader.output_buffer_size().unwrap()];
         let info = reader.next_frame(&mut buf).unwrap();
-        let spec = world.grid.spec();
+        let spec = world.map.grid.spec();
         assert_eq!((info.width as usize, info.height as usize), (spec.width(), spec.height()));
         let mut count = 0;
         for row in 0..spec.height() {
             for col in 0..spec.width() {
                 let bit = buf[row * info.line_size + col / 8] >> (7 - col % 8) & 1 == 1;
-                assert_eq!(bit, world.grid.is_occupied(kinopath_grid::Cell { ix: col, iy: spec.height() - 1 - row }));
+                assert_eq!(
+                    bit,
+                    world.map.grid.is_occupied(kinopath_grid::Cell { ix: col, iy: spec.height() - 1 - row })
+                );
                 count += usize::from(bit);
             }
         }
-        assert_eq!(count, world.grid.occupied_count());
+        assert_eq!(count, world.map.grid.occupied_count());
     }
 }

@@ -3,9 +3,13 @@
 //! documents every field.
 //!
 //! A [`Scenario`] is plain data exactly as the user wrote it. [`Scenario::resolve`]
-//! validates it and turns it into a [`World`]: the validated vehicle, the obstacles
-//! in world coordinates and the rasterised occupancy grid.
+//! validates it and turns it into a [`World`]: the validated vehicle, the start
+//! and goal, and its [`Map`] (the obstacles and the rasterised occupancy grid),
+//! all in the working frame ([`LocalFrame`]), which is the input's own unless
+//! the map lies far from the origin. A map without poses or a vehicle
+//! resolves on its own ([`MapSource::resolve`]).
 
+use crate::frame::LocalFrame;
 use crate::load::{LoadError, rosmap};
 use kinopath_grid::{GridError, GridSpec, OccupancyGrid, Outline};
 use kinopath_hybrid_astar::pocket::PocketConfig;
@@ -40,11 +44,6 @@ pub struct Scenario {
     /// Planner settings; every field has a default.
     #[serde(default)]
     pub planner: PlannerSettings,
-    /// Where this scenario's frame sits in the source data's frame, m: source
-    /// coordinates = scenario coordinates + this offset. Loaders set it when they
-    /// move far-away data to a local origin (TPCAP cases 13–15), so nothing is lost.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub source_offset_m: Option<[Real; 2]>,
 }
 
 /// Where the occupancy comes from.
@@ -218,17 +217,34 @@ pub enum ScenarioError {
     Map(#[from] Box<LoadError>),
 }
 
-/// A validated scenario ready for the pipeline.
+/// A map ready for the Voronoi field and for pictures, in the working frame.
 #[derive(Clone, Debug)]
-pub struct World {
-    /// The scenario as given.
-    pub scenario: Scenario,
-    /// The validated vehicle.
-    pub vehicle: VehicleParams,
-    /// The obstacles as given, in world coordinates; empty for image maps.
+pub struct Map {
+    /// A short name for reports and pictures.
+    pub name: String,
+    /// Where the working frame sits in the input's; every coordinate below is
+    /// in the working frame.
+    pub frame: LocalFrame,
+    /// The obstacles as given, moved to the working frame; empty for image maps.
     pub obstacles: Vec<Obstacle>,
     /// The rasterised occupancy, after the margin.
     pub grid: OccupancyGrid,
+}
+
+/// A validated scenario ready for the pipeline, in the working frame
+/// (`map.frame`): the input's own unless the map lies far from the origin.
+#[derive(Clone, Debug)]
+pub struct World {
+    /// The scenario as given, in the input's frame.
+    pub scenario: Scenario,
+    /// The validated vehicle.
+    pub vehicle: VehicleParams,
+    /// The start pose, in the working frame.
+    pub start: Pose2,
+    /// The goal pose, in the working frame.
+    pub goal: Pose2,
+    /// The map, in the working frame.
+    pub map: Map,
 }
 
 fn invalid(field: impl Into<String>, value: &dyn std::fmt::Display, requirement: &str) -> ScenarioError {
@@ -303,6 +319,23 @@ impl Obstacle {
         Ok(())
     }
 
+    /// The obstacle moved from the input frame to `frame`'s working frame.
+    #[must_use]
+    pub fn moved_to(&self, frame: &LocalFrame) -> Obstacle {
+        let m = |p: &[Real; 2]| frame.xy_to_working(*p);
+        match self {
+            Obstacle::Polygon { vertices } => Obstacle::Polygon { vertices: vertices.iter().map(m).collect() },
+            Obstacle::Rectangle { centre, length_m, width_m, heading_rad } => Obstacle::Rectangle {
+                centre: m(centre),
+                length_m: *length_m,
+                width_m: *width_m,
+                heading_rad: *heading_rad,
+            },
+            Obstacle::Segment { a, b } => Obstacle::Segment { a: m(a), b: m(b) },
+            Obstacle::Circle { centre, radius_m } => Obstacle::Circle { centre: m(centre), radius_m: *radius_m },
+        }
+    }
+
     /// Draws the obstacle onto the grid.
     pub fn rasterise(&self, grid: &mut OccupancyGrid, outline: Outline) -> Result<(), GridError> {
         match self {
@@ -320,7 +353,7 @@ impl World {
     /// The Voronoi field of the grid with the scenario's settings, on the
     /// current rayon pool.
     pub fn voronoi_field(&self) -> Result<VoronoiField, FieldError> {
-        VoronoiField::build(&self.grid, &self.scenario.planner.field)
+        VoronoiField::build(&self.map.grid, &self.scenario.planner.field)
     }
 }
 
@@ -331,6 +364,97 @@ impl VehicleChoice {
             VehicleChoice::Preset(name) => VehicleParams::preset(name),
             VehicleChoice::Custom(spec) => VehicleParams::new(spec.clone()),
         }
+    }
+}
+
+impl PlannerSettings {
+    /// Checks every setting; errors name the field under `planner.`.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        if self.max_grid_cells == 0 {
+            return Err(invalid("planner.max_grid_cells", &0, "must be at least 1"));
+        }
+        if !(self.query_budget_s.is_finite() && self.query_budget_s > 0.0) {
+            return Err(invalid("planner.query_budget_s", &self.query_budget_s, "must be finite and > 0"));
+        }
+        if !(self.margin_m.is_finite() && self.margin_m >= 0.0) {
+            return Err(invalid("planner.margin_m", &self.margin_m, "must be finite and >= 0"));
+        }
+        self.field.validate()?;
+        self.search.validate()?;
+        self.pocket.validate()?;
+        self.smoother.validate()?;
+        self.profile.validate()?;
+        self.tracker.validate()?;
+        Ok(())
+    }
+}
+
+impl MapSource {
+    /// Checks the map's own fields (a ROS map's file is checked when read),
+    /// with at most `max_grid_cells` cells.
+    pub fn validate(&self, max_grid_cells: usize) -> Result<(), ScenarioError> {
+        let MapSource::Obstacles { bounds, resolution_m, obstacles } = self else { return Ok(()) };
+        positive("map.resolution_m", *resolution_m)?;
+        for (name, v) in
+            [("min_x", bounds.min_x), ("min_y", bounds.min_y), ("max_x", bounds.max_x), ("max_y", bounds.max_y)]
+        {
+            finite(&format!("map.bounds.{name}"), v)?;
+        }
+        if bounds.max_x <= bounds.min_x {
+            return Err(invalid("map.bounds.max_x", &bounds.max_x, &format!("must be > min_x = {}", bounds.min_x)));
+        }
+        if bounds.max_y <= bounds.min_y {
+            return Err(invalid("map.bounds.max_y", &bounds.max_y, &format!("must be > min_y = {}", bounds.min_y)));
+        }
+        let cells = ((bounds.max_x - bounds.min_x) / resolution_m).ceil()
+            * ((bounds.max_y - bounds.min_y) / resolution_m).ceil();
+        if cells > max_grid_cells as Real {
+            return Err(invalid(
+                "map.resolution_m",
+                &resolution_m,
+                &format!(
+                    "gives {cells:.0} cells, more than planner.max_grid_cells = {max_grid_cells}; use a coarser resolution"
+                ),
+            ));
+        }
+        for (i, o) in obstacles.iter().enumerate() {
+            o.validate(&format!("map.obstacles[{i}]"))?;
+        }
+        Ok(())
+    }
+
+    /// Validates the map and `settings`, reads the map's file when it names
+    /// one (relative paths from `base_dir`), chooses the working frame and
+    /// rasterises the map in it, with `settings`' outline and margin.
+    pub fn resolve(&self, name: &str, settings: &PlannerSettings, base_dir: &Path) -> Result<Map, ScenarioError> {
+        settings.validate()?;
+        self.validate(settings.max_grid_cells)?;
+        self.build(name, settings, base_dir)
+    }
+
+    /// [`MapSource::resolve`] of a map and settings already validated.
+    fn build(&self, name: &str, settings: &PlannerSettings, base_dir: &Path) -> Result<Map, ScenarioError> {
+        let (frame, mut grid, obstacles) = match self {
+            MapSource::Obstacles { bounds, resolution_m, obstacles } => {
+                let frame = LocalFrame::for_extent([bounds.min_x, bounds.min_y], [bounds.max_x, bounds.max_y]);
+                let obstacles: Vec<Obstacle> = obstacles.iter().map(|o| o.moved_to(&frame)).collect();
+                let min = frame.xy_to_working([bounds.min_x, bounds.min_y]);
+                let max = frame.xy_to_working([bounds.max_x, bounds.max_y]);
+                let spec = GridSpec::covering(Point2::new(min[0], min[1]), Point2::new(max[0], max[1]), *resolution_m)?;
+                let mut grid = OccupancyGrid::new_free(spec);
+                for o in &obstacles {
+                    o.rasterise(&mut grid, settings.outline)?;
+                }
+                (frame, grid, obstacles)
+            }
+            MapSource::RosMap { yaml } => {
+                let path = if yaml.is_absolute() { yaml.clone() } else { base_dir.join(yaml) };
+                let (frame, grid) = rosmap::load_grid(&path).map_err(Box::new)?;
+                (frame, grid, Vec::new())
+            }
+        };
+        grid.dilate(settings.margin_m)?;
+        Ok(Map { name: name.to_owned(), frame, obstacles, grid })
     }
 }
 
@@ -345,80 +469,19 @@ impl Scenario {
             finite(&format!("{field}.y"), pose.y())?;
             finite(&format!("{field}.theta"), pose.theta())?;
         }
-        if self.planner.max_grid_cells == 0 {
-            return Err(invalid("planner.max_grid_cells", &0, "must be at least 1"));
-        }
-        if !(self.planner.query_budget_s.is_finite() && self.planner.query_budget_s > 0.0) {
-            return Err(invalid("planner.query_budget_s", &self.planner.query_budget_s, "must be finite and > 0"));
-        }
-        if !(self.planner.margin_m.is_finite() && self.planner.margin_m >= 0.0) {
-            return Err(invalid("planner.margin_m", &self.planner.margin_m, "must be finite and >= 0"));
-        }
-        self.planner.field.validate()?;
-        self.planner.search.validate()?;
-        self.planner.pocket.validate()?;
-        self.planner.smoother.validate()?;
-        self.planner.profile.validate()?;
-        self.planner.tracker.validate()?;
-        if let Some(offset) = self.source_offset_m {
-            finite_point("source_offset_m", offset)?;
-        }
-        if let MapSource::Obstacles { bounds, resolution_m, obstacles } = &self.map {
-            positive("map.resolution_m", *resolution_m)?;
-            for (name, v) in
-                [("min_x", bounds.min_x), ("min_y", bounds.min_y), ("max_x", bounds.max_x), ("max_y", bounds.max_y)]
-            {
-                finite(&format!("map.bounds.{name}"), v)?;
-            }
-            if bounds.max_x <= bounds.min_x {
-                return Err(invalid("map.bounds.max_x", &bounds.max_x, &format!("must be > min_x = {}", bounds.min_x)));
-            }
-            if bounds.max_y <= bounds.min_y {
-                return Err(invalid("map.bounds.max_y", &bounds.max_y, &format!("must be > min_y = {}", bounds.min_y)));
-            }
-            let cells = ((bounds.max_x - bounds.min_x) / resolution_m).ceil()
-                * ((bounds.max_y - bounds.min_y) / resolution_m).ceil();
-            let limit = self.planner.max_grid_cells;
-            if cells > limit as Real {
-                return Err(invalid(
-                    "map.resolution_m",
-                    &resolution_m,
-                    &format!(
-                        "gives {cells:.0} cells, more than planner.max_grid_cells = {limit}; use a coarser resolution"
-                    ),
-                ));
-            }
-            for (i, o) in obstacles.iter().enumerate() {
-                o.validate(&format!("map.obstacles[{i}]"))?;
-            }
-        }
+        self.planner.validate()?;
+        self.map.validate(self.planner.max_grid_cells)?;
         Ok(self.vehicle.params()?)
     }
 
     /// Validates the scenario, reads its map when it names one (relative paths
-    /// from `base_dir`), and rasterises it.
+    /// from `base_dir`), and rasterises it in the working frame, where the
+    /// start and goal are moved too.
     pub fn resolve(&self, base_dir: &Path) -> Result<World, ScenarioError> {
         let vehicle = self.validate()?;
-        let (mut grid, obstacles) = match &self.map {
-            MapSource::Obstacles { bounds, resolution_m, obstacles } => {
-                let spec = GridSpec::covering(
-                    Point2::new(bounds.min_x, bounds.min_y),
-                    Point2::new(bounds.max_x, bounds.max_y),
-                    *resolution_m,
-                )?;
-                let mut grid = OccupancyGrid::new_free(spec);
-                for o in obstacles {
-                    o.rasterise(&mut grid, self.planner.outline)?;
-                }
-                (grid, obstacles.clone())
-            }
-            MapSource::RosMap { yaml } => {
-                let path = if yaml.is_absolute() { yaml.clone() } else { base_dir.join(yaml) };
-                (rosmap::load_grid(&path).map_err(Box::new)?, Vec::new())
-            }
-        };
-        grid.dilate(self.planner.margin_m)?;
-        Ok(World { scenario: self.clone(), vehicle, obstacles, grid })
+        let map = self.map.build(&self.name, &self.planner, base_dir)?;
+        let (start, goal) = (map.frame.to_working(self.start), map.frame.to_working(self.goal));
+        Ok(World { scenario: self.clone(), vehicle, start, goal, map })
     }
 
     /// The scenario as pretty RON, as the fixtures store it.
@@ -452,7 +515,6 @@ mod tests {
             goal: Pose2::new(18.0, 6.0, 1.0),
             vehicle: VehicleChoice::Preset("tpcap".into()),
             planner: PlannerSettings::default(),
-            source_offset_m: None,
         }
     }
 
@@ -460,8 +522,8 @@ mod tests {
     fn resolves_and_round_trips() {
         let s = small();
         let world = s.resolve(Path::new(".")).unwrap();
-        assert_eq!(world.grid.spec().width(), 40);
-        assert!(world.grid.occupied_count() > 0);
+        assert_eq!(world.map.grid.spec().width(), 40);
+        assert!(world.map.grid.occupied_count() > 0);
         let text = s.to_ron();
         let back: Scenario = ron::from_str(&text).unwrap();
         assert_eq!(back, s);

@@ -60,13 +60,13 @@ fn judge(world: &crate::scenario::World, outcome: &pipeline::Outcome) -> SoakOut
         return SoakOutcome::NoPath(pipeline::status_name(&outcome.result));
     };
     let fp = Footprint::of(&world.vehicle);
-    let (start, goal) = (world.scenario.start, world.scenario.goal);
+    let (start, goal) = (world.start, world.goal);
     let check_path = |path: &str, poses: &[Pose2]| -> Result<(), String> {
         if poses.is_empty() {
             return Err(format!("{name}: a found path with no {path} poses"));
         }
         for (i, p) in poses.iter().enumerate() {
-            if footprint_clearance_m(&world.obstacles, &fp, p) <= 0.0 {
+            if footprint_clearance_m(&world.map.obstacles, &fp, p) <= 0.0 {
                 return Err(format!("{name}: {path} pose {i} {p:?} touches an obstacle"));
             }
         }

@@ -8,7 +8,7 @@ pub mod tpcap;
 
 use crate::generate;
 use crate::preset::PlannerPreset;
-use crate::scenario::{Scenario, ScenarioError, VehicleChoice, World};
+use crate::scenario::{Map, MapSource, PlannerSettings, Scenario, ScenarioError, VehicleChoice, World};
 use kinopath_vehicle_model::Pose2;
 use std::path::{Path, PathBuf};
 
@@ -207,4 +207,66 @@ pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded, LoadError> {
 /// Loads, validates and rasterises in one step.
 pub fn load_world(source: &str, options: &LoadOptions) -> Result<World, LoadError> {
     load(source, options)?.resolve()
+}
+
+/// What the Voronoi field and a picture take: a whole scenario, or a map
+/// alone.
+#[derive(Clone, Debug)]
+// One scene is made per command and moved about little; boxing would only add
+// a level to every use.
+#[allow(clippy::large_enum_variant)]
+pub enum Scene {
+    /// A scenario, with its poses and vehicle.
+    World(World),
+    /// A map without poses or a vehicle (a ROS map given none), with the
+    /// settings it was rasterised with and its field is built with.
+    Map {
+        /// The map.
+        map: Map,
+        /// The planner settings: the defaults, or the preset's.
+        settings: PlannerSettings,
+    },
+}
+
+impl Scene {
+    /// The map, whichever the scene.
+    #[must_use]
+    pub fn map(&self) -> &Map {
+        match self {
+            Scene::World(world) => &world.map,
+            Scene::Map { map, .. } => map,
+        }
+    }
+
+    /// The planner settings, whichever the scene.
+    #[must_use]
+    pub fn settings(&self) -> &PlannerSettings {
+        match self {
+            Scene::World(world) => &world.scenario.planner,
+            Scene::Map { settings, .. } => settings,
+        }
+    }
+}
+
+/// Loads `source` as [`load_world`] does, except that a ROS map given none
+/// of a start, a goal and a vehicle is a map alone: the field and a picture
+/// need none of them. Given some of them, it needs all three, as for planning.
+pub fn load_scene(source: &str, options: &LoadOptions) -> Result<Scene, LoadError> {
+    let path = Path::new(source);
+    let is_ros = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| matches!(e.to_ascii_lowercase().as_str(), "yaml" | "yml"));
+    if !is_ros || options.start.is_some() || options.goal.is_some() || options.vehicle.is_some() {
+        return load_world(source, options).map(Scene::World);
+    }
+    let settings = options.preset.map_or_else(PlannerSettings::default, PlannerPreset::settings);
+    let name = rosmap::map_name(path);
+    let map =
+        MapSource::RosMap { yaml: path.to_owned() }.resolve(&name, &settings, Path::new("")).map_err(|e| match e {
+            // The map's own file at fault: its error names the file and line.
+            ScenarioError::Map(inner) => *inner,
+            source => LoadError::Scenario { path: path.to_owned(), source },
+        })?;
+    Ok(Scene::Map { map, settings })
 }

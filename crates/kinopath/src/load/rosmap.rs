@@ -8,6 +8,7 @@
 //! Image row 0 is the top of the map, which is grid row `height − 1`.
 
 use super::{LoadError, read, read_text};
+use crate::frame::LocalFrame;
 use crate::scenario::{MAX_GRID_CELLS, MapSource, PlannerSettings, Scenario, VehicleChoice};
 use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
 use kinopath_vehicle_model::{Point2, Pose2, Real};
@@ -46,20 +47,25 @@ impl MapYaml {
 pub fn scenario_for_map(path: &Path, start: Pose2, goal: Pose2, vehicle: VehicleChoice) -> Result<Scenario, LoadError> {
     // Parse now, so a bad file is reported at load time, not later.
     parse_yaml(path, &read_text(path)?)?;
-    let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or("map").to_owned();
     Ok(Scenario {
-        name,
+        name: map_name(path),
         map: MapSource::RosMap { yaml: path.to_owned() },
         start,
         goal,
         vehicle,
         planner: PlannerSettings::default(),
-        source_offset_m: None,
     })
 }
 
-/// Reads the YAML file and its image into an occupancy grid.
-pub fn load_grid(path: &Path) -> Result<OccupancyGrid, LoadError> {
+/// A map's name: its YAML file's stem.
+#[must_use]
+pub fn map_name(path: &Path) -> String {
+    path.file_stem().and_then(|s| s.to_str()).unwrap_or("map").to_owned()
+}
+
+/// Reads the YAML file and its image into an occupancy grid, in the working
+/// frame chosen for the map's extent ([`LocalFrame::for_extent`]).
+pub fn load_grid(path: &Path) -> Result<(LocalFrame, OccupancyGrid), LoadError> {
     let yaml = parse_yaml(path, &read_text(path)?)?;
     let image_path = if yaml.image.is_absolute() {
         yaml.image.clone()
@@ -67,13 +73,16 @@ pub fn load_grid(path: &Path) -> Result<OccupancyGrid, LoadError> {
         path.parent().unwrap_or(Path::new("")).join(&yaml.image)
     };
     let image = parse_pgm(&image_path, &read(&image_path)?)?;
-    grid_of(&yaml, &image, &image_path)
+    let [x, y] = [yaml.origin[0], yaml.origin[1]];
+    let size = [image.width as Real * yaml.resolution_m, image.height as Real * yaml.resolution_m];
+    let frame = LocalFrame::for_extent([x, y], [x + size[0], y + size[1]]);
+    Ok((frame, grid_of(&yaml, &image, &image_path, &frame)?))
 }
 
 /// The occupancy grid of a parsed map and its image (read from `image_path`,
-/// which errors name), the image's top row at the grid's top; which pixels
-/// block is [`MapYaml::blocks`].
-pub fn grid_of(yaml: &MapYaml, image: &Pgm, image_path: &Path) -> Result<OccupancyGrid, LoadError> {
+/// which errors name) in `frame`'s working frame, the image's top row at the
+/// grid's top; which pixels block is [`MapYaml::blocks`].
+pub fn grid_of(yaml: &MapYaml, image: &Pgm, image_path: &Path, frame: &LocalFrame) -> Result<OccupancyGrid, LoadError> {
     let err = |message: String| LoadError::Pgm { path: image_path.to_owned(), message };
     if image.samples.len() != image.width * image.height || image.maxval == 0 {
         return Err(err(format!(
@@ -84,8 +93,8 @@ pub fn grid_of(yaml: &MapYaml, image: &Pgm, image_path: &Path) -> Result<Occupan
             image.height
         )));
     }
-    let spec = GridSpec::new(Point2::new(yaml.origin[0], yaml.origin[1]), yaml.resolution_m, image.width, image.height)
-        .map_err(|e| err(e.to_string()))?;
+    let origin = frame.point_to_working(Point2::new(yaml.origin[0], yaml.origin[1]));
+    let spec = GridSpec::new(origin, yaml.resolution_m, image.width, image.height).map_err(|e| err(e.to_string()))?;
     let mut grid = OccupancyGrid::new_free(spec);
     for row in 0..image.height {
         for col in 0..image.width {

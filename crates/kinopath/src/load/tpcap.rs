@@ -3,9 +3,9 @@
 //! V7 the obstacle count m; V8..V(7+m) each obstacle's vertex count; then each
 //! obstacle's vertices as interleaved x, y pairs.
 //!
-//! The case is moved to a local origin (the start position rounded to whole
-//! metres, an exact subtraction) so the cases near 5e9 m keep their precision,
-//! and the offset is kept in [`Scenario::source_offset_m`].
+//! The scenario keeps the file's coordinates; the cases near 5·10⁹ m are
+//! worked on in a moved frame when resolved ([`crate::frame`]), and their
+//! outputs come back in the file's coordinates.
 
 use super::LoadError;
 use crate::preset::{PARKING_RESOLUTION_M, PlannerPreset};
@@ -82,16 +82,12 @@ pub fn parse(path: &Path, text: &str) -> Result<Scenario, LoadError> {
         ));
     }
 
-    let offset = [values[0].round(), values[1].round()];
-    let local = |x: Real, y: Real| [x - offset[0], y - offset[1]];
-    let start = local(values[0], values[1]);
-    let goal = local(values[3], values[4]);
-    let start = Pose2::new(start[0], start[1], values[2]);
-    let goal = Pose2::new(goal[0], goal[1], values[5]);
+    let start = Pose2::new(values[0], values[1], values[2]);
+    let goal = Pose2::new(values[3], values[4], values[5]);
     let mut next = 7 + m;
     let mut obstacles = Vec::with_capacity(m);
     for &n in &counts {
-        let vertices = (0..n).map(|j| local(values[next + 2 * j], values[next + 2 * j + 1])).collect();
+        let vertices = (0..n).map(|j| [values[next + 2 * j], values[next + 2 * j + 1]]).collect();
         next += 2 * n;
         obstacles.push(Obstacle::Polygon { vertices });
     }
@@ -106,7 +102,6 @@ pub fn parse(path: &Path, text: &str) -> Result<Scenario, LoadError> {
         goal,
         vehicle: VehicleChoice::Preset("tpcap".into()),
         planner: PlannerSettings::default(),
-        source_offset_m: (offset != [0.0, 0.0]).then_some(offset),
     };
     PRESET.apply(&mut scenario);
     Ok(scenario)

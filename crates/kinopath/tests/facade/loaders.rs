@@ -36,19 +36,19 @@ fn builtin_names_and_files_agree() {
     assert_eq!(from_name, from_file);
     let world = load::load_world("random-100:3", &LoadOptions::default()).unwrap();
     assert_eq!(world.scenario.name, "random-100:3");
-    assert_eq!((world.grid.spec().width(), world.grid.spec().height()), (1000, 1000));
+    assert_eq!((world.map.grid.spec().width(), world.map.grid.spec().height()), (1000, 1000));
 }
 
 #[test]
 fn parking_goal_is_an_empty_bay_entered_in_reverse() {
     let world = load::load_world("parking", &LoadOptions::default()).unwrap();
     let fp = Footprint::of(&world.vehicle);
-    for pose in [world.scenario.start, world.scenario.goal] {
-        assert!(clearance(&world.obstacles, &fp, &pose) > 0.3, "{pose:?}");
+    for pose in [world.start, world.goal] {
+        assert!(clearance(&world.map.obstacles, &fp, &pose) > 0.3, "{pose:?}");
     }
     // The goal's nose points out of the bay, toward the aisle (+y from the bottom row).
-    assert!((world.scenario.goal.theta() - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
-    assert!(world.scenario.goal.y() < 9.3);
+    assert!((world.goal.theta() - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    assert!(world.goal.y() < 9.3);
 }
 
 fn csv_rows(rel: &str) -> Vec<Vec<String>> {
@@ -70,22 +70,13 @@ fn all_tpcap_cases_load_and_match_their_published_summary() {
         let s = &loaded.scenario;
         let row = &summary[case - 1];
         let num = |i: usize| row[i].parse::<f64>().unwrap();
-        let offset = s.source_offset_m.unwrap_or([0.0, 0.0]);
-        // Poses in the source frame equal the summary's to the data's own precision.
+        // Poses in the file's frame equal the summary's to the data's own precision.
         let tol = 1e-6 * num(1).abs().max(1.0);
-        assert!(
-            (s.start.x() + offset[0] - num(1)).abs() <= tol && (s.start.y() + offset[1] - num(2)).abs() <= tol,
-            "case {case}"
-        );
-        assert!(
-            (s.goal.x() + offset[0] - num(4)).abs() <= tol && (s.goal.y() + offset[1] - num(5)).abs() <= tol,
-            "case {case}"
-        );
+        assert!((s.start.x() - num(1)).abs() <= tol && (s.start.y() - num(2)).abs() <= tol, "case {case}");
+        assert!((s.goal.x() - num(4)).abs() <= tol && (s.goal.y() - num(5)).abs() <= tol, "case {case}");
         assert!(s.start.heading_error_to(&Pose2::new(0.0, 0.0, num(3))) < 1e-12);
         let MapSource::Obstacles { obstacles, .. } = &s.map else { panic!("TPCAP cases are polygons") };
         assert_eq!(obstacles.len(), row[7].parse::<usize>().unwrap(), "case {case}");
-        // Local coordinates stay small, so the cases near 5e9 m keep their precision.
-        assert!(s.start.x().abs() <= 0.5 && s.start.y().abs() <= 0.5);
         // The footprint convention (rear-axle pose, overhangs) reproduces the
         // published start and goal clearances.
         let g = &geometry[case - 1];
@@ -101,10 +92,15 @@ fn all_tpcap_cases_load_and_match_their_published_summary() {
             "case {case}: goal clearance {goal_clear} vs {}",
             g[5]
         );
-        // And the grid holds both footprints.
+        // The grid holds both footprints. The cases near 5e9 m are worked on
+        // near the origin, where their precision is kept, and the poses come
+        // back as they were given.
         let world = loaded.resolve().unwrap();
-        for p in fp.corners_at(&s.start).into_iter().chain(fp.corners_at(&s.goal)) {
-            assert!(world.grid.spec().cell_of(p).is_some(), "case {case}: {p:?} is off the grid");
+        assert!(world.start.x().abs() < 200.0 && world.start.y().abs() < 200.0, "case {case}");
+        assert_eq!(world.map.frame.to_input(world.start), s.start, "case {case}");
+        assert_eq!(world.map.frame.to_input(world.goal), s.goal, "case {case}");
+        for p in fp.corners_at(&world.start).into_iter().chain(fp.corners_at(&world.goal)) {
+            assert!(world.map.grid.spec().cell_of(p).is_some(), "case {case}: {p:?} is off the grid");
         }
     }
 }
@@ -146,15 +142,15 @@ fn presets_replace_the_planner_settings_and_grid_an_obstacle_map_finer() {
     let ros = load::load_world(&fixture("ros/warehouse.yaml"), &options).unwrap();
     assert_eq!(ros.scenario.planner, PlannerPreset::Parking.settings());
     let plain = load::load_world(&fixture("ros/warehouse.yaml"), &LoadOptions { preset: None, ..options }).unwrap();
-    assert_eq!(ros.grid, plain.grid);
+    assert_eq!(ros.map.grid, plain.map.grid);
 }
 
 #[test]
 fn ros_map_loads_with_the_image_upside_down() {
     let world = load::load_world(&fixture("ros/warehouse.ron"), &LoadOptions::default()).unwrap();
-    let spec = *world.grid.spec();
+    let spec = *world.map.grid.spec();
     assert_eq!((spec.width(), spec.height(), spec.resolution_m()), (240, 160, 0.1));
-    let at = |x: f64, y: f64| world.grid.is_occupied(spec.cell_of(Point2::new(x, y)).unwrap());
+    let at = |x: f64, y: f64| world.map.grid.is_occupied(spec.cell_of(Point2::new(x, y)).unwrap());
     // Shelves at x 6..7.2, y 3..11 (world y up); free aisles between.
     assert!(at(6.5, 5.0) && at(6.5, 10.9));
     assert!(!at(6.5, 2.5) && !at(6.5, 11.5) && !at(8.5, 7.0));
@@ -171,7 +167,7 @@ fn ros_map_loads_with_the_image_upside_down() {
         preset: None,
     };
     let bare = load::load_world(&yaml, &options).unwrap();
-    assert_eq!(bare.grid, world.grid);
+    assert_eq!(bare.map.grid, world.map.grid);
 }
 
 fn load_err(path: &str) -> String {
@@ -258,7 +254,7 @@ fn malformed_ron_gives_line_and_field() {
     );
     let world = load::load_world(&good_vehicle, &LoadOptions::default()).unwrap();
     assert_eq!(world.vehicle.name(), "custom");
-    assert!(world.grid.occupied_count() > 0);
+    assert!(world.map.grid.occupied_count() > 0);
 
     let missing = scratch(t, "missing.ron", b"Scenario(name: \"x\")");
     assert!(load_err(&missing).contains("missing.ron:1:"));
@@ -313,8 +309,8 @@ fn plain_pgm_maps_rows_top_down() {
     };
     let world = load::load_world(&y, &options).unwrap();
     // Image row 0 (top) is grid row 1.
-    assert_eq!(world.grid.to_cells(), vec![false, false, true, true, false, false]);
-    assert_eq!(world.grid.spec().origin(), Point2::new(1.0, 2.0));
+    assert_eq!(world.map.grid.to_cells(), vec![false, false, true, true, false, false]);
+    assert_eq!(world.map.grid.spec().origin(), Point2::new(1.0, 2.0));
 }
 
 #[test]
@@ -343,8 +339,8 @@ fn the_documented_example_scenario_loads() {
     let path = scratch("doc", "example.ron", &doc.as_bytes()[start..end]);
     let world = load::load_world(&path, &LoadOptions::default()).unwrap();
     assert_eq!(world.scenario.name, "small-yard");
-    assert_eq!(world.obstacles.len(), 4);
-    assert_eq!((world.grid.spec().width(), world.grid.spec().height()), (400, 200));
+    assert_eq!(world.map.obstacles.len(), 4);
+    assert_eq!((world.map.grid.spec().width(), world.map.grid.spec().height()), (400, 200));
 }
 
 #[test]

@@ -19,7 +19,7 @@ fn plan_and_check(source: &str) -> usize {
     };
     let fp = Footprint::of(&world.vehicle);
     for (i, p) in plan.poses.iter().enumerate() {
-        let c = clearance(&world.obstacles, &fp, &p.pose);
+        let c = clearance(&world.map.obstacles, &fp, &p.pose);
         assert!(c > 0.0, "{source}: pose {i} {:?} touches an obstacle", p.pose);
     }
     for w in plan.poses.windows(2) {
@@ -27,10 +27,10 @@ fn plan_and_check(source: &str) -> usize {
     }
     let end = plan.poses.last().unwrap().pose;
     assert!(
-        end.distance_to(&world.scenario.goal) < 1e-6 && end.heading_error_to(&world.scenario.goal) < 1e-6,
+        end.distance_to(&world.goal) < 1e-6 && end.heading_error_to(&world.goal) < 1e-6,
         "{source}: ends at {end:?}"
     );
-    assert_eq!(plan.poses[0].pose, world.scenario.start);
+    assert_eq!(plan.poses[0].pose, world.start);
     check_smoothed(source, &world, &outcome);
     plan.cusps.len()
 }
@@ -43,7 +43,7 @@ fn check_smoothed(source: &str, world: &kinopath::World, outcome: &pipeline::Out
     let smoothed = outcome.smoothed.as_ref().expect("a found path is smoothed");
     let fp = Footprint::of(&world.vehicle);
     for (i, p) in smoothed.poses.iter().enumerate() {
-        let c = clearance(&world.obstacles, &fp, &p.pose);
+        let c = clearance(&world.map.obstacles, &fp, &p.pose);
         assert!(c > 0.0, "{source}: smoothed pose {i} {:?} touches an obstacle", p.pose);
         assert!(
             p.kappa.abs() <= world.vehicle.kappa_max() * (1.0 + CURVATURE_ROUNDING),
@@ -104,7 +104,7 @@ fn replanning_reuses_the_field_and_plans_the_same() {
     let world = load::load_world("parking", &LoadOptions::default()).unwrap();
     let planner = pipeline::Planner::new(&world).unwrap();
     let goal = kinopath::vehicle_model::Pose2::new(50.0, 20.0, 0.0);
-    let again = planner.plan(world.scenario.start, goal).unwrap();
+    let again = planner.plan(world.start, goal).unwrap();
     let options = LoadOptions { goal: Some(goal), ..LoadOptions::default() };
     let fresh = pipeline::run(&load::load_world("parking", &options).unwrap()).unwrap();
     let (a, b) = (again.result.as_ref().unwrap(), fresh.result.as_ref().unwrap());
@@ -183,7 +183,7 @@ fn every_bay_of_the_depot_is_backed_into() {
         let world = load::load_world(&source, &LoadOptions::default()).unwrap();
         let outcome = pipeline::run(&world).unwrap();
         assert!(outcome.result.as_ref().unwrap().poses.last().unwrap().reverse, "{source}: a bay entered nose first");
-        let goal = world.scenario.goal;
+        let goal = world.goal;
         let facing = if bay < 12 { 1.0 } else { -1.0 };
         assert!((goal.theta() - facing * std::f64::consts::FRAC_PI_2).abs() < 1e-12, "{source}");
     }
@@ -233,19 +233,19 @@ fn a_start_in_a_tight_parallel_slot_is_left_by_strokes_out_of_it() {
     assert!(outcome.escape.is_none());
     let escape = outcome.start_escape.as_ref().expect("the start is in a pocket");
     let plan = outcome.result.as_ref().unwrap();
-    assert_eq!(plan.poses[0].pose, world.scenario.start);
+    assert_eq!(plan.poses[0].pose, world.start);
     let end = plan.poses.last().unwrap().pose;
-    assert!(end.distance_to(&world.scenario.goal) < 1e-6 && end.heading_error_to(&world.scenario.goal) < 1e-6);
+    assert!(end.distance_to(&world.goal) < 1e-6 && end.heading_error_to(&world.goal) < 1e-6);
     // The strokes begin the path, up to their exit, each clear by the margin.
     assert_eq!(plan.poses[escape.poses.len() - 1].pose, escape.exit);
     let fp = Footprint::of(&world.vehicle);
     let margin = world.scenario.planner.pocket.margin_m;
     for p in &plan.poses[..escape.poses.len()] {
-        let c = clearance(&world.obstacles, &fp, &p.pose);
+        let c = clearance(&world.map.obstacles, &fp, &p.pose);
         assert!(c >= margin - 1e-9, "stroke pose {:?} is {c} m from the polygons", p.pose);
     }
     for (i, p) in plan.poses.iter().enumerate() {
-        assert!(clearance(&world.obstacles, &fp, &p.pose) > 0.0, "pose {i} touches");
+        assert!(clearance(&world.map.obstacles, &fp, &p.pose) > 0.0, "pose {i} touches");
     }
     // Each stroke is driven out in the gear opposite to the one it is driven in by.
     let first_out = escape.strokes.last().unwrap();
@@ -271,7 +271,7 @@ fn a_goal_in_a_tight_parallel_slot_is_reached_by_strokes_out_of_it() {
     let fp = Footprint::of(&world.vehicle);
     let margin = world.scenario.planner.pocket.margin_m;
     for p in &escape.poses {
-        let c = clearance(&world.obstacles, &fp, &p.pose);
+        let c = clearance(&world.map.obstacles, &fp, &p.pose);
         assert!(c >= margin - 1e-9, "stroke pose {:?} is {c} m from the polygons", p.pose);
     }
     // The strokes end the path, from their exit on.
@@ -305,8 +305,8 @@ fn goals_the_pocket_search_must_not_take() {
     assert_eq!(status(&world), ("goal_in_collision", false));
     // A goal hanging off the map stays off it.
     let mut world = load::load_world(&super::fixture("tpcap/Case7.csv"), &LoadOptions::default()).unwrap();
-    let origin = world.grid.spec().origin();
-    world.scenario.goal = Pose2::new(origin.x + 0.5, origin.y + 10.0, 0.0);
+    let origin = world.map.grid.spec().origin();
+    world.goal = Pose2::new(origin.x + 0.5, origin.y + 10.0, 0.0);
     assert_eq!(status(&world), ("goal_outside_map", false));
     // A pocket search that spends the whole query budget ends the query.
     let mut world = load::load_world(&super::fixture("tpcap/Case7.csv"), &LoadOptions::default()).unwrap();
@@ -375,14 +375,18 @@ fn a_map_far_from_the_origin_plans_as_it_does_at_the_origin() {
             vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
             preset: None,
         };
-        pipeline::run(&load::load_world(source, &options).unwrap()).unwrap()
+        let world = load::load_world(source, &options).unwrap();
+        (pipeline::run(&world).unwrap(), world.map.frame)
     };
-    let (near, far) = (run(&super::fixture("ros/warehouse.yaml"), 0.0, 0.0), run(&far, east, north));
+    let ((near, _), (far, far_frame)) = (run(&super::fixture("ros/warehouse.yaml"), 0.0, 0.0), run(&far, east, north));
+    // The far map is worked on near the origin.
+    assert!(!far_frame.is_input());
     let (a, b) = (near.smoothed.as_ref().unwrap(), far.smoothed.as_ref().unwrap());
     assert_eq!(a.poses.len(), b.poses.len());
     assert_eq!(a.stats.pulled_back_vertices, b.stats.pulled_back_vertices);
     for (p, q) in a.poses.iter().zip(&b.poses) {
-        let moved = Pose2::new(q.pose.x() - east, q.pose.y() - north, q.pose.theta());
+        let q_in_input = far_frame.to_input(q.pose);
+        let moved = Pose2::new(q_in_input.x() - east, q_in_input.y() - north, q.pose.theta());
         assert!(p.pose.distance_to(&moved) < 1e-6, "{:?} vs {:?}", p.pose, moved);
         assert!((p.kappa - q.kappa).abs() < 1e-6, "{} vs {}", p.kappa, q.kappa);
     }
