@@ -15,10 +15,15 @@
 //!   judges them as the competition does (see [`tpcap`]); writes
 //!   `target/bench/tpcap.json`.
 
+//! - `cargo xtask realmaps [--pairs N] [--seed S] [--maps DIR,…]`: plans
+//!   certainly solvable pairs on real SLAM maps and Nav2's benchmark maps
+//!   for three vehicles (see [`realmaps`]); writes `target/bench/realmaps.json`.
+
 //! - `cargo xtask soak [--cases N]`: plans N random soak worlds (default
 //!   2000) and counts found / no path / errors, listing any violation.
 
 mod bench;
+mod realmaps;
 mod tpcap;
 
 use anyhow::{Context, Result, bail};
@@ -213,12 +218,13 @@ fn main() -> Result<()> {
         }
         Some("bench") => bench::run(&bench::Settings::parse(&args[1..])?),
         Some("soak") => soak(count_option(&args, "soak", "--cases", 2000)?),
+        Some("realmaps") => realmaps::run(&realmaps::Settings::parse(&args[1..])?),
         Some("tpcap") => {
             let repeats = count_option(&args, "tpcap", "--repeats", 5)?;
             tpcap::run(repeats)
         }
         _ => bail!(
-            "usage: cargo xtask layers | cargo xtask sweep [FIRST LAST] | cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…] | cargo xtask tpcap [--repeats N] | cargo xtask soak [--cases N]"
+            "usage: cargo xtask layers | cargo xtask sweep [FIRST LAST] | cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…] | cargo xtask tpcap [--repeats N] | cargo xtask realmaps [--pairs N] [--seed S] [--maps DIR,…] [--only NAME] [--vehicle PRESET] | cargo xtask soak [--cases N]"
         ),
     }
 }

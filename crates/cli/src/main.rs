@@ -111,7 +111,8 @@ struct ScenarioArgs {
     /// Replace the goal pose: x,y in metres and heading in radians.
     #[arg(long, value_name = "X,Y,THETA", allow_hyphen_values = true)]
     goal: Option<String>,
-    /// Replace the vehicle with a preset: `gaz_a65r32` or `tpcap`.
+    /// Replace the vehicle with a preset: `gaz_a65r32` (the paper's bus), `tpcap` (the
+    /// TPCAP car) or `delivery_robot` (0.8 m × 0.5 m).
     #[arg(long, value_name = "PRESET")]
     vehicle: Option<String>,
     /// Replace the planner settings with a preset: `default`, or `parking`

@@ -7,7 +7,9 @@
 //!   (or cannot) reverse, usable on their own.
 //! - [`collision`]: the vehicle's rectangle against the occupancy grid, exact
 //!   with respect to the grid, for poses and for whole motions.
-//! - [`heuristic`]: the obstacle-aware 2-D distance to the goal.
+//! - [`obstacle_heuristic`]: the obstacle-aware, cost-aware 2-D heuristic of
+//!   the body's middle, grown on demand and kept per goal;
+//!   [`heuristic`]: plain grid distances.
 //! - [`plan`]: the search.
 //! - [`pocket`]: the way out of a goal too tightly enclosed for the search's
 //!   own motions, over short strokes checked by an exact clearance.
@@ -37,6 +39,7 @@
 pub mod collision;
 pub mod dubins;
 pub mod heuristic;
+pub mod obstacle_heuristic;
 pub mod pocket;
 pub mod reeds_shepp;
 mod search;
@@ -45,5 +48,5 @@ mod test_support;
 
 pub use search::{
     FailureKind, Motion, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchFrom, SearchStats, cusps,
-    driven_backwards, plan,
+    driven_backwards, plan, plan_cached,
 };

@@ -14,7 +14,7 @@
 //! and the first collision-free one ends the search.
 
 use crate::collision::{CollisionChecker, MotionStart};
-use crate::heuristic::HolonomicHeuristic;
+use crate::obstacle_heuristic::{CostGrid, HeuristicCache, ObstacleHeuristic, ObstacleHeuristicParams};
 use crate::{dubins, reeds_shepp};
 use kinopath_grid::OccupancyGrid;
 use kinopath_vehicle_model::{
@@ -151,9 +151,12 @@ pub struct SearchConfig {
     pub max_path_poses: usize,
     /// Spacing of the output poses, m.
     pub path_spacing_m: Real,
-    /// Side of the coarse cells of the 2-D heuristic, m (rounded to whole
-    /// cells of the map).
-    pub heuristic_cell_m: Real,
+    /// Side of the cells of the 2-D obstacle heuristic, m (rounded to whole
+    /// cells of the map); `None` means the coarsest that keeps every wall
+    /// whole for the vehicle's width ([`crate::obstacle_heuristic`]: a
+    /// little over a third of the width, 0.15 m for a 0.5 m robot, 0.6 m
+    /// for a car).
+    pub heuristic_cell_m: Option<Real>,
     /// Weight on the heuristic (≥ 1). Above 1 the search is weighted A*:
     /// it expands far fewer nodes and its path costs at most this factor times
     /// the cheapest at the search's discretisation.
@@ -189,7 +192,7 @@ impl Default for SearchConfig {
             time_budget_s: 2.0,
             max_path_poses: 100_000,
             path_spacing_m: 0.1,
-            heuristic_cell_m: 1.0,
+            heuristic_cell_m: None,
             heuristic_weight: 1.5,
             refinements: 2,
         }
@@ -504,7 +507,9 @@ impl SearchConfig {
             return Err(invalid("max_path_poses", self.max_path_poses, "must be at least 2 (a start and a goal)"));
         }
         positive("path_spacing_m", self.path_spacing_m)?;
-        positive("heuristic_cell_m", self.heuristic_cell_m)?;
+        if let Some(c) = self.heuristic_cell_m {
+            positive("heuristic_cell_m", c)?;
+        }
         if !(self.heuristic_weight.is_finite() && self.heuristic_weight >= 1.0) {
             return Err(invalid("heuristic_weight", self.heuristic_weight, "must be finite and >= 1"));
         }
@@ -535,7 +540,7 @@ struct Search<'a> {
     config: &'a SearchConfig,
     resolved: Resolved,
     checker: CollisionChecker<'a>,
-    heuristic: HolonomicHeuristic,
+    heuristic: ObstacleHeuristic,
     nodes: Vec<Node>,
     best: KeyMap,
     open: BinaryHeap<Open>,
@@ -584,6 +589,15 @@ enum Halt {
 // A failure carries its statistics by design; it is returned once per query.
 #[allow(clippy::result_large_err)]
 pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFailure> {
+    plan_cached(problem, config, &HeuristicCache::new())
+}
+
+/// [`plan`], with the obstacle heuristics kept in `cache` from query to
+/// query: a query to a goal planned to before, on the same map, grows that
+/// goal's heuristic further instead of starting it again. `cache` must only
+/// ever see one grid, field and vehicle.
+#[allow(clippy::result_large_err)]
+pub fn plan_cached(problem: &Problem<'_>, config: &SearchConfig, cache: &HeuristicCache) -> Result<Plan, PlanFailure> {
     let fail = |kind, stats| PlanFailure { kind, stats };
     config.validate().map_err(|k| fail(k, SearchStats::default()))?;
     let checker = CollisionChecker::new(problem.vehicle, problem.grid, problem.field);
@@ -602,7 +616,7 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
         return Err(fail(FailureKind::GoalInCollision { x: goal.x(), y: goal.y() }, SearchStats::default()));
     }
     let started = Instant::now();
-    let one = |backward, race| search_one(problem, config, &checker, started, backward, race);
+    let one = |backward, race| search_one(problem, config, &checker, started, backward, race, cache);
     let (outcome, other_expanded) = match (config.search_from, config.motion) {
         (SearchFrom::Start, _) | (SearchFrom::Both, Motion::ForwardOnly) => (one(false, None), 0),
         (SearchFrom::Goal, _) => (one(true, None), 0),
@@ -660,13 +674,11 @@ fn search_one(
     started: Instant,
     backward: bool,
     race: Option<&Race>,
+    cache: &HeuristicCache,
 ) -> Outcome {
     let seen = if backward { Problem { start: problem.goal, goal: problem.start, ..*problem } } else { *problem };
     let t = Instant::now();
-    let factor = (config.heuristic_cell_m / seen.grid.spec().resolution_m()).round().max(1.0) as usize;
-    let clearance = crate::heuristic::rear_axle_clearance_m(checker.footprint());
-    let heuristic =
-        HolonomicHeuristic::new(seen.grid, seen.field.obstacle_distances(), seen.goal.position(), factor, clearance);
+    let heuristic = obstacle_heuristic(&seen, config, checker, cache);
     let mut stats = SearchStats { heuristic_time: t.elapsed(), from_goal: backward, ..SearchStats::default() };
     let t = Instant::now();
     let mut resolved = config.resolve(seen.vehicle);
@@ -696,6 +708,7 @@ fn search_one(
         match outcome {
             Ok((node, shot)) => {
                 let found = search.assemble(node, &shot, stats);
+                cache.put(search.heuristic);
                 if found.poses.len() > config.max_path_poses {
                     let kind = FailureKind::PathTooLong { poses: found.poses.len(), limit: config.max_path_poses };
                     return Err((Halt::Failed(kind), found.stats));
@@ -712,8 +725,43 @@ fn search_one(
                 resolved.step_m *= 0.5;
                 heuristic = Some(search.heuristic);
             }
-            Err(halt) => return Err((halt, stats)),
+            Err(halt) => {
+                cache.put(search.heuristic);
+                return Err((halt, stats));
+            }
         }
+    }
+}
+
+/// The obstacle heuristic of `seen`'s goal, heading for its start: the one
+/// `cache` keeps for that goal, or a new one over the cache's cells.
+fn obstacle_heuristic(
+    seen: &Problem<'_>,
+    config: &SearchConfig,
+    checker: &CollisionChecker<'_>,
+    cache: &HeuristicCache,
+) -> ObstacleHeuristic {
+    let footprint = checker.footprint();
+    let resolution = seen.grid.spec().resolution_m();
+    let factor = config.heuristic_cell_m.map_or_else(
+        || ObstacleHeuristicParams::wall_keeping_factor(footprint.width_m(), resolution),
+        |cell| (cell / resolution).round().max(1.0) as usize,
+    );
+    let params = ObstacleHeuristicParams {
+        clearance_m: footprint.inscribed_radius_m(),
+        factor,
+        voronoi_penalty: config.voronoi_penalty,
+    };
+    let cells = cache.cells(&params, || {
+        CostGrid::new(seen.grid, seen.field.obstacle_distances(), seen.field.field_values(), &params)
+    });
+    let (goal, start) = (footprint.centre_at(&seen.goal), footprint.centre_at(&seen.start));
+    match cache.take(&cells, goal) {
+        Some(mut kept) => {
+            kept.head_for(start);
+            kept
+        }
+        None => ObstacleHeuristic::new(cells, goal, start),
     }
 }
 
@@ -785,7 +833,8 @@ impl Search<'_> {
     /// queued nodes are never expanded, so most analytic lengths are never
     /// needed). The order of expansions is that of the full heuristic.
     fn push(&mut self, node: Node) {
-        let f = node.g + self.config.heuristic_weight * self.heuristic.distance_m(node.pose.position());
+        let centre = self.checker.footprint().centre_at(&node.pose);
+        let f = node.g + self.config.heuristic_weight * self.heuristic.cost_m(centre);
         if !f.is_finite() {
             return;
         }
@@ -1195,7 +1244,9 @@ mod tests {
         // The analytic heuristic at `at` of a search of `config` to `goal`,
         // from the goal when `backward`.
         let h = |at: Pose2, goal: Pose2, backward: bool, config: &SearchConfig| {
-            let heuristic = HolonomicHeuristic::new(&grid, field.obstacle_distances(), goal.position(), 10, 0.0);
+            let params = ObstacleHeuristicParams { clearance_m: 0.0, factor: 10, voronoi_penalty: 0.0 };
+            let cells = std::sync::Arc::new(CostGrid::new(&grid, field.obstacle_distances(), &[], &params));
+            let heuristic = ObstacleHeuristic::new(cells, goal.position(), at.position());
             let search = Search {
                 problem: Problem { vehicle: &car, grid: &grid, field: &field, start: at, goal },
                 backward,

@@ -1,11 +1,11 @@
-//! The 2-D heuristic and the Hybrid A* search on the paper's scenes (the field
-//! is built once, outside the timing).
+//! The obstacle heuristic's cells and the Hybrid A* search on the paper's
+//! scenes (the field is built once, outside the timing).
 
 // criterion_group! generates undocumented functions.
 #![allow(missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use kinopath::hybrid_astar::heuristic::{HolonomicHeuristic, rear_axle_clearance_m};
+use kinopath::hybrid_astar::obstacle_heuristic::{CostGrid, ObstacleHeuristicParams};
 use kinopath::hybrid_astar::plan;
 use kinopath::vehicle_model::Footprint;
 use kinopath::{generate, pipeline};
@@ -19,12 +19,18 @@ fn search(c: &mut Criterion) {
         let world = scenario.resolve(Path::new("")).expect("built-in scenes are valid");
         let field = world.voronoi_field().expect("valid field settings");
         let config = &world.scenario.planner.search;
-        let factor = (config.heuristic_cell_m / world.map.grid.spec().resolution_m()).round().max(1.0) as usize;
-        let clearance = rear_axle_clearance_m(&Footprint::of(&world.vehicle));
-        let goal = world.goal.position();
+        let footprint = Footprint::of(&world.vehicle);
+        let params = ObstacleHeuristicParams {
+            clearance_m: footprint.inscribed_radius_m(),
+            factor: ObstacleHeuristicParams::wall_keeping_factor(
+                footprint.width_m(),
+                world.map.grid.spec().resolution_m(),
+            ),
+            voronoi_penalty: config.voronoi_penalty,
+        };
         c.bench_function(&format!("heuristic/{name}"), |b| {
             b.iter(|| {
-                black_box(HolonomicHeuristic::new(&world.map.grid, field.obstacle_distances(), goal, factor, clearance))
+                black_box(CostGrid::new(&world.map.grid, field.obstacle_distances(), field.field_values(), &params))
             });
         });
         let problem = pipeline::problem(&world, &field);

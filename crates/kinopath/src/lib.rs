@@ -26,6 +26,7 @@ pub use kinopath_vehicle_model as vehicle_model;
 pub use kinopath_velocity_profile as velocity_profile;
 pub use kinopath_voronoi_field as voronoi_field;
 
+pub mod building;
 pub mod frame;
 pub mod generate;
 pub mod geometry;
@@ -33,6 +34,7 @@ pub mod load;
 pub mod npy;
 pub mod pipeline;
 pub mod preset;
+pub mod queries;
 pub mod render;
 pub mod scenario;
 pub mod soak;

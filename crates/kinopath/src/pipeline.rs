@@ -17,9 +17,10 @@ use crate::geometry::ExactObstacles;
 use crate::scenario::MapSource;
 use crate::scenario::World;
 use kinopath_hybrid_astar::collision::CollisionChecker;
+use kinopath_hybrid_astar::obstacle_heuristic::HeuristicCache;
 use kinopath_hybrid_astar::pocket::{self, Escape};
 use kinopath_hybrid_astar::{
-    FailureKind, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchStats, driven_backwards, plan,
+    FailureKind, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchStats, driven_backwards, plan_cached,
 };
 use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, SmootherConfig, smooth};
 use kinopath_tracker::{Drive, DrivenState, Metrics, TrackError, TrackerConfig, track};
@@ -135,6 +136,8 @@ pub struct Planner<'w> {
     world: &'w World,
     field: Arc<VoronoiField>,
     field_time_s: Real,
+    /// The obstacle heuristics of the goals planned to, for replanning.
+    heuristics: HeuristicCache,
 }
 
 impl<'w> Planner<'w> {
@@ -145,7 +148,7 @@ impl<'w> Planner<'w> {
         let field = Arc::new(world.voronoi_field()?);
         let field_time_s = t.elapsed().as_secs_f64();
         debug!(ms = field_time_s * 1e3, obstacles = field.obstacle_count(), "field built");
-        Ok(Self { world, field, field_time_s })
+        Ok(Self { world, field, field_time_s, heuristics: HeuristicCache::new() })
     }
 
     /// The field, shared with every outcome.
@@ -186,7 +189,7 @@ impl<'w> Planner<'w> {
                 ..settings.search.clone()
             };
             if budget_left > 0.0 {
-                plan(&problem, &search)
+                plan_cached(&problem, &search, &self.heuristics)
             } else {
                 // The pocket search spent the whole budget.
                 Err(PlanFailure { kind: FailureKind::TimeLimit(budget), stats: SearchStats::default() })

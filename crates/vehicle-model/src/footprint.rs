@@ -107,9 +107,36 @@ impl Footprint {
     pub fn world_from_placed_body(&self, placed: &PlacedPose) -> Isometry2 {
         // One sine and cosine serve the centre and the rotation.
         let ((s, c), pose) = (placed.sin_cos(), &placed.pose);
-        let ahead = 0.5 * (self.front_m - self.rear_m);
+        let ahead = self.centre_offset_m();
         let centre = Vector2::new(pose.x() + c * ahead, pose.y() + s * ahead);
         Isometry2::from_parts(centre.into(), nalgebra::UnitComplex::from_cos_sin_unchecked(c, s))
+    }
+
+    /// How far ahead of the rear axle the body's middle is, m (negative when
+    /// it is behind).
+    #[must_use]
+    pub fn centre_offset_m(&self) -> Real {
+        0.5 * (self.front_m - self.rear_m)
+    }
+
+    /// The body's middle when the rear axle is at `pose`.
+    #[must_use]
+    pub fn centre_at(&self, pose: &Pose2) -> Point2 {
+        pose.transform_point(Point2::new(self.centre_offset_m(), 0.0))
+    }
+
+    /// The radius of the smallest disc about the body's middle containing
+    /// the body (half its diagonal), m.
+    #[must_use]
+    pub fn circumscribed_radius_m(&self) -> Real {
+        (0.5 * self.length_m()).hypot(self.half_width_m)
+    }
+
+    /// The radius of the largest disc about the body's middle inside the
+    /// body (half its shorter side), m.
+    #[must_use]
+    pub fn inscribed_radius_m(&self) -> Real {
+        self.half_width_m.min(0.5 * self.length_m())
     }
 
     /// The radius of the smallest disc about the rear axle containing the body, m.

@@ -98,17 +98,39 @@ impl VehicleParams {
         Ok(Self { spec, name: name.into() })
     }
 
-    /// A preset by name: `gaz_a65r32` or `tpcap`.
+    /// A preset by name: `gaz_a65r32`, `tpcap` or `delivery_robot`.
     pub fn preset(name: &str) -> Result<Self, VehicleError> {
         match name {
             "gaz_a65r32" => Ok(Self::gaz_a65r32()),
             "tpcap" => Ok(Self::tpcap()),
+            "delivery_robot" => Ok(Self::delivery_robot()),
             other => Err(VehicleError::UnknownPreset(other.to_owned())),
         }
     }
 
     /// The names [`VehicleParams::preset`] accepts.
-    pub const PRESETS: [&'static str; 2] = ["gaz_a65r32", "tpcap"];
+    pub const PRESETS: [&'static str; 3] = ["gaz_a65r32", "tpcap", "delivery_robot"];
+
+    /// A small car-like delivery robot for indoor maps: 0.8 m × 0.5 m,
+    /// wheelbase 0.5 m with the axles 0.15 m in from either end, steering
+    /// 0.5 rad (turning radius 0.92 m), at walking pace.
+    #[must_use]
+    pub fn delivery_robot() -> Self {
+        let spec = VehicleSpec {
+            wheelbase_m: 0.5,
+            front_overhang_m: 0.15,
+            rear_overhang_m: 0.15,
+            width_m: 0.5,
+            max_steer_rad: 0.5,
+            max_steer_rate_radps: 1.0,
+            max_forward_speed_mps: 1.5,
+            max_reverse_speed_mps: 0.5,
+            max_accel_mps2: 0.5,
+            max_decel_mps2: 1.0,
+            max_lat_accel_mps2: 0.5,
+        };
+        Self { spec, name: "delivery_robot".to_owned() }
+    }
 
     /// The paper's GAZ-A65R32 bus (a `GAZelle NEXT`). These are approximations from
     /// public specifications, not manufacturer data: length 7.14 m, width 2.07 m,

@@ -43,6 +43,24 @@ impl MapYaml {
     }
 }
 
+impl MapYaml {
+    /// The YAML text `map_server` reads back as this (trinary mode).
+    #[must_use]
+    pub fn to_text(&self) -> String {
+        format!(
+            "image: {}\nmode: trinary\nresolution: {}\norigin: [{}, {}, {}]\nnegate: {}\noccupied_thresh: {}\nfree_thresh: {}\n",
+            self.image.display(),
+            self.resolution_m,
+            self.origin[0],
+            self.origin[1],
+            self.origin[2],
+            u8::from(self.negate),
+            self.occupied_thresh,
+            self.free_thresh
+        )
+    }
+}
+
 /// A scenario whose map is the given YAML file.
 pub fn scenario_for_map(path: &Path, start: Pose2, goal: Pose2, vehicle: VehicleChoice) -> Result<Scenario, LoadError> {
     // Parse now, so a bad file is reported at load time, not later.
@@ -239,6 +257,20 @@ pub struct Pgm {
     pub maxval: u16,
     /// Samples, row 0 (the top) first.
     pub samples: Vec<u16>,
+}
+
+impl Pgm {
+    /// The image as a binary (`P5`) PGM file.
+    #[must_use]
+    pub fn to_p5(&self) -> Vec<u8> {
+        let mut bytes = format!("P5\n{} {}\n{}\n", self.width, self.height, self.maxval).into_bytes();
+        if self.maxval < 256 {
+            bytes.extend(self.samples.iter().map(|&s| s as u8));
+        } else {
+            bytes.extend(self.samples.iter().flat_map(|s| s.to_be_bytes()));
+        }
+        bytes
+    }
 }
 
 /// Parses a binary (`P5`) or plain (`P2`) PGM image.
