@@ -273,7 +273,7 @@ fn field_scaling(settings: &Settings, out: &mut String, report: &mut serde_json:
             let times: Vec<f64> = (0..settings.repeats.min(5))
                 .map(|_| {
                     let t = Instant::now();
-                    VoronoiField::build_with_threads(&world.map.grid, &world.scenario.planner.field, threads)
+                    VoronoiField::build_with_threads(&world.map.grid, &world.field_config(), threads)
                         .map(|_| t.elapsed().as_secs_f64())
                 })
                 .collect::<Result<_, _>>()?;

@@ -171,7 +171,7 @@ fn field(scenario: &ScenarioArgs, out: &Path, threads: Option<usize>) -> Result<
     let load_time = t.elapsed();
     let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
     let map = scene.map();
-    let field = VoronoiField::build_with_threads(&map.grid, &scene.settings().field, threads)?;
+    let field = VoronoiField::build_with_threads(&map.grid, &scene.field_config(), threads)?;
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the folder", out.display()))?;
     let spec = map.grid.spec();
     let (rows, cols) = (spec.height(), spec.width());

@@ -88,12 +88,14 @@ pub struct SearchConfig {
     pub reverse_penalty: Real,
     /// ρ: extra cost per metre per unit of Voronoi field.
     pub voronoi_penalty: Real,
-    /// σ: cost of each change of direction, m.
-    pub switch_penalty_m: Real,
+    /// σ: cost of each change of direction, m; `None` means 1.5 minimum
+    /// turning radii (5.0 m for the TPCAP car, 1.4 m for a 0.5 m robot).
+    pub switch_penalty_m: Option<Real>,
     /// Extra cost per metre per radian of steering.
     pub steer_penalty: Real,
-    /// Cost per radian of change in steering between motions, m.
-    pub steer_change_penalty_m: Real,
+    /// Cost per radian of change in steering between motions, m; `None`
+    /// means 0.06 minimum turning radii (0.2 m for the TPCAP car).
+    pub steer_change_penalty_m: Option<Real>,
     /// How long the search from the start goes on after the first analytic
     /// shot that gets through, as a multiple of the expansions it took to find
     /// it: it keeps trying shots, and stops when no open node's estimate is
@@ -179,9 +181,9 @@ impl Default for SearchConfig {
             search_from: SearchFrom::Both,
             reverse_penalty: 1.0,
             voronoi_penalty: 2.0,
-            switch_penalty_m: 5.0,
+            switch_penalty_m: None,
             steer_penalty: 0.05,
-            steer_change_penalty_m: 0.2,
+            steer_change_penalty_m: None,
             shot_patience: 1.0,
             shot_patience_from_goal: Real::INFINITY,
             gear_rate_heuristic_from_goal: true,
@@ -447,6 +449,8 @@ struct Resolved {
     kappas: Vec<Real>,
     steers: Vec<Real>,
     radius_m: Real,
+    switch_m: Real,
+    steer_change_m: Real,
 }
 
 pub(crate) fn invalid(field: &'static str, value: impl std::fmt::Display, requirement: &'static str) -> FailureKind {
@@ -485,9 +489,13 @@ impl SearchConfig {
         }
         non_negative("reverse_penalty", self.reverse_penalty)?;
         non_negative("voronoi_penalty", self.voronoi_penalty)?;
-        non_negative("switch_penalty_m", self.switch_penalty_m)?;
+        if let Some(p) = self.switch_penalty_m {
+            non_negative("switch_penalty_m", p)?;
+        }
         non_negative("steer_penalty", self.steer_penalty)?;
-        non_negative("steer_change_penalty_m", self.steer_change_penalty_m)?;
+        if let Some(p) = self.steer_change_penalty_m {
+            non_negative("steer_change_penalty_m", p)?;
+        }
         non_negative("min_segment_m", self.min_segment_m)?;
         for (field, patience) in
             [("shot_patience", self.shot_patience), ("shot_patience_from_goal", self.shot_patience_from_goal)]
@@ -522,7 +530,29 @@ impl SearchConfig {
         let n = self.steering_steps as i64;
         let steers: Vec<Real> = (-n..=n).map(|i| vehicle.max_steer_rad() * i as Real / n as Real).collect();
         let kappas = steers.iter().map(|&s| curvature_from_steer(vehicle.wheelbase_m(), s)).collect();
-        Resolved { cell_m, step_m, kappas, steers, radius_m: vehicle.min_turning_radius_m() }
+        Resolved {
+            cell_m,
+            step_m,
+            kappas,
+            steers,
+            radius_m: vehicle.min_turning_radius_m(),
+            switch_m: self.switch_penalty_for(vehicle),
+            steer_change_m: self
+                .steer_change_penalty_m
+                .unwrap_or(Self::STEER_CHANGE_PER_RADIUS * vehicle.min_turning_radius_m()),
+        }
+    }
+
+    /// σ per minimum turning radius when `switch_penalty_m` is `None`.
+    pub const SWITCH_PER_RADIUS: Real = 1.5;
+    /// The steering-change cost per radian per minimum turning radius when
+    /// `steer_change_penalty_m` is `None`.
+    pub const STEER_CHANGE_PER_RADIUS: Real = 0.06;
+
+    /// σ for `vehicle`, m: the setting, or 1.5 turning radii.
+    #[must_use]
+    pub fn switch_penalty_for(&self, vehicle: &VehicleParams) -> Real {
+        self.switch_penalty_m.unwrap_or(Self::SWITCH_PER_RADIUS * vehicle.min_turning_radius_m())
     }
 }
 
@@ -943,8 +973,8 @@ impl Search<'_> {
                 let pose = arc_pose(current.pose, kappa, distance);
                 let switch = current.parent != NO_PARENT && reverse != current.reverse;
                 let rev = self.reverse_charge(reverse);
-                let switch_m = if switch { c.switch_penalty_m } else { 0.0 };
-                let steer_change_m = c.steer_change_penalty_m * (steer - current.steer).abs();
+                let switch_m = if switch { self.resolved.switch_m } else { 0.0 };
+                let steer_change_m = self.resolved.steer_change_m * (steer - current.steer).abs();
                 // A successor no cheaper than what its cell holds is dropped
                 // whether or not it collides: test that first, as the motion's
                 // collision check costs a hundred times more. The cost without
@@ -992,7 +1022,7 @@ impl Search<'_> {
         let first = from.parent == NO_PARENT;
         for (i, &(back, kappa, length)) in segments.iter().enumerate() {
             if back != reverse && !(first && i == 0) {
-                cost += c.switch_penalty_m;
+                cost += self.resolved.switch_m;
             }
             reverse = back;
             // Voronoi cost sampled every metre along the segment: the field

@@ -16,7 +16,7 @@ fn field(c: &mut Criterion) {
         [("random-100", generate::random_100(generate::DEFAULT_SEED)), ("parking", generate::parking())]
     {
         let world = scenario.resolve(Path::new("")).expect("built-in scenes are valid");
-        let config = world.scenario.planner.field;
+        let config = world.field_config();
         for threads in [1, 2] {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
             c.bench_function(&format!("distance_transform/{name}/{threads}t"), |b| {

@@ -42,4 +42,6 @@ pub mod soak;
 pub use frame::LocalFrame;
 pub use load::{LoadError, LoadOptions, Loaded, Scene, load_scene, load_world};
 pub use preset::PlannerPreset;
-pub use scenario::{Bounds, Map, MapSource, Obstacle, PlannerSettings, Scenario, ScenarioError, VehicleChoice, World};
+pub use scenario::{
+    Bounds, FieldSettings, Map, MapSource, Obstacle, PlannerSettings, Scenario, ScenarioError, VehicleChoice, World,
+};

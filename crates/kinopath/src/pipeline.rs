@@ -196,9 +196,10 @@ impl<'w> Planner<'w> {
             }
         };
         // The goal's strokes are joined after the path, then the start's before it.
+        let switch_m = settings.search.switch_penalty_for(&world.vehicle);
         for (escape, join) in [(&escape, join_escape as Join), (&start_escape, join_start_escape)] {
             if let (Ok(found), Some(escape)) = (&mut result, escape)
-                && let Err(kind) = join(found, escape, &settings.search)
+                && let Err(kind) = join(found, escape, &settings.search, switch_m)
             {
                 let stats = found.stats.clone();
                 result = Err(PlanFailure { kind, stats });
@@ -291,11 +292,11 @@ impl<'w> Planner<'w> {
 }
 
 /// Joins a pocket's strokes to a path planned to (or from) its exit.
-type Join = fn(&mut Plan, &Escape, &SearchConfig) -> Result<(), FailureKind>;
+type Join = fn(&mut Plan, &Escape, &SearchConfig, Real) -> Result<(), FailureKind>;
 
 /// Appends the drive out of the goal's pocket, from its exit into the goal,
 /// to a path planned to that exit.
-fn join_escape(plan: &mut Plan, escape: &Escape, search: &SearchConfig) -> Result<(), FailureKind> {
+fn join_escape(plan: &mut Plan, escape: &Escape, search: &SearchConfig, switch_m: Real) -> Result<(), FailureKind> {
     // The search ends on the exit up to rounding: the join is on it exactly.
     if let Some(last) = plan.poses.last_mut() {
         last.pose = escape.exit;
@@ -303,39 +304,44 @@ fn join_escape(plan: &mut Plan, escape: &Escape, search: &SearchConfig) -> Resul
     let mut poses = std::mem::take(&mut plan.poses);
     poses.extend_from_slice(&escape.poses[1..]);
     let reverse_m = escape.strokes.iter().filter(|s| s.reverse).map(|s| s.length_m).sum();
-    with_strokes(plan, poses, escape.length_m, reverse_m, search)
+    with_strokes(plan, poses, escape.length_m, reverse_m, search, switch_m)
 }
 
 /// Puts the drive out of the start's pocket before a path planned from its
 /// exit: the escape's poses in the opposite order, each motion in the other
 /// gear (the motion into pose `k` is the one that left pose `k` inwards).
-fn join_start_escape(plan: &mut Plan, escape: &Escape, search: &SearchConfig) -> Result<(), FailureKind> {
+fn join_start_escape(
+    plan: &mut Plan,
+    escape: &Escape,
+    search: &SearchConfig,
+    switch_m: Real,
+) -> Result<(), FailureKind> {
     let mut poses = driven_backwards(&escape.poses);
     // The search starts on the exit exactly; the exit keeps the gear of the
     // last stroke into it.
     poses.extend_from_slice(plan.poses.get(1..).unwrap_or_default());
     let reverse_m = escape.strokes.iter().filter(|s| !s.reverse).map(|s| s.length_m).sum();
-    with_strokes(plan, poses, escape.length_m, reverse_m, search)
+    with_strokes(plan, poses, escape.length_m, reverse_m, search, switch_m)
 }
 
 /// Gives `plan` the joined `poses` and counts the strokes' `length_m`, of
 /// which `reverse_m` in reverse, as the search counts a path's cost (length,
-/// ν per metre in reverse, σ per change of direction, the join included),
-/// without its Voronoi and steering terms.
+/// ν per metre in reverse, σ = `switch_m` per change of direction, the join
+/// included), without its Voronoi and steering terms.
 fn with_strokes(
     plan: &mut Plan,
     poses: Vec<PathPose>,
     length_m: Real,
     reverse_m: Real,
     search: &SearchConfig,
+    switch_m: Real,
 ) -> Result<(), FailureKind> {
     let switches_before = plan.cusps.len();
     plan.poses = poses;
     plan.cusps = kinopath_hybrid_astar::cusps(&plan.poses);
     plan.length_m += length_m;
-    plan.cost += length_m
-        + search.reverse_penalty * reverse_m
-        + search.switch_penalty_m * (plan.cusps.len() - switches_before) as Real;
+    plan.cost +=
+        length_m + search.reverse_penalty * reverse_m + switch_m * (plan.cusps.len() - switches_before) as Real;
     if plan.poses.len() > search.max_path_poses {
         return Err(FailureKind::PathTooLong { poses: plan.poses.len(), limit: search.max_path_poses });
     }

@@ -134,8 +134,9 @@ pub struct PlannerSettings {
     /// How obstacle outlines are rasterised: `Conservative` (every touched cell)
     /// or `Bresenham` (the paper's line tracing).
     pub outline: Outline,
-    /// The Voronoi field's fall-off `alpha_m` and range `d_o_max_m`, m.
-    pub field: FieldConfig,
+    /// The Voronoi field's fall-off `alpha_m` and range `d_o_max_m`, m;
+    /// unset, they scale with the vehicle's width.
+    pub field: FieldSettings,
     /// The Hybrid A* search: cells, steering, penalties, budgets.
     pub search: SearchConfig,
     /// Getting out of a goal pocket too tight for the search's own motions:
@@ -165,7 +166,7 @@ impl Default for PlannerSettings {
         Self {
             margin_m: 0.0,
             outline: Outline::Conservative,
-            field: FieldConfig::default(),
+            field: FieldSettings::default(),
             search: SearchConfig::default(),
             pocket: PocketConfig::default(),
             smoother: SmootherConfig::default(),
@@ -173,6 +174,30 @@ impl Default for PlannerSettings {
             tracker: TrackerConfig::default(),
             max_grid_cells: MAX_GRID_CELLS,
             query_budget_s: 5.0,
+        }
+    }
+}
+
+/// The Voronoi field's settings, m; each unset value scales with the
+/// vehicle ([`FieldConfig::for_width`]: a range of 2.5 widths, α 0.4 of the
+/// range), or for a map alone is [`FieldConfig::default`]'s.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FieldSettings {
+    /// Fall-off rate α, m (> 0).
+    pub alpha_m: Option<Real>,
+    /// Range `d_O^max`, m (> 0): beyond it from every obstacle the field is 0.
+    pub d_o_max_m: Option<Real>,
+}
+
+impl FieldSettings {
+    /// The field's parameters for a vehicle `width_m` wide (`None`: a map alone).
+    #[must_use]
+    pub fn resolve(&self, width_m: Option<Real>) -> FieldConfig {
+        let scaled = width_m.map_or_else(FieldConfig::default, FieldConfig::for_width);
+        FieldConfig {
+            alpha_m: self.alpha_m.unwrap_or(scaled.alpha_m),
+            d_o_max_m: self.d_o_max_m.unwrap_or(scaled.d_o_max_m),
         }
     }
 }
@@ -353,7 +378,13 @@ impl World {
     /// The Voronoi field of the grid with the scenario's settings, on the
     /// current rayon pool.
     pub fn voronoi_field(&self) -> Result<VoronoiField, FieldError> {
-        VoronoiField::build(&self.map.grid, &self.scenario.planner.field)
+        VoronoiField::build(&self.map.grid, &self.field_config())
+    }
+
+    /// The Voronoi field's parameters: the scenario's, else scaled with the vehicle.
+    #[must_use]
+    pub fn field_config(&self) -> FieldConfig {
+        self.scenario.planner.field.resolve(Some(self.vehicle.width_m()))
     }
 }
 
@@ -379,7 +410,7 @@ impl PlannerSettings {
         if !(self.margin_m.is_finite() && self.margin_m >= 0.0) {
             return Err(invalid("planner.margin_m", &self.margin_m, "must be finite and >= 0"));
         }
-        self.field.validate()?;
+        self.field.resolve(None).validate()?;
         self.search.validate()?;
         self.pocket.validate()?;
         self.smoother.validate()?;

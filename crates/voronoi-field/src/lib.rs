@@ -159,6 +159,20 @@ impl Default for FieldConfig {
 }
 
 impl FieldConfig {
+    /// Range `d_O^max` per metre of vehicle width in [`FieldConfig::for_width`].
+    pub const RANGE_PER_WIDTH: Real = 2.5;
+    /// Fall-off α per metre of range in [`FieldConfig::for_width`].
+    pub const ALPHA_PER_RANGE: Real = 0.4;
+
+    /// The field for a vehicle `width_m` wide: a range of 2.5 widths (5.2 m
+    /// for a 2.07 m bus, 1.25 m for a 0.5 m robot) and α 0.4 of the range,
+    /// so the field keeps its shape whatever the vehicle's size.
+    #[must_use]
+    pub fn for_width(width_m: Real) -> Self {
+        let d_o_max_m = Self::RANGE_PER_WIDTH * width_m;
+        Self { alpha_m: Self::ALPHA_PER_RANGE * d_o_max_m, d_o_max_m }
+    }
+
     /// Checks that both parameters are finite and positive.
     pub fn validate(&self) -> Result<(), FieldError> {
         for (field, value) in [("alpha_m", self.alpha_m), ("d_o_max_m", self.d_o_max_m)] {

@@ -246,6 +246,15 @@ impl Scene {
             Scene::Map { settings, .. } => settings,
         }
     }
+
+    /// The Voronoi field's parameters: scaled with the vehicle when there is one.
+    #[must_use]
+    pub fn field_config(&self) -> kinopath_voronoi_field::FieldConfig {
+        match self {
+            Scene::World(world) => world.field_config(),
+            Scene::Map { settings, .. } => settings.field.resolve(None),
+        }
+    }
 }
 
 /// Loads `source` as [`load_world`] does, except that a ROS map given none
