@@ -18,7 +18,7 @@ use crate::obstacle_heuristic::{CostGrid, HeuristicCache, ObstacleHeuristic, Obs
 use crate::{dubins, reeds_shepp};
 use kinopath_grid::OccupancyGrid;
 use kinopath_vehicle_model::{
-    Point2, Pose2, Real, VehicleParams, arc_pose, curvature_from_steer, steer_from_curvature,
+    PlacedPose, Point2, Pose2, Real, VehicleParams, arc_pose, curvature_from_steer, steer_from_curvature,
 };
 use kinopath_voronoi_field::VoronoiField;
 use std::cmp::Ordering;
@@ -390,7 +390,8 @@ impl PartialOrd for Open {
 /// A search node: the motion that reached it from its parent, and the costs.
 #[derive(Clone, Copy, Debug)]
 struct Node {
-    pose: Pose2,
+    /// The pose, with its heading's sine and cosine.
+    placed: PlacedPose,
     reverse: bool,
     steer: Real,
     g: Real,
@@ -823,9 +824,8 @@ impl Search<'_> {
     }
 
     /// `ρ_V` where the vehicle is: at the middle of its body.
-    fn field_at(&self, pose: &Pose2) -> Real {
-        let fp = self.checker.footprint();
-        let centre = pose.transform_point(Point2::new(0.5 * (fp.front_m() - fp.rear_m()), 0.0));
+    fn field_at(&self, pose: &PlacedPose) -> Real {
+        let centre = pose.to_world(Point2::new(self.checker.footprint().centre_offset_m(), 0.0));
         self.problem.field.voronoi_field(centre).value
     }
 
@@ -863,7 +863,7 @@ impl Search<'_> {
     /// queued nodes are never expanded, so most analytic lengths are never
     /// needed). The order of expansions is that of the full heuristic.
     fn push(&mut self, node: Node) {
-        let centre = self.checker.footprint().centre_at(&node.pose);
+        let centre = node.placed.to_world(Point2::new(self.checker.footprint().centre_offset_m(), 0.0));
         let f = node.g + self.config.heuristic_weight * self.heuristic.cost_m(centre);
         if !f.is_finite() {
             return;
@@ -884,7 +884,7 @@ impl Search<'_> {
         };
         for &reverse in directions {
             let key = self.key(&start, reverse);
-            self.push(Node { pose: start, reverse, steer: 0.0, g: 0.0, parent: NO_PARENT, key });
+            self.push(Node { placed: PlacedPose::new(start), reverse, steer: 0.0, g: 0.0, parent: NO_PARENT, key });
         }
         // A budget beyond what a Duration holds (about 5.8e11 years) is no budget.
         let budget = Duration::try_from_secs_f64(self.config.time_budget_s).unwrap_or(Duration::MAX);
@@ -907,7 +907,7 @@ impl Search<'_> {
                 continue;
             }
             if !full {
-                let with_analytic = current.g + self.config.heuristic_weight * self.h_analytic(&current.pose);
+                let with_analytic = current.g + self.config.heuristic_weight * self.h_analytic(&current.placed.pose);
                 if with_analytic > f {
                     self.open.push(Open { f: with_analytic, g, node, full: true });
                     continue;
@@ -932,11 +932,11 @@ impl Search<'_> {
                 return Err(Halt::Outrun);
             }
             self.stats.expanded += 1;
-            self.stats.explored.push(current.pose.position());
+            self.stats.explored.push(current.placed.pose.position());
             // Shots from far away rarely get through; try them less often the
             // farther the node is (every `analytic_interval` expansions per
             // ten turning circles of distance), and at every expansion near the goal.
-            let distance = current.pose.distance_to(&self.problem.goal);
+            let distance = current.placed.pose.distance_to(&self.problem.goal);
             let interval = self.config.analytic_interval * (1 + (distance / (10.0 * self.resolved.radius_m)) as usize);
             let ceiling = found.as_ref().map_or(Real::INFINITY, |(cost, _, _)| cost - current.g);
             if (distance < near_goal || self.stats.expanded % interval == 1)
@@ -964,13 +964,14 @@ impl Search<'_> {
             Motion::ForwardOnly => &[false],
         };
         // The successors all start here: what their checks find here is kept.
-        let from = MotionStart::new(current.pose);
+        let from = MotionStart::placed(current.placed);
         for &reverse in directions {
             for k in 0..self.resolved.kappas.len() {
                 let (kappa, steer) = (self.resolved.kappas[k], self.resolved.steers[k]);
                 let step = self.resolved.step_m;
                 let distance = if reverse { -step } else { step };
-                let pose = arc_pose(current.pose, kappa, distance);
+                let placed = current.placed.along_arc(kappa, distance);
+                let pose = placed.pose;
                 let switch = current.parent != NO_PARENT && reverse != current.reverse;
                 let rev = self.reverse_charge(reverse);
                 let switch_m = if switch { self.resolved.switch_m } else { 0.0 };
@@ -989,7 +990,7 @@ impl Search<'_> {
                 }
                 // The field is charged where the driven motion ends: here, for
                 // a motion of the search from the goal.
-                let driven_to = if self.backward { &current.pose } else { &pose };
+                let driven_to = if self.backward { &current.placed } else { &placed };
                 let g = current.g
                     + step * (1.0 + rev + c.voronoi_penalty * self.field_at(driven_to) + c.steer_penalty * steer.abs())
                     + switch_m
@@ -1001,7 +1002,7 @@ impl Search<'_> {
                     continue;
                 }
                 self.stats.generated += 1;
-                self.push(Node { pose, reverse, steer, g, parent: index, key });
+                self.push(Node { placed, reverse, steer, g, parent: index, key });
             }
         }
     }
@@ -1018,7 +1019,7 @@ impl Search<'_> {
         let c = self.config;
         let mut cost = 0.0;
         let mut reverse = from.reverse;
-        let mut pose = from.pose;
+        let mut pose = from.placed.pose;
         let first = from.parent == NO_PARENT;
         for (i, &(back, kappa, length)) in segments.iter().enumerate() {
             if back != reverse && !(first && i == 0) {
@@ -1034,8 +1035,9 @@ impl Search<'_> {
                 // At the end of each piece as it is driven: from the goal,
                 // the pieces are driven towards their start.
                 let ends = if self.backward { 0..pieces } else { 1..pieces + 1 };
+                let placed = PlacedPose::new(pose);
                 for j in ends {
-                    field_sum += self.field_at(&arc_pose(pose, kappa, signed * j as Real / pieces as Real));
+                    field_sum += self.field_at(&placed.along_arc(kappa, signed * j as Real / pieces as Real));
                 }
             }
             let steer = steer_from_curvature(self.problem.vehicle.wheelbase_m(), kappa).abs();
@@ -1056,12 +1058,12 @@ impl Search<'_> {
         let goal = self.problem.goal;
         let min_seg = self.config.min_segment_m;
         let shots: Vec<Shot> = match self.config.motion {
-            Motion::ForwardAndReverse => reeds_shepp::all_paths(&node.pose, &goal, r)
+            Motion::ForwardAndReverse => reeds_shepp::all_paths(&node.placed.pose, &goal, r)
                 .into_iter()
                 .filter(|p| p.segments.iter().all(|s| s.length_m >= min_seg))
                 .map(Shot::ReedsShepp)
                 .collect(),
-            Motion::ForwardOnly => dubins::all_paths(&node.pose, &goal, r)
+            Motion::ForwardOnly => dubins::all_paths(&node.placed.pose, &goal, r)
                 .into_iter()
                 .filter(|p| p.lengths_m.iter().all(|&l| l >= min_seg || l == 0.0))
                 .map(Shot::Dubins)
@@ -1084,8 +1086,9 @@ impl Search<'_> {
         // The cheap certain-hit pass over the whole path first (most shots
         // fail, and often far from where they start), then the sweep.
         let is_free = |segments: &Segments| {
-            !legs(node.pose, segments).any(|(pose, kappa, signed)| checker.arc_certainly_hits(&pose, kappa, signed))
-                && legs(node.pose, segments)
+            !legs(node.placed.pose, segments)
+                .any(|(pose, kappa, signed)| checker.arc_certainly_hits(&pose, kappa, signed))
+                && legs(node.placed.pose, segments)
                     .all(|(pose, kappa, signed)| checker.arc_sweep_is_free(&pose, kappa, signed))
         };
         let mut best: Option<(Real, usize)> = None;
@@ -1132,13 +1135,13 @@ impl Search<'_> {
             let pieces = (step / c.path_spacing_m).ceil().max(1.0) as usize;
             for j in 1..=pieces {
                 poses.push(PathPose {
-                    pose: arc_pose(from.pose, kappa, signed * j as Real / pieces as Real),
+                    pose: arc_pose(from.placed.pose, kappa, signed * j as Real / pieces as Real),
                     reverse: to.reverse,
                 });
             }
             length += step;
         }
-        let tail = self.nodes[last as usize].pose;
+        let tail = self.nodes[last as usize].placed.pose;
         let (shot_poses, shot_len): (Vec<PathPose>, Real) = match shot {
             Shot::ReedsShepp(p) => (
                 p.sample(&tail, r, c.path_spacing_m)
