@@ -64,12 +64,13 @@ impl MotionStart {
     /// Motions from `pose`.
     #[must_use]
     pub fn new(pose: Pose2) -> Self {
-        Self {
-            placed: PlacedPose::new(pose),
-            certainly_hits: OnceCell::new(),
-            on_grid: OnceCell::new(),
-            clearance_m: OnceCell::new(),
-        }
+        Self::placed(PlacedPose::new(pose))
+    }
+
+    /// Motions from a placed pose.
+    #[must_use]
+    pub fn placed(placed: PlacedPose) -> Self {
+        Self { placed, certainly_hits: OnceCell::new(), on_grid: OnceCell::new(), clearance_m: OnceCell::new() }
     }
 }
 
@@ -142,6 +143,75 @@ impl<'a> CollisionChecker<'a> {
     #[must_use]
     pub fn pose_is_free(&self, pose: &Pose2) -> bool {
         self.grown_is_free(pose, 0.0)
+    }
+
+    /// The distance from the body at `pose` to the nearest occupied cell (its
+    /// whole square) or the grid's edge, m, exactly when it is below `cap_m`,
+    /// else some value of at least `cap_m`; 0 when the body meets an
+    /// occupied cell or leaves the grid. What the short strokes out of a
+    /// pocket on an occupancy image are measured by ([`crate::pocket::escape`]).
+    #[must_use]
+    pub fn grid_clearance_m(&self, pose: &PlacedPose, cap_m: Real) -> Real {
+        if !pose.pose.is_finite() {
+            return 0.0;
+        }
+        // The distance map's bound first: far from everything, that is all.
+        let bound = self.clearance_bound_m(pose);
+        if bound >= cap_m {
+            return bound;
+        }
+        let corners = self.footprint.corners_at_placed(pose);
+        let spec = self.grid.spec();
+        let edge = corners.iter().fold(Real::INFINITY, |m, &c| m.min(spec.edge_distance_m(c)));
+        if edge <= 0.0 {
+            return 0.0;
+        }
+        let reach = cap_m.min(edge);
+        // Occupied cells within `reach` of the body's bounding box.
+        let (lo, hi) = corners.iter().fold(
+            (Point2::new(Real::INFINITY, Real::INFINITY), Point2::new(Real::NEG_INFINITY, Real::NEG_INFINITY)),
+            |(lo, hi), c| (Point2::new(lo.x.min(c.x), lo.y.min(c.y)), Point2::new(hi.x.max(c.x), hi.y.max(c.y))),
+        );
+        let res = spec.resolution_m();
+        let (u0, v0) = spec.world_to_cell_units(Point2::new(lo.x - reach, lo.y - reach));
+        let (u1, v1) = spec.world_to_cell_units(Point2::new(hi.x + reach, hi.y + reach));
+        let clamp = |u: Real, n: usize| (u.floor().max(0.0) as usize).min(n.saturating_sub(1));
+        let (x0, x1) = (clamp(u0, spec.width()), clamp(u1, spec.width()));
+        let (y0, y1) = (clamp(v0, spec.height()), clamp(v1, spec.height()));
+        // In the body's frame the body is the box [−rear, front] × [−w/2, w/2].
+        let (s, c) = pose.sin_cos();
+        let (front, rear, half) = (self.footprint.front_m(), self.footprint.rear_m(), 0.5 * self.footprint.width_m());
+        let from_box = |p: (Real, Real)| {
+            let (dx, dy) = (p.0 - pose.pose.x(), p.1 - pose.pose.y());
+            let (x, y) = (c * dx + s * dy, -s * dx + c * dy);
+            ((-rear - x).max(x - front).max(0.0)).hypot((y.abs() - half).max(0.0))
+        };
+        let origin = spec.origin();
+        let mut least = reach;
+        for iy in y0..=y1 {
+            let Some(row) = self.grid.row(iy) else { continue };
+            let (w0, w1) = (x0 / 64, x1 / 64);
+            let columns = kinopath_grid::set_bits(&row.words()[w0..=w1]).map(|b| b + 64 * w0);
+            for ix in columns.skip_while(|&ix| ix < x0).take_while(|&ix| ix <= x1) {
+                let (ax, ay) = (origin.x + ix as Real * res, origin.y + iy as Real * res);
+                let square = [(ax, ay), (ax + res, ay), (ax + res, ay + res), (ax, ay + res)];
+                // Two convex shapes apart are nearest at a vertex of one; a
+                // square (smaller than the body) meeting it has a corner in it.
+                let mut d = square.iter().map(|&p| from_box(p)).fold(least, Real::min);
+                if d > 0.0 {
+                    for corner in &corners {
+                        let gx = (ax - corner.x).max(corner.x - ax - res).max(0.0);
+                        let gy = (ay - corner.y).max(corner.y - ay - res).max(0.0);
+                        d = d.min(gx.hypot(gy));
+                    }
+                }
+                least = least.min(d);
+                if least <= 0.0 {
+                    return 0.0;
+                }
+            }
+        }
+        least
     }
 
     /// The footprint grown by `margin_m` on every side, at `pose`.
@@ -658,6 +728,40 @@ mod tests {
             }
             if (0..=samples).all(|i| check.grown_is_free(&along(i), 0.15)) {
                 proptest::prop_assert!(check.arc_is_free(&start, kappa, distance));
+            }
+        }
+
+        /// The grid clearance is the exact distance from the body to the
+        /// nearest occupied square (parry, over every occupied cell) or the
+        /// grid's edge, below the cap; at or above it, no less than the cap.
+        #[test]
+        fn the_grid_clearance_is_the_distance_to_the_nearest_square(
+            posts in proptest::collection::vec((1.0..29.0_f64, 1.0..19.0_f64, 0.05..0.6_f64), 1..12),
+            pose in (0.0..30.0_f64, 0.0..20.0_f64, -3.2..3.2_f64),
+            cap in 0.05..2.0_f64,
+        ) {
+            use kinopath_vehicle_model::parry::{query, shape::Cuboid};
+            use kinopath_vehicle_model::{Isometry2, Vector2};
+            let (grid, field) = among_posts(&posts);
+            let car = VehicleParams::tpcap();
+            let check = CollisionChecker::new(&car, &grid, &field);
+            let pose = Pose2::new(pose.0, pose.1, pose.2);
+            let body = check.footprint().world_from_body(&pose);
+            let cuboid = check.footprint().cuboid();
+            let res = grid.spec().resolution_m();
+            let square = Cuboid::new(Vector2::new(0.5 * res, 0.5 * res));
+            let edge = check.footprint().corners_at(&pose).iter().fold(Real::INFINITY, |m, &c| m.min(grid.spec().edge_distance_m(c)));
+            let mut truth = edge.max(0.0);
+            for cell in grid.occupied_cells() {
+                let centre = grid.spec().cell_centre(cell);
+                let at = Isometry2::translation(centre.x, centre.y);
+                truth = truth.min(query::distance(&body, &cuboid, &at, &square).unwrap());
+            }
+            let got = check.grid_clearance_m(&PlacedPose::new(pose), cap);
+            if truth < cap {
+                proptest::prop_assert!((got - truth).abs() < 1e-9, "{} against {}", got, truth);
+            } else {
+                proptest::prop_assert!(got >= cap - 1e-9, "{} below the cap {} (truth {})", got, cap, truth);
             }
         }
 

@@ -259,33 +259,41 @@ impl<'w> Planner<'w> {
 
     /// Whether `goal` (or a start: any pose) is in a pocket (and the
     /// scenario allows the escape), so that the way out was searched for, and
-    /// that way when one was found, driven from its exit into the pose.
-    /// Only a map made of obstacles has an exact measure to check the strokes
-    /// by (an occupancy image has only its cells), and only a goal wholly on
-    /// the map is looked at.
+    /// that way when one was found, driven from its exit into the pose. Only
+    /// a goal wholly on the map is looked at. The strokes are checked against
+    /// the obstacles as given, or on an occupancy image against its cells
+    /// exactly ([`CollisionChecker::grid_clearance_m`]); a start or goal
+    /// nearer an obstacle than the search's sweep margin is always in one.
     fn escape(&self, checker: &CollisionChecker<'_>, goal: &Pose2) -> (bool, Option<Escape>) {
         let (world, settings) = (self.world, &self.world.scenario.planner);
         let pocket = &settings.pocket;
-        let exact_map = matches!(world.scenario.map, MapSource::Obstacles { .. });
         if !pocket.enabled
-            || !exact_map
             || !checker.footprint_on_grid(goal)
             || !pocket::goal_is_pocketed(checker, &world.vehicle, goal, pocket.probe_m)
         {
             return (false, None);
         }
-        let exact = ExactObstacles::new(&world.map.obstacles);
-        let footprint = Footprint::of(&world.vehicle);
-        let spec = world.map.grid.spec();
-        // The scenario's own margin is kept from the obstacles as given too,
-        // and the map's edge counts as an obstacle (the body is convex, so its
-        // corners come nearest to it).
-        let clearance = |p: &PlacedPose| {
-            let corners = footprint.corners_at_placed(p);
-            let edge = corners.iter().fold(Real::INFINITY, |m, &c| m.min(spec.edge_distance_m(c)));
-            (exact.clearance_at(&footprint, p) - settings.margin_m).min(edge.max(0.0))
+        let spacing = settings.search.path_spacing_m;
+        let found = if matches!(world.scenario.map, MapSource::Obstacles { .. }) {
+            let exact = ExactObstacles::new(&world.map.obstacles);
+            let footprint = Footprint::of(&world.vehicle);
+            let spec = world.map.grid.spec();
+            // The scenario's own margin is kept from the obstacles as given
+            // too, and the map's edge counts as an obstacle (the body is
+            // convex, so its corners come nearest to it).
+            let clearance = |p: &PlacedPose| {
+                let corners = footprint.corners_at_placed(p);
+                let edge = corners.iter().fold(Real::INFINITY, |m, &c| m.min(spec.edge_distance_m(c)));
+                (exact.clearance_at(&footprint, p) - settings.margin_m).min(edge.max(0.0))
+            };
+            pocket::escape(checker, &world.vehicle, goal, pocket, spacing, clearance)
+        } else {
+            // Beyond the exit's clearance, more room tells the search nothing.
+            let cap = 2.0 * pocket.exit_clearance_m;
+            pocket::escape(checker, &world.vehicle, goal, pocket, spacing, |p: &PlacedPose| {
+                checker.grid_clearance_m(p, cap)
+            })
         };
-        let found = pocket::escape(checker, &world.vehicle, goal, pocket, settings.search.path_spacing_m, clearance);
         debug!(found = found.is_some(), strokes = found.as_ref().map(|e| e.strokes.len()), "goal pocket");
         (true, found)
     }
