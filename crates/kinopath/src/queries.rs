@@ -7,10 +7,13 @@
 //! failed, not the map.
 //!
 //! The disc is centred on the footprint's middle, with the footprint's
-//! circumscribed radius, and must clear every occupied cell and the map's
-//! edge by half a cell diagonal more (the distance map measures between cell
-//! centres) and half a cell for the step between neighbouring cells. The
-//! route is a 4-connected chain of such cells.
+//! circumscribed radius. The distance map measures between cell centres, so
+//! a cell's map distance must exceed the radius by a cell diagonal (the
+//! disc's centre and the obstacle's square are each within half a diagonal
+//! of their cells' centres) and half a cell more (the step to the next cell
+//! of the route): the disc then clears every occupied square by at least
+//! half a cell. The route is a 4-connected chain of such cells, each also
+//! at least the radius and half a cell from the map's edge.
 
 use crate::generate::SplitMix64;
 use crate::scenario::Map;
@@ -44,7 +47,7 @@ impl DiscRoutes {
         let footprint = Footprint::of(vehicle);
         let radius = footprint.circumscribed_radius_m();
         let res = spec.resolution_m();
-        let need = radius + res * (0.5 * std::f64::consts::SQRT_2 + 0.5);
+        let need = radius + res * (std::f64::consts::SQRT_2 + 0.5);
         let distances = DistanceMap::of_grid(&map.grid)?;
         let d = distances.distances_m();
         let (w, h) = (spec.width(), spec.height());
@@ -154,9 +157,10 @@ mod tests {
     #[test]
     fn a_door_the_disc_fits_joins_the_rooms_and_a_narrower_one_does_not() {
         let robot = VehicleParams::delivery_robot();
-        // The robot's disc is 0.94 m across.
+        // The robot's disc is 0.94 m across, and must clear the door posts by a
+        // cell diagonal and a half more either side.
         let (a, b) = (Pose2::new(4.0, 5.0, 0.0), Pose2::new(16.0, 5.0, 2.0));
-        assert!(DiscRoutes::new(&rooms(1.2), &robot).unwrap().joins(&a, &b));
+        assert!(DiscRoutes::new(&rooms(1.4), &robot).unwrap().joins(&a, &b));
         let narrow = DiscRoutes::new(&rooms(0.8), &robot).unwrap();
         assert!(!narrow.joins(&a, &b));
         // Every pair drawn is joined and far enough apart.
