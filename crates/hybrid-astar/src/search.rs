@@ -164,9 +164,14 @@ pub struct SearchConfig {
     /// the cheapest at the search's discretisation.
     pub heuristic_weight: Real,
     /// When the search closes every reachable state without reaching the
-    /// goal, it starts again this many times on cells and steps half as large
-    /// each time (a start or goal in a tight pocket that the coarse motions
-    /// cannot leave), within the same time budget and expansion limit.
+    /// goal, it starts again this many times on cells and steps half as
+    /// large each time (a start or goal in a tight pocket that the coarse
+    /// motions cannot leave), within the same time budget and expansion
+    /// limit. Where a full-lock step would then turn the heading by less
+    /// than a heading bin, the bins are halved too: a turn would otherwise
+    /// land in its straight neighbour's cell and lose to it, and the search
+    /// could no longer turn at all (a car across an aisle a little longer
+    /// than itself could not be turned round).
     pub refinements: usize,
 }
 
@@ -196,7 +201,7 @@ impl Default for SearchConfig {
             path_spacing_m: 0.1,
             heuristic_cell_m: None,
             heuristic_weight: 1.5,
-            refinements: 2,
+            refinements: 4,
         }
     }
 }
@@ -447,6 +452,7 @@ const NO_PARENT: u32 = u32::MAX;
 struct Resolved {
     cell_m: Real,
     step_m: Real,
+    heading_bins: usize,
     kappas: Vec<Real>,
     steers: Vec<Real>,
     radius_m: Real,
@@ -534,6 +540,7 @@ impl SearchConfig {
         Resolved {
             cell_m,
             step_m,
+            heading_bins: self.heading_bins,
             kappas,
             steers,
             radius_m: vehicle.min_turning_radius_m(),
@@ -543,6 +550,9 @@ impl SearchConfig {
                 .unwrap_or(Self::STEER_CHANGE_PER_RADIUS * vehicle.min_turning_radius_m()),
         }
     }
+
+    /// A full-lock step must turn the heading by at least this many bins.
+    pub const MIN_BINS_PER_STEP: Real = 1.1;
 
     /// σ per minimum turning radius when `switch_penalty_m` is `None`.
     pub const SWITCH_PER_RADIUS: Real = 1.5;
@@ -554,6 +564,23 @@ impl SearchConfig {
     #[must_use]
     pub fn switch_penalty_for(&self, vehicle: &VehicleParams) -> Real {
         self.switch_penalty_m.unwrap_or(Self::SWITCH_PER_RADIUS * vehicle.min_turning_radius_m())
+    }
+}
+
+impl Resolved {
+    /// The next refinement: cells and steps half as large, and heading bins
+    /// half as wide where a full-lock step would no longer turn through
+    /// [`SearchConfig::MIN_BINS_PER_STEP`] of them.
+    fn refine(&mut self) {
+        self.cell_m *= 0.5;
+        self.step_m *= 0.5;
+        let max = usize::from(u16::MAX);
+        while self.heading_bins < max
+            && self.step_m / self.radius_m
+                < SearchConfig::MIN_BINS_PER_STEP * std::f64::consts::TAU / self.heading_bins as Real
+        {
+            self.heading_bins = (2 * self.heading_bins).min(max);
+        }
     }
 }
 
@@ -752,8 +779,7 @@ fn search_one(
             }
             Err(Halt::Failed(FailureKind::Exhausted)) if round < config.refinements => {
                 round += 1;
-                resolved.cell_m *= 0.5;
-                resolved.step_m *= 0.5;
+                resolved.refine();
                 heuristic = Some(search.heuristic);
             }
             Err(halt) => {
@@ -817,7 +843,7 @@ impl Search<'_> {
         let origin = self.problem.grid.spec().origin();
         let cx = ((pose.x() - origin.x) / self.resolved.cell_m).floor() as i32;
         let cy = ((pose.y() - origin.y) / self.resolved.cell_m).floor() as i32;
-        let bins = self.config.heading_bins;
+        let bins = self.resolved.heading_bins;
         let turn = (pose.theta() + std::f64::consts::PI) / std::f64::consts::TAU;
         let bin = ((turn * bins as Real).floor() as usize).min(bins - 1) as u16;
         (cx, cy, bin, reverse)
@@ -1246,6 +1272,26 @@ mod tests {
         let field = VoronoiField::build(grid, &FieldConfig::default()).unwrap();
         let car = VehicleParams::tpcap();
         plan(&Problem { vehicle: &car, grid, field: &field, start, goal }, config)
+    }
+
+    #[test]
+    fn a_car_across_an_aisle_a_metre_longer_than_itself_turns_round() {
+        // An aisle along y, 5.7 m wide between walls (5.6 m as rasterised),
+        // and the 4.69 m car across it, to be turned to drive along it: only
+        // steps of an eighth of the first (12 cm) fit the turns, and every
+        // refinement's full-lock step must still change the heading bin, or
+        // the search closes its few states and gives up (it did, after 74
+        // expansions).
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 80, 250).unwrap());
+        for x in [(0.0, 0.3), (6.0, 8.0)] {
+            let wall = [Point2::new(x.0, 0.0), Point2::new(x.1, 0.0), Point2::new(x.1, 25.0), Point2::new(x.0, 25.0)];
+            grid.fill_polygon(&wall, Outline::Conservative).unwrap();
+        }
+        let start = Pose2::new(4.47, 8.0, std::f64::consts::PI);
+        let goal = Pose2::new(3.15, 16.0, std::f64::consts::FRAC_PI_2);
+        let p = solve(&grid, start, goal, &SearchConfig::default()).unwrap();
+        assert!(!p.cusps.is_empty());
+        assert_drivable(&grid, &p, start, goal);
     }
 
     #[test]
