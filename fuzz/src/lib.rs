@@ -78,13 +78,20 @@ pub fn ros_map(data: &[u8]) {
     else {
         return;
     };
-    let Ok(grid) = rosmap::grid_of(&map, &image, Path::new("map.pgm"), &kinopath::LocalFrame::INPUT) else { return };
+    let unknown = if data.len() % 2 == 0 { rosmap::UnknownSpace::Blocked } else { rosmap::UnknownSpace::Free };
+    let Ok(grid) = rosmap::grid_of(&map, &image, Path::new("map.pgm"), &kinopath::LocalFrame::INPUT, unknown) else {
+        return;
+    };
     let spec = grid.spec();
     assert_eq!((spec.width(), spec.height()), (image.width, image.height));
     for (i, &sample) in image.samples.iter().enumerate() {
         let (col, row) = (i % image.width, i / image.width);
         let cell = kinopath::grid::Cell { ix: col, iy: image.height - 1 - row };
-        assert_eq!(grid.is_occupied(cell), map.blocks(sample, image.maxval), "pixel ({col}, {row}) = {sample}");
+        assert_eq!(
+            grid.is_occupied(cell),
+            map.blocks(sample, image.maxval, unknown),
+            "pixel ({col}, {row}) = {sample}"
+        );
     }
     if spec.width() * spec.height() <= FUZZ_FIELD_CELLS {
         let _ = VoronoiField::build(&grid, &FieldConfig::default());

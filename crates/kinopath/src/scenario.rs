@@ -10,7 +10,8 @@
 //! resolves on its own ([`MapSource::resolve`]).
 
 use crate::frame::LocalFrame;
-use crate::load::{LoadError, rosmap};
+use crate::load::LoadError;
+use crate::load::rosmap::{self, UnknownSpace};
 use kinopath_grid::{GridError, GridSpec, OccupancyGrid, Outline};
 use kinopath_hybrid_astar::pocket::PocketConfig;
 use kinopath_hybrid_astar::{FailureKind, SearchConfig};
@@ -134,6 +135,9 @@ pub struct PlannerSettings {
     /// How obstacle outlines are rasterised: `Conservative` (every touched cell)
     /// or `Bresenham` (the paper's line tracing).
     pub outline: Outline,
+    /// What a ROS map's unknown pixels are: `Blocked` (the default) or
+    /// `Free` (Nav2's `allow_unknown`).
+    pub unknown_space: UnknownSpace,
     /// The Voronoi field's fall-off `alpha_m` and range `d_o_max_m`, m;
     /// unset, they scale with the vehicle's width.
     pub field: FieldSettings,
@@ -166,6 +170,7 @@ impl Default for PlannerSettings {
         Self {
             margin_m: 0.0,
             outline: Outline::Conservative,
+            unknown_space: UnknownSpace::Blocked,
             field: FieldSettings::default(),
             search: SearchConfig::default(),
             pocket: PocketConfig::default(),
@@ -480,7 +485,7 @@ impl MapSource {
             }
             MapSource::RosMap { yaml } => {
                 let path = if yaml.is_absolute() { yaml.clone() } else { base_dir.join(yaml) };
-                let (frame, grid) = rosmap::load_grid(&path).map_err(Box::new)?;
+                let (frame, grid) = rosmap::load_grid(&path, settings.unknown_space).map_err(Box::new)?;
                 (frame, grid, Vec::new())
             }
         };

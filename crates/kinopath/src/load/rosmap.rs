@@ -4,7 +4,9 @@
 //! Pixels follow `map_server`'s rule: with `negate: 0` the occupancy probability
 //! is `(max − value) / max`, so dark is occupied. A pixel is free below
 //! `free_thresh`, occupied above `occupied_thresh`, and unknown in between;
-//! unknown counts as occupied, so nothing is planned through unseen space.
+//! unknown counts as occupied, so nothing is planned through unseen space,
+//! unless the scenario says otherwise ([`UnknownSpace::Free`], Nav2's
+//! `allow_unknown`).
 //! Image row 0 is the top of the map, which is grid row `height − 1`.
 
 use super::{LoadError, read, read_text};
@@ -31,15 +33,30 @@ pub struct MapYaml {
     pub free_thresh: Real,
 }
 
+/// What a map's unknown pixels (between `free_thresh` and
+/// `occupied_thresh`) are planned as.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum UnknownSpace {
+    /// Occupied: nothing is planned through space the map has not seen.
+    #[default]
+    Blocked,
+    /// Free, as Nav2's `allow_unknown`: only pixels above `occupied_thresh`
+    /// block.
+    Free,
+}
+
 impl MapYaml {
-    /// Whether a pixel of value `sample` (of `maxval`) blocks: it does unless
-    /// its occupancy probability is below `free_thresh` (clearly free), so
-    /// occupied and unknown pixels both block.
+    /// Whether a pixel of value `sample` (of `maxval`) blocks: an occupied
+    /// pixel (probability above `occupied_thresh`) always does; an unknown
+    /// one (not below `free_thresh`) does unless `unknown` is free.
     #[must_use]
-    pub fn blocks(&self, sample: u16, maxval: u16) -> bool {
+    pub fn blocks(&self, sample: u16, maxval: u16, unknown: UnknownSpace) -> bool {
         let (value, max) = (Real::from(sample), Real::from(maxval));
         let p = if self.negate { value / max } else { (max - value) / max };
-        p >= self.free_thresh
+        match unknown {
+            UnknownSpace::Blocked => p >= self.free_thresh,
+            UnknownSpace::Free => p > self.occupied_thresh,
+        }
     }
 }
 
@@ -81,9 +98,10 @@ pub fn map_name(path: &Path) -> String {
     path.file_stem().and_then(|s| s.to_str()).unwrap_or("map").to_owned()
 }
 
-/// Reads the YAML file and its image into an occupancy grid, in the working
-/// frame chosen for the map's extent ([`LocalFrame::for_extent`]).
-pub fn load_grid(path: &Path) -> Result<(LocalFrame, OccupancyGrid), LoadError> {
+/// Reads the YAML file and its image into an occupancy grid, unknown pixels
+/// as `unknown` says, in the working frame chosen for the map's extent
+/// ([`LocalFrame::for_extent`]).
+pub fn load_grid(path: &Path, unknown: UnknownSpace) -> Result<(LocalFrame, OccupancyGrid), LoadError> {
     let yaml = parse_yaml(path, &read_text(path)?)?;
     let image_path = if yaml.image.is_absolute() {
         yaml.image.clone()
@@ -94,13 +112,19 @@ pub fn load_grid(path: &Path) -> Result<(LocalFrame, OccupancyGrid), LoadError> 
     let [x, y] = [yaml.origin[0], yaml.origin[1]];
     let size = [image.width as Real * yaml.resolution_m, image.height as Real * yaml.resolution_m];
     let frame = LocalFrame::for_extent([x, y], [x + size[0], y + size[1]]);
-    Ok((frame, grid_of(&yaml, &image, &image_path, &frame)?))
+    Ok((frame, grid_of(&yaml, &image, &image_path, &frame, unknown)?))
 }
 
 /// The occupancy grid of a parsed map and its image (read from `image_path`,
 /// which errors name) in `frame`'s working frame, the image's top row at the
 /// grid's top; which pixels block is [`MapYaml::blocks`].
-pub fn grid_of(yaml: &MapYaml, image: &Pgm, image_path: &Path, frame: &LocalFrame) -> Result<OccupancyGrid, LoadError> {
+pub fn grid_of(
+    yaml: &MapYaml,
+    image: &Pgm,
+    image_path: &Path,
+    frame: &LocalFrame,
+    unknown: UnknownSpace,
+) -> Result<OccupancyGrid, LoadError> {
     let err = |message: String| LoadError::Pgm { path: image_path.to_owned(), message };
     if image.samples.len() != image.width * image.height || image.maxval == 0 {
         return Err(err(format!(
@@ -116,7 +140,7 @@ pub fn grid_of(yaml: &MapYaml, image: &Pgm, image_path: &Path, frame: &LocalFram
     let mut grid = OccupancyGrid::new_free(spec);
     for row in 0..image.height {
         for col in 0..image.width {
-            if yaml.blocks(image.samples[row * image.width + col], image.maxval) {
+            if yaml.blocks(image.samples[row * image.width + col], image.maxval, unknown) {
                 grid.set(Cell { ix: col, iy: image.height - 1 - row }, true);
             }
         }

@@ -363,3 +363,32 @@ fn the_grid_limit_is_a_setting_checked_before_allocating() {
     }
     assert!(refused(&huge).expect("too many cells").contains("more than planner.max_grid_cells"));
 }
+
+#[test]
+fn unknown_space_blocks_unless_allowed_and_negate_flips_the_image() {
+    use kinopath::load::rosmap::UnknownSpace;
+    use kinopath::scenario::{MapSource, PlannerSettings};
+    let t = "unknown";
+    // One row: free (254), unknown (205), occupied (0), free; a second map
+    // the same with negate: 1, whose white is occupied.
+    let pgm = [b"P5\n4 1\n255\n".as_slice(), &[254, 205, 0, 254]].concat();
+    scratch(t, "row.pgm", &pgm);
+    let negated = [b"P5\n4 1\n255\n".as_slice(), &[1, 50, 255, 1]].concat();
+    scratch(t, "neg.pgm", &negated);
+    let yaml = |image: &str, negate: u8| {
+        format!(
+            "image: {image}\nmode: trinary\nresolution: 0.5\norigin: [0.0, 0.0, 0]\nnegate: {negate}\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+        )
+    };
+    for (name, image, negate) in [("row.yaml", "row.pgm", 0), ("neg.yaml", "neg.pgm", 1)] {
+        let path = scratch(t, name, yaml(image, negate).as_bytes());
+        let source = MapSource::RosMap { yaml: path.into() };
+        let cells = |unknown_space| {
+            let settings = PlannerSettings { unknown_space, ..PlannerSettings::default() };
+            let map = source.resolve("row", &settings, Path::new("")).unwrap();
+            map.grid.to_cells()
+        };
+        assert_eq!(cells(UnknownSpace::Blocked), [false, true, true, false], "{name}");
+        assert_eq!(cells(UnknownSpace::Free), [false, false, true, false], "{name}");
+    }
+}
