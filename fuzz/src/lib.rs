@@ -78,7 +78,7 @@ pub fn ros_map(data: &[u8]) {
     else {
         return;
     };
-    let unknown = if data.len() % 2 == 0 { rosmap::UnknownSpace::Blocked } else { rosmap::UnknownSpace::Free };
+    let unknown = if data.len().is_multiple_of(2) { rosmap::UnknownSpace::Blocked } else { rosmap::UnknownSpace::Free };
     let Ok(grid) = rosmap::grid_of(&map, &image, Path::new("map.pgm"), &kinopath::LocalFrame::INPUT, unknown) else {
         return;
     };
