@@ -58,6 +58,9 @@ pub struct MotionStart {
     on_grid: OnceCell<bool>,
     /// The clearance bound there.
     clearance_m: OnceCell<Real>,
+    /// Room about the body's middle there: its clearance less the body's
+    /// circumscribed radius and the sweep's margin.
+    room_m: OnceCell<Real>,
 }
 
 impl MotionStart {
@@ -70,7 +73,13 @@ impl MotionStart {
     /// Motions from a placed pose.
     #[must_use]
     pub fn placed(placed: PlacedPose) -> Self {
-        Self { placed, certainly_hits: OnceCell::new(), on_grid: OnceCell::new(), clearance_m: OnceCell::new() }
+        Self {
+            placed,
+            certainly_hits: OnceCell::new(),
+            on_grid: OnceCell::new(),
+            clearance_m: OnceCell::new(),
+            room_m: OnceCell::new(),
+        }
     }
 }
 
@@ -430,8 +439,30 @@ impl<'a> CollisionChecker<'a> {
     /// finds there for the next motion from it: the same verdicts.
     #[must_use]
     pub fn arc_is_free_from(&self, start: &MotionStart, kappa: Real, distance_m: Real) -> bool {
+        // In the open one look-up decides: every body point stays within the
+        // circumscribed radius of the body's middle, which moves at most
+        // `|d| (1 + |κ| offset)` over the motion.
+        let reach = distance_m.abs() * (1.0 + kappa.abs() * self.footprint.centre_offset_m().abs());
+        if reach < *start.room_m.get_or_init(|| self.room_about_centre_m(&start.placed)) {
+            return true;
+        }
         // A coarse pass first: a certain hit anywhere ends the check cheaply.
         !self.arc_certainly_hits_from(start, kappa, distance_m) && self.arc_sweep_is_free_from(start, kappa, distance_m)
+    }
+
+    /// How far the body's middle at `pose` may move with the body, grown by
+    /// the sweep's margin, still clear of every occupied cell and the grid's
+    /// edge, m (negative: none): the middle's clearance by the distance map
+    /// (less a cell diagonal: the point and the square are each within half
+    /// of one of their cells' centres) and to the edge, less the
+    /// circumscribed radius and the margin.
+    fn room_about_centre_m(&self, pose: &PlacedPose) -> Real {
+        let centre = pose.to_world(Point2::new(self.footprint.centre_offset_m(), 0.0));
+        let spec = self.grid.spec();
+        let map = spec.cell_of(centre).map_or(Real::NEG_INFINITY, |cell| {
+            self.field.obstacle_distance_at(cell) - std::f64::consts::SQRT_2 * spec.resolution_m()
+        });
+        map.min(spec.edge_distance_m(centre)) - self.footprint.circumscribed_radius_m() - self.sweep_margin_m()
     }
 
     /// Whether each motion of a chain is collision-free, exactly as
