@@ -45,7 +45,7 @@ impl Settings {
         let mut settings = Self {
             pairs: 30,
             seed: 1,
-            maps: vec![root.join("../shared/benchmarks/nav2"), root.join("fixtures/ros/warehouse.yaml")],
+            maps: Self::default_maps(&root),
             only: None,
             vehicle: None,
             buildings: (1..=4).collect(),
@@ -71,6 +71,15 @@ impl Settings {
             }
         }
         Ok(settings)
+    }
+
+    /// Nav2's maps from the project's benchmark material when it is beside
+    /// the checkout (the 4 M-cell planner-benchmark maps are only there),
+    /// else the copies under `fixtures/nav2`; and the project's own ROS map.
+    fn default_maps(root: &Path) -> Vec<PathBuf> {
+        let shared = root.join("../shared/benchmarks/nav2");
+        let nav2 = if shared.is_dir() { shared } else { root.join("fixtures/nav2") };
+        vec![nav2, root.join("fixtures/ros/warehouse.yaml")]
     }
 
     /// The maps' YAML files, in name order within each folder.

@@ -1,11 +1,13 @@
 //! The facade's integration tests, one binary: loaders and fixtures,
-//! planning checked by an independent exact geometry test, and driving.
+//! planning checked by an independent exact geometry test, planning on real
+//! SLAM maps checked against their pixels, and driving.
 
 mod driving;
 mod fuzz_regressions;
 mod loaders;
 mod movingai;
 mod planning;
+mod realmaps;
 
 use kinopath::scenario::Obstacle;
 use kinopath::vehicle_model::{Footprint, Pose2};
