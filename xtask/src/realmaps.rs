@@ -319,9 +319,119 @@ pub fn run(settings: &Settings) -> Result<()> {
         println!("  {p}");
     }
     std::fs::create_dir_all("target/bench").context("creating target/bench")?;
-    let report = json!({ "threads": THREADS, "seed": settings.seed, "pairs": settings.pairs, "rows": rows, "problems": problems });
+    let machine = machine();
+    write_section(Path::new("docs/benchmarks.md"), "realmaps", &markdown(settings, &machine, &rows))?;
+    println!("wrote the real-map table into docs/benchmarks.md");
+    let report = json!({
+        "threads": THREADS, "seed": settings.seed, "pairs": settings.pairs, "machine": machine,
+        "rows": rows, "problems": problems,
+    });
     std::fs::write("target/bench/realmaps.json", serde_json::to_string_pretty(&report)?)
         .context("writing target/bench/realmaps.json")?;
     println!("wrote target/bench/realmaps.json");
     Ok(())
+}
+
+/// What the numbers were measured on: git revision, rustc, CPU.
+fn machine() -> serde_json::Value {
+    let run = |cmd: &str, args: &[&str]| {
+        std::process::Command::new(cmd)
+            .args(args)
+            .output()
+            .ok()
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
+            .unwrap_or_default()
+    };
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_owned())
+        })
+        .unwrap_or_default();
+    json!({ "git": run("git", &["describe", "--always", "--dirty"]), "rustc": run("rustc", &["--version"]), "cpu": cpu })
+}
+
+/// The table of `rows` as Markdown, with how it was made at its head.
+fn markdown(settings: &Settings, machine: &serde_json::Value, rows: &[serde_json::Value]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "## Real maps\n");
+    let _ = writeln!(
+        out,
+        "`cargo xtask realmaps` at {} ({}, {}), a rayon pool of {THREADS} threads, default settings, {} pairs per map and vehicle (seed {}), drawn by Nav2's protocol and kept only where a disc holding the whole footprint fits all along some route (`kinopath::queries`). Planning is the pocket search, heuristic, search and smoothing with the map's field kept; cold adds the field's build. Every found plan is checked pose by pose against the map's pixels. Nav2's maps are its `depot` and `warehouse` SLAM maps and its 2000 × 2000 planner-benchmark maps; `ros/warehouse` is the project's own; `buildings/building-N` are synthetic office floors (`kinopath::building`).\n",
+        machine["git"].as_str().unwrap_or("?"),
+        machine["rustc"].as_str().unwrap_or("?"),
+        machine["cpu"].as_str().unwrap_or("?"),
+        settings.pairs,
+        settings.seed
+    );
+    let _ = writeln!(
+        out,
+        "| map | cells | vehicle | found | planning ms: median / p95 / worst | field ms | cold ms: median / worst | expansions (median) | expansions/s | length / Reeds–Shepp | least clearance m |"
+    );
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let ms = |v: &serde_json::Value| v.as_f64().map_or_else(|| "–".to_owned(), |s| format!("{:.1}", s * 1e3));
+    for r in rows {
+        if r["fits"] != json!(true) {
+            let _ = writeln!(
+                out,
+                "| {} | | {} | no room: {} pairs drawn | | | | | | | |",
+                r["map"].as_str().unwrap_or(""),
+                r["vehicle"].as_str().unwrap_or(""),
+                r["pairs"]
+            );
+            continue;
+        }
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} / {} | {} / {} / {} | {} | {} / {} | {:.0} | {:.0} k | {:.2} | {:.3} |",
+            r["map"].as_str().unwrap_or(""),
+            r["cells"],
+            r["vehicle"].as_str().unwrap_or(""),
+            r["found"],
+            r["pairs"],
+            ms(&r["planning_s"]["median"]),
+            ms(&r["planning_s"]["p95"]),
+            ms(&r["planning_s"]["worst"]),
+            ms(&r["field_s"]),
+            ms(&r["cold_s"]["median"]),
+            ms(&r["cold_s"]["worst"]),
+            r["expanded_median"].as_f64().unwrap_or(f64::NAN),
+            r["expansions_per_s_median"].as_f64().unwrap_or(f64::NAN) / 1e3,
+            r["length_over_rs_median"].as_f64().unwrap_or(f64::NAN),
+            r["least_clearance_m"].as_f64().unwrap_or(f64::NAN),
+        );
+    }
+    out
+}
+
+/// Writes `text` as the section `name` of the Markdown file at `path`: between
+/// `<!-- name -->` and `<!-- /name -->`, added at the end when it is not there.
+fn write_section(path: &Path, name: &str, text: &str) -> Result<()> {
+    let (open, close) = (format!("<!-- {name} -->"), format!("<!-- /{name} -->"));
+    let old = std::fs::read_to_string(path).unwrap_or_else(|_| {
+        "# Benchmarks\n\nMeasured tables, each written by the `cargo xtask` command that measures it; do not edit them by hand.\n".to_owned()
+    });
+    let section = format!("{open}\n{text}{close}\n");
+    let new = match (old.find(&open), old.find(&close)) {
+        (Some(a), Some(b)) if b > a => {
+            format!("{}{section}{}", &old[..a], old[b + close.len()..].trim_start_matches('\n'))
+        }
+        _ => format!("{}\n\n{section}", old.trim_end()),
+    };
+    std::fs::write(path, new).with_context(|| format!("writing {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_section_is_replaced_in_place_and_added_when_missing() {
+        let path = std::env::temp_dir().join(format!("kinopath-xtask-{}-bench.md", std::process::id()));
+        std::fs::write(&path, "# B\n\n<!-- a -->\nold\n<!-- /a -->\ntail\n").unwrap();
+        write_section(&path, "a", "new\n").unwrap();
+        write_section(&path, "b", "other\n").unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(text, "# B\n\n<!-- a -->\nnew\n<!-- /a -->\ntail\n\n<!-- b -->\nother\n<!-- /b -->\n");
+    }
 }
