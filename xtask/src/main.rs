@@ -17,7 +17,8 @@
 
 //! - `cargo xtask realmaps [--pairs N] [--seed S] [--maps DIR,…]`: plans
 //!   certainly solvable pairs on real SLAM maps and Nav2's benchmark maps
-//!   for three vehicles (see [`realmaps`]); writes `target/bench/realmaps.json`.
+//!   for three vehicles (see [`realmaps`]); writes `target/bench/realmaps.json`
+//!   and, run over every map and vehicle, the table in `docs/benchmarks.md`.
 
 //! - `cargo xtask soak [--cases N]`: plans N random soak worlds (default
 //!   2000) and counts found / no path / errors, listing any violation.

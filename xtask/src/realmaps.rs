@@ -36,6 +36,8 @@ pub struct Settings {
     pub vehicle: Option<String>,
     /// Synthetic office floors ([`kinopath::building`]) planned on too, by seed.
     pub buildings: Vec<u64>,
+    /// The `--maps` given, when not the default.
+    maps_given: Option<String>,
 }
 
 impl Settings {
@@ -49,6 +51,7 @@ impl Settings {
             only: None,
             vehicle: None,
             buildings: (1..=4).collect(),
+            maps_given: None,
         };
         let mut it = args.iter();
         while let Some(flag) = it.next() {
@@ -58,7 +61,10 @@ impl Settings {
                     settings.pairs = value.parse().ok().filter(|&n| n > 0).context("--pairs: a whole number ≥ 1")?;
                 }
                 "--seed" => settings.seed = value.parse().context("--seed: a whole number")?,
-                "--maps" => settings.maps = value.split(',').map(PathBuf::from).collect(),
+                "--maps" => {
+                    settings.maps = value.split(',').map(PathBuf::from).collect();
+                    settings.maps_given = Some(value.clone());
+                }
                 "--only" => settings.only = Some(value.clone()),
                 "--vehicle" => settings.vehicle = Some(value.clone()),
                 "--buildings" => {
@@ -320,8 +326,11 @@ pub fn run(settings: &Settings) -> Result<()> {
     }
     std::fs::create_dir_all("target/bench").context("creating target/bench")?;
     let machine = machine();
-    write_section(Path::new("docs/benchmarks.md"), "realmaps", &markdown(settings, &machine, &rows))?;
-    println!("wrote the real-map table into docs/benchmarks.md");
+    // Only a run over every map and vehicle stands for the table.
+    if settings.only.is_none() && settings.vehicle.is_none() && settings.maps_given.is_none() {
+        write_section(Path::new("docs/benchmarks.md"), "realmaps", &markdown(settings, &machine, &rows))?;
+        println!("wrote the real-map table into docs/benchmarks.md");
+    }
     let report = json!({
         "threads": THREADS, "seed": settings.seed, "pairs": settings.pairs, "machine": machine,
         "rows": rows, "problems": problems,
