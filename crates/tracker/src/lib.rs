@@ -57,6 +57,11 @@ use kinopath_velocity_profile::Trajectory;
 /// faster than the profile (which is 0 there), m.
 const CREEP_ZONE_M: Real = 0.3;
 
+/// Wheels this far behind their command are swinging (from lock to lock,
+/// say) and hold the speed down ([`TrackerConfig::wheel_lag_m`]), rad; a
+/// smaller lag, such as a noisy command's jitter, does not.
+const SWING_RAD: Real = 0.05;
+
 /// Seeded disturbances, to judge tracking under imperfect sensing.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -113,6 +118,13 @@ pub struct TrackerConfig {
     /// so a segment that begins on a curve is not entered with the wheels
     /// still on the last one's; `None` moves off at once.
     pub align_at_rest_rad: Option<Real>,
+    /// How far the vehicle may go while its wheels catch up with their
+    /// command, m: when they are `Δ` behind it, more than 0.05 rad, the speed
+    /// is held to `wheel_lag_m × max_steer_rate / Δ` (not below a tenth of
+    /// the creep speed), so a swing from lock to lock is made nearly at rest
+    /// rather than driven through, leaving the heading behind the path's
+    /// (which a path at full lock cannot take back). 0.01 m by default.
+    pub wheel_lag_m: Real,
     /// A change of steering direction smaller than this is not counted as a
     /// direction correction, rad.
     pub correction_dead_band_rad: Real,
@@ -155,6 +167,7 @@ impl TrackerConfig {
         if let Some(tolerance) = self.align_at_rest_rad {
             check("align_at_rest_rad", tolerance, true)?;
         }
+        check("wheel_lag_m", self.wheel_lag_m, true)?;
         check("correction_dead_band_rad", self.correction_dead_band_rad, false)?;
         check("pose_filter_time_constant_s", self.pose_filter_time_constant_s, true)?;
         check("max_time_s", self.max_time_s, true)?;
@@ -183,6 +196,7 @@ impl Default for TrackerConfig {
             creep_speed_mps: 0.3,
             stop_tolerance_m: 0.02,
             align_at_rest_rad: Some(0.02),
+            wheel_lag_m: 0.01,
             correction_dead_band_rad: 0.01,
             pose_filter_time_constant_s: 0.2,
             max_time_s: 600.0,
@@ -231,6 +245,19 @@ pub struct Metrics {
     pub direction_corrections: usize,
     /// Whether the simulation ended at the goal (not by the time limit).
     pub reached_goal: bool,
+    /// Where the vehicle stopped at the end of each segment driven in one
+    /// gear (at each cusp, then the goal), against the path's pose there.
+    pub segment_stops: Vec<StopError>,
+}
+
+/// How far from its stop point a segment of the drive ended.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct StopError {
+    /// Distance of the rear axle from the stop point's, m.
+    pub position_m: Real,
+    /// Heading difference, rad.
+    pub heading_rad: Real,
 }
 
 /// One recorded state of the drive.
@@ -425,6 +452,7 @@ pub fn track_from(
     let mut reached = true;
     let mut step_count = 0usize;
     let mut last_error = 0.0;
+    let mut segment_stops = Vec::new();
     for pair in bounds.windows(2) {
         let (lo, hi) = (pair[0], pair[1]);
         if hi == lo {
@@ -532,8 +560,21 @@ pub fn track_from(
             } else {
                 0.1 * config.creep_speed_mps
             };
-            let v_ref =
-                if remaining <= config.stop_tolerance_m { 0.0 } else { v_profile.max(floor).min(braking).min(top) };
+            // Wheels behind their command (a swing from lock to lock the
+            // actuator is still making): slow down so that the vehicle goes
+            // no more than `lag_m` before they are there, or the heading falls
+            // behind the path's, which a path at full lock cannot take back.
+            let behind = (command - steer).abs();
+            let catch_up = if behind > SWING_RAD {
+                config.wheel_lag_m * vehicle.max_steer_rate_radps() / behind
+            } else {
+                Real::INFINITY
+            };
+            let v_ref = if remaining <= config.stop_tolerance_m {
+                0.0
+            } else {
+                v_profile.max(floor).min(braking).min(top).min(catch_up.max(0.1 * config.creep_speed_mps))
+            };
             let err_v = v_ref - speed.abs();
             speed_integral = (speed_integral + err_v * config.dt_s).clamp(-1.0, 1.0);
             // The profile's own acceleration as feed-forward, so the speed does
@@ -583,6 +624,8 @@ pub fn track_from(
         if !reached {
             break;
         }
+        segment_stops
+            .push(StopError { position_m: pose.distance_to(&stop), heading_rad: pose.heading_error_to(&stop) });
     }
     states.push(DrivenState { t_s: t, pose, speed_mps: speed, steer_rad: steer, cross_track_m: last_error });
     let n = samples.max(1) as Real;
@@ -596,6 +639,7 @@ pub fn track_from(
         average_speed_mps: if t > 0.0 { travelled / t } else { 0.0 },
         direction_corrections: corrections.count(),
         reached_goal: reached,
+        segment_stops,
     };
     Ok(Drive { states, metrics })
 }
