@@ -75,6 +75,12 @@ pub struct SearchConfig {
     /// Steering angles either side of straight: 2 gives five arcs (full and half
     /// steer each way, and straight).
     pub steering_steps: usize,
+    /// The fraction of the steering range the search leaves unused (0 to
+    /// 0.5): its sharpest arcs and its analytic shots turn at
+    /// `(1 − steer_headroom) × max_steer_rad`, so that a vehicle driving the
+    /// path still has steering to take back an error on its sharpest turns
+    /// (at full lock it has none). 0.03 by default.
+    pub steer_headroom: Real,
     /// Arc length of one expansion, m; `None` means just over a cell diagonal,
     /// so every successor leaves its parent's cell.
     pub step_m: Option<Real>,
@@ -181,6 +187,7 @@ impl Default for SearchConfig {
             cell_size_m: None,
             heading_bins: 72,
             steering_steps: 2,
+            steer_headroom: 0.03,
             step_m: None,
             motion: Motion::ForwardAndReverse,
             search_from: SearchFrom::Both,
@@ -484,6 +491,9 @@ impl SearchConfig {
         if self.heading_bins == 0 || self.heading_bins > usize::from(u16::MAX) {
             return Err(invalid("heading_bins", self.heading_bins, "must be in 1..=65535"));
         }
+        if !(self.steer_headroom.is_finite() && (0.0..0.5).contains(&self.steer_headroom)) {
+            return Err(invalid("steer_headroom", self.steer_headroom, "must be in [0, 0.5)"));
+        }
         if self.steering_steps == 0 || self.steering_steps > 16 {
             return Err(invalid("steering_steps", self.steering_steps, "must be in 1..=16"));
         }
@@ -535,7 +545,8 @@ impl SearchConfig {
         let cell_m = self.cell_size_m.unwrap_or(vehicle.width_m() / 3.0);
         let step_m = self.step_m.unwrap_or(cell_m * std::f64::consts::SQRT_2 * 1.05);
         let n = self.steering_steps as i64;
-        let steers: Vec<Real> = (-n..=n).map(|i| vehicle.max_steer_rad() * i as Real / n as Real).collect();
+        let max_steer = vehicle.max_steer_rad() * (1.0 - self.steer_headroom);
+        let steers: Vec<Real> = (-n..=n).map(|i| max_steer * i as Real / n as Real).collect();
         let kappas = steers.iter().map(|&s| curvature_from_steer(vehicle.wheelbase_m(), s)).collect();
         Resolved {
             cell_m,
@@ -543,7 +554,7 @@ impl SearchConfig {
             heading_bins: self.heading_bins,
             kappas,
             steers,
-            radius_m: vehicle.min_turning_radius_m(),
+            radius_m: vehicle.wheelbase_m() / max_steer.tan(),
             switch_m: self.switch_penalty_for(vehicle),
             steer_change_m: self
                 .steer_change_penalty_m

@@ -76,8 +76,10 @@ fn metrics(d: &[Driven; 2]) -> (&Metrics, &Metrics) {
 
 /// Every drive reaches the goal; the smoothed path is driven faster and at a
 /// higher average speed under our profile, with and without disturbances,
-/// and more accurately; with fewer corrections under both profiles and with
-/// disturbances; it asks for no more steering reversals than the polyline.
+/// and more accurately; with no more corrections under both profiles and
+/// with disturbances (where the smoother gives a segment back as the search
+/// made it, to keep it no worse, the two drive alike there); it asks for no
+/// more steering reversals than the polyline.
 /// (Under the paper's profile, which does not slow for the steering's rate,
 /// a polyline is taken faster than it can be followed, so its time says
 /// little: `parking`'s is 0.2 s shorter than the smoothed path's, tracked to
@@ -95,7 +97,7 @@ fn check_common(source: &str, table: &Table) {
     assert!(s.max_cross_track_m < p.max_cross_track_m, "{source}: {s:?} vs {p:?}");
     for drives in [&table.ours, &table.noisy, &table.paper] {
         let (s, p) = metrics(drives);
-        assert!(s.direction_corrections < p.direction_corrections, "{source}: {s:?} vs {p:?}");
+        assert!(s.direction_corrections <= p.direction_corrections, "{source}: {s:?} vs {p:?}");
     }
     // The smoothed path asks for no more steering reversals than the search's.
     let asked = table.asked;
