@@ -415,7 +415,7 @@ fn markdown(settings: &Settings, machine: &serde_json::Value, rows: &[serde_json
 
 /// Writes `text` as the section `name` of the Markdown file at `path`: between
 /// `<!-- name -->` and `<!-- /name -->`, added at the end when it is not there.
-fn write_section(path: &Path, name: &str, text: &str) -> Result<()> {
+pub(crate) fn write_section(path: &Path, name: &str, text: &str) -> Result<()> {
     let (open, close) = (format!("<!-- {name} -->"), format!("<!-- /{name} -->"));
     let old = std::fs::read_to_string(path).unwrap_or_else(|_| {
         "# Benchmarks\n\nMeasured tables, each written by the `cargo xtask` command that measures it; do not edit them by hand.\n".to_owned()

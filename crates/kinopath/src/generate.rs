@@ -75,6 +75,60 @@ fn round_to(v: Real, decimals: i32) -> Real {
     (v * scale).round() / scale
 }
 
+/// `scenario` turned by `rotation_rad` about the origin, after mirroring it
+/// in the x axis when `mirror` (y and headings negated): the same problem
+/// in another pose of the world, to judge a planner or a tracker on more
+/// than the layouts it was built on. A map of obstacles gets bounds that
+/// hold the turned ones; a ROS map cannot be turned and is returned as it is.
+#[must_use]
+pub fn turned(scenario: &Scenario, rotation_rad: Real, mirror: bool) -> Scenario {
+    let (s, c) = rotation_rad.sin_cos();
+    let point = |p: [Real; 2]| {
+        let (x, y) = (p[0], if mirror { -p[1] } else { p[1] });
+        [c * x - s * y, s * x + c * y]
+    };
+    let heading = |theta: Real| (if mirror { -theta } else { theta }) + rotation_rad;
+    let pose = |p: &Pose2| {
+        let [x, y] = point([p.x(), p.y()]);
+        Pose2::new(x, y, heading(p.theta()))
+    };
+    let mut out = scenario.clone();
+    let MapSource::Obstacles { bounds, obstacles, .. } = &mut out.map else { return out };
+    for o in obstacles.iter_mut() {
+        *o = match o {
+            Obstacle::Polygon { vertices } => {
+                Obstacle::Polygon { vertices: vertices.iter().map(|&v| point(v)).collect() }
+            }
+            Obstacle::Rectangle { centre, length_m, width_m, heading_rad } => Obstacle::Rectangle {
+                centre: point(*centre),
+                length_m: *length_m,
+                width_m: *width_m,
+                heading_rad: heading(*heading_rad),
+            },
+            Obstacle::Segment { a, b } => Obstacle::Segment { a: point(*a), b: point(*b) },
+            Obstacle::Circle { centre, radius_m } => Obstacle::Circle { centre: point(*centre), radius_m: *radius_m },
+        };
+    }
+    let corners = [
+        [bounds.min_x, bounds.min_y],
+        [bounds.max_x, bounds.min_y],
+        [bounds.max_x, bounds.max_y],
+        [bounds.min_x, bounds.max_y],
+    ]
+    .map(point);
+    let (xs, ys) = (corners.map(|p| p[0]), corners.map(|p| p[1]));
+    *bounds = Bounds {
+        min_x: xs.iter().copied().fold(Real::INFINITY, Real::min),
+        min_y: ys.iter().copied().fold(Real::INFINITY, Real::min),
+        max_x: xs.iter().copied().fold(Real::NEG_INFINITY, Real::max),
+        max_y: ys.iter().copied().fold(Real::NEG_INFINITY, Real::max),
+    };
+    out.start = pose(&scenario.start);
+    out.goal = pose(&scenario.goal);
+    out.name = format!("{}{}@{:.0}°", scenario.name, if mirror { "~" } else { "" }, rotation_rad.to_degrees());
+    out
+}
+
 /// The paper's random scene: a 200 m × 200 m world at 0.2 m, 100 rectangles
 /// with sides uniform in [2, 12] m, headings uniform, centres uniform and
 /// rejected within 15 m of the start or goal position; start (10, 10, 0), goal
