@@ -204,7 +204,7 @@ fn table_2(out: &mut String, report: &mut serde_json::Value) -> Result<()> {
     let _ = writeln!(out, "\n## Table 2: driving the smoothed path and the raw polyline of the same plan");
     let _ = writeln!(
         out,
-        "scene         path      disturbances   time s  (paper  paper/ours)   km/h (paper)   corrections (paper)   max error mm   goal mm"
+        "scene         path      disturbances   time s  (paper  paper/ours)   km/h (paper)   corrections (paper)   max error mm   goal mm / °"
     );
     let mut rows = Vec::new();
     for (source, paper_smoothed, paper_polyline, accuracy) in paper {
@@ -226,7 +226,7 @@ fn table_2(out: &mut String, report: &mut serde_json::Value) -> Result<()> {
                 let m: &Metrics = &driven.drive.metrics;
                 let _ = writeln!(
                     out,
-                    "{source:<12}  {name:<8}  {noise:<12}  {:7.1}  ({:4.0}  {:5.2}×)     {:5.1} ({:4.0})   {:5}       ({:3.0})     {:10.0}  {:8.0}",
+                    "{source:<12}  {name:<8}  {noise:<12}  {:7.1}  ({:4.0}  {:5.2}×)     {:5.1} ({:4.0})   {:5}       ({:3.0})     {:10.0}  {:6.1} / {:4.2}",
                     m.travel_time_s,
                     paper_row[0],
                     paper_row[0] / m.travel_time_s,
@@ -235,7 +235,8 @@ fn table_2(out: &mut String, report: &mut serde_json::Value) -> Result<()> {
                     m.direction_corrections,
                     paper_row[2],
                     m.max_cross_track_m * 1e3,
-                    m.goal_position_error_m * 1e3
+                    m.goal_position_error_m * 1e3,
+                    m.goal_heading_error_rad.to_degrees()
                 );
                 rows.push(json!({ "scene": source, "path": name, "disturbances": noise, "metrics": m }));
             }

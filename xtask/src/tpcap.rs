@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use kinopath::LoadOptions;
 use kinopath::geometry::footprint_clearance_m;
 use kinopath::pipeline;
-use kinopath::tracker::{DrivenState, TrackerConfig};
+use kinopath::tracker::{Disturbance, DrivenState, TrackerConfig};
 use kinopath::vehicle_model::{Footprint, VehicleParams};
 use serde_json::json;
 use std::path::Path;
@@ -93,7 +93,7 @@ pub fn run(repeats: u64) -> Result<()> {
     let bounds = rs_lower_bounds(&dir)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().context("building the rayon pool")?;
     println!(
-        "case  status      plan ms (median, max)  length m  / RS bound  gears  clearance m  goal mm / °    drive: goal mm  time s   10∫(a²+(vω)²)  10∫φ²   5·gears  100·t_f   field  search  smooth ms  expanded"
+        "case  status      plan ms (median, max)  length m  / RS bound  gears  clearance m  goal mm / °    drive: goal mm / °  noisy mm / °  time s   10∫(a²+(vω)²)  10∫φ²   5·gears  100·t_f   field  search  smooth ms  expanded"
     );
     let mut rows = Vec::new();
     let mut plan_times = Vec::new();
@@ -108,7 +108,7 @@ pub fn run(repeats: u64) -> Result<()> {
         let bound = bounds.get(case - 1).copied().unwrap_or(f64::NAN);
         let (Ok(plan), Some(smoothed), Some(driven)) = (&outcome.result, &outcome.smoothed, &outcome.driven) else {
             println!(
-                "{case:4}  {status:<10}  {:8.1} {:8.1}{:>122}  {:6.1}  {:6.1}  {:9.1}  {expanded:8}",
+                "{case:4}  {status:<10}  {:8.1} {:8.1}{:>141}  {:6.1}  {:6.1}  {:9.1}  {expanded:8}",
                 median * 1e3,
                 worst * 1e3,
                 "",
@@ -132,17 +132,34 @@ pub fn run(repeats: u64) -> Result<()> {
         let end = smoothed.poses.last().map_or(plan.poses[0].pose, |p| p.pose);
         let goal = world.goal;
         let m = &driven.drive.metrics;
+        // The same path driven with the default disturbances.
+        let noisy_tracker = TrackerConfig {
+            disturbance: Some(Disturbance::default_noise(1)),
+            ..world.scenario.planner.tracker.clone()
+        };
+        let noisy = pool.install(|| {
+            pipeline::drive(
+                &world,
+                &pipeline::smoothed_points(smoothed),
+                &world.scenario.planner.profile,
+                &noisy_tracker,
+            )
+        })?;
+        let n = &noisy.drive.metrics;
         let gears = plan.cusps.len();
         let costs = cost_terms(&driven.drive.states, &world.vehicle, gears);
         let length = smoothed.stats.after.length_m;
         println!(
-            "{case:4}  {status:<10}  {:8.1} {:8.1}       {length:8.2}  {:6.2}    {gears:5}  {clearance:11.3}  {:6.2} / {:5.3}   {:8.1}  {:7.1}   {:12.1}  {:6.1}  {:7.0}  {:7.0}  {:6.1}  {:6.1}  {:9.1}  {expanded:8}",
+            "{case:4}  {status:<10}  {:8.1} {:8.1}       {length:8.2}  {:6.2}    {gears:5}  {clearance:11.3}  {:6.2} / {:5.3}   {:8.1} / {:4.2}  {:6.1} / {:4.2}  {:7.1}   {:12.1}  {:6.1}  {:7.0}  {:7.0}  {:6.1}  {:6.1}  {:9.1}  {expanded:8}",
             median * 1e3,
             worst * 1e3,
             length / bound,
             end.distance_to(&goal) * 1e3,
             end.heading_error_to(&goal).to_degrees(),
             m.goal_position_error_m * 1e3,
+            m.goal_heading_error_rad.to_degrees(),
+            n.goal_position_error_m * 1e3,
+            n.goal_heading_error_rad.to_degrees(),
             m.travel_time_s,
             costs[0],
             costs[1],
@@ -157,7 +174,7 @@ pub fn run(repeats: u64) -> Result<()> {
             "length_m": length, "rs_lower_bound_m": bound, "gear_changes": gears,
             "min_clearance_m": clearance,
             "goal_error_m": end.distance_to(&goal), "goal_heading_error_rad": end.heading_error_to(&goal),
-            "drive": m, "cost_terms": { "acceleration": costs[0], "steering": costs[1], "gears": costs[2], "time": costs[3] },
+            "drive": m, "drive_with_noise": n, "cost_terms": { "acceleration": costs[0], "steering": costs[1], "gears": costs[2], "time": costs[3] },
             "stage_median_s": { "field": field, "search": search, "smoothing": smoothing }, "expanded": expanded,
         }));
     }
