@@ -87,6 +87,18 @@ fn plan_repeatedly(
     Ok((outcome, Timed { median: median_of(times), worst, stages: stages.map(median_of) }))
 }
 
+/// The metrics of the smoothed path driven with the default disturbances.
+fn noisy_drive(
+    pool: &rayon::ThreadPool,
+    world: &kinopath::World,
+    smoothed: &kinopath::smoother::Smoothed,
+) -> Result<kinopath::tracker::Metrics> {
+    let settings = &world.scenario.planner;
+    let tracker = TrackerConfig { disturbance: Some(Disturbance::default_noise(1)), ..settings.tracker.clone() };
+    let path = pipeline::smoothed_points(smoothed);
+    Ok(pool.install(|| pipeline::drive(world, &path, &settings.profile, &tracker))?.drive.metrics)
+}
+
 /// Plans every case `repeats` times and prints the table.
 pub fn run(repeats: u64) -> Result<()> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/tpcap");
@@ -132,20 +144,8 @@ pub fn run(repeats: u64) -> Result<()> {
         let end = smoothed.poses.last().map_or(plan.poses[0].pose, |p| p.pose);
         let goal = world.goal;
         let m = &driven.drive.metrics;
-        // The same path driven with the default disturbances.
-        let noisy_tracker = TrackerConfig {
-            disturbance: Some(Disturbance::default_noise(1)),
-            ..world.scenario.planner.tracker.clone()
-        };
-        let noisy = pool.install(|| {
-            pipeline::drive(
-                &world,
-                &pipeline::smoothed_points(smoothed),
-                &world.scenario.planner.profile,
-                &noisy_tracker,
-            )
-        })?;
-        let n = &noisy.drive.metrics;
+        let noisy = noisy_drive(&pool, &world, smoothed)?;
+        let n = &noisy;
         let gears = plan.cusps.len();
         let costs = cost_terms(&driven.drive.states, &world.vehicle, gears);
         let length = smoothed.stats.after.length_m;
