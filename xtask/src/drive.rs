@@ -15,7 +15,7 @@ use anyhow::{Context, Result, bail};
 use kinopath::generate;
 use kinopath::pipeline;
 use kinopath::scenario::Scenario;
-use kinopath::tracker::{Disturbance, Metrics, SteeringReversals, TrackerConfig};
+use kinopath::tracker::{Controller, Disturbance, Metrics, SteeringReversals, TrackerConfig};
 use kinopath::vehicle_model::steer_from_curvature;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -89,7 +89,9 @@ fn scenes(variants: bool) -> Result<Vec<Scenario>> {
     Ok(out)
 }
 
-fn drive_scene(scenario: &Scenario) -> Result<Row> {
+fn drive_scene(scenario: &Scenario, controller: Controller) -> Result<Row> {
+    let mut scenario = scenario.clone();
+    scenario.planner.tracker.controller = controller;
     let world = scenario.resolve(Path::new("")).with_context(|| scenario.name.clone())?;
     let outcome = pipeline::run(&world)?;
     let (Some(smoothed), Some(driven), Some(polyline)) = (&outcome.smoothed, &outcome.driven, &outcome.polyline_driven)
@@ -117,11 +119,43 @@ fn worst_cusp(m: &Metrics) -> (f64, f64) {
     cusps.iter().fold((0.0, 0.0), |(p, h), s| (f64::max(p, s.position_m), f64::max(h, s.heading_rad)))
 }
 
+/// Options of `cargo xtask drive`.
+pub struct Settings {
+    /// With TPCAP's turned and mirrored variants.
+    pub variants: bool,
+    /// The lateral controller.
+    pub controller: Controller,
+}
+
+impl Settings {
+    /// Parses `[--no-variants] [--controller pid|rear-wheel-feedback]`.
+    pub fn parse(args: &[String]) -> Result<Self> {
+        let mut settings = Self { variants: true, controller: Controller::Pid };
+        let mut it = args.iter();
+        while let Some(flag) = it.next() {
+            match flag.as_str() {
+                "--no-variants" => settings.variants = false,
+                "--controller" => {
+                    settings.controller = match it.next().map(String::as_str) {
+                        Some("pid") => Controller::Pid,
+                        Some("rear-wheel-feedback") => Controller::RearWheelFeedback,
+                        other => bail!("--controller {other:?}: expected pid or rear-wheel-feedback"),
+                    }
+                }
+                other => bail!("cargo xtask drive: unknown option `{other}`"),
+            }
+        }
+        Ok(settings)
+    }
+}
+
 /// Drives every scene and prints the table.
-pub fn run(variants: bool) -> Result<()> {
+pub fn run(settings: &Settings) -> Result<()> {
+    let variants = settings.variants;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().context("building the rayon pool")?;
     let scenes = scenes(variants)?;
-    let rows: Vec<Row> = pool.install(|| scenes.iter().map(drive_scene).collect::<Result<_>>())?;
+    let rows: Vec<Row> =
+        pool.install(|| scenes.iter().map(|s| drive_scene(s, settings.controller)).collect::<Result<_>>())?;
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -173,7 +207,7 @@ pub fn run(variants: bool) -> Result<()> {
         1e3 * NOISY_GOAL_M,
         1e3 * CROSS_TRACK_M
     );
-    if variants {
+    if variants && settings.controller == Controller::Pid {
         crate::realmaps::write_section(Path::new("docs/benchmarks.md"), "drive", &section)?;
         println!("wrote the drive table into docs/benchmarks.md");
     }

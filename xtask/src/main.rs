@@ -20,7 +20,7 @@
 //!   for three vehicles (see [`realmaps`]); writes `target/bench/realmaps.json`
 //!   and, run over every map and vehicle, the table in `docs/benchmarks.md`.
 
-//! - `cargo xtask drive [--no-variants]`: how exactly the simulated drive
+//! - `cargo xtask drive [--no-variants] [--controller C]`: how exactly the simulated drive
 //!   ends on the goal, on TPCAP's cases and their turned and mirrored
 //!   variants, `parking` and `random-100` (see [`drive`]).
 
@@ -224,18 +224,14 @@ fn main() -> Result<()> {
         }
         Some("bench") => bench::run(&bench::Settings::parse(&args[1..])?),
         Some("soak") => soak(count_option(&args, "soak", "--cases", 2000)?),
-        Some("drive") => match args.get(1..) {
-            Some([flag]) if flag == "--no-variants" => drive::run(false),
-            Some([]) | None => drive::run(true),
-            Some(other) => bail!("cargo xtask drive: unexpected arguments {other:?} (expected --no-variants)"),
-        },
+        Some("drive") => drive::run(&drive::Settings::parse(&args[1..])?),
         Some("realmaps") => realmaps::run(&realmaps::Settings::parse(&args[1..])?),
         Some("tpcap") => {
             let repeats = count_option(&args, "tpcap", "--repeats", 5)?;
             tpcap::run(repeats)
         }
         _ => bail!(
-            "usage: cargo xtask layers | cargo xtask sweep [FIRST LAST] | cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…] | cargo xtask tpcap [--repeats N] | cargo xtask drive [--no-variants] | cargo xtask realmaps [--pairs N] [--seed S] [--maps DIR,…] [--only NAME] [--vehicle PRESET] | cargo xtask soak [--cases N]"
+            "usage: cargo xtask layers | cargo xtask sweep [FIRST LAST] | cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…] | cargo xtask tpcap [--repeats N] | cargo xtask drive [--no-variants] [--controller pid|rear-wheel-feedback] | cargo xtask realmaps [--pairs N] [--seed S] [--maps DIR,…] [--only NAME] [--vehicle PRESET] | cargo xtask soak [--cases N]"
         ),
     }
 }

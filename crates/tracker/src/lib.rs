@@ -1,7 +1,8 @@
 //! Closed-loop tracking of a timed trajectory by a simulated car: the
 //! kinematic bicycle of `kinopath-vehicle-model` at a fixed step, a steering
 //! actuator limited in angle and rate, the paper's PID on the cross-track
-//! error (equation 5) with a curvature feed-forward, and a PI speed loop.
+//! error (equation 5) with a curvature feed-forward (or, chosen in
+//! [`TrackerConfig::controller`], rear-wheel feedback), and a PI speed loop.
 //!
 //! **Lateral control.** The error `e` is the signed distance of the rear-axle
 //! centre from the reference path, positive to the left of the direction of
@@ -86,6 +87,20 @@ impl Disturbance {
     }
 }
 
+/// The lateral controller.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub enum Controller {
+    /// The paper's PID on the cross-track error, with a curvature
+    /// feed-forward (equation 5; see the crate documentation).
+    #[default]
+    Pid,
+    /// Rear-wheel feedback (Samson 1995): the path's curvature carried over
+    /// the lateral and heading errors, and feedback on both, the gains from
+    /// the same `ω` and `ζ` as the PID's.
+    RearWheelFeedback,
+}
+
 /// Settings of the simulation and the controllers.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -93,6 +108,8 @@ impl Disturbance {
 pub struct TrackerConfig {
     /// Simulation step, s.
     pub dt_s: Real,
+    /// The lateral controller: the paper's PID (default) or rear-wheel feedback.
+    pub controller: Controller,
     /// Spatial natural frequency ω of the lateral loop at low speed, 1/m.
     pub natural_frequency_per_m: Real,
     /// Ceiling on the loop's natural frequency in time, rad/s: above
@@ -186,6 +203,7 @@ impl Default for TrackerConfig {
     fn default() -> Self {
         Self {
             dt_s: 0.01,
+            controller: Controller::Pid,
             natural_frequency_per_m: 0.5,
             max_natural_frequency_radps: 1.0,
             damping: 0.9,
@@ -528,8 +546,24 @@ pub fn track_from(
             let kappa_at = |k: usize| pts[if k == lo { (lo + 1).min(hi) } else { k }].kappa;
             let kappa_ref = kappa_at(i) + frac.clamp(0.0, 1.0) * (kappa_at((i + 1).min(hi)) - kappa_at(i));
             // In the frame of travel the heading turns by `sign·κ` per metre.
-            let feed_forward = sign * steer_from_curvature(vehicle.wheelbase_m(), kappa_ref);
-            let travel_steer = feed_forward - (kp * e + integral_term + kd * de_ds);
+            let travel_steer = match config.controller {
+                Controller::Pid => {
+                    let feed_forward = sign * steer_from_curvature(vehicle.wheelbase_m(), kappa_ref);
+                    feed_forward - (kp * e + integral_term + kd * de_ds)
+                }
+                Controller::RearWheelFeedback => {
+                    // Samson's law in the frame of travel, per metre: the
+                    // path's turn carried over the errors, less K_θ θ_e and
+                    // K_e e sinc θ_e, with K_e = ω² and K_θ = 2ζω so that
+                    // near the path it is the PID's second-order loop.
+                    let theta_e = normalize_angle(travel_heading - path_heading);
+                    let kappa_t = sign * kappa_ref;
+                    let sinc = if theta_e.abs() < 1e-9 { 1.0 } else { theta_e.sin() / theta_e };
+                    let carried = kappa_t * theta_e.cos() / (1.0 - kappa_t * e).max(0.1);
+                    let turn = carried - 2.0 * config.damping * omega * theta_e - omega * omega * e * sinc;
+                    (wheelbase * turn).atan() - integral_term
+                }
+            };
             let command = (sign * travel_steer).clamp(-vehicle.max_steer_rad(), vehicle.max_steer_rad());
             // The actuator: delayed, rate-limited, held at its stops.
             pending.push_back(command);
@@ -715,6 +749,24 @@ mod tests {
                 proptest::prop_assert!(w[1].steer_rad.abs() <= vehicle.max_steer_rad() + 1e-12);
                 proptest::prop_assert!((w[1].steer_rad - w[0].steer_rad).abs() <= rate);
             }
+        }
+    }
+
+    #[test]
+    fn rear_wheel_feedback_joins_an_arc_from_an_offset_forwards_and_in_reverse() {
+        // The TPCAP car started 0.3 m beside an arc at half lock, each way:
+        // the error dies away and the goal is reached within a few centimetres.
+        let car = VehicleParams::tpcap();
+        let config = TrackerConfig { controller: Controller::RearWheelFeedback, ..TrackerConfig::for_vehicle(&car) };
+        for reverse in [false, true] {
+            let path = arc_path(0.5 * car.kappa_max(), 25.0, reverse);
+            let traj = profile(&path, &car, &ProfileConfig::default()).unwrap();
+            let beside = Pose2::new(0.3 * (-0.3_f64).sin(), 0.3 * 0.3_f64.cos(), 0.3);
+            let drive = track_from(&traj, &car, &config, Some(beside)).unwrap();
+            assert!(drive.metrics.reached_goal, "reverse {reverse}");
+            assert!(drive.metrics.goal_position_error_m < 0.03, "reverse {reverse}: {:?}", drive.metrics);
+            let late = drive.states.iter().filter(|s| s.t_s > 0.5 * drive.metrics.travel_time_s);
+            assert!(late.map(|s| s.cross_track_m.abs()).fold(0.0, Real::max) < 0.02, "reverse {reverse}");
         }
     }
 
