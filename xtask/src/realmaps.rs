@@ -50,7 +50,7 @@ impl Settings {
             maps: Self::default_maps(&root),
             only: None,
             vehicle: None,
-            buildings: (1..=4).collect(),
+            buildings: (1..=8).collect(),
             maps_given: None,
         };
         let mut it = args.iter();
