@@ -126,6 +126,9 @@ struct Query {
     /// Pocket, heuristic, search and smoothing, s.
     planning_s: f64,
     expanded: usize,
+    /// Successors generated, and analytic shots tried.
+    generated: usize,
+    shots: usize,
     search_s: f64,
     length_ratio: f64,
     clearance_m: f64,
@@ -185,6 +188,8 @@ fn query(planner: &Planner<'_>, world: &kinopath::World, start: Pose2, goal: Pos
         status: kinopath::pipeline::status_name(&outcome.result),
         planning_s: t.pocket + t.heuristic + t.search + t.smoothing,
         expanded: stats.expanded,
+        generated: stats.generated,
+        shots: stats.analytic_attempts,
         search_s: stats.search_time.as_secs_f64(),
         length_ratio,
         clearance_m,
@@ -293,6 +298,7 @@ fn plan_pairs(
         "queries": queries.iter().zip(&pairs).map(|(q, (s, g))| json!({
             "start": [s.x(), s.y(), s.theta()], "goal": [g.x(), g.y(), g.theta()],
             "status": q.status, "planning_s": q.planning_s, "expanded": q.expanded,
+            "generated": q.generated, "shots": q.shots,
             "search_s": q.search_s, "length_over_rs": q.length_ratio, "clearance_m": q.clearance_m,
             "violation": q.violation,
         })).collect::<Vec<_>>(),

@@ -224,16 +224,56 @@ pub fn shortest_path(start: &Pose2, goal: &Pose2, radius_m: Real) -> Option<Path
 /// words). Empty for invalid input, as for [`shortest_path`].
 #[must_use]
 pub fn all_paths(start: &Pose2, goal: &Pose2, radius_m: Real) -> Vec<Path> {
-    let Some(goal_local) = normalised_goal(start, goal, radius_m) else {
-        return Vec::new();
-    };
     let mut paths = Vec::new();
-    if goal_local.is_origin() {
-        paths.push(Path { segments: Vec::new() });
-    }
-    for_each_word(goal_local, |word| paths.push(word.to_path(radius_m)));
+    for_each_candidate(start, goal, radius_m, |candidate| paths.push(candidate.to_path()));
     paths.sort_by(|a, b| a.length_m().total_cmp(&b.length_m()));
     paths
+}
+
+/// A candidate path of [`all_paths`] held without allocating: what a caller
+/// that weighs many candidates and keeps one needs ([`for_each_candidate`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Candidate {
+    segments: [Segment; 5],
+    count: usize,
+}
+
+impl Candidate {
+    /// The segments in driving order, as [`Path::segments`].
+    #[must_use]
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments[..self.count]
+    }
+
+    /// The total distance driven, metres, as [`Path::length_m`].
+    #[must_use]
+    pub fn length_m(&self) -> Real {
+        self.segments().iter().map(|s| s.length_m).sum()
+    }
+
+    /// The candidate as a path.
+    #[must_use]
+    pub fn to_path(&self) -> Path {
+        Path { segments: self.segments().to_vec() }
+    }
+}
+
+/// Calls `visit` with each of [`all_paths`]' candidates, in the order the
+/// word families are solved (not sorted), without allocating.
+pub fn for_each_candidate(start: &Pose2, goal: &Pose2, radius_m: Real, mut visit: impl FnMut(&Candidate)) {
+    let Some(goal_local) = normalised_goal(start, goal, radius_m) else { return };
+    let empty = Segment { steer: Steer::Straight, gear: Gear::Forward, length_m: 0.0 };
+    if goal_local.is_origin() {
+        visit(&Candidate { segments: [empty; 5], count: 0 });
+    }
+    for_each_word(goal_local, |word| {
+        let mut candidate = Candidate { segments: [empty; 5], count: 0 };
+        for segment in word.segments(radius_m) {
+            candidate.segments[candidate.count] = segment;
+            candidate.count += 1;
+        }
+        visit(&candidate);
+    });
 }
 
 /// The length of the shortest Reeds–Shepp path, metres; the same number as

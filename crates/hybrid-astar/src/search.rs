@@ -613,11 +613,60 @@ struct Search<'a> {
     nodes: Vec<Node>,
     best: KeyMap,
     open: BinaryHeap<Open>,
+    /// The analytic paths of the last attempt (a buffer kept for the next).
+    shots: Vec<Tried>,
     stats: SearchStats,
 }
 
-/// An analytic path as motions: (reverse, curvature, length).
-type Segments = Vec<(bool, Real, Real)>;
+/// An analytic path tried from a node: its motions (reverse, curvature,
+/// length; at most five), its length, its cost without the field, and the
+/// path it came from.
+#[derive(Clone, Copy, Debug)]
+struct Tried {
+    motions: [(bool, Real, Real); 5],
+    count: usize,
+    length_m: Real,
+    bound: Real,
+    source: ShotSource,
+}
+
+impl Tried {
+    fn new(source: ShotSource, r: Real) -> Self {
+        let mut tried = Self { motions: [(false, 0.0, 0.0); 5], count: 0, length_m: 0.0, bound: 0.0, source };
+        let mut add = |back: bool, kappa: Real, length: Real| {
+            tried.motions[tried.count] = (back, kappa, length);
+            tried.count += 1;
+        };
+        match source {
+            ShotSource::ReedsShepp(candidate) => {
+                for s in candidate.segments() {
+                    add(s.gear == reeds_shepp::Gear::Backward, rs_curvature(s.steer, r), s.length_m);
+                }
+                tried.length_m = candidate.length_m();
+            }
+            ShotSource::Dubins(path) => {
+                for (&kappa, l) in dubins_curvatures(path.word, r).iter().zip(path.lengths_m) {
+                    if l > 0.0 {
+                        add(false, kappa, l);
+                    }
+                }
+                tried.length_m = path.length_m();
+            }
+        }
+        tried
+    }
+
+    fn legs(&self) -> &[(bool, Real, Real)] {
+        &self.motions[..self.count]
+    }
+}
+
+/// Where a tried analytic path came from.
+#[derive(Clone, Copy, Debug)]
+enum ShotSource {
+    ReedsShepp(reeds_shepp::Candidate),
+    Dubins(dubins::Path),
+}
 
 /// An analytic expansion's path to the goal.
 enum Shot {
@@ -765,6 +814,7 @@ fn search_one(
             nodes: Vec::new(),
             best: KeyMap::default(),
             open: BinaryHeap::new(),
+            shots: Vec::new(),
             // The expansion limit is shared by the rounds.
             stats: SearchStats { expanded: stats.expanded, ..SearchStats::default() },
         };
@@ -1080,34 +1130,42 @@ impl Search<'_> {
             let steer = steer_from_curvature(self.problem.vehicle.wheelbase_m(), kappa).abs();
             cost += length * (1.0 + self.reverse_charge(back) + c.steer_penalty * steer)
                 + c.voronoi_penalty * field_sum * length / pieces as Real;
-            pose = arc_pose(pose, kappa, signed);
+            if with_field {
+                pose = arc_pose(pose, kappa, signed);
+            }
         }
         cost
     }
 
     /// Tries the analytic paths from `node` to the goal and gives the
     /// collision-free one of least cost (the first in the order of their
-    /// costs without the field, on an exact tie), with its cost; only those
-    /// costing less than `ceiling` are tried.
+    /// costs without the field, then of their lengths, on an exact tie), with
+    /// its cost; only those costing less than `ceiling` are tried.
     fn analytic(&mut self, node: &Node, ceiling: Real) -> Option<(Real, Shot)> {
         self.stats.analytic_attempts += 1;
         let r = self.resolved.radius_m;
         let goal = self.problem.goal;
         let min_seg = self.config.min_segment_m;
-        let shots: Vec<Shot> = match self.config.motion {
-            Motion::ForwardAndReverse => reeds_shepp::all_paths(&node.placed.pose, &goal, r)
-                .into_iter()
-                .filter(|p| p.segments.iter().all(|s| s.length_m >= min_seg))
-                .map(Shot::ReedsShepp)
-                .collect(),
-            Motion::ForwardOnly => dubins::all_paths(&node.placed.pose, &goal, r)
-                .into_iter()
-                .filter(|p| p.lengths_m.iter().all(|&l| l >= min_seg || l == 0.0))
-                .map(Shot::Dubins)
-                .collect(),
-        };
-        let mut candidates: Vec<(Real, Segments, Shot)> =
-            shots.into_iter().map(|shot| (0.0, shot_segments(&shot, r), shot)).collect();
+        // The candidates are weighed in a buffer kept from attempt to
+        // attempt: an attempt near the goal is made at every expansion.
+        let mut candidates = std::mem::take(&mut self.shots);
+        candidates.clear();
+        match self.config.motion {
+            Motion::ForwardAndReverse => {
+                reeds_shepp::for_each_candidate(&node.placed.pose, &goal, r, |candidate| {
+                    if candidate.segments().iter().all(|s| s.length_m >= min_seg) {
+                        candidates.push(Tried::new(ShotSource::ReedsShepp(*candidate), r));
+                    }
+                });
+            }
+            Motion::ForwardOnly => {
+                for path in dubins::all_paths(&node.placed.pose, &goal, r) {
+                    if path.lengths_m.iter().all(|&l| l >= min_seg || l == 0.0) {
+                        candidates.push(Tried::new(ShotSource::Dubins(path), r));
+                    }
+                }
+            }
+        }
         // The cost without the Voronoi term is a lower bound on the full cost:
         // candidates are taken in its order until it reaches the full cost of
         // the cheapest free one so far (or the ceiling). Most attempts find
@@ -1116,37 +1174,45 @@ impl Search<'_> {
         // costed first and checked only when it would be cheaper. Either way
         // the outcome is the free candidate of least full cost.
         for c in &mut candidates {
-            c.0 = self.shot_cost(node, &c.1, false);
+            c.bound = self.shot_cost(node, c.legs(), false);
         }
-        candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+        candidates.sort_by(|a, b| a.bound.total_cmp(&b.bound).then(a.length_m.total_cmp(&b.length_m)));
         let checker = &self.checker;
         // The cheap certain-hit pass over the whole path first (most shots
         // fail, and often far from where they start), then the sweep.
-        let is_free = |segments: &Segments| {
+        let is_free = |segments: &[(bool, Real, Real)]| {
             !legs(node.placed.pose, segments)
                 .any(|(pose, kappa, signed)| checker.arc_certainly_hits(&pose, kappa, signed))
                 && legs(node.placed.pose, segments)
                     .all(|(pose, kappa, signed)| checker.arc_sweep_is_free(&pose, kappa, signed))
         };
         let mut best: Option<(Real, usize)> = None;
-        for (i, (bound, segments, _)) in candidates.iter().enumerate() {
+        for (i, tried) in candidates.iter().enumerate() {
             let beat = best.map_or(ceiling, |(cost, _)| cost);
-            if *bound >= beat {
+            if tried.bound >= beat {
                 break;
             }
             if best.is_some() {
-                let cost = self.shot_cost(node, segments, true);
-                if cost < beat && is_free(segments) {
+                let cost = self.shot_cost(node, tried.legs(), true);
+                if cost < beat && is_free(tried.legs()) {
                     best = Some((cost, i));
                 }
-            } else if is_free(segments) {
-                let cost = self.shot_cost(node, segments, true);
+            } else if is_free(tried.legs()) {
+                let cost = self.shot_cost(node, tried.legs(), true);
                 if cost < beat {
                     best = Some((cost, i));
                 }
             }
         }
-        best.map(|(cost, i)| (cost, candidates.swap_remove(i).2))
+        let found = best.map(|(cost, i)| {
+            let shot = match candidates[i].source {
+                ShotSource::ReedsShepp(candidate) => Shot::ReedsShepp(candidate.to_path()),
+                ShotSource::Dubins(path) => Shot::Dubins(path),
+            };
+            (cost, shot)
+        });
+        self.shots = candidates;
+        found
     }
 
     /// The path from the start through `last` and the analytic shot, sampled.
@@ -1237,19 +1303,21 @@ fn dubins_curvatures(word: dubins::Word, r: Real) -> [Real; 3] {
     }
 }
 
-fn shot_segments(shot: &Shot, r: Real) -> Segments {
+/// The signed curvature of a Reeds–Shepp steer at radius `r`.
+fn rs_curvature(steer: reeds_shepp::Steer, r: Real) -> Real {
+    match steer {
+        reeds_shepp::Steer::Left => 1.0 / r,
+        reeds_shepp::Steer::Straight => 0.0,
+        reeds_shepp::Steer::Right => -1.0 / r,
+    }
+}
+
+fn shot_segments(shot: &Shot, r: Real) -> Vec<(bool, Real, Real)> {
     match shot {
         Shot::ReedsShepp(p) => p
             .segments
             .iter()
-            .map(|s| {
-                let kappa = match s.steer {
-                    reeds_shepp::Steer::Left => 1.0 / r,
-                    reeds_shepp::Steer::Straight => 0.0,
-                    reeds_shepp::Steer::Right => -1.0 / r,
-                };
-                (s.gear == reeds_shepp::Gear::Backward, kappa, s.length_m)
-            })
+            .map(|s| (s.gear == reeds_shepp::Gear::Backward, rs_curvature(s.steer, r), s.length_m))
             .collect(),
         Shot::Dubins(p) => dubins_curvatures(p.word, r)
             .iter()
@@ -1348,6 +1416,7 @@ mod tests {
                 nodes: Vec::new(),
                 best: KeyMap::default(),
                 open: BinaryHeap::new(),
+                shots: Vec::new(),
                 stats: SearchStats::default(),
             };
             search.h_analytic(&at)
