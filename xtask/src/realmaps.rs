@@ -129,6 +129,8 @@ struct Query {
     /// Successors generated, and analytic shots tried.
     generated: usize,
     shots: usize,
+    /// Obstacle-heuristic cells settled.
+    heuristic_cells: usize,
     search_s: f64,
     length_ratio: f64,
     clearance_m: f64,
@@ -190,6 +192,7 @@ fn query(planner: &Planner<'_>, world: &kinopath::World, start: Pose2, goal: Pos
         expanded: stats.expanded,
         generated: stats.generated,
         shots: stats.analytic_attempts,
+        heuristic_cells: stats.heuristic_cells,
         search_s: stats.search_time.as_secs_f64(),
         length_ratio,
         clearance_m,
@@ -298,7 +301,7 @@ fn plan_pairs(
         "queries": queries.iter().zip(&pairs).map(|(q, (s, g))| json!({
             "start": [s.x(), s.y(), s.theta()], "goal": [g.x(), g.y(), g.theta()],
             "status": q.status, "planning_s": q.planning_s, "expanded": q.expanded,
-            "generated": q.generated, "shots": q.shots,
+            "generated": q.generated, "shots": q.shots, "heuristic_cells": q.heuristic_cells,
             "search_s": q.search_s, "length_over_rs": q.length_ratio, "clearance_m": q.clearance_m,
             "violation": q.violation,
         })).collect::<Vec<_>>(),

@@ -41,6 +41,7 @@ pub mod dubins;
 pub mod heuristic;
 pub mod obstacle_heuristic;
 pub mod pocket;
+mod radix_heap;
 pub mod reeds_shepp;
 mod search;
 #[cfg(test)]

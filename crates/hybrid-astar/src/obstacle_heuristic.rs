@@ -28,10 +28,9 @@
 //! search visits, not the map, and a heuristic kept for a goal serves the
 //! next query to it, from any start.
 
+use crate::radix_heap::RadixHeap;
 use kinopath_grid::OccupancyGrid;
 use kinopath_vehicle_model::{Point2, Real};
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 use std::sync::{Arc, Mutex};
 
 /// What an obstacle heuristic is built from, besides the grid.
@@ -77,29 +76,6 @@ const MOVES: [(i32, i32, f32); 16] = [
     (-1, 2, 2.236_068),
     (-1, -2, 2.236_068),
 ];
-
-/// An open entry: the A* priority, the cost so far, the cell.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Entry {
-    f: f32,
-    g: f32,
-    cell: u32,
-}
-
-impl Eq for Entry {}
-
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        // A min-heap on f; ties to the larger g, then the cell, for a fixed order.
-        other.f.total_cmp(&self.f).then_with(|| self.g.total_cmp(&other.g)).then_with(|| other.cell.cmp(&self.cell))
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
 
 /// The heuristic's cells over a map: which are open to the reference point
 /// and what a metre costs in each. The same for every goal on that map.
@@ -188,7 +164,10 @@ pub struct ObstacleHeuristic {
     g: Vec<f32>,
     /// Whether a cell's `g` is final.
     settled: Vec<bool>,
-    open: BinaryHeap<Entry>,
+    /// Cells by their A* priority: the estimate heads for `toward` and is
+    /// consistent (no move costs less than its straight length), so every
+    /// priority queued is at least the last one taken out.
+    open: RadixHeap,
     /// The cell the A* heads for.
     toward: (i32, i32),
     source: Option<usize>,
@@ -204,7 +183,7 @@ impl ObstacleHeuristic {
         let mut heuristic = Self {
             g: vec![f32::INFINITY; n],
             settled: vec![false; n],
-            open: BinaryHeap::new(),
+            open: RadixHeap::new(),
             toward: cells.cell_xy(toward).unwrap_or((0, 0)),
             source: None,
             settled_count: 0,
@@ -216,7 +195,7 @@ impl ObstacleHeuristic {
             heuristic.g[source] = 0.0;
             heuristic.source = Some(source);
             let f = heuristic.estimate(source);
-            heuristic.open.push(Entry { f, g: 0.0, cell: source as u32 });
+            heuristic.open.push(f, source as u32);
         }
         heuristic
     }
@@ -246,8 +225,12 @@ impl ObstacleHeuristic {
             return;
         }
         self.toward = xy;
-        let entries = std::mem::take(&mut self.open).into_vec();
-        self.open = entries.into_iter().map(|e| Entry { f: e.g + self.estimate(e.cell as usize), ..e }).collect();
+        for (_, cell) in self.open.drain() {
+            let i = cell as usize;
+            if !self.settled[i] {
+                self.open.push(self.g[i] + self.estimate(i), cell);
+            }
+        }
     }
 
     /// Settles cells until `target` is (or nothing is left open).
@@ -256,11 +239,14 @@ impl ObstacleHeuristic {
         let (w, h) = (cells.width as i32, cells.height as i32);
         let costs = &cells.cost_per_m;
         while !self.settled[target] {
-            let Some(Entry { g, cell, .. }) = self.open.pop() else { return };
+            let Some((_, cell)) = self.open.pop() else { return };
             let i = cell as usize;
-            if self.settled[i] || g > self.g[i] {
+            // A cell's first entry out is its cheapest (its estimate is
+            // fixed); the others are stale.
+            if self.settled[i] {
                 continue;
             }
+            let g = self.g[i];
             self.settled[i] = true;
             self.settled_count += 1;
             let (x, y) = ((i % cells.width) as i32, (i / cells.width) as i32);
@@ -288,8 +274,7 @@ impl ObstacleHeuristic {
                 let ng = g + length * 0.5 * (here + there);
                 if ng < self.g[j] {
                     self.g[j] = ng;
-                    let f = ng + self.estimate(j);
-                    self.open.push(Entry { f, g: ng, cell: j as u32 });
+                    self.open.push(ng + self.estimate(j), j as u32);
                 }
             }
         }

@@ -245,6 +245,9 @@ pub struct SearchStats {
     pub other_expanded: usize,
     /// Time to build the 2-D heuristic.
     pub heuristic_time: Duration,
+    /// Cells of the obstacle heuristic settled for this search (the
+    /// heuristic grows on demand, inside `search_time`).
+    pub heuristic_cells: usize,
     /// Time of the search proper.
     pub search_time: Duration,
     /// Positions of the expanded nodes, in expansion order, for pictures.
@@ -798,6 +801,7 @@ fn search_one(
     let t = Instant::now();
     let heuristic = obstacle_heuristic(&seen, config, checker, cache);
     let mut stats = SearchStats { heuristic_time: t.elapsed(), from_goal: backward, ..SearchStats::default() };
+    let settled_before = heuristic.settled();
     let t = Instant::now();
     let mut resolved = config.resolve(seen.vehicle);
     let mut heuristic = Some(heuristic);
@@ -824,6 +828,7 @@ fn search_one(
         stats.analytic_attempts += search.stats.analytic_attempts;
         stats.explored.append(&mut search.stats.explored);
         stats.search_time = t.elapsed();
+        stats.heuristic_cells = search.heuristic.settled() - settled_before;
         match outcome {
             Ok((node, shot)) => {
                 let found = search.assemble(node, &shot, stats);
