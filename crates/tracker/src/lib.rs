@@ -49,6 +49,7 @@
 // Tests compare floats exactly where exactness is the property.
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
+pub use kinopath_vehicle_model::SteeringReversals;
 use kinopath_vehicle_model::{
     BicycleInput, Pose2, Real, VehicleParams, normalize_angle, simulate_step, steer_from_curvature,
 };
@@ -301,61 +302,6 @@ pub struct Drive {
     pub states: Vec<DrivenState>,
     /// Summary.
     pub metrics: Metrics,
-}
-
-/// Counts the reversals of a steering angle's motion, as [`Metrics`]'
-/// direction corrections count the wheels': each time the angle turns back
-/// by more than the dead band from its last turning point.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SteeringReversals {
-    dead_band_rad: Real,
-    /// The last turning point, or the start until the angle first moves
-    /// beyond the dead band.
-    extreme: Real,
-    /// The direction of motion since the last turning point (0 before the first).
-    trend: Real,
-    count: usize,
-}
-
-impl SteeringReversals {
-    /// A counter starting at angle `start_rad`.
-    #[must_use]
-    pub fn new(start_rad: Real, dead_band_rad: Real) -> Self {
-        Self { dead_band_rad, extreme: start_rad, trend: 0.0, count: 0 }
-    }
-
-    /// The reversals of a whole sequence of angles, counted from its first
-    /// (0 for an empty one).
-    pub fn of(angles: impl IntoIterator<Item = Real>, dead_band_rad: Real) -> usize {
-        let mut angles = angles.into_iter();
-        let Some(first) = angles.next() else { return 0 };
-        let mut counter = Self::new(first, dead_band_rad);
-        angles.for_each(|a| counter.push(a));
-        counter.count()
-    }
-
-    /// Takes the next angle.
-    pub fn push(&mut self, angle_rad: Real) {
-        let moved = angle_rad - self.extreme;
-        if self.trend == 0.0 {
-            if moved.abs() > self.dead_band_rad {
-                self.trend = moved.signum();
-                self.extreme = angle_rad;
-            }
-        } else if moved * self.trend > 0.0 {
-            self.extreme = angle_rad;
-        } else if moved.abs() > self.dead_band_rad {
-            self.count += 1;
-            self.trend = -self.trend;
-            self.extreme = angle_rad;
-        }
-    }
-
-    /// Reversals so far.
-    #[must_use]
-    pub fn count(&self) -> usize {
-        self.count
-    }
 }
 
 /// Gaussian noise from a seeded `SplitMix64` (Box–Muller), the same on every platform.
@@ -922,17 +868,5 @@ mod tests {
         let err = track(&profile(&arc_path(0.0, 1.0, false), &car, &ProfileConfig::default()).unwrap(), &car, &bad)
             .unwrap_err();
         assert!(err.to_string().contains("dt_s"));
-    }
-
-    #[test]
-    fn steering_reversals_are_its_turning_points_beyond_the_dead_band() {
-        // Left, back through straight to the right, back to straight: two.
-        assert_eq!(SteeringReversals::of([0.0, 0.1, 0.2, 0.1, 0.0, -0.1, -0.2, -0.1, 0.0], 0.01), 2);
-        // A wobble within the dead band is none; one beyond it is two.
-        assert_eq!(SteeringReversals::of([0.0, 0.3, 0.295, 0.3, 0.3], 0.01), 0);
-        assert_eq!(SteeringReversals::of([0.0, 0.3, 0.28, 0.3, 0.3], 0.01), 2);
-        // Counted from the start: a first move within the dead band sets no trend.
-        assert_eq!(SteeringReversals::of([0.0, 0.005, 0.0, 0.005], 0.01), 0);
-        assert_eq!(SteeringReversals::of([], 0.01), 0);
     }
 }

@@ -32,7 +32,9 @@ mod params;
 mod pose;
 
 pub use footprint::{DiscCover, Footprint};
-pub use kinematics::{BicycleInput, PlacedPose, arc_pose, curvature_from_steer, simulate_step, steer_from_curvature};
+pub use kinematics::{
+    BicycleInput, PlacedPose, SteeringReversals, arc_pose, curvature_from_steer, simulate_step, steer_from_curvature,
+};
 pub use params::{VehicleError, VehicleParams, VehicleSpec};
 pub use pose::{Pose2, normalize_angle};
 
