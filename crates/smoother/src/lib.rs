@@ -55,7 +55,11 @@
 //!    version keep the spline's curvature (their positions still follow the
 //!    headings before them, by millimetres), a few rounds, then narrower
 //!    tubes, and where none passes the spline is given. Out of time, nothing
-//!    is shaped. Over parking, `random-100` and the 20 TPCAP
+//!    is shaped. A segment whose result asks for more reversals of the
+//!    steering than the segment as given (see
+//!    [`SmootherConfig::steering_dead_band_rad`]) is returned as given:
+//!    smoothing never adds work for the steering wheel, which the tracker
+//!    would pay for in direction corrections. Over parking, `random-100` and the 20 TPCAP
 //!    cases the smoothed paths then ask for 144 steering reversals, the
 //!    search's own 150, against 210 before.
 //!
@@ -94,7 +98,9 @@ use crate::objective::{Body, Objective, P, Terms};
 use kinopath_grid::OccupancyGrid;
 use kinopath_hybrid_astar::collision::{ArcMotion, CollisionChecker};
 use kinopath_hybrid_astar::{PathPose, cusps};
-use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, VehicleParams};
+use kinopath_vehicle_model::{
+    DiscCover, Footprint, Point2, Pose2, Real, SteeringReversals, VehicleParams, steer_from_curvature,
+};
 use kinopath_voronoi_field::VoronoiField;
 use rayon::prelude::*;
 use std::cmp::Reverse;
@@ -142,6 +148,12 @@ pub struct SmootherConfig {
     /// reversals the smoothed paths ask for from 210 to 144 (the search's
     /// own paths: 150).
     pub heading_tube_rad: Real,
+    /// A smoothed segment may ask for no more reversals of the steering (of
+    /// `atan(L·κ)`, each a turn back by more than this, rad) than the
+    /// segment as given; one that asks for more is given back as it was, so
+    /// smoothing never adds work for the steering wheel. The tracker's
+    /// default correction dead band; `None` turns the rule off.
+    pub steering_dead_band_rad: Option<Real>,
     /// `w_ρ`: weight of the Voronoi field term, 1/m.
     pub voronoi_weight: Real,
     /// `w_o`: weight of the obstacle term, 1/m³.
@@ -195,6 +207,7 @@ impl Default for SmootherConfig {
             vertex_spacing_m: 1.0,
             output_spacing_m: 0.1,
             heading_tube_rad: 0.02,
+            steering_dead_band_rad: Some(0.01),
             voronoi_weight: 1.0,
             obstacle_weight: 2.0,
             curvature_weight: 100.0,
@@ -255,6 +268,11 @@ impl SmootherConfig {
             && !(d.is_finite() && d >= 0.0)
         {
             return bad("obstacle_distance_m", d, "a finite distance, 0 or more");
+        }
+        if let Some(band) = self.steering_dead_band_rad
+            && !(band.is_finite() && band >= 0.0)
+        {
+            return bad("steering_dead_band_rad", band, "a finite angle, 0 or more");
         }
         if !(self.curvature_margin > 0.0 && self.curvature_margin <= 1.0) {
             return bad("curvature_margin", self.curvature_margin, "a fraction in (0, 1]");
@@ -406,6 +424,14 @@ struct Segment {
 }
 
 impl Segment {
+    /// Whether `samples` ask for more reversals of the steering, beyond
+    /// `dead_band_rad`, than the segment as given.
+    fn asks_more_reversals(&self, samples: &[Sample], vehicle: &VehicleParams, dead_band_rad: Real) -> bool {
+        let steer = |kappa: Real| steer_from_curvature(vehicle.wheelbase_m(), kappa);
+        let asked = SteeringReversals::of(samples.iter().map(|a| steer(a.kappa)), dead_band_rad);
+        asked > SteeringReversals::of(self.raw_kappa.iter().map(|&k| steer(k)), dead_band_rad)
+    }
+
     /// The segment as it was given, with the objective there and the counts.
     fn as_given(&self, before: Real, counts: Counts, input_least: Real) -> SegmentResult {
         let Counts { iterations, free, pulled_back } = counts;
@@ -727,7 +753,10 @@ fn smooth_segment(
                 let after =
                     Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents, body }.value(&pts);
                 let pulled_back = pinned[2..=intervals].iter().filter(|&&p| p).count();
-                if after > before {
+                let more_reversals = config
+                    .steering_dead_band_rad
+                    .is_some_and(|band| segment.asks_more_reversals(&samples, problem.vehicle, band));
+                if after > before || more_reversals {
                     return unchanged(before, iterations, free, pulled_back, input_least);
                 }
                 let unchanged = false;

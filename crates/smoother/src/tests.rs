@@ -3,7 +3,7 @@
 
 use super::*;
 use kinopath_grid::{GridSpec, Outline};
-use kinopath_vehicle_model::arc_pose;
+use kinopath_vehicle_model::{SteeringReversals, arc_pose, steer_from_curvature};
 use kinopath_voronoi_field::FieldConfig;
 use proptest::prelude::*;
 
@@ -197,15 +197,57 @@ fn a_wiggled_straight_line_comes_out_straight() {
 fn a_path_beside_a_wall_moves_towards_the_middle() {
     // A straight run 3 m from the bottom wall of a 30 m yard: the Voronoi
     // field pulls it up towards the centre line, within its fixed ends.
+    // (Moving over asks the steering to swing left, right and back, which
+    // the straight input does not: the rule against added reversals is off
+    // here, and the next test holds it.)
     let w = world(&[]);
     let path = arcs(Pose2::new(5.0, 3.5, 0.0), &[(0.0, 50.0)]);
-    let out = smooth(&problem(&w, &path), &SmootherConfig::default()).unwrap();
+    let config = SmootherConfig { steering_dead_band_rad: None, ..SmootherConfig::default() };
+    let out = smooth(&problem(&w, &path), &config).unwrap();
     check(&w, &path, &out).unwrap();
     let middle = out.poses[out.poses.len() / 2].pose;
     assert!(middle.y() > 4.0, "middle of the path at y = {}", middle.y());
     // Turning away from the wall swings the rear overhang towards it a
     // little near the fixed ends, but never close.
     assert!(out.stats.after.min_clearance_m > 1.0, "clearance {}", out.stats.after.min_clearance_m);
+}
+
+/// The reversals of the steering a path asks for, counted as the tracker
+/// counts the wheels' (its default dead band).
+fn asked_reversals(poses: &[SmoothedPose], car: &VehicleParams) -> usize {
+    let steer = |p: &SmoothedPose| steer_from_curvature(car.wheelbase_m(), p.kappa);
+    SteeringReversals::of(poses.iter().map(steer), 0.01)
+}
+
+#[test]
+fn smoothing_adds_no_steering_reversals() {
+    // The straight run beside the wall: centring it would ask for three
+    // reversals of the steering, so by default it is given back as it was.
+    let w = world(&[]);
+    let path = arcs(Pose2::new(5.0, 3.5, 0.0), &[(0.0, 50.0)]);
+    let out = smooth(&problem(&w, &path), &SmootherConfig::default()).unwrap();
+    check(&w, &path, &out).unwrap();
+    assert_eq!(out.stats.unchanged_segments, 1);
+    assert_eq!(asked_reversals(&out.poses, &w.vehicle), 0);
+    let centred = SmootherConfig { steering_dead_band_rad: None, ..SmootherConfig::default() };
+    let free = smooth(&problem(&w, &path), &centred).unwrap();
+    assert!(asked_reversals(&free.poses, &w.vehicle) > 0, "the rule had nothing to refuse");
+    // A wiggled path with turns: smoothed, and asking no more than the input
+    // (whose curvature rings with every wiggle) in each segment.
+    let base = arcs(Pose2::new(5.0, 12.0, 0.0), &[(0.0, 15.0), (0.05, 10.0), (0.0, 10.0), (-0.05, 10.0), (0.0, 5.0)]);
+    let wiggled = wiggle(&base, 0.25, 2.5, 3);
+    let out = smooth(&problem(&w, &wiggled), &SmootherConfig::default()).unwrap();
+    check(&w, &wiggled, &out).unwrap();
+    assert_eq!(out.stats.unchanged_segments, 0);
+    let input: Vec<SmoothedPose> = wiggled
+        .windows(2)
+        .map(|p| SmoothedPose {
+            pose: p[0].pose,
+            reverse: p[0].reverse,
+            kappa: arc_curvature(&p[0].pose, &p[1].pose, p[1].reverse),
+        })
+        .collect();
+    assert!(asked_reversals(&out.poses, &w.vehicle) <= asked_reversals(&input, &w.vehicle));
 }
 
 #[test]
