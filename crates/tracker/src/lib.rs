@@ -29,7 +29,10 @@
 //! cusp or goal, braking there just as hard as stopping needs; it stops before
 //! changing direction, and before moving off it turns the wheels at rest to
 //! the curvature the segment begins with
-//! ([`TrackerConfig::align_at_rest_rad`]).
+//! ([`TrackerConfig::align_at_rest_rad`]). A segment that ends in a short
+//! hook (its steering jumping by a swing within the last 0.3 m, as an exact
+//! ending can) is stopped before the hook as at a cusp, so the wheels swing
+//! at rest and the hook's turn is not lost at the goal.
 //!
 //! ```
 //! use kinopath_tracker::{TrackerConfig, track};
@@ -322,6 +325,25 @@ impl Noise {
     }
 }
 
+/// Where the stretch `lo..=hi` of one gear ends in a hook: within
+/// [`CREEP_ZONE_M`] of its end, the point after which the path's steering
+/// (of its curvature) jumps the most, if by more than a swing
+/// ([`SWING_RAD`]). A hook that short is over before the wheels, turning
+/// at their rate, have swung into it while the vehicle creeps on, and the
+/// heading it turns is lost at the goal; stopping before it, the wheels
+/// are swung at rest (as at a cusp) and the hook is driven as drawn.
+fn final_hook(trajectory: &Trajectory, vehicle: &VehicleParams, lo: usize, hi: usize) -> Option<usize> {
+    let pts = &trajectory.points;
+    let steer = |k: usize| steer_from_curvature(vehicle.wheelbase_m(), pts[k].kappa);
+    ((lo + 1)..hi)
+        .rev()
+        .take_while(|&k| pts[hi].s_m - pts[k].s_m < CREEP_ZONE_M)
+        .map(|k| (k, (steer(k + 1) - steer(k)).abs()))
+        .filter(|&(_, jump)| jump > SWING_RAD)
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(k, _)| k)
+}
+
 /// The reference point nearest to `pose` on the polyline `points[lo..=hi]`,
 /// searched forward from `from`: (index of the segment start, fraction along
 /// it, signed lateral error to the left of travel, heading of travel there).
@@ -399,8 +421,15 @@ pub fn track_from(
     };
     let last = pts[pts.len() - 1];
     let goal = Pose2::new(last.x, last.y, last.theta);
-    let bounds: Vec<usize> =
+    let gears: Vec<usize> =
         std::iter::once(0).chain(trajectory.cusps.iter().copied()).chain(std::iter::once(pts.len() - 1)).collect();
+    // Each gear's stretch, split before a last hook (see `final_hook`): the
+    // vehicle stops there, swings its wheels at rest and drives the hook.
+    let mut bounds = vec![0];
+    for pair in gears.windows(2) {
+        bounds.extend(final_hook(trajectory, vehicle, pair[0], pair[1]));
+        bounds.push(pair[1]);
+    }
     let mut noise = config.disturbance.as_ref().map(|d| Noise(d.seed));
     let delay_steps = config.disturbance.as_ref().map_or(0, |d| (d.steering_delay_s / config.dt_s).round() as usize);
     let mut pending: std::collections::VecDeque<Real> = std::iter::repeat_n(0.0, delay_steps).collect();
@@ -604,8 +633,10 @@ pub fn track_from(
         if !reached {
             break;
         }
-        segment_stops
-            .push(StopError { position_m: pose.distance_to(&stop), heading_rad: pose.heading_error_to(&stop) });
+        if gears.contains(&hi) {
+            segment_stops
+                .push(StopError { position_m: pose.distance_to(&stop), heading_rad: pose.heading_error_to(&stop) });
+        }
     }
     states.push(DrivenState { t_s: t, pose, speed_mps: speed, steer_rad: steer, cross_track_m: last_error });
     let n = samples.max(1) as Real;
@@ -713,6 +744,28 @@ mod tests {
             assert!(drive.metrics.goal_position_error_m < 0.03, "reverse {reverse}: {:?}", drive.metrics);
             let late = drive.states.iter().filter(|s| s.t_s > 0.5 * drive.metrics.travel_time_s);
             assert!(late.map(|s| s.cross_track_m.abs()).fold(0.0, Real::max) < 0.02, "reverse {reverse}");
+        }
+    }
+
+    #[test]
+    fn a_last_hook_is_driven_from_rest_and_the_goal_heading_met() {
+        // 10 m at 90 % of full lock, then 0.15 m at 90 % the other way: as
+        // the search's exact ending can be. Creeping into the hook while the
+        // wheels swing from lock to lock, they arrive when it is over.
+        for (car, reverse) in [(VehicleParams::tpcap(), false), (VehicleParams::gaz_a65r32(), true)] {
+            let kappa = 0.9 * car.kappa_max();
+            let mut path = arc_path(kappa, 10.0, reverse);
+            let end = path.last().unwrap().pose;
+            let sign = if reverse { -1.0 } else { 1.0 };
+            path.extend(
+                (1..=3).map(|k| PathPoint { pose: arc_pose(end, -kappa, sign * 0.05 * Real::from(k)), reverse }),
+            );
+            let drive = run(&path, &car, None);
+            let m = &drive.metrics;
+            assert!(m.reached_goal, "{m:?}");
+            assert!(m.goal_position_error_m < 0.02 && m.goal_heading_error_rad < 0.5_f64.to_radians(), "{m:?}");
+            // One gear, one stop reported: the stop before the hook is not a segment's.
+            assert_eq!(m.segment_stops.len(), 1);
         }
     }
 
