@@ -43,7 +43,7 @@
 // Tests compare floats exactly where exactness is the property.
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
-use kinopath_vehicle_model::{Pose2, Real, VehicleParams};
+use kinopath_vehicle_model::{Pose2, Real, VehicleParams, normalize_angle};
 
 /// One point of the input path.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -122,7 +122,9 @@ pub struct TrajectoryPoint {
     /// Curvature from the path's geometry (equation 6), 1/m, signed as
     /// `dθ/dσ` with `σ` the signed distance driven: positive means steering
     /// left in either direction. Equation 6 uses its magnitude. The first and
-    /// last point of a segment carry their neighbour's.
+    /// last point of a segment carry their neighbour's; a segment of one
+    /// step, which has no three points, takes the arc's between its poses'
+    /// headings.
     pub kappa: Real,
     /// Speed, m/s (a magnitude; `reverse` gives the direction).
     pub v_mps: Real,
@@ -182,6 +184,20 @@ fn signed_curvature(points: &[PathPoint], i: usize, lo: usize, hi: usize) -> Rea
     let (l1, l2) = (d1x.hypot(d1y), d2x.hypot(d2y));
     let turn = (d1x * d2y - d1y * d2x).atan2(d1x * d2x + d1y * d2y);
     turn / (0.5 * (l1 + l2))
+}
+
+/// The curvature of a segment of one step, in its frame of travel: three
+/// points are not there to give it, but the headings are. The arc from `a`
+/// to `b` turns by `Δθ` over `chord · (Δθ/2) / sin(Δθ/2)`; a parking
+/// stroke of a few centimetres at full lock is no straight line.
+fn step_curvature(a: &Pose2, b: &Pose2) -> Real {
+    let turn = normalize_angle(b.theta() - a.theta());
+    let chord = a.distance_to(b);
+    if chord == 0.0 || turn == 0.0 {
+        return 0.0;
+    }
+    let half = 0.5 * turn;
+    turn / (chord * half / half.sin())
 }
 
 /// The steering-rate limit on the speeds of `v[lo..=hi]`: over each step the
@@ -245,7 +261,11 @@ pub fn profile(
         // the motion into it, as its other fields do.
         for i in lo..=hi {
             let at = if hi >= lo + 2 { i.clamp(lo + 1, hi - 1) } else { i };
-            let kappa = signed_curvature(path, at, lo, hi);
+            let kappa = if hi == lo + 1 {
+                step_curvature(&path[lo].pose, &path[hi].pose)
+            } else {
+                signed_curvature(path, at, lo, hi)
+            };
             if i > lo || lo == 0 {
                 signed[i] = kappa;
             }
@@ -408,6 +428,31 @@ mod tests {
         for (p, q) in a.points.iter().zip(&b.points) {
             assert!((p.v_mps - q.v_mps).abs() <= 1e-6 * q.v_mps.max(1.0));
         }
+    }
+
+    #[test]
+    fn a_stroke_of_one_step_keeps_its_arc_curvature() {
+        // A pocket's strokes: 1 m back at full lock, then 5 cm forward and
+        // 5 cm back at full lock each way, one step each. The single-step
+        // strokes' curvature comes from their headings, signed as dθ/dσ.
+        let car = VehicleParams::tpcap();
+        let k = car.kappa_max();
+        let mut pose = Pose2::new(0.0, 0.0, 0.3);
+        let mut path = vec![PathPoint { pose, reverse: true }];
+        for _ in 0..10 {
+            pose = arc_pose(pose, k, -0.1);
+            path.push(PathPoint { pose, reverse: true });
+        }
+        for (kappa, d, reverse) in [(-k, 0.05, false), (k, -0.05, true)] {
+            pose = arc_pose(pose, kappa, d);
+            path.push(PathPoint { pose, reverse });
+        }
+        let tr = profile(&path, &car, &ProfileConfig::default()).unwrap();
+        assert_eq!(tr.cusps, vec![10, 11]);
+        let (forth, back) = (&tr.points[11], &tr.points[12]);
+        assert!((forth.kappa + k).abs() < 1e-9 && (back.kappa - k).abs() < 1e-9, "{forth:?} {back:?}");
+        // The cusp keeps the curvature of the motion into it.
+        assert!((tr.points[10].kappa - k).abs() < 1e-3 * k, "{:?}", tr.points[10]);
     }
 
     #[test]
