@@ -35,6 +35,16 @@ mod tpcap;
 use anyhow::{Context, Result, bail};
 use std::process::Command;
 
+/// What `cargo xtask --help` (or any command given `--help`) prints.
+const USAGE: &str = "usage:
+  cargo xtask layers
+  cargo xtask sweep [FIRST LAST]
+  cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…]
+  cargo xtask tpcap [--repeats N]
+  cargo xtask drive [--no-variants] [--controller pid|rear-wheel-feedback]
+  cargo xtask realmaps [--pairs N] [--seed S] [--maps DIR_OR_YAML,…] [--buildings A-B] [--only NAME] [--vehicle PRESET]
+  cargo xtask soak [--cases N]";
+
 /// The pipeline from the bottom up. A crate may depend only on crates earlier
 /// in this list.
 const LAYERS: [&str; 9] = [
@@ -213,6 +223,10 @@ fn soak(cases: u64) -> Result<()> {
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        println!("{USAGE}");
+        return Ok(());
+    }
     match args.first().map(String::as_str) {
         Some("layers") => layers(),
         Some("sweep") => {
@@ -230,9 +244,7 @@ fn main() -> Result<()> {
             let repeats = count_option(&args, "tpcap", "--repeats", 5)?;
             tpcap::run(repeats)
         }
-        _ => bail!(
-            "usage: cargo xtask layers | cargo xtask sweep [FIRST LAST] | cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…] | cargo xtask tpcap [--repeats N] | cargo xtask drive [--no-variants] [--controller pid|rear-wheel-feedback] | cargo xtask realmaps [--pairs N] [--seed S] [--maps DIR,…] [--only NAME] [--vehicle PRESET] | cargo xtask soak [--cases N]"
-        ),
+        _ => bail!("{USAGE}"),
     }
 }
 
