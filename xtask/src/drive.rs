@@ -69,7 +69,8 @@ impl Row {
 }
 
 /// The scenes: each TPCAP case, then (with `variants`) its nine turned and
-/// mirrored copies, then `parking` and `random-100:1` … `random-100:20`.
+/// mirrored copies, then `parking`, the depot's other bays
+/// (`parking:BAY`) and `random-100:1` … `random-100:20`.
 fn scenes(variants: bool) -> Result<Vec<Scenario>> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/tpcap");
     let mut out = Vec::new();
@@ -84,7 +85,11 @@ fn scenes(variants: bool) -> Result<Vec<Scenario>> {
             out.extend(turns.chain(mirrors).map(|(angle, mirror)| generate::turned(&scenario, angle, mirror)));
         }
     }
-    out.push(generate::parking());
+    let parking = generate::parking();
+    // The depot's other bays, each backed into as `parking`'s is.
+    let others: Vec<Scenario> = (0..).map_while(generate::parking_bay).filter(|s| s.goal != parking.goal).collect();
+    out.push(parking);
+    out.extend(others);
     out.extend((1..=20).map(generate::random_100));
     Ok(out)
 }

@@ -22,7 +22,8 @@
 
 //! - `cargo xtask drive [--no-variants] [--controller C]`: how exactly the simulated drive
 //!   ends on the goal, on TPCAP's cases and their turned and mirrored
-//!   variants, `parking` and `random-100` (see [`drive`]).
+//!   variants, `parking` and the depot's other 23 bays, and `random-100`
+//!   (see [`drive`]).
 
 //! - `cargo xtask soak [--cases N]`: plans N random soak worlds (default
 //!   2000) and counts found / no path / errors, listing any violation.
