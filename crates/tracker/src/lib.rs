@@ -31,8 +31,9 @@
 //! the curvature the segment begins with
 //! ([`TrackerConfig::align_at_rest_rad`]). A segment that ends in a short
 //! hook (its steering jumping by a swing within the last 0.3 m, as an exact
-//! ending can) is stopped before the hook as at a cusp, so the wheels swing
-//! at rest and the hook's turn is not lost at the goal.
+//! ending can) is stopped before the hook as at a cusp; the wheels are set
+//! at rest to the one angle that turns the heading onto the stop's over the
+//! distance left, and held there to the stop.
 //!
 //! ```
 //! use kinopath_tracker::{TrackerConfig, track};
@@ -331,7 +332,9 @@ impl Noise {
 /// ([`SWING_RAD`]). A hook that short is over before the wheels, turning
 /// at their rate, have swung into it while the vehicle creeps on, and the
 /// heading it turns is lost at the goal; stopping before it, the wheels
-/// are swung at rest (as at a cusp) and the hook is driven as drawn.
+/// are swung at rest (as at a cusp) to the angle that turns the heading
+/// onto the stop's over the distance left, and held (the path's feedback
+/// would only wobble them over a few centimetres).
 fn final_hook(trajectory: &Trajectory, vehicle: &VehicleParams, lo: usize, hi: usize) -> Option<usize> {
     let pts = &trajectory.points;
     let steer = |k: usize| steer_from_curvature(vehicle.wheelbase_m(), pts[k].kappa);
@@ -456,6 +459,9 @@ pub fn track_from(
         let (mut index, mut integral) = (lo, 0.0);
         let mut speed_integral = 0.0;
         let mut aligning = config.align_at_rest_rad.is_some();
+        // A last hook is driven on one steering angle, set at rest: the
+        // one that turns the heading onto the stop's over what is left.
+        let (hook, mut held) = (!gears.contains(&lo), None);
         let stop = Pose2::new(pts[hi].x, pts[hi].y, pts[hi].theta);
         loop {
             // What the controller sees: the pose estimate, corrected towards
@@ -539,7 +545,13 @@ pub fn track_from(
                     (wheelbase * turn).atan() - integral_term
                 }
             };
-            let command = (sign * travel_steer).clamp(-vehicle.max_steer_rad(), vehicle.max_steer_rad());
+            let mut command = (sign * travel_steer).clamp(-vehicle.max_steer_rad(), vehicle.max_steer_rad());
+            if hook {
+                command = *held.get_or_insert_with(|| {
+                    let kappa = normalize_angle(stop.theta() - measured.theta()) / (sign * remaining.max(1e-3));
+                    steer_from_curvature(wheelbase, kappa).clamp(-vehicle.max_steer_rad(), vehicle.max_steer_rad())
+                });
+            }
             // The actuator: delayed, rate-limited, held at its stops.
             pending.push_back(command);
             let target = pending.pop_front().unwrap_or(command);
