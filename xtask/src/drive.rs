@@ -1,7 +1,8 @@
 //! `cargo xtask drive`: how exactly the simulated drive ends where the path
 //! does, on the 20 TPCAP cases and their 180 turned and mirrored variants
 //! (nine each: turned by 45° to 315°, and mirrored about either axis), the
-//! paper's `parking` and `random-100` seeds 1–20. Each scene is planned once;
+//! paper's `parking`, the depot's other 23 bays (`parking:BAY`) and
+//! `random-100` seeds 1–20. Each scene is planned once;
 //! the smoothed path is driven without and with the default disturbances
 //! (2 cm and 0.5° of measurement noise, a 50 ms steering delay), the raw
 //! polyline without. Reported per scene: the tracked goal error (position and

@@ -55,13 +55,14 @@
 //!    version keep the spline's curvature (their positions still follow the
 //!    headings before them, by millimetres), a few rounds, then narrower
 //!    tubes, and where none passes the spline is given. Out of time, nothing
-//!    is shaped. A segment whose result asks for more reversals of the
+//!    is shaped. Over parking, `random-100` and the 20 TPCAP cases the
+//!    shaped paths asked for 144 steering reversals, the search's own 150,
+//!    against 210 unshaped; but some segments still asked for more than the
+//!    search's. A segment whose result asks for more reversals of the
 //!    steering than the segment as given (see
-//!    [`SmootherConfig::steering_dead_band_rad`]) is returned as given:
+//!    [`SmootherConfig::steering_dead_band_rad`]) is now returned as given:
 //!    smoothing never adds work for the steering wheel, which the tracker
-//!    would pay for in direction corrections. Over parking, `random-100` and the 20 TPCAP
-//!    cases the smoothed paths then ask for 144 steering reversals, the
-//!    search's own 150, against 210 before.
+//!    would pay for in direction corrections.
 //!
 //! # The objective
 //!
@@ -144,9 +145,10 @@ pub struct SmootherConfig {
     /// of its heading (rad), where that passes the safety check, so that the
     /// steering turns back only where the path's shape needs it (see the
     /// crate documentation, step 6); 0 turns it off. Over parking,
-    /// `random-100` and the 20 TPCAP cases, 0.02 takes the steering
+    /// `random-100` and the 20 TPCAP cases, 0.02 took the steering
     /// reversals the smoothed paths ask for from 210 to 144 (the search's
-    /// own paths: 150).
+    /// own paths: 150), before [`Self::steering_dead_band_rad`] gave back
+    /// the segments that still asked for more.
     pub heading_tube_rad: Real,
     /// A smoothed segment may ask for no more reversals of the steering (of
     /// `atan(L·κ)`, each a turn back by more than this, rad) than the

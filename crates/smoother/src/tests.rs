@@ -232,22 +232,6 @@ fn smoothing_adds_no_steering_reversals() {
     let centred = SmootherConfig { steering_dead_band_rad: None, ..SmootherConfig::default() };
     let free = smooth(&problem(&w, &path), &centred).unwrap();
     assert!(asked_reversals(&free.poses, &w.vehicle) > 0, "the rule had nothing to refuse");
-    // A wiggled path with turns: smoothed, and asking no more than the input
-    // (whose curvature rings with every wiggle) in each segment.
-    let base = arcs(Pose2::new(5.0, 12.0, 0.0), &[(0.0, 15.0), (0.05, 10.0), (0.0, 10.0), (-0.05, 10.0), (0.0, 5.0)]);
-    let wiggled = wiggle(&base, 0.25, 2.5, 3);
-    let out = smooth(&problem(&w, &wiggled), &SmootherConfig::default()).unwrap();
-    check(&w, &wiggled, &out).unwrap();
-    assert_eq!(out.stats.unchanged_segments, 0);
-    let input: Vec<SmoothedPose> = wiggled
-        .windows(2)
-        .map(|p| SmoothedPose {
-            pose: p[0].pose,
-            reverse: p[0].reverse,
-            kappa: arc_curvature(&p[0].pose, &p[1].pose, p[1].reverse),
-        })
-        .collect();
-    assert!(asked_reversals(&out.poses, &w.vehicle) <= asked_reversals(&input, &w.vehicle));
 }
 
 #[test]

@@ -31,7 +31,8 @@
 //! the curvature the segment begins with
 //! ([`TrackerConfig::align_at_rest_rad`]). A segment that ends in a short
 //! hook (its steering jumping by a swing within the last 0.3 m, as an exact
-//! ending can) is stopped before the hook as at a cusp; the wheels are set
+//! ending can) is stopped before the hook as at a cusp (when
+//! [`TrackerConfig::align_at_rest_rad`] is set, as by default); the wheels are set
 //! at rest to the one angle that turns the heading onto the stop's over the
 //! distance left, and held there to the stop.
 //!
@@ -133,9 +134,11 @@ pub struct TrackerConfig {
     pub speed_ki_per_s2: Real,
     /// Speed at which the vehicle creeps to a stop point, m/s.
     pub creep_speed_mps: Real,
-    /// Distance to a cusp or the goal at which the vehicle stops, m.
+    /// Distance to a stop point (a cusp, the goal, or the start of a last
+    /// hook) at which the vehicle stops, m.
     pub stop_tolerance_m: Real,
-    /// Before moving off from rest (at the start and at every cusp) the
+    /// Before moving off from rest (at the start, at every cusp and before a
+    /// last hook of a segment, see the crate documentation) the
     /// vehicle turns its wheels to within this of the steering command, rad,
     /// so a segment that begins on a curve is not entered with the wheels
     /// still on the last one's; `None` moves off at once.
@@ -327,21 +330,32 @@ impl Noise {
 }
 
 /// Where the stretch `lo..=hi` of one gear ends in a hook: within
-/// [`CREEP_ZONE_M`] of its end, the point after which the path's steering
-/// (of its curvature) jumps the most, if by more than a swing
-/// ([`SWING_RAD`]). A hook that short is over before the wheels, turning
-/// at their rate, have swung into it while the vehicle creeps on, and the
-/// heading it turns is lost at the goal; stopping before it, the wheels
-/// are swung at rest (as at a cusp) to the angle that turns the heading
-/// onto the stop's over the distance left, and held (the path's feedback
-/// would only wobble them over a few centimetres).
-fn final_hook(trajectory: &Trajectory, vehicle: &VehicleParams, lo: usize, hi: usize) -> Option<usize> {
+/// [`CREEP_ZONE_M`] of its end and more than the stop tolerance from it, the
+/// point about which the path's steering (of its curvature, from the point
+/// before to the point after: equation 6 spreads a kink over two steps)
+/// jumps the most, if by more than a swing ([`SWING_RAD`]). A hook that
+/// short is over before the wheels, turning at their rate, have swung into
+/// it while the vehicle creeps on, and the heading it turns is lost at the
+/// goal; stopping before it, the wheels are swung at rest (as at a cusp) to
+/// the angle that turns the heading onto the stop's over the distance left,
+/// and held (the path's feedback would only wobble them over a few
+/// centimetres). Without [`TrackerConfig::align_at_rest_rad`] nothing is
+/// swung at rest, and no stretch is split.
+fn final_hook(
+    trajectory: &Trajectory,
+    vehicle: &VehicleParams,
+    config: &TrackerConfig,
+    lo: usize,
+    hi: usize,
+) -> Option<usize> {
+    config.align_at_rest_rad?;
     let pts = &trajectory.points;
     let steer = |k: usize| steer_from_curvature(vehicle.wheelbase_m(), pts[k].kappa);
     ((lo + 1)..hi)
         .rev()
         .take_while(|&k| pts[hi].s_m - pts[k].s_m < CREEP_ZONE_M)
-        .map(|k| (k, (steer(k + 1) - steer(k)).abs()))
+        .filter(|&k| pts[hi].s_m - pts[k].s_m > config.stop_tolerance_m)
+        .map(|k| (k, (steer(k + 1) - steer(k - 1)).abs()))
         .filter(|&(_, jump)| jump > SWING_RAD)
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(k, _)| k)
@@ -430,7 +444,7 @@ pub fn track_from(
     // vehicle stops there, swings its wheels at rest and drives the hook.
     let mut bounds = vec![0];
     for pair in gears.windows(2) {
-        bounds.extend(final_hook(trajectory, vehicle, pair[0], pair[1]));
+        bounds.extend(final_hook(trajectory, vehicle, config, pair[0], pair[1]));
         bounds.push(pair[1]);
     }
     let mut noise = config.disturbance.as_ref().map(|d| Noise(d.seed));
@@ -772,12 +786,29 @@ mod tests {
             path.extend(
                 (1..=3).map(|k| PathPoint { pose: arc_pose(end, -kappa, sign * 0.05 * Real::from(k)), reverse }),
             );
-            let drive = run(&path, &car, None);
+            let traj = profile(&path, &car, &ProfileConfig::default()).unwrap();
+            let config = TrackerConfig { record_every: 1, ..TrackerConfig::for_vehicle(&car) };
+            let drive = track_from(&traj, &car, &config, None).unwrap();
             let m = &drive.metrics;
             assert!(m.reached_goal, "{m:?}");
             assert!(m.goal_position_error_m < 0.02 && m.goal_heading_error_rad < 0.5_f64.to_radians(), "{m:?}");
             // One gear, one stop reported: the stop before the hook is not a segment's.
             assert_eq!(m.segment_stops.len(), 1);
+            // From the stop before the hook on, the wheels only finish their
+            // swing (within the alignment's tolerance) onto one angle, the
+            // hook's way, and keep it: no correction wobbles them.
+            let states = &drive.states;
+            let moving = |k: usize| states[k].speed_mps != 0.0;
+            let last_stop = (1..states.len() - 1).rev().find(|&k| !moving(k) && moving(k + 1)).unwrap();
+            let held = states[states.len() - 1].steer_rad;
+            let off: Vec<Real> = states[last_stop..].iter().map(|s| (s.steer_rad - held).abs()).collect();
+            assert!(off[0] <= 0.03 && off.windows(2).all(|w| w[1] <= w[0]), "the wheels moved on the hook: {off:?}");
+            assert!(held * kappa < 0.0, "{held}");
+            // Without alignment at rest nothing is split: the hook is driven
+            // on the path's feedback, and the goal is still reached.
+            let moving_off = TrackerConfig { align_at_rest_rad: None, ..config.clone() };
+            let drive = track_from(&traj, &car, &moving_off, None).unwrap();
+            assert!(drive.metrics.reached_goal && drive.metrics.goal_position_error_m < 0.05, "{:?}", drive.metrics);
         }
     }
 
