@@ -17,7 +17,6 @@ use kinopath::generate;
 use kinopath::pipeline;
 use kinopath::scenario::Scenario;
 use kinopath::tracker::{Controller, Disturbance, Metrics, SteeringReversals, TrackerConfig};
-use kinopath::vehicle_model::steer_from_curvature;
 use serde_json::json;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -108,8 +107,8 @@ fn drive_scene(scenario: &Scenario, controller: Controller) -> Result<Row> {
     let noisy_tracker = TrackerConfig { disturbance: Some(Disturbance::default_noise(1)), ..settings.tracker.clone() };
     let noisy = pipeline::drive(&world, &pipeline::smoothed_points(smoothed), &settings.profile, &noisy_tracker)?;
     let asked = [driven, polyline].map(|d| {
-        let steers = d.trajectory.points.iter().map(|p| steer_from_curvature(world.vehicle.wheelbase_m(), p.kappa));
-        SteeringReversals::of(steers, settings.tracker.correction_dead_band_rad)
+        let kappas = d.trajectory.points.iter().map(|p| p.kappa);
+        SteeringReversals::of_curvatures(kappas, world.vehicle.wheelbase_m(), settings.tracker.correction_dead_band_rad)
     });
     Ok(Row {
         name: scenario.name.clone(),

@@ -99,9 +99,7 @@ use crate::objective::{Body, Objective, P, Terms};
 use kinopath_grid::OccupancyGrid;
 use kinopath_hybrid_astar::collision::{ArcMotion, CollisionChecker};
 use kinopath_hybrid_astar::{PathPose, cusps};
-use kinopath_vehicle_model::{
-    DiscCover, Footprint, Point2, Pose2, Real, SteeringReversals, VehicleParams, steer_from_curvature,
-};
+use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, SteeringReversals, VehicleParams};
 use kinopath_voronoi_field::VoronoiField;
 use rayon::prelude::*;
 use std::cmp::Reverse;
@@ -429,9 +427,9 @@ impl Segment {
     /// Whether `samples` ask for more reversals of the steering, beyond
     /// `dead_band_rad`, than the segment as given.
     fn asks_more_reversals(&self, samples: &[Sample], vehicle: &VehicleParams, dead_band_rad: Real) -> bool {
-        let steer = |kappa: Real| steer_from_curvature(vehicle.wheelbase_m(), kappa);
-        let asked = SteeringReversals::of(samples.iter().map(|a| steer(a.kappa)), dead_band_rad);
-        asked > SteeringReversals::of(self.raw_kappa.iter().map(|&k| steer(k)), dead_band_rad)
+        let wheelbase = vehicle.wheelbase_m();
+        SteeringReversals::of_curvatures(samples.iter().map(|a| a.kappa), wheelbase, dead_band_rad)
+            > SteeringReversals::of_curvatures(self.raw_kappa.iter().copied(), wheelbase, dead_band_rad)
     }
 
     /// The segment as it was given, with the objective there and the counts.

@@ -3,7 +3,7 @@
 
 use super::*;
 use kinopath_grid::{GridSpec, Outline};
-use kinopath_vehicle_model::{SteeringReversals, arc_pose, steer_from_curvature};
+use kinopath_vehicle_model::{SteeringReversals, arc_pose};
 use kinopath_voronoi_field::FieldConfig;
 use proptest::prelude::*;
 
@@ -215,8 +215,7 @@ fn a_path_beside_a_wall_moves_towards_the_middle() {
 /// The reversals of the steering a path asks for, counted as the tracker
 /// counts the wheels' (its default dead band).
 fn asked_reversals(poses: &[SmoothedPose], car: &VehicleParams) -> usize {
-    let steer = |p: &SmoothedPose| steer_from_curvature(car.wheelbase_m(), p.kappa);
-    SteeringReversals::of(poses.iter().map(steer), 0.01)
+    SteeringReversals::of_curvatures(poses.iter().map(|p| p.kappa), car.wheelbase_m(), 0.01)
 }
 
 #[test]

@@ -145,6 +145,12 @@ impl SteeringReversals {
         counter.count()
     }
 
+    /// The reversals of the steering a path of these curvatures asks for
+    /// (of `atan(L·κ)`, [`steer_from_curvature`]), counted from the first.
+    pub fn of_curvatures(kappas: impl IntoIterator<Item = Real>, wheelbase_m: Real, dead_band_rad: Real) -> usize {
+        Self::of(kappas.into_iter().map(|k| steer_from_curvature(wheelbase_m, k)), dead_band_rad)
+    }
+
     /// Takes the next angle.
     pub fn push(&mut self, angle_rad: Real) {
         let moved = angle_rad - self.extreme;

@@ -14,7 +14,6 @@
 use kinopath::load::{self, LoadOptions};
 use kinopath::pipeline::{self, Driven};
 use kinopath::tracker::{Disturbance, Metrics, SteeringReversals, TrackerConfig};
-use kinopath::vehicle_model::steer_from_curvature;
 use kinopath::velocity_profile::{ProfileConfig, Trajectory};
 
 /// The drives of one scene: `[smoothed, polyline]` for each case.
@@ -33,7 +32,7 @@ struct Table {
 /// angle of each profiled point's curvature, counted as the tracker counts the
 /// wheels'. The drive's corrections less these are the controller's own.
 fn asked_reversals(trajectory: &Trajectory, wheelbase_m: f64, dead_band_rad: f64) -> usize {
-    SteeringReversals::of(trajectory.points.iter().map(|p| steer_from_curvature(wheelbase_m, p.kappa)), dead_band_rad)
+    SteeringReversals::of_curvatures(trajectory.points.iter().map(|p| p.kappa), wheelbase_m, dead_band_rad)
 }
 
 fn drive_both(source: &str) -> Table {
