@@ -33,7 +33,7 @@ const PAPER_TABLE_1: [(&str, f64, f64); 5] = [
 ];
 
 /// Settings of one `cargo xtask bench` run.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
     /// Runs of the whole pipeline per scene (per seed for random-100).
     pub repeats: usize,
@@ -326,7 +326,8 @@ fn replanning(settings: &Settings, out: &mut String, report: &mut serde_json::Va
     Ok(())
 }
 
-/// Runs every table and writes `target/bench/bench.json`.
+/// Runs every table and writes `target/bench/bench.json` (and, with the
+/// default settings, the tables into `docs/benchmarks.md`).
 pub fn run(settings: &Settings) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(THREADS).build().context("building the rayon pool")?;
     let started = Instant::now();
@@ -340,6 +341,13 @@ pub fn run(settings: &Settings) -> Result<()> {
     })?;
     let _ = writeln!(out, "\n(all in {:.0} s, rayon pool of {THREADS} threads)", started.elapsed().as_secs_f64());
     print!("{out}");
+    if *settings == Settings::default() {
+        let section = format!(
+            "## The paper's tables\n\n`cargo xtask bench`: the paper's Tables 1 and 2 on this machine beside the paper's own figures, the field's time against grid size on 1 and 2 threads, and re-planning on a kept field.\n\n```text\n{out}```\n"
+        );
+        crate::realmaps::write_section(Path::new("docs/benchmarks.md"), "bench", &section)?;
+        println!("wrote the tables into docs/benchmarks.md");
+    }
     std::fs::create_dir_all("target/bench").context("creating target/bench")?;
     std::fs::write("target/bench/bench.json", serde_json::to_string_pretty(&report)?)
         .context("writing target/bench/bench.json")?;

@@ -242,7 +242,7 @@ fn main() -> Result<()> {
         Some("drive") => drive::run(&drive::Settings::parse(&args[1..])?),
         Some("realmaps") => realmaps::run(&realmaps::Settings::parse(&args[1..])?),
         Some("tpcap") => {
-            let repeats = count_option(&args, "tpcap", "--repeats", 5)?;
+            let repeats = count_option(&args, "tpcap", "--repeats", tpcap::DEFAULT_REPEATS)?;
             tpcap::run(repeats)
         }
         _ => bail!("{USAGE}"),

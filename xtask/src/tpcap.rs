@@ -11,6 +11,7 @@ use kinopath::pipeline;
 use kinopath::tracker::{Disturbance, DrivenState, TrackerConfig};
 use kinopath::vehicle_model::{Footprint, VehicleParams};
 use serde_json::json;
+use std::fmt::Write as _;
 use std::path::Path;
 
 /// The obstacle-free Reeds–Shepp length of each case (a lower bound on any
@@ -99,12 +100,45 @@ fn noisy_drive(
     Ok(pool.install(|| pipeline::drive(world, &path, &settings.profile, &tracker))?.drive.metrics)
 }
 
-/// Plans every case `repeats` times and prints the table.
+/// The table's last line: how many were planned, and the median and worst
+/// planning times.
+fn summary(mut plan_times: Vec<f64>) -> String {
+    plan_times.sort_by(f64::total_cmp);
+    match (plan_times.get(plan_times.len() / 2), plan_times.last()) {
+        (Some(&med), Some(&max)) => format!(
+            "{} of 20 planned; planning time median {:.1} ms, worst {:.1} ms\n",
+            plan_times.len(),
+            med * 1e3,
+            max * 1e3
+        ),
+        _ => String::new(),
+    }
+}
+
+/// Writes the printed table into `docs/benchmarks.md`.
+fn write_table(table: &str) -> Result<()> {
+    let section = format!(
+        "## TPCAP\n\n`cargo xtask tpcap`: the 20 cases with the `tpcap` vehicle and the `parking` preset, median of {DEFAULT_REPEATS} plans each on a rayon pool of 2 threads; every smoothed pose judged against the obstacle polygons exactly, the drive with and without the default disturbances, and the competition's cost terms.\n\n```text\n{table}```\n"
+    );
+    crate::realmaps::write_section(Path::new("docs/benchmarks.md"), "tpcap", &section)?;
+    println!("wrote the TPCAP table into docs/benchmarks.md");
+    Ok(())
+}
+
+/// Plans per case when `--repeats` is not given; only such a run writes
+/// its table into `docs/benchmarks.md`.
+pub const DEFAULT_REPEATS: u64 = 5;
+
+/// Plans every case `repeats` times, prints the table and writes
+/// `target/bench/tpcap.json` (and, at the default repeats, the table into
+/// `docs/benchmarks.md`).
 pub fn run(repeats: u64) -> Result<()> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/tpcap");
     let bounds = rs_lower_bounds(&dir)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().context("building the rayon pool")?;
-    println!(
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
         "case  status      plan ms (median, max)  length m  / RS bound  gears  clearance m  goal mm / °    drive: goal mm / °  noisy mm / °  time s   10∫(a²+(vω)²)  10∫φ²   5·gears  100·t_f   field  search  smooth ms  expanded"
     );
     let mut rows = Vec::new();
@@ -119,7 +153,8 @@ pub fn run(repeats: u64) -> Result<()> {
         let status = pipeline::status_name(&outcome.result);
         let bound = bounds.get(case - 1).copied().unwrap_or(f64::NAN);
         let (Ok(plan), Some(smoothed), Some(driven)) = (&outcome.result, &outcome.smoothed, &outcome.driven) else {
-            println!(
+            let _ = writeln!(
+                out,
                 "{case:4}  {status:<10}  {:8.1} {:8.1}{:>141}  {:6.1}  {:6.1}  {:9.1}  {expanded:8}",
                 median * 1e3,
                 worst * 1e3,
@@ -149,7 +184,8 @@ pub fn run(repeats: u64) -> Result<()> {
         let gears = plan.cusps.len();
         let costs = cost_terms(&driven.drive.states, &world.vehicle, gears);
         let length = smoothed.stats.after.length_m;
-        println!(
+        let _ = writeln!(
+            out,
             "{case:4}  {status:<10}  {:8.1} {:8.1}       {length:8.2}  {:6.2}    {gears:5}  {clearance:11.3}  {:6.2} / {:5.3}   {:8.1} / {:4.2}  {:6.1} / {:4.2}  {:7.1}   {:12.1}  {:6.1}  {:7.0}  {:7.0}  {:6.1}  {:6.1}  {:9.1}  {expanded:8}",
             median * 1e3,
             worst * 1e3,
@@ -178,14 +214,10 @@ pub fn run(repeats: u64) -> Result<()> {
             "stage_median_s": { "field": field, "search": search, "smoothing": smoothing }, "expanded": expanded,
         }));
     }
-    plan_times.sort_by(f64::total_cmp);
-    if let (Some(&med), Some(&max)) = (plan_times.get(plan_times.len() / 2), plan_times.last()) {
-        println!(
-            "{} of 20 planned; planning time median {:.1} ms, worst {:.1} ms",
-            plan_times.len(),
-            med * 1e3,
-            max * 1e3
-        );
+    out.push_str(&summary(plan_times));
+    print!("{out}");
+    if repeats == DEFAULT_REPEATS {
+        write_table(&out)?;
     }
     std::fs::create_dir_all("target/bench").context("creating target/bench")?;
     std::fs::write(
