@@ -800,7 +800,8 @@ fn smooth_segment(
 /// fails (all of them when it could not be sampled). With `shape_first`, the
 /// shaped curve is checked before the sampled one, so that where it passes
 /// one check serves, unless the sampled curve already turns too tightly
-/// (over the 22 scenes of the README this skips only attempts that fail).
+/// (over `parking`, `random-100` and the 20 TPCAP cases this skips only
+/// attempts that fail).
 fn checked_curve(
     samples: Option<Vec<Sample>>,
     shape_first: bool,
