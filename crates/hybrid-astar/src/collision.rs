@@ -32,6 +32,11 @@ use kinopath_voronoi_field::VoronoiField;
 use std::cell::OnceCell;
 use std::num::NonZeroUsize;
 
+mod coarse_pass;
+
+use coarse_pass::ArcSteps;
+pub use coarse_pass::FanOut;
+
 /// A motion from `start` along an arc of curvature `kappa` (1/m) for
 /// `distance_m` (negative in reverse), as [`CollisionChecker::arc_is_free`]
 /// takes it.
@@ -99,6 +104,10 @@ pub struct CollisionChecker<'a> {
     /// Centres (vehicle frame) of discs of radius half the width that lie
     /// inside the body: an obstacle cell centre in one of them is a certain hit.
     inscribed: Vec<Point2>,
+    /// How near a disc centre's cell must be to an occupied cell centre by
+    /// the distance map for a certain hit, m: half the width less half a
+    /// cell diagonal (the map value is between cell centres).
+    certain_reach_m: Real,
 }
 
 impl<'a> CollisionChecker<'a> {
@@ -119,7 +128,18 @@ impl<'a> CollisionChecker<'a> {
         // Slices of a quarter of the width: discs of about 0.56 of the half width.
         let rows = footprint.two_row_disc_cover((2.0 * footprint.length_m() / half_width).ceil() as usize);
         let coarse = CoarseOccupancy::new(grid, Self::COARSE_FACTOR);
-        Self { grid, coarse, field, cover: footprint.default_disc_cover(), rows, footprint, sweep_step_m, inscribed }
+        let certain_reach_m = half_width - 0.5 * grid.spec().resolution_m() * std::f64::consts::SQRT_2;
+        Self {
+            grid,
+            coarse,
+            field,
+            cover: footprint.default_disc_cover(),
+            rows,
+            footprint,
+            sweep_step_m,
+            inscribed,
+            certain_reach_m,
+        }
     }
 
     /// Grid cells per side of the coarse cells the exact polygon tests scan
@@ -275,10 +295,10 @@ impl<'a> CollisionChecker<'a> {
     /// from the disc centre is at most the map value plus half a diagonal.
     fn certainly_hits(&self, pose: &PlacedPose) -> bool {
         let spec = self.grid.spec();
-        let reach = 0.5 * self.footprint.width_m() - 0.5 * spec.resolution_m() * std::f64::consts::SQRT_2;
-        self.inscribed
-            .iter()
-            .any(|&c| spec.cell_of(pose.to_world(c)).is_some_and(|cell| self.field.obstacle_distance_at(cell) < reach))
+        self.inscribed.iter().any(|&c| {
+            spec.cell_of(pose.to_world(c))
+                .is_some_and(|cell| self.field.obstacle_distance_at(cell) < self.certain_reach_m)
+        })
     }
 
     fn grown_is_free(&self, pose: &Pose2, margin_m: Real) -> bool {
@@ -403,7 +423,8 @@ impl<'a> CollisionChecker<'a> {
         self.arc_certainly_hits_from(&MotionStart::new(*start), kappa, distance_m)
     }
 
-    /// [`Self::arc_certainly_hits`] from a kept start.
+    /// [`Self::arc_certainly_hits`] from a kept start, its poses stepped
+    /// ([`coarse_pass`]).
     fn arc_certainly_hits_from(&self, start: &MotionStart, kappa: Real, distance_m: Real) -> bool {
         let length = distance_m.abs();
         // A curvature that is not finite has no pose along it, the start's
@@ -411,14 +432,17 @@ impl<'a> CollisionChecker<'a> {
         if !(length.is_finite() && kappa.is_finite()) {
             return false;
         }
-        let coarse = (length / (0.5 * self.footprint.width_m())).ceil() as usize;
         // At the start itself the arc's pose is the start's (to the sign of a
         // zero), kept.
-        *start.certainly_hits.get_or_init(|| self.certainly_hits(&start.placed))
-            || (1..=coarse).any(|i| {
-                let s = length * i as Real / coarse as Real;
-                self.certainly_hits(&start.placed.along_arc(kappa, distance_m.signum() * s))
-            })
+        if *start.certainly_hits.get_or_init(|| self.certainly_hits(&start.placed)) {
+            return true;
+        }
+        let coarse = (length / (0.5 * self.footprint.width_m())).ceil() as usize;
+        if coarse == 0 {
+            return false;
+        }
+        let mut steps = ArcSteps::new(&start.placed, kappa, distance_m / coarse as Real);
+        (1..=coarse).any(|_| self.next_certainly_hits(&mut steps))
     }
 
     /// Whether the whole motion from `start` along an arc of curvature `kappa`
@@ -759,6 +783,32 @@ mod tests {
             }
             if (0..=samples).all(|i| check.grown_is_free(&along(i), 0.15)) {
                 proptest::prop_assert!(check.arc_is_free(&start, kappa, distance));
+            }
+        }
+
+        /// A motion the coarse pass calls a certain hit is one the sweep
+        /// fails, at any curvature up to full lock and far past it, straight
+        /// to the last bit, and any length: the pass only ever spares the
+        /// sweep, never changes a verdict.
+        #[test]
+        fn a_certain_hit_is_a_motion_the_sweep_fails(
+            posts in proptest::collection::vec((1.0..29.0_f64, 1.0..19.0_f64, 0.05..0.6_f64), 1..12),
+            start in (3.0..27.0_f64, 3.0..17.0_f64, -3.2..3.2_f64),
+            steer in -3.0..3.0_f64,
+            straight in 0..4_u8,
+            distance in -30.0..30.0_f64,
+        ) {
+            let (grid, field) = among_posts(&posts);
+            let car = VehicleParams::tpcap();
+            let check = CollisionChecker::new(&car, &grid, &field);
+            let start = Pose2::new(start.0, start.1, start.2);
+            let kappa = match straight {
+                0 => 0.0,
+                1 => steer * 1e-7,
+                _ => steer / car.min_turning_radius_m(),
+            };
+            if check.arc_certainly_hits(&start, kappa, distance) {
+                proptest::prop_assert!(!check.arc_sweep_is_free(&start, kappa, distance));
             }
         }
 

@@ -466,6 +466,8 @@ struct Resolved {
     kappas: Vec<Real>,
     steers: Vec<Real>,
     radius_m: Real,
+    /// The wheel angle of a turn at `radius_m`, rad.
+    shot_steer_rad: Real,
     switch_m: Real,
     steer_change_m: Real,
 }
@@ -551,13 +553,15 @@ impl SearchConfig {
         let max_steer = vehicle.max_steer_rad() * (1.0 - self.steer_headroom);
         let steers: Vec<Real> = (-n..=n).map(|i| max_steer * i as Real / n as Real).collect();
         let kappas = steers.iter().map(|&s| curvature_from_steer(vehicle.wheelbase_m(), s)).collect();
+        let radius_m = vehicle.wheelbase_m() / max_steer.tan();
         Resolved {
             cell_m,
             step_m,
             heading_bins: self.heading_bins,
             kappas,
             steers,
-            radius_m: vehicle.wheelbase_m() / max_steer.tan(),
+            radius_m,
+            shot_steer_rad: steer_from_curvature(vehicle.wheelbase_m(), 1.0 / radius_m).abs(),
             switch_m: self.switch_penalty_for(vehicle),
             steer_change_m: self
                 .steer_change_penalty_m
@@ -618,6 +622,8 @@ struct Search<'a> {
     open: BinaryHeap<Open>,
     /// The analytic paths of the last attempt (a buffer kept for the next).
     shots: Vec<Tried>,
+    /// The order the shots are tried in (indices into `shots`), kept with them.
+    shot_order: Vec<usize>,
     stats: SearchStats,
 }
 
@@ -819,6 +825,7 @@ fn search_one(
             best: KeyMap::default(),
             open: BinaryHeap::new(),
             shots: Vec::new(),
+            shot_order: Vec::new(),
             // The expansion limit is shared by the rounds.
             stats: SearchStats { expanded: stats.expanded, ..SearchStats::default() },
         };
@@ -1132,7 +1139,12 @@ impl Search<'_> {
                     field_sum += self.field_at(&placed.along_arc(kappa, signed * j as Real / pieces as Real));
                 }
             }
-            let steer = steer_from_curvature(self.problem.vehicle.wheelbase_m(), kappa).abs();
+            // A shot's turns are all at the search's radius, whose wheel angle is kept.
+            let steer = if kappa.abs().to_bits() == (1.0 / self.resolved.radius_m).to_bits() {
+                self.resolved.shot_steer_rad
+            } else {
+                steer_from_curvature(self.problem.vehicle.wheelbase_m(), kappa).abs()
+            };
             cost += length * (1.0 + self.reverse_charge(back) + c.steer_penalty * steer)
                 + c.voronoi_penalty * field_sum * length / pieces as Real;
             if with_field {
@@ -1181,18 +1193,32 @@ impl Search<'_> {
         for c in &mut candidates {
             c.bound = self.shot_cost(node, c.legs(), false);
         }
-        candidates.sort_by(|a, b| a.bound.total_cmp(&b.bound).then(a.length_m.total_cmp(&b.length_m)));
+        // Their indices are sorted, not the candidates (a few hundred bytes each).
+        let mut order = std::mem::take(&mut self.shot_order);
+        order.clear();
+        order.extend(0..candidates.len());
+        order.sort_by(|&a, &b| {
+            let (a, b) = (&candidates[a], &candidates[b]);
+            a.bound.total_cmp(&b.bound).then(a.length_m.total_cmp(&b.length_m))
+        });
         let checker = &self.checker;
         // The cheap certain-hit pass over the whole path first (most shots
-        // fail, and often far from where they start), then the sweep.
-        let is_free = |segments: &[(bool, Real, Real)]| {
-            !legs(node.placed.pose, segments)
-                .any(|(pose, kappa, signed)| checker.arc_certainly_hits(&pose, kappa, signed))
+        // fail, most within their first motion), then the sweep. The first
+        // motions all start at the node: each curvature and direction is
+        // stepped once for all the candidates that begin with it.
+        let mut fan = checker.fan_out(node.placed);
+        let mut is_free = |segments: &[(bool, Real, Real)]| {
+            let Some(&(back, kappa, length)) = segments.first() else { return true };
+            !fan.certainly_hits(kappa, if back { -length } else { length })
+                && !legs(node.placed.pose, segments)
+                    .skip(1)
+                    .any(|(pose, kappa, signed)| checker.arc_certainly_hits(&pose, kappa, signed))
                 && legs(node.placed.pose, segments)
                     .all(|(pose, kappa, signed)| checker.arc_sweep_is_free(&pose, kappa, signed))
         };
         let mut best: Option<(Real, usize)> = None;
-        for (i, tried) in candidates.iter().enumerate() {
+        for &i in &order {
+            let tried = &candidates[i];
             let beat = best.map_or(ceiling, |(cost, _)| cost);
             if tried.bound >= beat {
                 break;
@@ -1217,6 +1243,7 @@ impl Search<'_> {
             (cost, shot)
         });
         self.shots = candidates;
+        self.shot_order = order;
         found
     }
 
@@ -1422,6 +1449,7 @@ mod tests {
                 best: KeyMap::default(),
                 open: BinaryHeap::new(),
                 shots: Vec::new(),
+                shot_order: Vec::new(),
                 stats: SearchStats::default(),
             };
             search.h_analytic(&at)
