@@ -150,9 +150,11 @@ pub struct SmootherConfig {
     pub heading_tube_rad: Real,
     /// A smoothed segment may ask for no more reversals of the steering (of
     /// `atan(L·κ)`, each a turn back by more than this, rad) than the
-    /// segment as given; one that asks for more is given back as it was, so
-    /// smoothing never adds work for the steering wheel. The tracker's
-    /// default correction dead band; `None` turns the rule off.
+    /// segment as given, both counted from where the wheels are as the
+    /// segment starts (straight at the path's start; after a cusp, at the
+    /// given path's curvature before it); one that asks for more is given
+    /// back as it was, so smoothing never adds work for the steering wheel.
+    /// The tracker's default correction dead band; `None` turns the rule off.
     pub steering_dead_band_rad: Option<Real>,
     /// `w_ρ`: weight of the Voronoi field term, 1/m.
     pub voronoi_weight: Real,
@@ -421,15 +423,26 @@ struct Segment {
     raw: Vec<Pose2>,
     raw_kappa: Vec<Real>,
     reverse: bool,
+    /// The curvature the wheels are at when the segment starts: 0 (the
+    /// wheels straight, as the tracker starts) for the path's first; after a
+    /// cusp, where the wheels turn at rest, the last of the segment before
+    /// as the search gave it (the segments are smoothed apart).
+    entry_kappa: Real,
 }
 
 impl Segment {
     /// Whether `samples` ask for more reversals of the steering, beyond
     /// `dead_band_rad`, than the segment as given.
+    /// Both are counted from the wheels' angle as the segment starts
+    /// (`entry_kappa`): a smoothed start that curves the other way from
+    /// where the wheels are makes them turn back once more.
     fn asks_more_reversals(&self, samples: &[Sample], vehicle: &VehicleParams, dead_band_rad: Real) -> bool {
         let wheelbase = vehicle.wheelbase_m();
-        SteeringReversals::of_curvatures(samples.iter().map(|a| a.kappa), wheelbase, dead_band_rad)
-            > SteeringReversals::of_curvatures(self.raw_kappa.iter().copied(), wheelbase, dead_band_rad)
+        let entry = std::iter::once(self.entry_kappa);
+        let smoothed = entry.clone().chain(samples.iter().map(|a| a.kappa));
+        let given = entry.chain(self.raw_kappa.iter().copied());
+        SteeringReversals::of_curvatures(smoothed, wheelbase, dead_band_rad)
+            > SteeringReversals::of_curvatures(given, wheelbase, dead_band_rad)
     }
 
     /// The segment as it was given, with the objective there and the counts.
@@ -604,11 +617,17 @@ fn split(path: &[PathPose]) -> Vec<Segment> {
     match path {
         [] => return Vec::new(),
         [only] => {
-            return vec![Segment { raw: vec![only.pose], raw_kappa: vec![0.0], reverse: only.reverse }];
+            return vec![Segment {
+                raw: vec![only.pose],
+                raw_kappa: vec![0.0],
+                reverse: only.reverse,
+                entry_kappa: 0.0,
+            }];
         }
         _ => {}
     }
     let bounds: Vec<usize> = std::iter::once(0).chain(cusps(path)).chain(std::iter::once(path.len() - 1)).collect();
+    let mut entry_kappa = 0.0;
     bounds
         .windows(2)
         .map(|w| {
@@ -617,7 +636,8 @@ fn split(path: &[PathPose]) -> Vec<Segment> {
             let raw: Vec<Pose2> = path[lo..=hi].iter().map(|p| p.pose).collect();
             let mut raw_kappa: Vec<Real> = raw.windows(2).map(|w| arc_curvature(&w[0], &w[1], reverse)).collect();
             raw_kappa.push(raw_kappa.last().copied().unwrap_or(0.0));
-            Segment { raw, raw_kappa, reverse }
+            let entry = std::mem::replace(&mut entry_kappa, raw_kappa[raw_kappa.len() - 1]);
+            Segment { raw, raw_kappa, reverse, entry_kappa: entry }
         })
         .collect()
 }

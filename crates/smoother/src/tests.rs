@@ -234,6 +234,42 @@ fn smoothing_adds_no_steering_reversals() {
 }
 
 #[test]
+fn reversals_are_counted_from_where_the_wheels_are() {
+    // A path that turns right from the start, then backs up turning left:
+    // the first segment starts with the wheels straight, the second with
+    // them where the first left them.
+    let car = VehicleParams::tpcap();
+    let forward = arcs(Pose2::new(5.0, 10.0, 0.0), &[(-0.1, 3.0)]);
+    let end = forward[forward.len() - 1].pose;
+    let backward = arcs(end, &[(0.1, -3.0)]);
+    let path: Vec<PathPose> = forward.iter().copied().chain(backward.iter().skip(1).copied()).collect();
+    let segments = split(&path);
+    assert_eq!(segments.len(), 2);
+    assert_eq!(segments[0].entry_kappa, 0.0);
+    let first_end = segments[0].raw_kappa[segments[0].raw_kappa.len() - 1];
+    assert!((first_end + 0.1).abs() < 1e-6, "the first segment ends at κ = {first_end}");
+    assert_eq!(segments[1].entry_kappa, first_end);
+    // Curving left first and then right asks the wheels, straight at the
+    // start, to turn back once; the given segment (right all along) never.
+    // Counted from its own first value the smoothed one would look as good.
+    let first = &segments[0];
+    let samples: Vec<Sample> = first
+        .raw
+        .iter()
+        .enumerate()
+        .map(|(k, &pose)| {
+            let t = k as Real / (first.raw.len() - 1) as Real;
+            Sample { pose, kappa: 0.05 - 0.15 * t, interval: k }
+        })
+        .collect();
+    assert_eq!(SteeringReversals::of_curvatures(samples.iter().map(|a| a.kappa), car.wheelbase_m(), 0.01), 0);
+    assert!(first.asks_more_reversals(&samples, &car, 0.01));
+    let same_way: Vec<Sample> =
+        samples.iter().map(|a| Sample { kappa: -0.05 - 0.05 * a.interval as Real / 30.0, ..*a }).collect();
+    assert!(!first.asks_more_reversals(&same_way, &car, 0.01));
+}
+
+#[test]
 fn levenberg_marquardt_needs_far_fewer_iterations() {
     let w = world(&[(30.0, 1.0, 33.0, 6.5)]);
     let base = arcs(Pose2::new(5.0, 8.0, 0.0), &[(0.0, 20.0), (0.1, 10.0), (0.0, 15.0)]);
