@@ -238,6 +238,17 @@ impl ObstacleHeuristic {
         let cells = Arc::clone(&self.cells);
         let (w, h) = (cells.width as i32, cells.height as i32);
         let costs = &cells.cost_per_m;
+        // The moves as index offsets, for cells two or more from the edge
+        // (where every move stays on the grid): the same moves in the same
+        // order, without the per-move bounds arithmetic.
+        let row = cells.width as isize;
+        let offsets = MOVES.map(|(dx, dy, _)| dy as isize * row + dx as isize);
+        let passed = MOVES.map(|(dx, dy, _)| {
+            let a = (dy / 2) as isize * row + (dx / 2) as isize;
+            let b = (dy - dy / 2) as isize * row + (dx - dx / 2) as isize;
+            (a, b)
+        });
+        let (tx, ty) = (self.toward.0 as f32, self.toward.1 as f32);
         while !self.settled[target] {
             let Some((_, cell)) = self.open.pop() else { return };
             let i = cell as usize;
@@ -251,30 +262,33 @@ impl ObstacleHeuristic {
             self.settled_count += 1;
             let (x, y) = ((i % cells.width) as i32, (i / cells.width) as i32);
             let here = costs[i];
-            for &(dx, dy, length) in &MOVES {
+            let inside = x >= 2 && y >= 2 && x < w - 2 && y < h - 2;
+            for (m, &(dx, dy, length)) in MOVES.iter().enumerate() {
                 let (nx, ny) = (x + dx, y + dy);
-                if nx < 0 || ny < 0 || nx >= w || ny >= h {
-                    continue;
-                }
-                let j = (ny * w + nx) as usize;
+                let j = if inside {
+                    i.wrapping_add_signed(offsets[m])
+                } else {
+                    if nx < 0 || ny < 0 || nx >= w || ny >= h {
+                        continue;
+                    }
+                    (ny * w + nx) as usize
+                };
                 let there = costs[j];
                 if !there.is_finite() || self.settled[j] {
                     continue;
                 }
+                // A knight's move passes over two cells, which must be open.
                 if dx.abs() + dy.abs() == 3 {
-                    // A knight's move passes over two cells, which must be open.
-                    let (ax, ay) = (x + dx / 2, y + dy / 2);
-                    let (bx, by) = (x + dx - dx / 2, y + dy - dy / 2);
-                    let a = (ay * w + ax) as usize;
-                    let b = (by * w + bx) as usize;
-                    if !(costs[a].is_finite() && costs[b].is_finite()) {
+                    let (a, b) = passed[m];
+                    if !(costs[i.wrapping_add_signed(a)].is_finite() && costs[i.wrapping_add_signed(b)].is_finite()) {
                         continue;
                     }
                 }
                 let ng = g + length * 0.5 * (here + there);
                 if ng < self.g[j] {
                     self.g[j] = ng;
-                    self.open.push(ng + self.estimate(j), j as u32);
+                    // `estimate(j)`, from the coordinates at hand.
+                    self.open.push(ng + (nx as f32 - tx).hypot(ny as f32 - ty), j as u32);
                 }
             }
         }
