@@ -88,6 +88,12 @@ pub struct CostGrid {
     /// Cost per metre of each cell, infinite where shut.
     cost_per_m: Vec<f32>,
     params: ObstacleHeuristicParams,
+    /// The moves as index offsets, for cells two or more from the edge
+    /// (where every move stays on the grid): the same moves in the same
+    /// order, without the per-move bounds arithmetic.
+    offsets: [isize; 16],
+    /// The offsets of the two cells each knight's move passes over.
+    passed: [(isize, isize); 16],
 }
 
 impl CostGrid {
@@ -123,6 +129,13 @@ impl CostGrid {
                 }
             }
         }
+        let row = width as isize;
+        let offsets = MOVES.map(|(dx, dy, _)| dy as isize * row + dx as isize);
+        let passed = MOVES.map(|(dx, dy, _)| {
+            let a = (dy / 2) as isize * row + (dx / 2) as isize;
+            let b = (dy - dy / 2) as isize * row + (dx - dx / 2) as isize;
+            (a, b)
+        });
         Self {
             origin: spec.origin(),
             cell_m: spec.resolution_m() * factor as Real,
@@ -130,6 +143,8 @@ impl CostGrid {
             height,
             cost_per_m,
             params: *params,
+            offsets,
+            passed,
         }
     }
 
@@ -235,19 +250,13 @@ impl ObstacleHeuristic {
 
     /// Settles cells until `target` is (or nothing is left open).
     fn settle(&mut self, target: usize) {
+        if self.settled[target] {
+            return;
+        }
         let cells = Arc::clone(&self.cells);
         let (w, h) = (cells.width as i32, cells.height as i32);
         let costs = &cells.cost_per_m;
-        // The moves as index offsets, for cells two or more from the edge
-        // (where every move stays on the grid): the same moves in the same
-        // order, without the per-move bounds arithmetic.
-        let row = cells.width as isize;
-        let offsets = MOVES.map(|(dx, dy, _)| dy as isize * row + dx as isize);
-        let passed = MOVES.map(|(dx, dy, _)| {
-            let a = (dy / 2) as isize * row + (dx / 2) as isize;
-            let b = (dy - dy / 2) as isize * row + (dx - dx / 2) as isize;
-            (a, b)
-        });
+        let (offsets, passed) = (&cells.offsets, &cells.passed);
         let (tx, ty) = (self.toward.0 as f32, self.toward.1 as f32);
         while !self.settled[target] {
             let Some((_, cell)) = self.open.pop() else { return };
