@@ -18,7 +18,8 @@ use crate::obstacle_heuristic::{CostGrid, HeuristicCache, ObstacleHeuristic, Obs
 use crate::{dubins, reeds_shepp};
 use kinopath_grid::OccupancyGrid;
 use kinopath_vehicle_model::{
-    PlacedPose, Point2, Pose2, Real, VehicleParams, arc_pose, curvature_from_steer, steer_from_curvature,
+    PlacedPose, Point2, Pose2, Real, VehicleParams, arc_pose, curvature_from_steer, normalize_angle,
+    steer_from_curvature,
 };
 use kinopath_voronoi_field::VoronoiField;
 use std::cmp::Ordering;
@@ -382,9 +383,20 @@ struct Open {
     f: Real,
     g: Real,
     node: u32,
-    /// Whether `f` includes the analytic (Reeds–Shepp or Dubins) heuristic;
-    /// entries are first queued on the cheap 2-D heuristic alone.
-    full: bool,
+    /// How much of the heuristic `f` includes: entries are first queued on
+    /// the cheap 2-D heuristic alone.
+    stage: Stage,
+}
+
+/// How much of the heuristic an open entry's `f` includes ([`Search::push`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stage {
+    /// The 2-D heuristic alone.
+    Planar,
+    /// A lower bound on the analytic heuristic ([`Search::h_analytic_bound`]).
+    Bound,
+    /// The analytic (Reeds–Shepp or Dubins) heuristic too.
+    Full,
 }
 
 impl Eq for Open {}
@@ -957,6 +969,20 @@ impl Search<'_> {
         analytic.unwrap_or(0.0)
     }
 
+    /// A lower bound on [`Self::h_analytic`], cheap: every Reeds–Shepp (or
+    /// Dubins) path is at least as long as the straight line to the goal
+    /// and turns the heading, at radius `r`, by at least the wrapped
+    /// difference of the headings, and no metre costs less than 1. It is
+    /// shortened by a millionth so that rounding never lifts it above the
+    /// heuristic it bounds: the order of expansions stays the full one.
+    fn h_analytic_bound(&self, pose: &Pose2) -> Real {
+        let goal = &self.problem.goal;
+        let straight = pose.distance_to(goal);
+        let turn = self.resolved.radius_m * normalize_angle(goal.theta() - pose.theta()).abs();
+        let bound = straight.max(turn) * (1.0 - 1e-6);
+        if bound.is_finite() { bound } else { 0.0 }
+    }
+
     /// Queues a node on the cheap 2-D heuristic; the analytic one is added
     /// when the node reaches the front of the queue (lazy evaluation: most
     /// queued nodes are never expanded, so most analytic lengths are never
@@ -970,7 +996,7 @@ impl Search<'_> {
         let index = self.nodes.len() as u32;
         self.best.insert(node.key, index);
         self.nodes.push(node);
-        self.open.push(Open { f, g: node.g, node: index, full: false });
+        self.open.push(Open { f, g: node.g, node: index, stage: Stage::Planar });
     }
 
     fn run(&mut self, started: Instant) -> Result<(u32, Shot), Halt> {
@@ -994,7 +1020,7 @@ impl Search<'_> {
         let patience = if self.backward { self.config.shot_patience_from_goal } else { self.config.shot_patience };
         let mut found: Option<(Real, u32, Shot)> = None;
         let mut give_up_at = usize::MAX;
-        while let Some(Open { f, g, node, full }) = self.open.pop() {
+        while let Some(Open { f, g, node, stage }) = self.open.pop() {
             if let Some((cost, _, _)) = &found
                 && (f >= *cost || self.stats.expanded >= give_up_at)
             {
@@ -1005,10 +1031,20 @@ impl Search<'_> {
             if g > current.g || self.best.get(&current.key) != Some(&node) {
                 continue;
             }
-            if !full {
+            // The analytic heuristic costs dozens of arctangents: a node
+            // whose cheap bound on it already puts it behind the front goes
+            // back on that bound, and most such are never taken out again.
+            if stage == Stage::Planar {
+                let with_bound = current.g + self.config.heuristic_weight * self.h_analytic_bound(&current.placed.pose);
+                if with_bound > f {
+                    self.open.push(Open { f: with_bound, g, node, stage: Stage::Bound });
+                    continue;
+                }
+            }
+            if stage != Stage::Full {
                 let with_analytic = current.g + self.config.heuristic_weight * self.h_analytic(&current.placed.pose);
                 if with_analytic > f {
-                    self.open.push(Open { f: with_analytic, g, node, full: true });
+                    self.open.push(Open { f: with_analytic, g, node, stage: Stage::Full });
                     continue;
                 }
             }
@@ -1423,36 +1459,71 @@ mod tests {
         assert!(p.cost >= p.length_m);
     }
 
-    #[test]
-    fn the_analytic_heuristic_charges_reversing_as_the_search_does() {
+    /// The analytic heuristic at `at` of a search of `config` to `goal`
+    /// (from the goal when `backward`) for the TPCAP car, with its cheap
+    /// lower bound.
+    fn analytic_heuristics(at: Pose2, goal: Pose2, backward: bool, config: &SearchConfig) -> (Real, Real) {
         let grid = yard(false);
         let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
         let car = VehicleParams::tpcap();
+        let checker = CollisionChecker::new(&car, &grid, &field);
+        let params = ObstacleHeuristicParams { clearance_m: 0.0, factor: 10, voronoi_penalty: 0.0 };
+        let cells = std::sync::Arc::new(CostGrid::new(&grid, field.obstacle_distances(), &[], &params));
+        let heuristic = ObstacleHeuristic::new(cells, goal.position(), at.position());
+        let search = Search {
+            problem: Problem { vehicle: &car, grid: &grid, field: &field, start: at, goal },
+            backward,
+            race: None,
+            config,
+            resolved: config.resolve(&car),
+            checker,
+            heuristic,
+            nodes: Vec::new(),
+            best: KeyMap::default(),
+            open: BinaryHeap::new(),
+            shots: Vec::new(),
+            shot_order: Vec::new(),
+            stats: SearchStats::default(),
+        };
+        (search.h_analytic(&at), search.h_analytic_bound(&at))
+    }
+
+    proptest::proptest! {
+        /// The cheap bound never exceeds the analytic heuristic it stands
+        /// for, whichever search and heuristic (so the order of expansions
+        /// is the full heuristic's), and is the heuristic itself, but for
+        /// its millionth, straight ahead or on the spot.
+        #[test]
+        fn the_cheap_bound_is_below_the_analytic_heuristic(
+            at in (-30.0..30.0_f64, -30.0..30.0_f64, -3.2..3.2_f64),
+            goal in (-30.0..30.0_f64, -30.0..30.0_f64, -3.2..3.2_f64),
+            backward in proptest::bool::ANY,
+            which in 0..3_u8,
+        ) {
+            let config = match which {
+                0 => SearchConfig::default(),
+                1 => SearchConfig { gear_rate_heuristic_from_start: true, ..SearchConfig::default() },
+                _ => SearchConfig { motion: Motion::ForwardOnly, ..SearchConfig::default() },
+            };
+            let backward = backward && config.motion == Motion::ForwardAndReverse;
+            let (at, goal) = (Pose2::new(at.0, at.1, at.2), Pose2::new(goal.0, goal.1, goal.2));
+            let (h, bound) = analytic_heuristics(at, goal, backward, &config);
+            proptest::prop_assert!(bound >= 0.0 && bound < h || h == 0.0 && bound == 0.0, "{} against {}", bound, h);
+            let ahead = Pose2::new(at.x() + 7.0 * at.theta().cos(), at.y() + 7.0 * at.theta().sin(), at.theta());
+            let (h, bound) = analytic_heuristics(at, ahead, false, &SearchConfig::default());
+            proptest::prop_assert!(bound < h && bound > h * (1.0 - 2e-6), "{} against {}", bound, h);
+            let turned = Pose2::new(at.x(), at.y(), at.theta() + 1.0);
+            let (h, bound) = analytic_heuristics(at, turned, false, &SearchConfig::default());
+            proptest::prop_assert!(bound < h, "{} against {}", bound, h);
+        }
+    }
+
+    #[test]
+    fn the_analytic_heuristic_charges_reversing_as_the_search_does() {
         let from = Pose2::new(12.0, 10.0, 0.0);
         let behind = Pose2::new(4.0, 10.0, 0.0);
-        let checker = CollisionChecker::new(&car, &grid, &field);
-        // The analytic heuristic at `at` of a search of `config` to `goal`,
-        // from the goal when `backward`.
         let h = |at: Pose2, goal: Pose2, backward: bool, config: &SearchConfig| {
-            let params = ObstacleHeuristicParams { clearance_m: 0.0, factor: 10, voronoi_penalty: 0.0 };
-            let cells = std::sync::Arc::new(CostGrid::new(&grid, field.obstacle_distances(), &[], &params));
-            let heuristic = ObstacleHeuristic::new(cells, goal.position(), at.position());
-            let search = Search {
-                problem: Problem { vehicle: &car, grid: &grid, field: &field, start: at, goal },
-                backward,
-                race: None,
-                config,
-                resolved: config.resolve(&car),
-                checker: checker.clone(),
-                heuristic,
-                nodes: Vec::new(),
-                best: KeyMap::default(),
-                open: BinaryHeap::new(),
-                shots: Vec::new(),
-                shot_order: Vec::new(),
-                stats: SearchStats::default(),
-            };
-            search.h_analytic(&at)
+            analytic_heuristics(at, goal, backward, config).0
         };
         let both = SearchConfig { gear_rate_heuristic_from_start: true, ..SearchConfig::default() };
         // 8 m straight back: dear for the search from the start, which
