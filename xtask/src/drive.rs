@@ -108,7 +108,8 @@ fn drive_scene(scenario: &Scenario, controller: Controller) -> Result<Row> {
     let noisy = pipeline::drive(&world, &pipeline::smoothed_points(smoothed), &settings.profile, &noisy_tracker)?;
     let asked = [driven, polyline].map(|d| {
         let kappas = d.trajectory.points.iter().map(|p| p.kappa);
-        SteeringReversals::of_curvatures(kappas, world.vehicle.wheelbase_m(), settings.tracker.correction_dead_band_rad)
+        let band = settings.tracker.correction_dead_band_rad;
+        SteeringReversals::of_curvatures_from_straight(kappas, world.vehicle.wheelbase_m(), band)
     });
     Ok(Row {
         name: scenario.name.clone(),
@@ -164,7 +165,7 @@ pub fn run(settings: &Settings) -> Result<()> {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "| scene | goal mm / ° | with noise mm / ° | worst cusp stop mm / ° | max cross-track mm | corrections: smoothed / polyline | asked by the path: smoothed / polyline |"
+        "| scene | goal mm / ° | with noise mm / ° | worst cusp stop mm / ° | max cross-track mm | corrections: smoothed / polyline | asked by the path from straight wheels: smoothed / polyline |"
     );
     let _ = writeln!(out, "|---|---|---|---|---|---|---|");
     let mut misses = Vec::new();

@@ -151,6 +151,18 @@ impl SteeringReversals {
         Self::of(kappas.into_iter().map(|k| steer_from_curvature(wheelbase_m, k)), dead_band_rad)
     }
 
+    /// [`Self::of_curvatures`] of a path driven from rest with the wheels
+    /// straight, as a drive starts: counted from a straight wheel, so that a
+    /// path whose first turn the wheels must swing to, and then back from,
+    /// is charged that reversal as the tracker's corrections are.
+    pub fn of_curvatures_from_straight(
+        kappas: impl IntoIterator<Item = Real>,
+        wheelbase_m: Real,
+        dead_band_rad: Real,
+    ) -> usize {
+        Self::of_curvatures(std::iter::once(0.0).chain(kappas), wheelbase_m, dead_band_rad)
+    }
+
     /// Takes the next angle.
     pub fn push(&mut self, angle_rad: Real) {
         let moved = angle_rad - self.extreme;
@@ -279,5 +291,13 @@ mod tests {
         // Counted from the start: a first move within the dead band sets no trend.
         assert_eq!(SteeringReversals::of([0.0, 0.005, 0.0, 0.005], 0.01), 0);
         assert_eq!(SteeringReversals::of([], 0.01), 0);
+        // A path that starts at full left lock and straightens asks for none
+        // from its own start, but one from straight wheels, which swing left
+        // to it and then back.
+        let kappas = [0.2, 0.2, 0.1, 0.0];
+        assert_eq!(SteeringReversals::of_curvatures(kappas, 2.8, 0.01), 0);
+        assert_eq!(SteeringReversals::of_curvatures_from_straight(kappas, 2.8, 0.01), 1);
+        // Straight from the start, or turning one way all along: no more.
+        assert_eq!(SteeringReversals::of_curvatures_from_straight([0.0, 0.1, 0.2], 2.8, 0.01), 0);
     }
 }

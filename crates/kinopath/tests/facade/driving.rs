@@ -30,9 +30,14 @@ struct Table {
 
 /// The reversals of the steering the path itself asks for: of the steering
 /// angle of each profiled point's curvature, counted as the tracker counts the
-/// wheels'. The drive's corrections less these are the controller's own.
+/// wheels' (from straight wheels at the start). The drive's corrections less
+/// these are the controller's own.
 fn asked_reversals(trajectory: &Trajectory, wheelbase_m: f64, dead_band_rad: f64) -> usize {
-    SteeringReversals::of_curvatures(trajectory.points.iter().map(|p| p.kappa), wheelbase_m, dead_band_rad)
+    SteeringReversals::of_curvatures_from_straight(
+        trajectory.points.iter().map(|p| p.kappa),
+        wheelbase_m,
+        dead_band_rad,
+    )
 }
 
 fn drive_both(source: &str) -> Table {
