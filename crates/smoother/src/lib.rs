@@ -99,7 +99,9 @@ use crate::objective::{Body, Objective, P, Terms};
 use kinopath_grid::OccupancyGrid;
 use kinopath_hybrid_astar::collision::{ArcMotion, CollisionChecker};
 use kinopath_hybrid_astar::{PathPose, cusps};
-use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, SteeringReversals, VehicleParams};
+use kinopath_vehicle_model::{
+    DiscCover, Footprint, Point2, Pose2, Real, SteeringReversals, VehicleParams, steer_from_curvature,
+};
 use kinopath_voronoi_field::VoronoiField;
 use rayon::prelude::*;
 use std::cmp::Reverse;
@@ -150,10 +152,10 @@ pub struct SmootherConfig {
     pub heading_tube_rad: Real,
     /// A smoothed segment may ask for no more reversals of the steering (of
     /// `atan(L·κ)`, each a turn back by more than this, rad) than the
-    /// segment as given, both counted from where the wheels are as the
-    /// segment starts (straight at the path's start; after a cusp, at the
-    /// given path's curvature before it); one that asks for more is given
-    /// back as it was, so smoothing never adds work for the steering wheel.
+    /// segment as given, both counted on, as the tracker counts, from the
+    /// count over the given path before the segment (from straight wheels
+    /// at its start); one that asks for more is given back as it was, so
+    /// smoothing never adds work for the steering wheel.
     /// The tracker's default correction dead band; `None` turns the rule off.
     pub steering_dead_band_rad: Option<Real>,
     /// `w_ρ`: weight of the Voronoi field term, 1/m.
@@ -423,26 +425,27 @@ struct Segment {
     raw: Vec<Pose2>,
     raw_kappa: Vec<Real>,
     reverse: bool,
-    /// The curvature the wheels are at when the segment starts: 0 (the
-    /// wheels straight, as the tracker starts) for the path's first; after a
-    /// cusp, where the wheels turn at rest, the last of the segment before
-    /// as the search gave it (the segments are smoothed apart).
-    entry_kappa: Real,
+    /// The count of the wheels' reversals as the segment starts, as the
+    /// tracker keeps it: from straight wheels at the path's start over the
+    /// path before this segment as the search gave it (the segments are
+    /// smoothed apart), with the way the wheels were last turning.
+    entry: SteeringReversals,
 }
 
 impl Segment {
     /// Whether `samples` ask for more reversals of the steering, beyond
     /// `dead_band_rad`, than the segment as given.
-    /// Both are counted from the wheels' angle as the segment starts
-    /// (`entry_kappa`): a smoothed start that curves the other way from
-    /// where the wheels are makes them turn back once more.
-    fn asks_more_reversals(&self, samples: &[Sample], vehicle: &VehicleParams, dead_band_rad: Real) -> bool {
+    /// Both are counted on from where the count stands as the segment
+    /// starts (`entry`): a smoothed start that curves the other way from
+    /// where the wheels are, or were turning, makes them turn back once more.
+    fn asks_more_reversals(&self, samples: &[Sample], vehicle: &VehicleParams) -> bool {
         let wheelbase = vehicle.wheelbase_m();
-        let entry = std::iter::once(self.entry_kappa);
-        let smoothed = entry.clone().chain(samples.iter().map(|a| a.kappa));
-        let given = entry.chain(self.raw_kappa.iter().copied());
-        SteeringReversals::of_curvatures(smoothed, wheelbase, dead_band_rad)
-            > SteeringReversals::of_curvatures(given, wheelbase, dead_band_rad)
+        let count = |kappas: &mut dyn Iterator<Item = Real>| {
+            let mut counter = self.entry;
+            kappas.for_each(|k| counter.push(steer_from_curvature(wheelbase, k)));
+            counter.count()
+        };
+        count(&mut samples.iter().map(|a| a.kappa)) > count(&mut self.raw_kappa.iter().copied())
     }
 
     /// The segment as it was given, with the objective there and the counts.
@@ -517,7 +520,8 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     let d_max =
         config.obstacle_distance_m.unwrap_or_else(|| body_reach(&footprint, &body_offsets) + config.clearance_floor_m);
     let gauge = ClearanceGauge::new(&footprint, problem.field);
-    let segments = split(problem.path);
+    let band = config.steering_dead_band_rad.unwrap_or(0.0);
+    let segments = split(problem.path, problem.vehicle.wheelbase_m(), band);
     let check = Check { collision: &checker, clearance: &gauge, floor_m: config.clearance_floor_m };
     let mut input_samples: Vec<(Pose2, Real)> = Vec::with_capacity(problem.path.len());
     for (i, segment) in segments.iter().enumerate() {
@@ -612,22 +616,19 @@ fn body_reach(footprint: &Footprint, axis: &[Real]) -> Real {
     (0.5 * footprint.width_m()).hypot(0.5 * step)
 }
 
-/// Splits a path at its cusps; the cusp pose ends one segment and starts the next.
-fn split(path: &[PathPose]) -> Vec<Segment> {
+/// Splits a path at its cusps; the cusp pose ends one segment and starts the
+/// next. Each segment's `entry` counts the steering reversals (beyond
+/// `dead_band_rad`, of a vehicle of `wheelbase_m`) over the path before it.
+fn split(path: &[PathPose], wheelbase_m: Real, dead_band_rad: Real) -> Vec<Segment> {
+    let mut counter = SteeringReversals::new(0.0, dead_band_rad);
     match path {
         [] => return Vec::new(),
         [only] => {
-            return vec![Segment {
-                raw: vec![only.pose],
-                raw_kappa: vec![0.0],
-                reverse: only.reverse,
-                entry_kappa: 0.0,
-            }];
+            return vec![Segment { raw: vec![only.pose], raw_kappa: vec![0.0], reverse: only.reverse, entry: counter }];
         }
         _ => {}
     }
     let bounds: Vec<usize> = std::iter::once(0).chain(cusps(path)).chain(std::iter::once(path.len() - 1)).collect();
-    let mut entry_kappa = 0.0;
     bounds
         .windows(2)
         .map(|w| {
@@ -636,8 +637,11 @@ fn split(path: &[PathPose]) -> Vec<Segment> {
             let raw: Vec<Pose2> = path[lo..=hi].iter().map(|p| p.pose).collect();
             let mut raw_kappa: Vec<Real> = raw.windows(2).map(|w| arc_curvature(&w[0], &w[1], reverse)).collect();
             raw_kappa.push(raw_kappa.last().copied().unwrap_or(0.0));
-            let entry = std::mem::replace(&mut entry_kappa, raw_kappa[raw_kappa.len() - 1]);
-            Segment { raw, raw_kappa, reverse, entry_kappa: entry }
+            let entry = counter;
+            for &k in &raw_kappa {
+                counter.push(steer_from_curvature(wheelbase_m, k));
+            }
+            Segment { raw, raw_kappa, reverse, entry }
         })
         .collect()
 }
@@ -773,9 +777,8 @@ fn smooth_segment(
                 let after =
                     Objective { field: problem.field, terms, pinned: &pinned, tangents: &tangents, body }.value(&pts);
                 let pulled_back = pinned[2..=intervals].iter().filter(|&&p| p).count();
-                let more_reversals = config
-                    .steering_dead_band_rad
-                    .is_some_and(|band| segment.asks_more_reversals(&samples, problem.vehicle, band));
+                let more_reversals =
+                    config.steering_dead_band_rad.is_some() && segment.asks_more_reversals(&samples, problem.vehicle);
                 if after > before || more_reversals {
                     return unchanged(before, iterations, free, pulled_back, input_least);
                 }

@@ -234,39 +234,54 @@ fn smoothing_adds_no_steering_reversals() {
 }
 
 #[test]
-fn reversals_are_counted_from_where_the_wheels_are() {
-    // A path that turns right from the start, then backs up turning left:
-    // the first segment starts with the wheels straight, the second with
-    // them where the first left them.
+fn reversals_are_counted_on_from_where_the_wheels_are() {
     let car = VehicleParams::tpcap();
+    let band = 0.01;
+    let kappa = |steer: Real| steer.tan() / car.wheelbase_m();
+    // A path that turns right from the start, then backs up: the first
+    // segment is counted from straight wheels, the second on from the first.
     let forward = arcs(Pose2::new(5.0, 10.0, 0.0), &[(-0.1, 3.0)]);
     let end = forward[forward.len() - 1].pose;
     let backward = arcs(end, &[(0.1, -3.0)]);
     let path: Vec<PathPose> = forward.iter().copied().chain(backward.iter().skip(1).copied()).collect();
-    let segments = split(&path);
+    let segments = split(&path, car.wheelbase_m(), band);
     assert_eq!(segments.len(), 2);
-    assert_eq!(segments[0].entry_kappa, 0.0);
-    let first_end = segments[0].raw_kappa[segments[0].raw_kappa.len() - 1];
-    assert!((first_end + 0.1).abs() < 1e-6, "the first segment ends at κ = {first_end}");
-    assert_eq!(segments[1].entry_kappa, first_end);
+    assert_eq!(segments[0].entry, SteeringReversals::new(0.0, band));
+    let mut after_first = SteeringReversals::new(0.0, band);
+    for &k in &segments[0].raw_kappa {
+        after_first.push(steer_from_curvature(car.wheelbase_m(), k));
+    }
+    assert_eq!(segments[1].entry, after_first);
     // Curving left first and then right asks the wheels, straight at the
     // start, to turn back once; the given segment (right all along) never.
     // Counted from its own first value the smoothed one would look as good.
     let first = &segments[0];
-    let samples: Vec<Sample> = first
-        .raw
-        .iter()
-        .enumerate()
-        .map(|(k, &pose)| {
-            let t = k as Real / (first.raw.len() - 1) as Real;
-            Sample { pose, kappa: 0.05 - 0.15 * t, interval: k }
-        })
-        .collect();
-    assert_eq!(SteeringReversals::of_curvatures(samples.iter().map(|a| a.kappa), car.wheelbase_m(), 0.01), 0);
-    assert!(first.asks_more_reversals(&samples, &car, 0.01));
-    let same_way: Vec<Sample> =
-        samples.iter().map(|a| Sample { kappa: -0.05 - 0.05 * a.interval as Real / 30.0, ..*a }).collect();
-    assert!(!first.asks_more_reversals(&same_way, &car, 0.01));
+    let with_kappas = |segment: &Segment, f: &dyn Fn(Real) -> Real| -> Vec<Sample> {
+        let n = (segment.raw.len() - 1) as Real;
+        segment.raw.iter().enumerate().map(|(k, &pose)| Sample { pose, kappa: f(k as Real / n), interval: k }).collect()
+    };
+    let samples = with_kappas(first, &|t| 0.05 - 0.15 * t);
+    assert_eq!(SteeringReversals::of_curvatures(samples.iter().map(|a| a.kappa), car.wheelbase_m(), band), 0);
+    assert!(first.asks_more_reversals(&samples, &car));
+    assert!(!first.asks_more_reversals(&with_kappas(first, &|t| -0.05 - 0.05 * t), &car));
+    // After a cusp the count goes on with the way the wheels were turning:
+    // right, to -0.10 rad. A segment given from there on to -0.20 asks for
+    // no reversal, one smoothed back to -0.05 for one (counted afresh from
+    // -0.10 it would be none).
+    let mut turning_right = SteeringReversals::new(0.0, band);
+    for a in [-0.05, -0.10] {
+        turning_right.push(a);
+    }
+    let given = Segment {
+        raw: segments[1].raw[..11].to_vec(),
+        raw_kappa: (0..=10).map(|i| kappa(-0.10 - 0.01 * Real::from(i))).collect(),
+        reverse: true,
+        entry: turning_right,
+    };
+    let back = with_kappas(&given, &|t| kappa(-0.10 + 0.05 * t));
+    assert_eq!(SteeringReversals::of_curvatures(back.iter().map(|a| a.kappa), car.wheelbase_m(), band), 0);
+    assert!(given.asks_more_reversals(&back, &car));
+    assert!(!given.asks_more_reversals(&with_kappas(&given, &|t| kappa(-0.10 - 0.05 * t)), &car));
 }
 
 #[test]
