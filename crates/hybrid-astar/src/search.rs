@@ -973,14 +973,18 @@ impl Search<'_> {
     /// Dubins) path is at least as long as the straight line to the goal
     /// and turns the heading, at radius `r`, by at least the wrapped
     /// difference of the headings, and no metre costs less than 1. It is
-    /// shortened by a millionth so that rounding never lifts it above the
-    /// heuristic it bounds: the order of expansions stays the full one.
+    /// shortened by a millionth and by a billionth of the radius (the
+    /// words drop pieces below 1e-12 radii and round by about 1e-16 radii,
+    /// which a goal micrometres away would feel) so that rounding never lifts
+    /// it above the heuristic it bounds: the order of expansions stays the
+    /// full one.
     fn h_analytic_bound(&self, pose: &Pose2) -> Real {
         let goal = &self.problem.goal;
+        let r = self.resolved.radius_m;
         let straight = pose.distance_to(goal);
-        let turn = self.resolved.radius_m * normalize_angle(goal.theta() - pose.theta()).abs();
-        let bound = straight.max(turn) * (1.0 - 1e-6);
-        if bound.is_finite() { bound } else { 0.0 }
+        let turn = r * normalize_angle(goal.theta() - pose.theta()).abs();
+        let bound = straight.max(turn) * (1.0 - 1e-6) - 1e-9 * r;
+        if bound.is_finite() { bound.max(0.0) } else { 0.0 }
     }
 
     /// Queues a node on the cheap 2-D heuristic; the analytic one is added
@@ -1515,6 +1519,12 @@ mod tests {
             let turned = Pose2::new(at.x(), at.y(), at.theta() + 1.0);
             let (h, bound) = analytic_heuristics(at, turned, false, &SearchConfig::default());
             proptest::prop_assert!(bound < h, "{} against {}", bound, h);
+            // A goal micrometres away, where the words' own rounding shows.
+            for near in [1e-6, 2e-7, 1e-11] {
+                let close = Pose2::new(at.x() + near * goal.x().signum(), at.y() + near * 0.5, at.theta());
+                let (h, bound) = analytic_heuristics(at, close, backward, &config);
+                proptest::prop_assert!((0.0..=h).contains(&bound), "{} against {} at {} m", bound, h, near);
+            }
         }
     }
 
