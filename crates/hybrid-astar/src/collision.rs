@@ -294,11 +294,17 @@ impl<'a> CollisionChecker<'a> {
     /// that disc. The map value is between cell centres, so the true distance
     /// from the disc centre is at most the map value plus half a diagonal.
     fn certainly_hits(&self, pose: &PlacedPose) -> bool {
+        self.inscribed_hit(|c| pose.to_world(c), self.certain_reach_m)
+    }
+
+    /// Whether one of the inscribed discs' centres, placed in the world by
+    /// `to_world`, lies in a cell nearer an occupied cell centre than
+    /// `reach_m` by the distance map.
+    fn inscribed_hit(&self, to_world: impl Fn(Point2) -> Point2, reach_m: Real) -> bool {
         let spec = self.grid.spec();
-        self.inscribed.iter().any(|&c| {
-            spec.cell_of(pose.to_world(c))
-                .is_some_and(|cell| self.field.obstacle_distance_at(cell) < self.certain_reach_m)
-        })
+        self.inscribed
+            .iter()
+            .any(|&c| spec.cell_of(to_world(c)).is_some_and(|cell| self.field.obstacle_distance_at(cell) < reach_m))
     }
 
     fn grown_is_free(&self, pose: &Pose2, margin_m: Real) -> bool {

@@ -171,6 +171,11 @@ impl CostGrid {
     }
 }
 
+/// The straight distance, in cells, from cell `(x, y)` to `toward`.
+fn estimate_at(x: i32, y: i32, toward: (i32, i32)) -> f32 {
+    (x as f32 - toward.0 as f32).hypot(y as f32 - toward.1 as f32)
+}
+
 /// Least costs from a goal point to the points of a grid, grown on demand.
 #[derive(Clone, Debug)]
 pub struct ObstacleHeuristic {
@@ -229,8 +234,7 @@ impl ObstacleHeuristic {
     /// The straight distance, in cells, from `cell` to the cell the A* heads
     /// for: no move costs less per cell's length than 1.
     fn estimate(&self, cell: usize) -> f32 {
-        let (x, y) = ((cell % self.cells.width) as f32, (cell / self.cells.width) as f32);
-        (x - self.toward.0 as f32).hypot(y - self.toward.1 as f32)
+        estimate_at((cell % self.cells.width) as i32, (cell / self.cells.width) as i32, self.toward)
     }
 
     /// Heads the A* for `toward` from now on (a new query from another start).
@@ -257,7 +261,6 @@ impl ObstacleHeuristic {
         let (w, h) = (cells.width as i32, cells.height as i32);
         let costs = &cells.cost_per_m;
         let (offsets, passed) = (&cells.offsets, &cells.passed);
-        let (tx, ty) = (self.toward.0 as f32, self.toward.1 as f32);
         while !self.settled[target] {
             let Some((_, cell)) = self.open.pop() else { return };
             let i = cell as usize;
@@ -297,7 +300,7 @@ impl ObstacleHeuristic {
                 if ng < self.g[j] {
                     self.g[j] = ng;
                     // `estimate(j)`, from the coordinates at hand.
-                    self.open.push(ng + (nx as f32 - tx).hypot(ny as f32 - ty), j as u32);
+                    self.open.push(ng + estimate_at(nx, ny, self.toward), j as u32);
                 }
             }
         }

@@ -74,12 +74,9 @@ impl CollisionChecker<'_> {
     /// cell centre than the reach, less the stepping's slack.
     pub(super) fn next_certainly_hits(&self, steps: &mut ArcSteps) -> bool {
         let (x, y, s, c, along) = steps.next_pose();
-        let spec = self.grid.spec();
         let reach = self.certain_reach_m - (SLACK_M + SLACK_PER_M * along);
-        self.inscribed.iter().any(|p| {
-            let centre = Point2::new(x + c * p.x - s * p.y, y + s * p.x + c * p.y);
-            spec.cell_of(centre).is_some_and(|cell| self.field.obstacle_distance_at(cell) < reach)
-        })
+        // As `PlacedPose::to_world`, from the stepped sine and cosine.
+        self.inscribed_hit(|p| Point2::new(x + c * p.x - s * p.y, y + s * p.x + c * p.y), reach)
     }
 
     /// The coarse pass over the first motions of many paths from `start`.
@@ -129,18 +126,20 @@ impl FanOut<'_, '_> {
         let within = (distance_m.abs() / spacing).floor() as usize;
         let reverse = distance_m.is_sign_negative();
         let kappa_bits = kappa.to_bits();
+        let step = if reverse { -spacing } else { spacing };
         let spare = self
             .arcs
             .iter()
             .position(|a| a.as_ref().is_none_or(|a| a.kappa_bits == kappa_bits && a.reverse == reverse));
         let Some(at) = spare else {
-            let step = if reverse { -spacing } else { spacing };
             let mut steps = ArcSteps::new(&self.start, kappa, step);
             return (0..within).any(|_| self.checker.next_certainly_hits(&mut steps));
         };
-        let arc = self.arcs[at].get_or_insert_with(|| {
-            let step = if reverse { -spacing } else { spacing };
-            FanArc { kappa_bits, reverse, steps: ArcSteps::new(&self.start, kappa, step), hit: None }
+        let arc = self.arcs[at].get_or_insert_with(|| FanArc {
+            kappa_bits,
+            reverse,
+            steps: ArcSteps::new(&self.start, kappa, step),
+            hit: None,
         });
         if let Some(hit) = arc.hit {
             return hit <= within;
