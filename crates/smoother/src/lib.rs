@@ -99,9 +99,7 @@ use crate::objective::{Body, Objective, P, Terms};
 use kinopath_grid::OccupancyGrid;
 use kinopath_hybrid_astar::collision::{ArcMotion, CollisionChecker};
 use kinopath_hybrid_astar::{PathPose, cusps};
-use kinopath_vehicle_model::{
-    DiscCover, Footprint, Point2, Pose2, Real, SteeringReversals, VehicleParams, steer_from_curvature,
-};
+use kinopath_vehicle_model::{DiscCover, Footprint, Point2, Pose2, Real, SteeringReversals, VehicleParams};
 use kinopath_voronoi_field::VoronoiField;
 use rayon::prelude::*;
 use std::cmp::Reverse;
@@ -433,19 +431,17 @@ struct Segment {
 }
 
 impl Segment {
-    /// Whether `samples` ask for more reversals of the steering, beyond
-    /// `dead_band_rad`, than the segment as given.
-    /// Both are counted on from where the count stands as the segment
-    /// starts (`entry`): a smoothed start that curves the other way from
-    /// where the wheels are, or were turning, makes them turn back once more.
+    /// Whether `samples` ask for more reversals of the steering, beyond the
+    /// dead band `entry` counts with, than the segment as given. Both are
+    /// counted on from where the count stands as the segment starts
+    /// (`entry`): a smoothed start that curves the other way from where the
+    /// wheels are, or were turning, makes them turn back once more.
     fn asks_more_reversals(&self, samples: &[Sample], vehicle: &VehicleParams) -> bool {
         let wheelbase = vehicle.wheelbase_m();
-        let count = |kappas: &mut dyn Iterator<Item = Real>| {
-            let mut counter = self.entry;
-            kappas.for_each(|k| counter.push(steer_from_curvature(wheelbase, k)));
-            counter.count()
-        };
-        count(&mut samples.iter().map(|a| a.kappa)) > count(&mut self.raw_kappa.iter().copied())
+        let (mut smoothed, mut given) = (self.entry, self.entry);
+        smoothed.push_curvatures(samples.iter().map(|a| a.kappa), wheelbase);
+        given.push_curvatures(self.raw_kappa.iter().copied(), wheelbase);
+        smoothed.count() > given.count()
     }
 
     /// The segment as it was given, with the objective there and the counts.
@@ -638,9 +634,7 @@ fn split(path: &[PathPose], wheelbase_m: Real, dead_band_rad: Real) -> Vec<Segme
             let mut raw_kappa: Vec<Real> = raw.windows(2).map(|w| arc_curvature(&w[0], &w[1], reverse)).collect();
             raw_kappa.push(raw_kappa.last().copied().unwrap_or(0.0));
             let entry = counter;
-            for &k in &raw_kappa {
-                counter.push(steer_from_curvature(wheelbase_m, k));
-            }
+            counter.push_curvatures(raw_kappa.iter().copied(), wheelbase_m);
             Segment { raw, raw_kappa, reverse, entry }
         })
         .collect()

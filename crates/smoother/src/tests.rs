@@ -248,9 +248,7 @@ fn reversals_are_counted_on_from_where_the_wheels_are() {
     assert_eq!(segments.len(), 2);
     assert_eq!(segments[0].entry, SteeringReversals::new(0.0, band));
     let mut after_first = SteeringReversals::new(0.0, band);
-    for &k in &segments[0].raw_kappa {
-        after_first.push(steer_from_curvature(car.wheelbase_m(), k));
-    }
+    after_first.push_curvatures(segments[0].raw_kappa.iter().copied(), car.wheelbase_m());
     assert_eq!(segments[1].entry, after_first);
     // Curving left first and then right asks the wheels, straight at the
     // start, to turn back once; the given segment (right all along) never.

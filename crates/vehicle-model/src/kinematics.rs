@@ -180,6 +180,14 @@ impl SteeringReversals {
         }
     }
 
+    /// Takes the steering angles (`atan(L·κ)`, [`steer_from_curvature`]) of
+    /// these curvatures, in order.
+    pub fn push_curvatures(&mut self, kappas: impl IntoIterator<Item = Real>, wheelbase_m: Real) {
+        for k in kappas {
+            self.push(steer_from_curvature(wheelbase_m, k));
+        }
+    }
+
     /// Reversals so far.
     #[must_use]
     pub fn count(&self) -> usize {
