@@ -19,7 +19,7 @@ pub enum VehicleError {
         requirement: &'static str,
     },
     /// A preset name that does not exist.
-    #[error("unknown vehicle preset `{0}`; known presets: gaz_a65r32, tpcap")]
+    #[error("unknown vehicle preset `{0}`; known presets: {known}", known = VehicleParams::PRESETS.join(", "))]
     UnknownPreset(String),
 }
 
@@ -321,7 +321,11 @@ mod tests {
 
     #[test]
     fn unknown_preset_names_the_choices() {
-        let err = VehicleParams::preset("tractor").unwrap_err();
-        assert!(err.to_string().contains("tractor") && err.to_string().contains("gaz_a65r32"));
+        let message = VehicleParams::preset("tractor").unwrap_err().to_string();
+        assert!(message.contains("`tractor`"), "{message}");
+        for name in VehicleParams::PRESETS {
+            assert!(message.contains(name), "{message} leaves out {name}");
+            VehicleParams::preset(name).expect("every listed preset loads");
+        }
     }
 }
