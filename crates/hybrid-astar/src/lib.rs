@@ -44,6 +44,7 @@ pub mod pocket;
 mod radix_heap;
 pub mod reeds_shepp;
 mod search;
+mod shot_pacing;
 #[cfg(test)]
 mod test_support;
 

@@ -15,6 +15,7 @@
 
 use crate::collision::{CollisionChecker, MotionStart};
 use crate::obstacle_heuristic::{CostGrid, HeuristicCache, ObstacleHeuristic, ObstacleHeuristicParams};
+use crate::shot_pacing::ShotPacing;
 use crate::{dubins, reeds_shepp};
 use kinopath_grid::OccupancyGrid;
 use kinopath_vehicle_model::{
@@ -142,8 +143,22 @@ pub struct SearchConfig {
     pub gear_rate_heuristic_from_start: bool,
     /// Analytic expansions are tried every this many expansions (times one
     /// more for every ten turning radii of distance to the goal), and at every
-    /// expansion within two turning radii of it.
+    /// expansion within two turning radii of it but as
+    /// [`Self::shot_backoff`] slows them.
     pub analytic_interval: usize,
+    /// Within two turning radii of the goal, after every this many shots in
+    /// a row that failed with no path in hand and no expansion nearer the
+    /// goal than before, the search waits one more expansion between shots
+    /// there, up to [`Self::analytic_interval`]; an expansion nearer the goal
+    /// than any before, or a path found, has it try at every one again (0:
+    /// always at every one). In a room smaller than the vehicle's turning
+    /// circles, where it must back and fill, every shot fails for
+    /// thousands of expansions: over the 780 queries of `cargo xtask
+    /// realmaps` at 64 the search tries 54 % fewer shots (1.92 M → 0.89 M)
+    /// for 0.4 % more expansions, 750 of the paths unchanged and the others'
+    /// lengths 0.02 % shorter on the mean (at worst 8.8 % longer, at best
+    /// 24 % shorter); TPCAP and the paper's scenes are unchanged.
+    pub shot_backoff: usize,
     /// Reeds–Shepp candidates with a segment shorter than this are rejected, m
     /// (0 keeps all).
     pub min_segment_m: Real,
@@ -202,6 +217,7 @@ impl Default for SearchConfig {
             gear_rate_heuristic_from_goal: true,
             gear_rate_heuristic_from_start: false,
             analytic_interval: 10,
+            shot_backoff: 64,
             min_segment_m: 0.0,
             max_expansions: 500_000,
             time_budget_s: 4.0,
@@ -1024,6 +1040,7 @@ impl Search<'_> {
         let patience = if self.backward { self.config.shot_patience_from_goal } else { self.config.shot_patience };
         let mut found: Option<(Real, u32, Shot)> = None;
         let mut give_up_at = usize::MAX;
+        let mut pacing = ShotPacing::new(near_goal, self.config.shot_backoff, self.config.analytic_interval);
         while let Some(Open { f, g, node, stage }) = self.open.pop() {
             if let Some((cost, _, _)) = &found
                 && (f >= *cost || self.stats.expanded >= give_up_at)
@@ -1074,13 +1091,18 @@ impl Search<'_> {
             self.stats.explored.push(current.placed.pose.position());
             // Shots from far away rarely get through; try them less often the
             // farther the node is (every `analytic_interval` expansions per
-            // ten turning circles of distance), and at every expansion near the goal.
+            // ten turning circles of distance), and near the goal as
+            // `ShotPacing` says: at every expansion, but where they keep failing.
             let distance = current.placed.pose.distance_to(&self.problem.goal);
             let interval = self.config.analytic_interval * (1 + (distance / (10.0 * self.resolved.radius_m)) as usize);
             let ceiling = found.as_ref().map_or(Real::INFINITY, |(cost, _, _)| cost - current.g);
-            if (distance < near_goal || self.stats.expanded % interval == 1)
-                && let Some((cost, shot)) = self.analytic(&current, ceiling)
-            {
+            let near = pacing.near_shot(self.stats.expanded, distance, found.is_some());
+            let shot =
+                (near || self.stats.expanded % interval == 1).then(|| self.analytic(&current, ceiling)).flatten();
+            if near && found.is_none() && shot.is_none() {
+                pacing.failed(self.stats.expanded);
+            }
+            if let Some((cost, shot)) = shot {
                 if found.is_none() {
                     let more = patience * self.stats.expanded as Real;
                     // A float beyond usize saturates in the cast; the sum too.
@@ -1443,6 +1465,33 @@ mod tests {
         let p = solve(&grid, start, goal, &SearchConfig::default()).unwrap();
         assert!(!p.cusps.is_empty());
         assert_drivable(&grid, &p, start, goal);
+    }
+
+    #[test]
+    fn in_a_room_where_the_car_must_back_and_fill_failing_shots_back_off() {
+        // A closed room 9 m × 7 m and the 4.69 m car to be turned round in
+        // it: every shot fails until the car has worked its way round.
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 100, 80).unwrap());
+        for wall in [(0.0, 0.0, 10.0, 0.5), (0.0, 7.5, 10.0, 8.0), (0.0, 0.0, 0.5, 8.0), (9.5, 0.0, 10.0, 8.0)] {
+            let (x0, y0, x1, y1) = wall;
+            let corners = [Point2::new(x0, y0), Point2::new(x1, y0), Point2::new(x1, y1), Point2::new(x0, y1)];
+            grid.fill_polygon(&corners, Outline::Conservative).unwrap();
+        }
+        let start = Pose2::new(3.5, 4.0, 0.0);
+        let goal = Pose2::new(6.5, 4.0, std::f64::consts::PI);
+        let every = SearchConfig { shot_backoff: 0, search_from: SearchFrom::Start, ..SearchConfig::default() };
+        let paced = SearchConfig { search_from: SearchFrom::Start, ..SearchConfig::default() };
+        let (every, paced) = (solve(&grid, start, goal, &every).unwrap(), solve(&grid, start, goal, &paced).unwrap());
+        for p in [&every, &paced] {
+            assert!(p.cusps.len() >= 2, "{} cusps", p.cusps.len());
+            assert_drivable(&grid, p, start, goal);
+        }
+        // The whole room is within two turning radii of the goal: without
+        // the backoff every expansion shoots (1 735 of 1 735), with it a
+        // third fewer do (1 171 of 1 760).
+        let (e, p) = (&every.stats, &paced.stats);
+        assert_eq!(e.analytic_attempts, e.expanded);
+        assert!(4 * p.analytic_attempts < 3 * p.expanded, "{} shots in {} expansions", p.analytic_attempts, p.expanded);
     }
 
     #[test]
