@@ -741,6 +741,11 @@ enum Halt {
 }
 
 /// Plans a path from `problem.start` to exactly `problem.goal`.
+///
+/// Each call builds the obstacle heuristic's cells over the whole map
+/// again, a pass linear in the map's cells (about 146 M instructions on a
+/// 2000 × 2000 map, as much as a typical query's search there): to plan several
+/// queries on one map, keep a [`HeuristicCache`] and call [`plan_cached`].
 // A failure carries its statistics by design; it is returned once per query.
 #[allow(clippy::result_large_err)]
 pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFailure> {
@@ -748,9 +753,10 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
 }
 
 /// [`plan`], with the obstacle heuristics kept in `cache` from query to
-/// query: a query to a goal planned to before, on the same map, grows that
-/// goal's heuristic further instead of starting it again. `cache` must only
-/// ever see one grid, field and vehicle.
+/// query: the heuristic's cells are built once, at the first query, and a
+/// query to a goal planned to before, on the same map, grows that goal's
+/// heuristic further instead of starting it again. `cache` must only ever
+/// see one grid, field and vehicle.
 #[allow(clippy::result_large_err)]
 pub fn plan_cached(problem: &Problem<'_>, config: &SearchConfig, cache: &HeuristicCache) -> Result<Plan, PlanFailure> {
     let fail = |kind, stats| PlanFailure { kind, stats };
