@@ -31,6 +31,7 @@
 use crate::radix_heap::RadixHeap;
 use kinopath_grid::OccupancyGrid;
 use kinopath_vehicle_model::{Point2, Real};
+use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
 
 /// What an obstacle heuristic is built from, besides the grid.
@@ -114,21 +115,24 @@ impl CostGrid {
         let too_close = (params.clearance_m - 0.5 * spec.resolution_m() * std::f64::consts::SQRT_2) as f32;
         let rho = params.voronoi_penalty as f32;
         let mut cost_per_m = vec![f32::INFINITY; width * height];
-        for iy in 0..spec.height() {
-            let Some(row) = grid.row(iy) else { continue };
-            let at = iy * spec.width();
-            let distances = obstacle_distance_m.get(at..at + spec.width());
-            let values = field.get(at..at + spec.width());
-            let coarse_row = &mut cost_per_m[(iy / factor) * width..][..width];
-            for ix in 0..spec.width() {
-                let open = !row.is_occupied(ix) && distances.is_none_or(|d| d[ix] >= too_close);
-                if open {
-                    let cost = 1.0 + rho * values.map_or(0.0, |v| v[ix]);
-                    let slot = &mut coarse_row[ix / factor];
-                    *slot = slot.min(cost);
+        // Each row of cells takes the least over its own map rows, in the
+        // same order on any number of threads.
+        cost_per_m.par_chunks_mut(width.max(1)).enumerate().for_each(|(cy, coarse_row)| {
+            for iy in cy * factor..((cy + 1) * factor).min(spec.height()) {
+                let Some(row) = grid.row(iy) else { continue };
+                let at = iy * spec.width();
+                let distances = obstacle_distance_m.get(at..at + spec.width());
+                let values = field.get(at..at + spec.width());
+                for (cx, slot) in coarse_row.iter_mut().enumerate() {
+                    for ix in cx * factor..((cx + 1) * factor).min(spec.width()) {
+                        let open = !row.is_occupied(ix) && distances.is_none_or(|d| d[ix] >= too_close);
+                        if open {
+                            *slot = slot.min(1.0 + rho * values.map_or(0.0, |v| v[ix]));
+                        }
+                    }
                 }
             }
-        }
+        });
         let row = width as isize;
         let offsets = MOVES.map(|(dx, dy, _)| dy as isize * row + dx as isize);
         let passed = MOVES.map(|(dx, dy, _)| {
@@ -441,6 +445,48 @@ mod tests {
         // Off the grid, and inside the shut band, is infinite.
         assert!(robot.cost_m(Point2::new(-1.0, 0.0)).is_infinite());
         assert!(robot.cost_m(Point2::new(10.05, 2.0)).is_infinite());
+    }
+
+    #[test]
+    fn the_cells_are_the_least_of_their_map_cells_on_any_number_of_threads() {
+        // 97 × 61 map cells in cells of 4 (the last row and column partial),
+        // speckled, with a field and a clearance that shuts some.
+        let spec = GridSpec::new(Point2::new(-2.0, 3.0), 0.1, 97, 61).unwrap();
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let cells: Vec<bool> = (0..97 * 61).map(|_| next() % 9 == 0).collect();
+        let grid = OccupancyGrid::from_cells(spec, &cells).unwrap();
+        let d: Vec<f32> = (0..97 * 61).map(|_| (next() % 50) as f32 * 0.01).collect();
+        let field: Vec<f32> = (0..97 * 61).map(|_| (next() % 100) as f32 * 0.01).collect();
+        let p = ObstacleHeuristicParams { clearance_m: 0.2, factor: 4, voronoi_penalty: 2.0 };
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| CostGrid::new(&grid, &d, &field, &p)).cost_per_m
+        };
+        let one = on(1);
+        assert_eq!(one.len(), 25 * 16);
+        let too_close = (0.2 - 0.05 * std::f64::consts::SQRT_2) as f32;
+        for (c, &got) in one.iter().enumerate() {
+            let (cx, cy) = (c % 25, c / 25);
+            let least = (cy * 4..(cy * 4 + 4).min(61))
+                .flat_map(|iy| (cx * 4..(cx * 4 + 4).min(97)).map(move |ix| iy * 97 + ix))
+                .filter(|&i| !cells[i] && d[i] >= too_close)
+                .map(|i| 1.0 + 2.0 * field[i])
+                .fold(f32::INFINITY, f32::min);
+            assert_eq!(got.to_bits(), least.to_bits(), "cell ({cx}, {cy})");
+        }
+        assert!(one.iter().any(|c| c.is_infinite()) && one.iter().any(|c| c.is_finite()));
+        for threads in [2, 3] {
+            assert_eq!(
+                on(threads).iter().map(|c| c.to_bits()).collect::<Vec<_>>(),
+                one.iter().map(|c| c.to_bits()).collect::<Vec<_>>()
+            );
+        }
     }
 
     #[test]
