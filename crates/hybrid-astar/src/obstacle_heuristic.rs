@@ -290,7 +290,13 @@ impl ObstacleHeuristic {
                     (ny * w + nx) as usize
                 };
                 let there = costs[j];
-                if !there.is_finite() || self.settled[j] {
+                if !there.is_finite() {
+                    continue;
+                }
+                // Most moves reach a cell already as cheap: that test first,
+                // then the cheaper ones' (a settled cell keeps its cost).
+                let ng = g + length * 0.5 * (here + there);
+                if ng >= self.g[j] || self.settled[j] {
                     continue;
                 }
                 // A knight's move passes over two cells, which must be open.
@@ -300,12 +306,9 @@ impl ObstacleHeuristic {
                         continue;
                     }
                 }
-                let ng = g + length * 0.5 * (here + there);
-                if ng < self.g[j] {
-                    self.g[j] = ng;
-                    // `estimate(j)`, from the coordinates at hand.
-                    self.open.push(ng + estimate_at(nx, ny, self.toward), j as u32);
-                }
+                self.g[j] = ng;
+                // `estimate(j)`, from the coordinates at hand.
+                self.open.push(ng + estimate_at(nx, ny, self.toward), j as u32);
             }
         }
     }
