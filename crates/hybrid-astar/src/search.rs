@@ -25,6 +25,7 @@ use kinopath_vehicle_model::{
 use kinopath_voronoi_field::VoronoiField;
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
+use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering as AtomicOrdering};
 use std::time::{Duration, Instant};
 
@@ -777,7 +778,11 @@ pub fn plan_cached(problem: &Problem<'_>, config: &SearchConfig, cache: &Heurist
         return Err(fail(FailureKind::GoalInCollision { x: goal.x(), y: goal.y() }, SearchStats::default()));
     }
     let started = Instant::now();
-    let one = |backward, race| search_one(problem, config, &checker, started, backward, race, cache);
+    // The heuristic's cells serve both ends: built here, before the race,
+    // their build has the query's threads to itself.
+    let heuristics = Heuristics { cells: heuristic_cells(problem, config, &checker, cache), cache };
+    let cells_time = started.elapsed();
+    let one = |backward, race| search_one(problem, config, &checker, started, backward, race, &heuristics);
     let (outcome, other_expanded) = match (config.search_from, config.motion) {
         (SearchFrom::Start, _) | (SearchFrom::Both, Motion::ForwardOnly) => (one(false, None), 0),
         (SearchFrom::Goal, _) => (one(true, None), 0),
@@ -790,10 +795,12 @@ pub fn plan_cached(problem: &Problem<'_>, config: &SearchConfig, cache: &Heurist
     match outcome {
         Ok(mut found) => {
             found.stats.other_expanded = other_expanded;
+            found.stats.heuristic_time += cells_time;
             Ok(found)
         }
         Err((Halt::Failed(kind), mut stats)) => {
             stats.other_expanded = other_expanded;
+            stats.heuristic_time += cells_time;
             Err(fail(kind, stats))
         }
         // Only a search that lost to a found path is outrun, and then the
@@ -835,11 +842,11 @@ fn search_one(
     started: Instant,
     backward: bool,
     race: Option<&Race>,
-    cache: &HeuristicCache,
+    heuristics: &Heuristics<'_>,
 ) -> Outcome {
     let seen = if backward { Problem { start: problem.goal, goal: problem.start, ..*problem } } else { *problem };
     let t = Instant::now();
-    let heuristic = obstacle_heuristic(&seen, config, checker, cache);
+    let heuristic = obstacle_heuristic(&seen, checker, heuristics);
     let mut stats = SearchStats { heuristic_time: t.elapsed(), from_goal: backward, ..SearchStats::default() };
     let settled_before = heuristic.settled();
     let t = Instant::now();
@@ -873,7 +880,7 @@ fn search_one(
         match outcome {
             Ok((node, shot)) => {
                 let found = search.assemble(node, &shot, stats);
-                cache.put(search.heuristic);
+                heuristics.cache.put(search.heuristic);
                 if found.poses.len() > config.max_path_poses {
                     let kind = FailureKind::PathTooLong { poses: found.poses.len(), limit: config.max_path_poses };
                     return Err((Halt::Failed(kind), found.stats));
@@ -890,23 +897,48 @@ fn search_one(
                 heuristic = Some(search.heuristic);
             }
             Err(halt) => {
-                cache.put(search.heuristic);
+                heuristics.cache.put(search.heuristic);
                 return Err((halt, stats));
             }
         }
     }
 }
 
+/// A query's obstacle heuristics: the cache they are kept in, and the
+/// cells of its map, which both ends search over.
+struct Heuristics<'a> {
+    cells: Arc<CostGrid>,
+    cache: &'a HeuristicCache,
+}
+
 /// The obstacle heuristic of `seen`'s goal, heading for its start: the one
-/// `cache` keeps for that goal, or a new one over the cache's cells.
+/// the cache keeps for that goal, or a new one over the cells.
 fn obstacle_heuristic(
     seen: &Problem<'_>,
+    checker: &CollisionChecker<'_>,
+    heuristics: &Heuristics<'_>,
+) -> ObstacleHeuristic {
+    let footprint = checker.footprint();
+    let (goal, start) = (footprint.centre_at(&seen.goal), footprint.centre_at(&seen.start));
+    match heuristics.cache.take(&heuristics.cells, goal) {
+        Some(mut kept) => {
+            kept.head_for(start);
+            kept
+        }
+        None => ObstacleHeuristic::new(Arc::clone(&heuristics.cells), goal, start),
+    }
+}
+
+/// The obstacle heuristic's cells for `problem`'s map and vehicle: the ones
+/// `cache` keeps, or new ones (then kept).
+fn heuristic_cells(
+    problem: &Problem<'_>,
     config: &SearchConfig,
     checker: &CollisionChecker<'_>,
     cache: &HeuristicCache,
-) -> ObstacleHeuristic {
+) -> Arc<CostGrid> {
     let footprint = checker.footprint();
-    let resolution = seen.grid.spec().resolution_m();
+    let resolution = problem.grid.spec().resolution_m();
     let factor = config.heuristic_cell_m.map_or_else(
         || ObstacleHeuristicParams::wall_keeping_factor(footprint.width_m(), resolution),
         |cell| (cell / resolution).round().max(1.0) as usize,
@@ -916,17 +948,9 @@ fn obstacle_heuristic(
         factor,
         voronoi_penalty: config.voronoi_penalty,
     };
-    let cells = cache.cells(&params, || {
-        CostGrid::new(seen.grid, seen.field.obstacle_distances(), seen.field.field_values(), &params)
-    });
-    let (goal, start) = (footprint.centre_at(&seen.goal), footprint.centre_at(&seen.start));
-    match cache.take(&cells, goal) {
-        Some(mut kept) => {
-            kept.head_for(start);
-            kept
-        }
-        None => ObstacleHeuristic::new(cells, goal, start),
-    }
+    cache.cells(&params, || {
+        CostGrid::new(problem.grid, problem.field.obstacle_distances(), problem.field.field_values(), &params)
+    })
 }
 
 /// A path found from the goal back to the start, as the path from the start:
