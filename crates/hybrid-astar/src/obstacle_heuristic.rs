@@ -374,15 +374,25 @@ impl HeuristicCache {
     }
 
     /// The cells for `params`, made by `build` when the cache has none for them.
+    ///
+    /// `build` runs without the cache's lock held: it is a parallel loop,
+    /// and a thread waiting in it may take up another query on this cache,
+    /// which would then wait for the lock on the thread that holds it. Two
+    /// queries that both find no cells may both build them; the first kept
+    /// serves both.
     pub fn cells(&self, params: &ObstacleHeuristicParams, build: impl FnOnce() -> CostGrid) -> Arc<CostGrid> {
-        let mut kept = self.cells.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let lock = || self.cells.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some(cells) = lock().as_ref().filter(|cells| cells.params() == params) {
+            return Arc::clone(cells);
+        }
+        let built = Arc::new(build());
+        let mut kept = lock();
         match kept.as_ref() {
             Some(cells) if cells.params() == params => Arc::clone(cells),
             _ => {
-                let cells = Arc::new(build());
-                *kept = Some(Arc::clone(&cells));
+                *kept = Some(Arc::clone(&built));
                 self.goals.lock().unwrap_or_else(std::sync::PoisonError::into_inner).clear();
-                cells
+                built
             }
         }
     }

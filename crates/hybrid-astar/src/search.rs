@@ -150,15 +150,18 @@ pub struct SearchConfig {
     /// Within two turning radii of the goal, after every this many shots in
     /// a row that failed with no path in hand and no expansion nearer the
     /// goal than before, the search waits one more expansion between shots
-    /// there, up to [`Self::analytic_interval`]; an expansion nearer the goal
-    /// than any before, or a path found, has it try at every one again (0:
-    /// always at every one). In a room smaller than the vehicle's turning
+    /// there, up to [`Self::analytic_interval`] (the shots every
+    /// `analytic_interval` expansions go on besides); an expansion nearer the
+    /// goal than any before, or a path found, has it try at every one again
+    /// (0: always at every one). In a room smaller than the vehicle's turning
     /// circles, where it must back and fill, every shot fails for
     /// thousands of expansions: over the 780 queries of `cargo xtask
     /// realmaps` at 64 the search tries 54 % fewer shots (1.92 M → 0.89 M)
     /// for 0.4 % more expansions, 750 of the paths unchanged and the others'
     /// lengths 0.02 % shorter on the mean (at worst 8.8 % longer, at best
-    /// 24 % shorter); TPCAP and the paper's scenes are unchanged.
+    /// 24 % shorter); the 20 TPCAP cases and the paper's scenes are
+    /// unchanged, and of `cargo xtask drive`'s 244 scenes three turned
+    /// copies of TPCAP case 13 plan another path.
     pub shot_backoff: usize,
     /// Reeds–Shepp candidates with a segment shorter than this are rejected, m
     /// (0 keeps all).
@@ -1256,7 +1259,7 @@ impl Search<'_> {
         let goal = self.problem.goal;
         let min_seg = self.config.min_segment_m;
         // The candidates are weighed in a buffer kept from attempt to
-        // attempt: an attempt near the goal is made at every expansion.
+        // attempt: near the goal attempts come at most a few expansions apart.
         let mut candidates = std::mem::take(&mut self.shots);
         candidates.clear();
         match self.config.motion {
@@ -1752,6 +1755,32 @@ mod tests {
                 (&raced.poses, raced.stats.expanded, raced.stats.other_expanded),
                 (&expected.poses, expected.stats.expanded, expected.stats.other_expanded)
             );
+        }
+    }
+
+    #[test]
+    fn queries_planned_at_once_on_one_cache_plan_as_one_at_a_time() {
+        // The cells are built in a parallel loop, outside the cache's lock:
+        // a thread waiting in it may take up another query on the cache.
+        use rayon::prelude::*;
+        let grid = yard(false);
+        let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
+        let car = VehicleParams::tpcap();
+        let pairs: Vec<(Pose2, Pose2)> = (0..8)
+            .map(|k| (Pose2::new(6.0, 4.0 + Real::from(k), 0.0), Pose2::new(33.0, 5.0 + 0.5 * Real::from(k), 0.3)))
+            .collect();
+        let plan_all = |cache: &HeuristicCache, parallel: bool| {
+            let one = |&(start, goal): &(Pose2, Pose2)| {
+                let problem = Problem { vehicle: &car, grid: &grid, field: &field, start, goal };
+                plan_cached(&problem, &SearchConfig::default(), cache).unwrap()
+            };
+            if parallel { pairs.par_iter().map(one).collect::<Vec<_>>() } else { pairs.iter().map(one).collect() }
+        };
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap();
+        let at_once = pool.install(|| plan_all(&HeuristicCache::new(), true));
+        let in_turn = plan_all(&HeuristicCache::new(), false);
+        for (a, b) in at_once.iter().zip(&in_turn) {
+            assert_eq!((&a.poses, a.cost, a.stats.expanded), (&b.poses, b.cost, b.stats.expanded));
         }
     }
 
