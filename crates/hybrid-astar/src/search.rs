@@ -1259,7 +1259,8 @@ impl Search<'_> {
         let goal = self.problem.goal;
         let min_seg = self.config.min_segment_m;
         // The candidates are weighed in a buffer kept from attempt to
-        // attempt: near the goal attempts come at most a few expansions apart.
+        // attempt: near the goal they come at most `analytic_interval`
+        // expansions apart.
         let mut candidates = std::mem::take(&mut self.shots);
         candidates.clear();
         match self.config.motion {
