@@ -247,7 +247,19 @@ impl OccupancyGrid {
         if margin_m == 0.0 {
             return Ok(());
         }
+        let (w, h) = (self.spec.width(), self.spec.height());
+        // Every cell is within a radius of w + h cells of any other: a margin
+        // past that fills the grid (when anything is occupied), and is not
+        // walked row by row.
         let radius_cells = margin_m / self.spec.resolution_m() + std::f64::consts::SQRT_2;
+        if radius_cells >= (w + h) as f64 {
+            if self.occupied_count() > 0 {
+                for iy in 0..h {
+                    self.fill_span(iy as i64, 0, w as i64 - 1);
+                }
+            }
+            return Ok(());
+        }
         let reach = radius_cells.floor() as i64;
         let half_widths: Vec<i64> = (-reach..=reach)
             .map(|dy| {
@@ -303,7 +315,10 @@ mod tests {
         }
 
         #[test]
-        fn dilation_matches_brute_force(cells in proptest::collection::vec((0..30_i64, 0..30_i64), 0..6), margin in 0.0..3.0_f64) {
+        fn dilation_matches_brute_force(
+            cells in proptest::collection::vec((0..30_i64, 0..30_i64), 0..6),
+            margin in prop_oneof![0.0..3.0_f64, 30.0..70.0_f64],
+        ) {
             let s = spec(30, 30);
             let mut g = OccupancyGrid::new_free(s);
             for &(x, y) in &cells {
@@ -332,6 +347,16 @@ mod tests {
         assert_eq!(g.free_count(), 6);
         assert!(g.row(2).is_none());
         assert!(matches!(g.dilate(-1.0), Err(GridError::InvalidMargin(_))));
+        // Margins past the grid's extent fill it at once, however large.
+        for margin in [40.0, 1e7, 1e300, f64::MAX] {
+            let mut one = OccupancyGrid::new_free(spec(20, 10));
+            one.occupy(3, 4);
+            one.dilate(margin).unwrap();
+            assert_eq!(one.free_count(), 0, "margin {margin}");
+            let mut none = OccupancyGrid::new_free(spec(20, 10));
+            none.dilate(margin).unwrap();
+            assert_eq!(none.occupied_count(), 0, "margin {margin}");
+        }
         let mut empty = OccupancyGrid::new_free(spec(0, 0));
         empty.fill_span(0, 0, 10);
         empty.dilate(1.0).unwrap();

@@ -116,6 +116,18 @@ impl Path {
         poses
     }
 
+    /// How many poses [`Path::sample`] gives, counted without sampling.
+    #[must_use]
+    pub fn sample_count(&self, radius_m: Real, step_m: Real) -> usize {
+        if !valid_radius(radius_m) {
+            1
+        } else if !(step_m.is_finite() && step_m > 0.0) {
+            2
+        } else {
+            1 + self.segments(radius_m).map(|(_, length_m)| piece_count(length_m, step_m)).sum::<usize>()
+        }
+    }
+
     /// Each segment's curvature (1/m) and length (m).
     fn segments(&self, radius_m: Real) -> impl Iterator<Item = (Real, Real)> {
         self.word.turns().into_iter().zip(self.lengths_m).map(move |(turn, length_m)| (turn / radius_m, length_m))
@@ -374,6 +386,10 @@ mod tests {
         }
         let tiny = path.sample(&start, 1.0, 1e-300);
         assert_eq!(tiny.len(), 1 + 2 * crate::reeds_shepp::MAX_PIECES_PER_SEGMENT);
+        for step in [0.3, 0.0, Real::NAN, 1e-300] {
+            assert_eq!(path.sample(&start, 1.0, step).len(), path.sample_count(1.0, step), "step {step}");
+        }
+        assert_eq!(path.sample_count(Real::NAN, 0.1), 1);
     }
 
     #[test]
@@ -411,6 +427,7 @@ mod tests {
         fn samples_reach_the_goal_in_small_steps(a in pose(), b in pose(), r in radius(), step in 0.01..2.0_f64) {
             let path = shortest_path(&a, &b, r).expect("valid input");
             let samples = path.sample(&a, r, step);
+            prop_assert_eq!(samples.len(), path.sample_count(r, step));
             prop_assert_eq!(samples[0], a);
             let last = *samples.last().expect("at least the start");
             prop_assert!(last.distance_to(&b) <= 1e-9 && last.heading_error_to(&b) <= 1e-9, "{last:?} vs {b:?}");

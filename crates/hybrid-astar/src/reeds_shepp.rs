@@ -193,6 +193,17 @@ impl Path {
         poses
     }
 
+    /// How many poses [`Path::sample`] gives, counted without sampling.
+    #[must_use]
+    pub fn sample_count(&self, radius_m: Real, step_m: Real) -> usize {
+        match self.segments.first() {
+            None => 1,
+            Some(_) if !valid_radius(radius_m) => 1,
+            Some(_) if !(step_m.is_finite() && step_m > 0.0) => 2,
+            Some(_) => 1 + self.segments.iter().map(|s| piece_count(s.length_m, step_m)).sum::<usize>(),
+        }
+    }
+
     /// The number of gear changes between consecutive segments.
     #[must_use]
     pub fn cusp_count(&self) -> usize {
@@ -954,6 +965,9 @@ mod tests {
 
         #[test]
         fn samples_reach_the_goal_in_small_steps(a in pose(), b in pose(), r in radius(), step in 0.01..2.0_f64) {
+            if let Some(path) = shortest_path(&a, &b, r) {
+                prop_assert_eq!(path.sample(&a, r, step).len(), path.sample_count(r, step));
+            }
             let path = shortest_path(&a, &b, r).expect("valid input");
             let samples = path.sample(&a, r, step);
             prop_assert_eq!(samples[0].0, a);

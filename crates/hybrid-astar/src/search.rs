@@ -175,9 +175,10 @@ pub struct SearchConfig {
     pub time_budget_s: Real,
     /// Longest path accepted, in output poses (`path_spacing_m` apart): a
     /// longer path is refused with [`FailureKind::PathTooLong`] rather than
-    /// handed to stages whose work grows with it.
+    /// handed to stages whose work grows with it, counted before any pose
+    /// is made. At most [`Self::MAX_PATH_POSES`].
     pub max_path_poses: usize,
-    /// Spacing of the output poses, m.
+    /// Spacing of the output poses, m (≥ 0.1 mm).
     pub path_spacing_m: Real,
     /// Side of the cells of the 2-D obstacle heuristic, m (rounded to whole
     /// cells of the map); `None` means the coarsest that keeps every wall
@@ -565,10 +566,16 @@ impl SearchConfig {
             return Err(invalid("max_expansions", 0, "must be at least 1"));
         }
         positive("time_budget_s", self.time_budget_s)?;
-        if self.max_path_poses < 2 {
-            return Err(invalid("max_path_poses", self.max_path_poses, "must be at least 2 (a start and a goal)"));
+        if !(2..=Self::MAX_PATH_POSES).contains(&self.max_path_poses) {
+            return Err(invalid(
+                "max_path_poses",
+                self.max_path_poses,
+                "must be in 2..=10000000 (a start and a goal, at least)",
+            ));
         }
-        positive("path_spacing_m", self.path_spacing_m)?;
+        if !(self.path_spacing_m.is_finite() && self.path_spacing_m >= 1e-4) {
+            return Err(invalid("path_spacing_m", self.path_spacing_m, "must be finite and >= 0.0001 m"));
+        }
         if let Some(c) = self.heuristic_cell_m {
             positive("heuristic_cell_m", c)?;
         }
@@ -600,6 +607,10 @@ impl SearchConfig {
                 .unwrap_or(Self::STEER_CHANGE_PER_RADIUS * vehicle.min_turning_radius_m()),
         }
     }
+
+    /// The most `max_path_poses` may be: ten million poses, a third of a
+    /// gigabyte, a path of a thousand kilometres at the default spacing.
+    pub const MAX_PATH_POSES: usize = 10_000_000;
 
     /// A full-lock step must turn the heading by at least this many bins.
     pub const MIN_BINS_PER_STEP: Real = 1.1;
@@ -882,12 +893,17 @@ fn search_one(
         stats.heuristic_cells = search.heuristic.settled() - settled_before;
         match outcome {
             Ok((node, shot)) => {
+                // Counted before a pose is made: a fine spacing on a long
+                // path would otherwise allocate without bound.
+                let poses = search.pose_count(node, &shot);
+                if poses > config.max_path_poses {
+                    heuristics.cache.put(search.heuristic);
+                    let kind = FailureKind::PathTooLong { poses, limit: config.max_path_poses };
+                    return Err((Halt::Failed(kind), stats));
+                }
                 let found = search.assemble(node, &shot, stats);
                 heuristics.cache.put(search.heuristic);
-                if found.poses.len() > config.max_path_poses {
-                    let kind = FailureKind::PathTooLong { poses: found.poses.len(), limit: config.max_path_poses };
-                    return Err((Halt::Failed(kind), found.stats));
-                }
+                debug_assert_eq!(found.poses.len(), poses);
                 // Only a path that is returned counts in the race.
                 if let Some(race) = race {
                     race.finish(backward, found.stats.expanded);
@@ -1127,7 +1143,8 @@ impl Search<'_> {
             // ten turning circles of distance), and near the goal as
             // `ShotPacing` says: at every expansion, but where they keep failing.
             let distance = current.placed.pose.distance_to(&self.problem.goal);
-            let interval = self.config.analytic_interval * (1 + (distance / (10.0 * self.resolved.radius_m)) as usize);
+            let circles = (distance / (10.0 * self.resolved.radius_m)) as usize;
+            let interval = self.config.analytic_interval.saturating_mul(circles.saturating_add(1)).max(1);
             let ceiling = found.as_ref().map_or(Real::INFINITY, |(cost, _, _)| cost - current.g);
             let near = pacing.near_shot(self.stats.expanded, distance, found.is_some());
             let shot =
@@ -1341,6 +1358,25 @@ impl Search<'_> {
         self.shots = candidates;
         self.shot_order = order;
         found
+    }
+    /// How many poses [`Self::assemble`] makes of the path ending at node
+    /// `last` and `shot`, counted without making them (saturating).
+    fn pose_count(&self, last: u32, shot: &Shot) -> usize {
+        let mut arcs = 0_usize;
+        let mut i = last;
+        while self.nodes[i as usize].parent != NO_PARENT {
+            arcs += 1;
+            i = self.nodes[i as usize].parent;
+        }
+        let (r, spacing) = (self.resolved.radius_m, self.config.path_spacing_m);
+        let pieces = (self.resolved.step_m / spacing).ceil().max(1.0);
+        let pieces = if pieces < usize::MAX as Real { pieces as usize } else { usize::MAX };
+        let shot_poses = match shot {
+            Shot::ReedsShepp(p) => p.sample_count(r, spacing),
+            Shot::Dubins(p) => p.sample_count(r, spacing),
+        };
+        // The shot's first pose is the chain's last.
+        arcs.saturating_mul(pieces).saturating_add(shot_poses)
     }
 
     /// The path from the start through `last` and the analytic shot, sampled.
@@ -1869,8 +1905,17 @@ mod tests {
             }
             (raced, alone) => panic!("the race gave {raced:?}, the search from the goal {alone:?}"),
         }
-        let config = SearchConfig { max_path_poses: 1, ..SearchConfig::default() };
-        assert!(config.validate().unwrap_err().to_string().contains("max_path_poses"));
+        for poses in [1, SearchConfig::MAX_PATH_POSES + 1, usize::MAX] {
+            let config = SearchConfig { max_path_poses: poses, ..SearchConfig::default() };
+            assert!(config.validate().unwrap_err().to_string().contains("max_path_poses"));
+        }
+        // The finest spacing on a path too long for it is refused by the
+        // count, before a pose is made.
+        let fine = SearchConfig { path_spacing_m: 1e-4, max_path_poses: 100_000, ..from_start };
+        match solve(&grid, start, goal, &fine).unwrap_err().kind {
+            FailureKind::PathTooLong { poses, .. } => assert!(poses > 100_000, "{poses}"),
+            other => panic!("expected PathTooLong, got {other:?}"),
+        }
     }
 
     #[test]

@@ -28,6 +28,10 @@ use std::path::{Path, PathBuf};
 /// a ROS map's image, checked before it is read.
 pub const MAX_GRID_CELLS: usize = 100_000_000;
 
+/// The most [`PlannerSettings::max_grid_cells`] may be raised to: 2³⁰ cells,
+/// about 21 GB of field data, past which no machine we know of finishes.
+pub const GRID_CELLS_CEILING: usize = 1 << 30;
+
 /// A planning problem as the user wrote it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -152,8 +156,8 @@ pub struct PlannerSettings {
     pub profile: ProfileConfig,
     /// The simulated drive: step, controller gains, optional disturbances.
     pub tracker: TrackerConfig,
-    /// The largest grid the map may make, cells (≥ 1); a scenario asking for
-    /// more is refused before anything is allocated.
+    /// The largest grid the map may make, cells (1 ..= [`GRID_CELLS_CEILING`]);
+    /// a scenario asking for more is refused before anything is allocated.
     pub max_grid_cells: usize,
     /// Wall-clock budget of one query, s (> 0): the pocket search, the
     /// heuristic, the search and the smoothing together (the pocket search is
@@ -281,17 +285,31 @@ fn invalid(field: impl Into<String>, value: &dyn std::fmt::Display, requirement:
     ScenarioError::InvalidField { field: field.into(), value: value.to_string(), requirement: requirement.to_owned() }
 }
 
+/// The largest coordinate a scenario may give, m, either way: TPCAP's cases
+/// lie near 5·10⁹ m, and are worked on in a moved frame ([`crate::frame`]);
+/// past 10¹⁰ m a double no longer resolves a tenth of a millimetre.
+pub const COORDINATE_LIMIT_M: Real = 1e10;
+
 fn finite(field: &str, v: Real) -> Result<(), ScenarioError> {
-    if v.is_finite() { Ok(()) } else { Err(invalid(field, &v, "must be finite")) }
+    if v.is_finite() { Ok(()) } else { Err(invalid(field, &format!("{v:?}"), "must be finite")) }
+}
+
+/// A coordinate: finite and within [`COORDINATE_LIMIT_M`] of 0.
+pub(crate) fn coordinate(field: &str, v: Real) -> Result<(), ScenarioError> {
+    if v.is_finite() && v.abs() <= COORDINATE_LIMIT_M {
+        Ok(())
+    } else {
+        Err(invalid(field, &format!("{v:?}"), "must be finite and within ±1e10 m"))
+    }
 }
 
 fn finite_point(field: &str, p: [Real; 2]) -> Result<(), ScenarioError> {
-    finite(&format!("{field}[0]"), p[0])?;
-    finite(&format!("{field}[1]"), p[1])
+    coordinate(&format!("{field}[0]"), p[0])?;
+    coordinate(&format!("{field}[1]"), p[1])
 }
 
 fn positive(field: &str, v: Real) -> Result<(), ScenarioError> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(field, &v, "must be finite and > 0")) }
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(field, &format!("{v:?}"), "must be finite and > 0")) }
 }
 
 impl Obstacle {
@@ -406,8 +424,8 @@ impl VehicleChoice {
 impl PlannerSettings {
     /// Checks every setting; errors name the field under `planner.`.
     pub fn validate(&self) -> Result<(), ScenarioError> {
-        if self.max_grid_cells == 0 {
-            return Err(invalid("planner.max_grid_cells", &0, "must be at least 1"));
+        if !(1..=GRID_CELLS_CEILING).contains(&self.max_grid_cells) {
+            return Err(invalid("planner.max_grid_cells", &self.max_grid_cells, "must be in 1..=1073741824 (2^30)"));
         }
         if !(self.query_budget_s.is_finite() && self.query_budget_s > 0.0) {
             return Err(invalid("planner.query_budget_s", &self.query_budget_s, "must be finite and > 0"));
@@ -434,7 +452,7 @@ impl MapSource {
         for (name, v) in
             [("min_x", bounds.min_x), ("min_y", bounds.min_y), ("max_x", bounds.max_x), ("max_y", bounds.max_y)]
         {
-            finite(&format!("map.bounds.{name}"), v)?;
+            coordinate(&format!("map.bounds.{name}"), v)?;
         }
         if bounds.max_x <= bounds.min_x {
             return Err(invalid("map.bounds.max_x", &bounds.max_x, &format!("must be > min_x = {}", bounds.min_x)));
@@ -501,8 +519,8 @@ impl Scenario {
             return Err(invalid("name", &"\"\"", "must not be empty"));
         }
         for (field, pose) in [("start", &self.start), ("goal", &self.goal)] {
-            finite(&format!("{field}.x"), pose.x())?;
-            finite(&format!("{field}.y"), pose.y())?;
+            coordinate(&format!("{field}.x"), pose.x())?;
+            coordinate(&format!("{field}.y"), pose.y())?;
             finite(&format!("{field}.theta"), pose.theta())?;
         }
         self.planner.validate()?;

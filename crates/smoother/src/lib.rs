@@ -134,9 +134,10 @@ pub struct SmootherConfig {
     /// steps, across the field's kinks, gain little) and 1e-4 for gradient descent.
     pub tolerance: Option<Real>,
     /// Spacing of the optimised vertices along the input, m. A metre keeps
-    /// about ten vertices per quarter turn at the bus's 5.3 m radius.
+    /// about ten vertices per quarter turn at the bus's 5.3 m radius
+    /// (≥ 0.1 mm).
     pub vertex_spacing_m: Real,
-    /// Spacing of the output poses, m.
+    /// Spacing of the output poses, m (≥ 0.1 mm).
     pub output_spacing_m: Real,
     /// Shape-preserving curvature: the smoothed curve's curvature is made
     /// monotone between the turning points of the taut string within this
@@ -194,9 +195,11 @@ pub struct SmootherConfig {
     /// result is checked like any other, only less smooth (the check, linear
     /// in the path's length, is not interrupted).
     pub time_budget_s: Option<Real>,
-    /// Most output poses (`output_spacing_m` apart); a longer output is
-    /// refused with [`SmoothError::TooManyPoses`] (before the work when the
-    /// input is over the limit by a tenth, else once the output is sampled).
+    /// Most output poses (`output_spacing_m` apart), and smoothing vertices
+    /// (`vertex_spacing_m` apart); more is refused with
+    /// [`SmoothError::TooManyPoses`] (before the work when the input is over
+    /// the limit by a tenth, else once the output is sampled). At most
+    /// [`Self::MAX_POSES`].
     pub max_poses: usize,
 }
 
@@ -224,6 +227,9 @@ impl Default for SmootherConfig {
 }
 
 impl SmootherConfig {
+    /// The most `max_poses` may be: ten million poses, a third of a gigabyte.
+    pub const MAX_POSES: usize = 10_000_000;
+
     /// The iteration cap for the configured method.
     #[must_use]
     pub fn iteration_cap(&self) -> usize {
@@ -249,8 +255,8 @@ impl SmootherConfig {
         };
         for (field, value) in [("vertex_spacing_m", self.vertex_spacing_m), ("output_spacing_m", self.output_spacing_m)]
         {
-            if !(value.is_finite() && value > 0.0) {
-                return bad(field, value, "a finite length above 0");
+            if !(value.is_finite() && value >= 1e-4) {
+                return bad(field, value, "a finite length of 0.0001 m or more");
             }
         }
         for (field, value) in [
@@ -284,8 +290,8 @@ impl SmootherConfig {
         {
             return bad("time_budget_s", t, "a finite time, 0 or more");
         }
-        if self.max_poses < 2 {
-            return bad("max_poses", self.max_poses as Real, "at least 2");
+        if !(2..=Self::MAX_POSES).contains(&self.max_poses) {
+            return bad("max_poses", self.max_poses as Real, "in 2..=10000000");
         }
         Ok(())
     }
@@ -296,7 +302,7 @@ impl SmootherConfig {
 #[non_exhaustive]
 pub enum SmoothError {
     /// A configuration value out of range.
-    #[error("smoother config `{field}` = {value} is invalid: {requirement}")]
+    #[error("smoother config `{field}` = {value:?} is invalid: {requirement}")]
     InvalidConfig {
         /// The field.
         field: &'static str,
@@ -504,7 +510,9 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
     // only refuses, before the work, an input clearly too long (over the
     // limit by a tenth); the output itself is counted below.
     let length: Real = problem.path.windows(2).map(|w| w[0].pose.distance_to(&w[1].pose)).sum();
-    let estimate = (length / config.output_spacing_m - 1e-9).ceil().max(0.0) + 1.0;
+    // The vertices the smoothing works on are counted alike, at their own spacing.
+    let finest = config.output_spacing_m.min(config.vertex_spacing_m);
+    let estimate = (length / finest - 1e-9).ceil().max(0.0) + 1.0;
     let too_many = |poses: Real| SmoothError::TooManyPoses { poses: poses as usize, limit: config.max_poses };
     if estimate > 1.1 * config.max_poses as Real {
         return Err(too_many(estimate));

@@ -386,6 +386,7 @@ fn invalid_config_names_the_field() {
         (SmootherConfig { time_budget_s: Some(-1.0), ..SmootherConfig::default() }, "time_budget_s"),
         (SmootherConfig { time_budget_s: Some(Real::NAN), ..SmootherConfig::default() }, "time_budget_s"),
         (SmootherConfig { max_poses: 1, ..SmootherConfig::default() }, "max_poses"),
+        (SmootherConfig { max_poses: usize::MAX, ..SmootherConfig::default() }, "max_poses"),
     ] {
         assert!(
             matches!(smooth(&problem(&w, &path), &bad), Err(SmoothError::InvalidConfig { field: f, .. }) if f == field)

@@ -112,7 +112,7 @@ pub enum Controller {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct TrackerConfig {
-    /// Simulation step, s.
+    /// Simulation step, s (0.0001 … 1).
     pub dt_s: Real,
     /// The lateral controller: the paper's PID (default) or rear-wheel feedback.
     pub controller: Controller,
@@ -159,15 +159,24 @@ pub struct TrackerConfig {
     /// filter). Without noise the prediction is exact and the estimate is the
     /// true pose; with noise it passes `≈ √(dt / 2τ)` of it (16 % at the defaults).
     pub pose_filter_time_constant_s: Real,
-    /// The simulation gives up after this long, s.
+    /// The simulation gives up after this long, s: at most
+    /// [`Self::MAX_STEPS`] steps of `dt_s`.
     pub max_time_s: Real,
-    /// Record the driven pose every this many steps.
+    /// Record the driven pose every this many steps (≥ 1), at most
+    /// [`Self::MAX_RECORDED`] states over `max_time_s`.
     pub record_every: usize,
     /// Optional disturbances.
     pub disturbance: Option<Disturbance>,
 }
 
 impl TrackerConfig {
+    /// The finest simulation step, s.
+    pub const MIN_DT_S: Real = 1e-4;
+    /// The most steps a simulation may take (`max_time_s / dt_s`).
+    pub const MAX_STEPS: Real = 1e8;
+    /// The most states a drive may record (`max_time_s / dt_s / record_every`).
+    pub const MAX_RECORDED: Real = 1e7;
+
     /// The default settings for `vehicle` (see [`TrackerConfig::default`]):
     /// the gains follow from them and the vehicle's wheelbase at every step,
     /// so one set serves every vehicle.
@@ -196,6 +205,18 @@ impl TrackerConfig {
         check("correction_dead_band_rad", self.correction_dead_band_rad, false)?;
         check("pose_filter_time_constant_s", self.pose_filter_time_constant_s, true)?;
         check("max_time_s", self.max_time_s, true)?;
+        let invalid = |field, value, requirement| Err(TrackError::InvalidConfig { field, value, requirement });
+        if !(self.dt_s >= Self::MIN_DT_S && self.dt_s <= 1.0) {
+            return invalid("dt_s", self.dt_s, "in [0.0001, 1] s");
+        }
+        // The simulation's work and memory grow with its steps.
+        let steps = self.max_time_s / self.dt_s;
+        if steps > Self::MAX_STEPS {
+            return invalid("max_time_s", self.max_time_s, "at most 10^8 steps of dt_s");
+        }
+        if self.record_every == 0 || steps / self.record_every as Real > Self::MAX_RECORDED {
+            return invalid("record_every", self.record_every as Real, "at least 1 and at most 10^7 recorded states");
+        }
         if let Some(d) = &self.disturbance {
             check("disturbance.position_noise_m", d.position_noise_m, false)?;
             check("disturbance.heading_noise_rad", d.heading_noise_rad, false)?;
@@ -237,7 +258,7 @@ impl Default for TrackerConfig {
 #[non_exhaustive]
 pub enum TrackError {
     /// A configuration value out of range.
-    #[error("tracker config `{field}` = {value} is invalid: must be finite and {requirement}")]
+    #[error("tracker config `{field}` = {value:?} is invalid: must be finite and {requirement}")]
     InvalidConfig {
         /// The field.
         field: &'static str,
@@ -964,5 +985,19 @@ mod tests {
         let err = track(&profile(&arc_path(0.0, 1.0, false), &car, &ProfileConfig::default()).unwrap(), &car, &bad)
             .unwrap_err();
         assert!(err.to_string().contains("dt_s"));
+        // Steps, and the states recorded, are bounded before the drive.
+        let base = TrackerConfig::for_vehicle(&car);
+        for (bad, field) in [
+            (TrackerConfig { dt_s: 1e-9, ..base.clone() }, "dt_s"),
+            (TrackerConfig { dt_s: 2.0, ..base.clone() }, "dt_s"),
+            (TrackerConfig { max_time_s: 1e300, ..base.clone() }, "max_time_s"),
+            (TrackerConfig { dt_s: 1e-4, max_time_s: 1e5, ..base.clone() }, "max_time_s"),
+            (TrackerConfig { record_every: 0, ..base.clone() }, "record_every"),
+            (TrackerConfig { dt_s: 1e-4, max_time_s: 9e3, record_every: 1, ..base.clone() }, "record_every"),
+        ] {
+            let err = bad.validate().unwrap_err().to_string();
+            assert!(err.contains(&format!("`{field}`")), "{err}");
+        }
+        TrackerConfig { dt_s: 1e-4, max_time_s: 1e4, record_every: 10, ..base }.validate().unwrap();
     }
 }

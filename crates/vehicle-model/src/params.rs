@@ -2,14 +2,13 @@
 //! validated [`VehicleParams`] the planner uses.
 
 use crate::Real;
-use std::f64::consts::FRAC_PI_2;
 
 /// Why a vehicle specification was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum VehicleError {
     /// A field is not finite or outside its allowed range.
-    #[error("vehicle field `{field}` = {value} is invalid: {requirement}")]
+    #[error("vehicle field `{field}` = {value:?} is invalid: {requirement}")]
     InvalidField {
         /// The field's name as in [`VehicleSpec`].
         field: &'static str,
@@ -29,27 +28,27 @@ pub enum VehicleError {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct VehicleSpec {
-    /// Distance between the rear and front axles, m (> 0).
+    /// Distance between the rear and front axles, m (0.01 … 100).
     pub wheelbase_m: Real,
-    /// From the front axle to the front bumper, m (> 0).
+    /// From the front axle to the front bumper, m (0.001 … 100).
     pub front_overhang_m: Real,
-    /// From the rear axle to the rear bumper, m (> 0).
+    /// From the rear axle to the rear bumper, m (0.001 … 100).
     pub rear_overhang_m: Real,
-    /// Body width, m (> 0).
+    /// Body width, m (0.01 … 100).
     pub width_m: Real,
-    /// Largest front-wheel steering angle either way, rad (0 < · < π/2).
+    /// Largest front-wheel steering angle either way, rad (0.05 … 1.5).
     pub max_steer_rad: Real,
-    /// Largest steering rate, rad/s (> 0).
+    /// Largest steering rate, rad/s (0.01 … 100).
     pub max_steer_rate_radps: Real,
-    /// Largest forward speed, m/s (> 0).
+    /// Largest forward speed, m/s (0.01 … 100).
     pub max_forward_speed_mps: Real,
-    /// Largest reverse speed (a magnitude), m/s (> 0).
+    /// Largest reverse speed (a magnitude), m/s (0.01 … 100).
     pub max_reverse_speed_mps: Real,
-    /// Largest acceleration, m/s² (> 0).
+    /// Largest acceleration, m/s² (0.01 … 100).
     pub max_accel_mps2: Real,
-    /// Largest deceleration (a magnitude), m/s² (> 0).
+    /// Largest deceleration (a magnitude), m/s² (0.01 … 100).
     pub max_decel_mps2: Real,
-    /// Largest lateral acceleration in a bend, m/s² (> 0).
+    /// Largest lateral acceleration in a bend, m/s² (0.01 … 100).
     pub max_lat_accel_mps2: Real,
 }
 
@@ -61,40 +60,84 @@ pub struct VehicleParams {
     name: String,
 }
 
-fn positive(field: &'static str, value: Real) -> Result<(), VehicleError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(VehicleError::InvalidField { field, value, requirement: "must be finite and > 0" })
+/// A field's plausible range, inclusive, and the requirement an error states.
+struct Range {
+    field: &'static str,
+    min: Real,
+    max: Real,
+    requirement: &'static str,
+}
+
+/// Every field's range: physical plausibility, from a toy robot to a road
+/// train, and within what the planner can represent and finish (a steering
+/// angle of 10⁻¹² rad would make a turning circle of 10¹² m, a search step
+/// of nothing and shots of light-minutes). Documented in
+/// `docs/scenario-format.md`.
+const RANGES: [Range; 11] = [
+    Range { field: "wheelbase_m", min: 0.01, max: 100.0, requirement: "must be finite and in [0.01, 100] m" },
+    Range { field: "front_overhang_m", min: 0.001, max: 100.0, requirement: "must be finite and in [0.001, 100] m" },
+    Range { field: "rear_overhang_m", min: 0.001, max: 100.0, requirement: "must be finite and in [0.001, 100] m" },
+    Range { field: "width_m", min: 0.01, max: 100.0, requirement: "must be finite and in [0.01, 100] m" },
+    Range { field: "max_steer_rad", min: 0.05, max: 1.5, requirement: "must be finite and in [0.05, 1.5] rad" },
+    Range {
+        field: "max_steer_rate_radps",
+        min: 0.01,
+        max: 100.0,
+        requirement: "must be finite and in [0.01, 100] rad/s",
+    },
+    Range {
+        field: "max_forward_speed_mps",
+        min: 0.01,
+        max: 100.0,
+        requirement: "must be finite and in [0.01, 100] m/s",
+    },
+    Range {
+        field: "max_reverse_speed_mps",
+        min: 0.01,
+        max: 100.0,
+        requirement: "must be finite and in [0.01, 100] m/s",
+    },
+    Range { field: "max_accel_mps2", min: 0.01, max: 100.0, requirement: "must be finite and in [0.01, 100] m/s²" },
+    Range { field: "max_decel_mps2", min: 0.01, max: 100.0, requirement: "must be finite and in [0.01, 100] m/s²" },
+    Range {
+        field: "max_lat_accel_mps2", min: 0.01, max: 100.0, requirement: "must be finite and in [0.01, 100] m/s²"
+    },
+];
+
+impl VehicleSpec {
+    /// The fields in [`RANGES`]' order.
+    fn values(&self) -> [Real; 11] {
+        [
+            self.wheelbase_m,
+            self.front_overhang_m,
+            self.rear_overhang_m,
+            self.width_m,
+            self.max_steer_rad,
+            self.max_steer_rate_radps,
+            self.max_forward_speed_mps,
+            self.max_reverse_speed_mps,
+            self.max_accel_mps2,
+            self.max_decel_mps2,
+            self.max_lat_accel_mps2,
+        ]
     }
 }
 
 impl VehicleParams {
-    /// Validates a specification: every length and limit finite and > 0, and the
-    /// maximum steering angle strictly between 0 and π/2.
+    /// Validates a specification: every length, angle and limit finite and in
+    /// its plausible range (the field's doc on [`VehicleSpec`]).
     pub fn new(spec: VehicleSpec) -> Result<Self, VehicleError> {
         Self::named("custom", spec)
     }
 
     /// Like [`VehicleParams::new`], with a name kept for reports.
     pub fn named(name: impl Into<String>, spec: VehicleSpec) -> Result<Self, VehicleError> {
-        positive("wheelbase_m", spec.wheelbase_m)?;
-        positive("front_overhang_m", spec.front_overhang_m)?;
-        positive("rear_overhang_m", spec.rear_overhang_m)?;
-        positive("width_m", spec.width_m)?;
-        if !(spec.max_steer_rad.is_finite() && spec.max_steer_rad > 0.0 && spec.max_steer_rad < FRAC_PI_2) {
-            return Err(VehicleError::InvalidField {
-                field: "max_steer_rad",
-                value: spec.max_steer_rad,
-                requirement: "must be finite, > 0 and < pi/2",
-            });
+        for (range, value) in RANGES.iter().zip(spec.values()) {
+            // NaN fails both comparisons.
+            if !(value >= range.min && value <= range.max) {
+                return Err(VehicleError::InvalidField { field: range.field, value, requirement: range.requirement });
+            }
         }
-        positive("max_steer_rate_radps", spec.max_steer_rate_radps)?;
-        positive("max_forward_speed_mps", spec.max_forward_speed_mps)?;
-        positive("max_reverse_speed_mps", spec.max_reverse_speed_mps)?;
-        positive("max_accel_mps2", spec.max_accel_mps2)?;
-        positive("max_decel_mps2", spec.max_decel_mps2)?;
-        positive("max_lat_accel_mps2", spec.max_lat_accel_mps2)?;
         Ok(Self { spec, name: name.into() })
     }
 
@@ -269,6 +312,7 @@ impl VehicleParams {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::FRAC_PI_2;
 
     #[test]
     fn presets_have_documented_geometry() {
@@ -304,7 +348,7 @@ mod tests {
             ("max_lat_accel_mps2", |s, v| s.max_lat_accel_mps2 = v),
         ];
         for (name, set) in cases {
-            for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e-300, 1e300, 101.0] {
                 let mut spec = good.clone();
                 set(&mut spec, bad);
                 match VehicleParams::new(spec) {
@@ -313,10 +357,20 @@ mod tests {
                 }
             }
         }
-        let mut spec = good;
-        spec.max_steer_rad = FRAC_PI_2;
-        let err = VehicleParams::new(spec).unwrap_err();
-        assert!(err.to_string().contains("max_steer_rad"), "{err}");
+        for (steer, ok) in
+            [(FRAC_PI_2, false), (1.5, true), (1.51, false), (0.05, true), (0.049, false), (1e-12, false)]
+        {
+            let mut spec = good.clone();
+            spec.max_steer_rad = steer;
+            match VehicleParams::new(spec) {
+                Ok(_) => assert!(ok, "max_steer_rad = {steer} passed"),
+                Err(err) => {
+                    assert!(!ok, "max_steer_rad = {steer}: {err}");
+                    let message = err.to_string();
+                    assert!(message.contains("max_steer_rad") && message.contains(&format!("{steer:?}")), "{message}");
+                }
+            }
+        }
     }
 
     #[test]

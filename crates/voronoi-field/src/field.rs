@@ -177,9 +177,14 @@ impl VoronoiField {
         Ok(field)
     }
 
-    /// Builds the field on a pool of exactly `threads` threads.
+    /// The most threads [`Self::build_with_threads`] takes: a pool of 10⁵
+    /// threads takes longer to start than any field takes to build.
+    pub const MAX_THREADS: usize = 1024;
+
+    /// Builds the field on a pool of exactly `threads` threads (1 ..=
+    /// [`Self::MAX_THREADS`]).
     pub fn build_with_threads(grid: &OccupancyGrid, config: &FieldConfig, threads: usize) -> Result<Self, FieldError> {
-        if threads == 0 {
+        if !(1..=Self::MAX_THREADS).contains(&threads) {
             return Err(FieldError::InvalidThreads(threads));
         }
         let pool = rayon::ThreadPoolBuilder::new()
@@ -756,6 +761,10 @@ mod tests {
         assert_eq!(
             VoronoiField::build_with_threads(&g, &FieldConfig::default(), 0).unwrap_err(),
             FieldError::InvalidThreads(0)
+        );
+        assert_eq!(
+            VoronoiField::build_with_threads(&g, &FieldConfig::default(), 100_000).unwrap_err(),
+            FieldError::InvalidThreads(100_000)
         );
     }
 }

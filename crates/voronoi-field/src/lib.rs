@@ -114,7 +114,7 @@ impl DistanceMap {
 #[non_exhaustive]
 pub enum FieldError {
     /// A configuration value out of range.
-    #[error("field config `{field}` = {value} is invalid: must be finite and > 0")]
+    #[error("field config `{field}` = {value:?} is invalid: must be finite and > 0")]
     InvalidConfig {
         /// The field's name in [`FieldConfig`].
         field: &'static str,
@@ -131,8 +131,8 @@ pub enum FieldError {
         /// The limit per side.
         max_side: usize,
     },
-    /// A thread count of zero.
-    #[error("threads = {0} is invalid: need at least 1")]
+    /// A thread count of zero, or more than [`VoronoiField::MAX_THREADS`].
+    #[error("threads = {0} is invalid: must be in 1..=1024")]
     InvalidThreads(usize),
     /// The thread pool could not be made.
     #[error("cannot build a thread pool: {0}")]
