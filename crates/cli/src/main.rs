@@ -52,7 +52,8 @@ enum Command {
     /// nodes, the raw and smoothed paths with reverse in orange, the simulated
     /// drive, footprints, cusps) and `DIR/profile.svg` (speed, steering angle
     /// and cross-track error against time). Exits with 1 when no path is
-    /// found, 2 on bad input, 3 on an internal error (see docs/errors.md).
+    /// found or the simulated drive does not reach the goal, 2 on bad
+    /// input, 3 on an internal error (see docs/errors.md).
     /// `RUST_LOG=kinopath=debug` logs each stage's time.
     Plan {
         #[command(flatten)]
@@ -157,8 +158,64 @@ impl ScenarioArgs {
     }
 }
 
-fn write(path: &Path, bytes: &[u8]) -> Result<()> {
-    std::fs::write(path, bytes).with_context(|| format!("{}: cannot write", path.display()))
+/// A run's output files, each written beside its final name and all renamed
+/// into place together by [`Outputs::commit`]: a run that fails part way
+/// (a picture that cannot be written) leaves the folder as it was, and a
+/// symlink at a final name is replaced, not followed. Staged files not
+/// committed are removed.
+#[derive(Default)]
+struct Outputs {
+    /// Each staged file and its final name.
+    staged: Vec<(PathBuf, PathBuf)>,
+    /// Files to remove at the commit (outputs of an earlier run that this
+    /// one does not make).
+    stale: Vec<PathBuf>,
+}
+
+impl Outputs {
+    /// Stages `bytes` for `path`.
+    fn write(&mut self, path: &Path, bytes: &[u8]) -> Result<()> {
+        use std::io::Write as _;
+        let name = path.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        let staged = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+        let cannot = || format!("{}: cannot write", path.display());
+        // Whatever a crashed run left under this name (even a symlink) goes;
+        // `create_new` then never follows a link.
+        let _ = std::fs::remove_file(&staged);
+        let mut file = std::fs::OpenOptions::new().write(true).create_new(true).open(&staged).with_context(cannot)?;
+        self.staged.push((staged, path.to_owned()));
+        file.write_all(bytes).and_then(|()| file.sync_data()).with_context(cannot)
+    }
+
+    /// Removes `path` at the commit, if it is there.
+    fn remove(&mut self, path: &Path) {
+        self.stale.push(path.to_owned());
+    }
+
+    /// Renames every staged file into place and removes the stale ones;
+    /// returns the final names written.
+    fn commit(mut self) -> Result<Vec<PathBuf>> {
+        let mut written = Vec::new();
+        for (staged, path) in std::mem::take(&mut self.staged) {
+            std::fs::rename(&staged, &path).with_context(|| format!("{}: cannot write", path.display()))?;
+            written.push(path);
+        }
+        for path in std::mem::take(&mut self.stale) {
+            if std::fs::symlink_metadata(&path).is_ok() {
+                std::fs::remove_file(&path)
+                    .with_context(|| format!("{}: cannot remove the old file", path.display()))?;
+            }
+        }
+        Ok(written)
+    }
+}
+
+impl Drop for Outputs {
+    fn drop(&mut self) {
+        for (staged, _) in &self.staged {
+            let _ = std::fs::remove_file(staged);
+        }
+    }
 }
 
 fn ms(d: Duration) -> String {
@@ -176,18 +233,20 @@ fn field(scenario: &ScenarioArgs, out: &Path, threads: Option<usize>) -> Result<
     let spec = map.grid.spec();
     let (rows, cols) = (spec.height(), spec.width());
     let occupancy: Vec<u8> = map.grid.to_cells().into_iter().map(u8::from).collect();
-    write(&out.join("occupancy.npy"), &npy::encode_2d(rows, cols, &occupancy).map_err(anyhow::Error::msg)?)?;
+    let mut outputs = Outputs::default();
+    outputs.write(&out.join("occupancy.npy"), &npy::encode_2d(rows, cols, &occupancy).map_err(anyhow::Error::msg)?)?;
     let voronoi_distances = field.voronoi_distances();
     for (name, data) in [
         ("obstacle_distance.npy", field.obstacle_distances()),
         ("voronoi_distance.npy", &voronoi_distances),
         ("voronoi_field.npy", field.field_values()),
     ] {
-        write(&out.join(name), &npy::encode_2d(rows, cols, data).map_err(anyhow::Error::msg)?)?;
+        outputs.write(&out.join(name), &npy::encode_2d(rows, cols, data).map_err(anyhow::Error::msg)?)?;
     }
     let grid_json = serde_json::to_string_pretty(&npy::GridJson::of(map)).context("encoding grid.json")?;
-    write(&out.join("grid.json"), grid_json.as_bytes())?;
-    write(&out.join("field.png"), &kinopath::render::field_png(&map.grid, &field))?;
+    outputs.write(&out.join("grid.json"), grid_json.as_bytes())?;
+    outputs.write(&out.join("field.png"), &kinopath::render::field_png(&map.grid, &field))?;
+    outputs.commit()?;
     let timings = field.timings();
     println!(
         "{}: {cols} x {rows} cells at {} m, {} obstacles, {} GVD cells, {threads} thread(s)",
@@ -206,8 +265,9 @@ fn field(scenario: &ScenarioArgs, out: &Path, threads: Option<usize>) -> Result<
     Ok(())
 }
 
-/// How a run ended, for the exit code: 0 done (a path found), 1 no path;
-/// every error (bad input, a file that cannot be written) exits with 2.
+/// How a run ended, for the exit code: 0 done (a path found and driven to
+/// the goal), 1 no path, or a drive that did not reach the goal; every
+/// error (bad input, a file that cannot be written) exits with 2.
 enum Ended {
     Done,
     NoPath,
@@ -219,22 +279,21 @@ fn plan(scenario: &ScenarioArgs, out: &Path) -> Result<Ended> {
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the folder", out.display()))?;
     let report = pipeline::PlanJson::new(&world, &outcome);
     let json = serde_json::to_string_pretty(&report).context("encoding plan.json")?;
-    let mut written = vec![out.join("plan.json"), out.join("plan.svg")];
-    write(&written[0], json.as_bytes())?;
-    write(&written[1], kinopath::render::render_plan(&world, &outcome).as_bytes())?;
+    let mut outputs = Outputs::default();
+    outputs.write(&out.join("plan.json"), json.as_bytes())?;
+    outputs.write(&out.join("plan.svg"), kinopath::render::render_plan(&world, &outcome).as_bytes())?;
     let profile_svg = out.join("profile.svg");
     if let Some(svg) = kinopath::render::render_profile(&world, &outcome) {
-        write(&profile_svg, svg.as_bytes())?;
-        written.push(profile_svg);
-    } else if profile_svg.exists() {
+        outputs.write(&profile_svg, svg.as_bytes())?;
+    } else {
         // No drive this time: a picture from an earlier run would mislead.
-        std::fs::remove_file(&profile_svg)
-            .with_context(|| format!("{}: cannot remove the old picture", profile_svg.display()))?;
+        outputs.remove(&profile_svg);
     }
+    let written = outputs.commit()?;
     print!("{}", summary(&world, &outcome, &report));
     let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     println!("wrote {}", names.join(", "));
-    Ok(if outcome.result.is_ok() { Ended::Done } else { Ended::NoPath })
+    Ok(if report.status == "found" { Ended::Done } else { Ended::NoPath })
 }
 
 /// The terminal summary: one short table.
@@ -302,13 +361,21 @@ fn reeds_shepp(radius: f64, poses: &[f64]) -> Result<()> {
         bail!("--radius {radius}: must be a finite number > 0");
     }
     let pair = |v: &[f64]| (Pose2::new(v[0], v[1], v[2]), Pose2::new(v[3], v[4], v[5]));
+    // The formulas work in turning radii; finite poses fail only where
+    // their distance in radii overflows a double.
+    let unsolvable = |a: &Pose2, b: &Pose2| {
+        format!(
+            "no Reeds–Shepp path with --radius {radius:?}: the poses are {:?} turning radii apart, past what its formulas resolve in a double",
+            a.distance_to(b) / radius
+        )
+    };
     if poses.len() == 6 {
         if let Some(bad) = poses.iter().find(|v| !v.is_finite()) {
             bail!("pose value {bad} is not finite");
         }
         let (a, b) = pair(poses);
-        let path = kinopath::hybrid_astar::reeds_shepp::shortest_path(&a, &b, radius)
-            .context("no Reeds–Shepp path for these poses")?;
+        let path =
+            kinopath::hybrid_astar::reeds_shepp::shortest_path(&a, &b, radius).with_context(|| unsolvable(&a, &b))?;
         println!(
             "word    {}",
             if path.segments.is_empty() { "(none: start equals goal)".to_owned() } else { path.word() }
@@ -338,7 +405,8 @@ fn reeds_shepp(radius: f64, poses: &[f64]) -> Result<()> {
             bail!("stdin:{}: expected 6 numbers (x0 y0 theta0 x1 y1 theta1), found {}", n + 1, values.len());
         }
         let (a, b) = pair(&values);
-        let length = kinopath::hybrid_astar::reeds_shepp::distance_m(&a, &b, radius).context("no Reeds–Shepp path")?;
+        let length = kinopath::hybrid_astar::reeds_shepp::distance_m(&a, &b, radius)
+            .with_context(|| format!("stdin:{}: {}", n + 1, unsolvable(&a, &b)))?;
         println!("{length:.12}");
     }
     Ok(())
@@ -359,7 +427,9 @@ fn run(cli: Cli) -> Result<Ended> {
                 Scene::World(world) => kinopath::render::render_world(world),
                 Scene::Map { map, .. } => kinopath::render::render_map(map),
             };
-            std::fs::write(&out, svg).with_context(|| format!("{}: cannot write the picture", out.display()))?;
+            let mut outputs = Outputs::default();
+            outputs.write(&out, svg.as_bytes())?;
+            outputs.commit()?;
             let map = scene.map();
             let spec = map.grid.spec();
             println!(
@@ -395,6 +465,24 @@ fn exit_code_of(error: &anyhow::Error) -> u8 {
     }
 }
 
+/// The error and its causes, each said once: a cause whose text its
+/// context already quotes (a `thiserror` message that embeds its source) is
+/// not repeated.
+fn message_of(error: &anyhow::Error) -> String {
+    let mut message = String::new();
+    for cause in error.chain() {
+        let text = cause.to_string();
+        if message.contains(&text) {
+            continue;
+        }
+        if !message.is_empty() {
+            message.push_str(": ");
+        }
+        message.push_str(&text);
+    }
+    message
+}
+
 fn main() -> ExitCode {
     // `RUST_LOG=kinopath=debug` shows each stage's span and time on stderr.
     tracing_subscriber::fmt()
@@ -407,7 +495,7 @@ fn main() -> ExitCode {
         Ok(Ended::NoPath) => ExitCode::from(1),
         Err(e) => {
             let code = exit_code_of(&e);
-            eprintln!("{}: {e:#}", if code == 3 { "internal error" } else { "error" });
+            eprintln!("{}: {}", if code == 3 { "internal error" } else { "error" }, message_of(&e));
             ExitCode::from(code)
         }
     }
@@ -419,6 +507,20 @@ mod tests {
     use kinopath::pipeline::PipelineError;
     use kinopath::smoother::SmoothError;
     use kinopath::voronoi_field::FieldError;
+
+    #[test]
+    fn each_cause_is_said_once() {
+        #[derive(Debug, thiserror::Error)]
+        #[error("inner `x` = 1")]
+        struct Inner;
+        #[derive(Debug, thiserror::Error)]
+        #[error("outer: {0}")]
+        struct Outer(#[source] Inner);
+        let e = anyhow::Error::new(Outer(Inner)).context("reading FILE");
+        assert_eq!(message_of(&e), "reading FILE: outer: inner `x` = 1");
+        let plain = anyhow::Error::new(Inner).context("reading FILE");
+        assert_eq!(message_of(&plain), "reading FILE: inner `x` = 1");
+    }
 
     #[test]
     fn exit_codes_tell_bad_input_from_internal_errors() {

@@ -417,6 +417,10 @@ pub fn stats_of(result: &Result<Plan, PlanFailure>) -> &SearchStats {
     }
 }
 
+/// `plan.json`'s status when a path was found but the simulated drive
+/// along it gave up before the goal (`planner.tracker.max_time_s`).
+pub const DRIVE_MISSED_GOAL: &str = "drive_missed_goal";
+
 /// A short machine-readable name for an outcome.
 #[must_use]
 pub fn status_name(result: &Result<Plan, PlanFailure>) -> &'static str {
@@ -681,7 +685,7 @@ impl PlanJson {
     pub fn new(world: &World, outcome: &Outcome) -> Self {
         let frame = &world.map.frame;
         let stats = stats_of(&outcome.result);
-        let (path, cost, length_m, cusps, message) = match &outcome.result {
+        let (path, cost, length_m, cusps, mut message) = match &outcome.result {
             Ok(p) => (
                 p.poses.iter().map(|q| JsonPose::of(frame, q.pose, q.reverse)).collect(),
                 Some(p.cost),
@@ -691,6 +695,16 @@ impl PlanJson {
             ),
             Err(f) => (Vec::new(), None, None, Vec::new(), f.kind.to_string()),
         };
+        let mut status = status_name(&outcome.result);
+        if let Some(missed) = outcome.driven.as_ref().filter(|d| !d.drive.metrics.reached_goal) {
+            let m = &missed.drive.metrics;
+            status = DRIVE_MISSED_GOAL;
+            message = format!(
+                "{message}, but the simulated drive stopped {:.3} m from the goal at {:.1} s \
+                 (planner.tracker.max_time_s = {})",
+                m.goal_position_error_m, m.travel_time_s, world.scenario.planner.tracker.max_time_s
+            );
+        }
         Self {
             scenario: world.scenario.name.clone(),
             vehicle: JsonVehicle {
@@ -698,7 +712,7 @@ impl PlanJson {
                 spec: world.vehicle.spec().clone(),
                 min_turning_radius_m: world.vehicle.min_turning_radius_m(),
             },
-            status: status_name(&outcome.result),
+            status,
             message,
             timings_s: outcome.timings,
             search: JsonSearch {

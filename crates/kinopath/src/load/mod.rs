@@ -52,7 +52,7 @@ pub enum LoadError {
         message: String,
     },
     /// A ROS map YAML that does not parse or has a bad value.
-    #[error("{}:{line}: {message}", path.display())]
+    #[error("{}{}: {message}", path.display(), at_line(*line))]
     Yaml {
         /// The file.
         path: PathBuf,
@@ -62,7 +62,7 @@ pub enum LoadError {
         message: String,
     },
     /// A Moving AI `.map` or `.scen` file that does not parse.
-    #[error("{}:{line}: {message}", path.display())]
+    #[error("{}{}: {message}", path.display(), at_line(*line))]
     MovingAi {
         /// The file.
         path: PathBuf,
@@ -111,6 +111,12 @@ pub enum LoadError {
     },
 }
 
+/// `:LINE` after a file's name, or nothing for line 0 (the whole file: a
+/// missing key, an early end).
+fn at_line(line: usize) -> String {
+    if line == 0 { String::new() } else { format!(":{line}") }
+}
+
 /// Overrides applied on top of whatever the source says (the CLI's `--start`,
 /// `--goal`, `--vehicle` and `--preset`). A ROS map has no poses or vehicle of
 /// its own, so it needs the first three.
@@ -147,17 +153,76 @@ impl Loaded {
     }
 }
 
-fn read(path: &Path) -> Result<Vec<u8>, LoadError> {
-    std::fs::read(path).map_err(|source| LoadError::Io { path: path.to_owned(), source })
+/// The most bytes a text file of each format is read to: a ROS map's YAML
+/// is a few lines; a scenario or a TPCAP case lists obstacles; a Moving AI
+/// map holds one character a cell, of at most 2¹⁵ × 2¹⁵ cells.
+pub(crate) const YAML_LIMIT: u64 = 1 << 20;
+pub(crate) const SCENARIO_LIMIT: u64 = 256 << 20;
+pub(crate) const MOVINGAI_LIMIT: u64 = (1 << 30) + (1 << 20);
+
+/// An I/O error on `path` of `kind` saying `message`.
+fn io_error(path: &Path, kind: std::io::ErrorKind, message: String) -> LoadError {
+    LoadError::Io { path: path.to_owned(), source: std::io::Error::new(kind, message) }
 }
 
-fn read_text(path: &Path) -> Result<String, LoadError> {
-    let bytes = read(path)?;
-    String::from_utf8(bytes).map_err(|e| LoadError::Io {
-        path: path.to_owned(),
-        source: std::io::Error::new(std::io::ErrorKind::InvalidData, format!("not UTF-8 text: {e}")),
+/// Opens `path` for reading if it is a regular file of at most `limit`
+/// bytes, checked before it is opened: a FIFO would block the read, a
+/// device (`/dev/zero`) never end it. Returns the file and its length.
+pub(crate) fn open_bounded(path: &Path, limit: u64) -> Result<(std::fs::File, u64), LoadError> {
+    let io = |source| LoadError::Io { path: path.to_owned(), source };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(io_error(path, std::io::ErrorKind::InvalidInput, "not a regular file".into()));
+    }
+    if meta.len() > limit {
+        return Err(io_error(
+            path,
+            std::io::ErrorKind::InvalidData,
+            format!("{} bytes, more than the {limit} this format is read to", meta.len()),
+        ));
+    }
+    let file = std::fs::File::open(path).map_err(io)?;
+    Ok((file, meta.len()))
+}
+
+/// Reads a regular file of at most `limit` bytes ([`open_bounded`]); a file
+/// that grows while it is read is cut at the limit and refused.
+pub(crate) fn read_bounded(path: &Path, limit: u64) -> Result<Vec<u8>, LoadError> {
+    use std::io::Read;
+    let (file, len) = open_bounded(path, limit)?;
+    let mut bytes = Vec::with_capacity(usize::try_from(len).unwrap_or(0));
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(|source| LoadError::Io { path: path.to_owned(), source })?;
+    if bytes.len() as u64 > limit {
+        return Err(io_error(path, std::io::ErrorKind::InvalidData, format!("grew past {limit} bytes while read")));
+    }
+    Ok(bytes)
+}
+
+/// [`read_bounded`] as UTF-8 text.
+pub(crate) fn read_text(path: &Path, limit: u64) -> Result<String, LoadError> {
+    let bytes = read_bounded(path, limit)?;
+    String::from_utf8(bytes).map_err(|e| {
+        io_error(
+            path,
+            std::io::ErrorKind::InvalidData,
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        )
     })
 }
+
+/// Text from a file as an error quotes it: at most [`EXCERPT_CHARS`]
+/// characters, then `…`, with control characters, quotes and backslashes
+/// escaped, so that no message carries more than a glimpse of the file.
+pub(crate) fn excerpt(text: &str) -> String {
+    let mut out: String = text.chars().take(EXCERPT_CHARS).flat_map(char::escape_debug).collect();
+    if text.chars().nth(EXCERPT_CHARS).is_some() {
+        out.push('…');
+    }
+    out
+}
+
+/// How many characters of a file an error quotes.
+pub(crate) const EXCERPT_CHARS: usize = 40;
 
 /// Loads a scenario from a `.ron`, `.csv` (TPCAP) or `.yaml`/`.yml` (ROS map)
 /// file, or a built-in name (`parking`, `parking:BAY`, `random-100`,
@@ -168,8 +233,8 @@ pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded, LoadError> {
     let base_dir = path.parent().map(Path::to_owned).unwrap_or_default();
     let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let mut scenario = match extension.as_deref() {
-        Some("ron") => ronfile::parse(&path, &read_text(&path)?)?,
-        Some("csv") => tpcap::parse(&path, &read_text(&path)?)?,
+        Some("ron") => ronfile::parse(&path, &read_text(&path, SCENARIO_LIMIT)?)?,
+        Some("csv") => tpcap::parse(&path, &read_text(&path, SCENARIO_LIMIT)?)?,
         Some("yaml" | "yml") => {
             // A ROS map has no poses or vehicle of its own: they must be given.
             let missing = |which| LoadError::MissingField { path: path.clone(), which };

@@ -6,6 +6,7 @@
 //! y the row from the top-left, 8-connected, diagonals √2, no corner cutting).
 
 use super::LoadError;
+use super::excerpt;
 use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
 use kinopath_vehicle_model::{Point2, Real};
 use std::path::Path;
@@ -71,20 +72,22 @@ pub fn parse_map(path: &Path, text: &str) -> Result<MovingAiMap, LoadError> {
         let mut words = line.split_whitespace();
         match (words.next(), words.next(), words.next()) {
             (Some(k), value, None) if k == key => Ok(value.unwrap_or_default().to_owned()),
-            _ => {
-                Err(error(path, n, format!("expected `{key}{}`, found `{line}`", if key == "map" { "" } else { " …" })))
-            }
+            _ => Err(error(
+                path,
+                n,
+                format!("expected `{key}{}`, found `{}`", if key == "map" { "" } else { " …" }, excerpt(line)),
+            )),
         }
     };
     let kind = header("type")?;
     if kind != "octile" {
-        return Err(error(path, 1, format!("type `{kind}`: only `octile` maps are supported")));
+        return Err(error(path, 1, format!("type `{}`: only `octile` maps are supported", excerpt(&kind))));
     }
     let number = |key: &str, text: String, line: usize| -> Result<usize, LoadError> {
         text.parse::<usize>()
             .ok()
             .filter(|&n| (1..=1 << 15).contains(&n))
-            .ok_or_else(|| error(path, line, format!("{key} `{text}` is not a whole number in 1..=32768")))
+            .ok_or_else(|| error(path, line, format!("{key} `{}` is not a whole number in 1..=32768", excerpt(&text))))
     };
     let height = number("height", header("height")?, 2)?;
     let width = number("width", header("width")?, 3)?;
@@ -104,7 +107,7 @@ pub fn parse_map(path: &Path, text: &str) -> Result<MovingAiMap, LoadError> {
         blocked.extend(line.chars().map(|c| !matches!(c, '.' | 'G' | 'S')));
     }
     if let Some((n, extra)) = lines.find(|(_, l)| !l.trim().is_empty()) {
-        return Err(error(path, n, format!("text after the {height} rows of the map: `{extra}`")));
+        return Err(error(path, n, format!("text after the {height} rows of the map: `{}`", excerpt(extra))));
     }
     Ok(MovingAiMap { width, height, blocked })
 }
@@ -114,7 +117,7 @@ pub fn parse_scen(path: &Path, text: &str) -> Result<Vec<ScenQuery>, LoadError> 
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
     match lines.next() {
         Some((_, first)) if first.split_whitespace().collect::<Vec<_>>() == ["version", "1"] => {}
-        Some((_, first)) => return Err(error(path, 1, format!("expected `version 1`, found `{first}`"))),
+        Some((_, first)) => return Err(error(path, 1, format!("expected `version 1`, found `{}`", excerpt(first)))),
         None => return Err(error(path, 0, "the file is empty; expected `version 1`".into())),
     }
     let mut queries = Vec::new();
@@ -127,14 +130,12 @@ pub fn parse_scen(path: &Path, text: &str) -> Result<Vec<ScenQuery>, LoadError> 
             fields[k]
                 .trim()
                 .parse::<usize>()
-                .map_err(|_| error(path, n, format!("{name} `{}` is not a whole number", fields[k])))
+                .map_err(|_| error(path, n, format!("{name} `{}` is not a whole number", excerpt(fields[k]))))
         };
-        let optimal = fields[8]
-            .trim()
-            .parse::<Real>()
-            .ok()
-            .filter(|v| v.is_finite() && *v >= 0.0)
-            .ok_or_else(|| error(path, n, format!("optimal length `{}` is not a finite number ≥ 0", fields[8])))?;
+        let optimal =
+            fields[8].trim().parse::<Real>().ok().filter(|v| v.is_finite() && *v >= 0.0).ok_or_else(|| {
+                error(path, n, format!("optimal length `{}` is not a finite number ≥ 0", excerpt(fields[8])))
+            })?;
         queries.push(ScenQuery {
             bucket: u32::try_from(whole(0, "bucket")?).map_err(|_| error(path, n, "bucket too large".into()))?,
             map: fields[1].to_owned(),
@@ -149,12 +150,12 @@ pub fn parse_scen(path: &Path, text: &str) -> Result<Vec<ScenQuery>, LoadError> 
 
 /// Reads and parses a `.map` file.
 pub fn load_map(path: &Path) -> Result<MovingAiMap, LoadError> {
-    let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io { path: path.to_owned(), source })?;
+    let text = super::read_text(path, super::MOVINGAI_LIMIT)?;
     parse_map(path, &text)
 }
 
 /// Reads and parses a `.scen` file.
 pub fn load_scen(path: &Path) -> Result<Vec<ScenQuery>, LoadError> {
-    let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io { path: path.to_owned(), source })?;
+    let text = super::read_text(path, super::SCENARIO_LIMIT)?;
     parse_scen(path, &text)
 }

@@ -9,9 +9,9 @@
 //! `allow_unknown`).
 //! Image row 0 is the top of the map, which is grid row `height − 1`.
 
-use super::{LoadError, read, read_text};
+use super::{LoadError, YAML_LIMIT, excerpt, read_text};
 use crate::frame::LocalFrame;
-use crate::scenario::{MAX_GRID_CELLS, MapSource, PlannerSettings, Scenario, VehicleChoice};
+use crate::scenario::{COORDINATE_LIMIT_M, MAX_GRID_CELLS, MapSource, PlannerSettings, Scenario, VehicleChoice};
 use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
 use kinopath_vehicle_model::{Point2, Pose2, Real};
 use std::path::{Path, PathBuf};
@@ -81,7 +81,7 @@ impl MapYaml {
 /// A scenario whose map is the given YAML file.
 pub fn scenario_for_map(path: &Path, start: Pose2, goal: Pose2, vehicle: VehicleChoice) -> Result<Scenario, LoadError> {
     // Parse now, so a bad file is reported at load time, not later.
-    parse_yaml(path, &read_text(path)?)?;
+    parse_yaml(path, &read_text(path, YAML_LIMIT)?)?;
     Ok(Scenario {
         name: map_name(path),
         map: MapSource::RosMap { yaml: path.to_owned() },
@@ -102,13 +102,13 @@ pub fn map_name(path: &Path) -> String {
 /// as `unknown` says, in the working frame chosen for the map's extent
 /// ([`LocalFrame::for_extent`]).
 pub fn load_grid(path: &Path, unknown: UnknownSpace) -> Result<(LocalFrame, OccupancyGrid), LoadError> {
-    let yaml = parse_yaml(path, &read_text(path)?)?;
+    let yaml = parse_yaml(path, &read_text(path, YAML_LIMIT)?)?;
     let image_path = if yaml.image.is_absolute() {
         yaml.image.clone()
     } else {
         path.parent().unwrap_or(Path::new("")).join(&yaml.image)
     };
-    let image = parse_pgm(&image_path, &read(&image_path)?)?;
+    let image = read_pgm(&image_path)?;
     let [x, y] = [yaml.origin[0], yaml.origin[1]];
     let size = [image.width as Real * yaml.resolution_m, image.height as Real * yaml.resolution_m];
     let frame = LocalFrame::for_extent([x, y], [x + size[0], y + size[1]]);
@@ -148,6 +148,9 @@ pub fn grid_of(
     Ok(grid)
 }
 
+/// The resolutions a ROS map may have, m per pixel, inclusive.
+pub const RESOLUTION_RANGE_M: (Real, Real) = (1e-4, 1e3);
+
 /// Parses the flat `key: value` YAML that `map_server` writes.
 pub fn parse_yaml(path: &Path, text: &str) -> Result<MapYaml, LoadError> {
     let err = |line: usize, message: String| LoadError::Yaml { path: path.to_owned(), line, message };
@@ -157,6 +160,7 @@ pub fn parse_yaml(path: &Path, text: &str) -> Result<MapYaml, LoadError> {
     let mut negate = false;
     let mut occupied_thresh = 0.65;
     let mut free_thresh = 0.196;
+    let mut seen: Vec<(&str, usize)> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let line_no = i + 1;
         let line = strip_comment(raw).trim();
@@ -164,14 +168,20 @@ pub fn parse_yaml(path: &Path, text: &str) -> Result<MapYaml, LoadError> {
             continue;
         }
         let Some((key, value)) = line.split_once(':') else {
-            return Err(err(line_no, format!("expected `key: value`, found `{line}`")));
+            return Err(err(line_no, format!("expected `key: value`, found `{}`", excerpt(line))));
         };
         let (key, value) = (key.trim(), unquote(value.trim()));
+        // `map_server`'s YAML reader would take the last; a map whose
+        // author wrote a key twice means one of them, and we cannot tell which.
+        if let Some(first) = seen.iter().find_map(|&(k, n)| (k == key).then_some(n)) {
+            return Err(err(line_no, format!("`{}` is given twice (first on line {first})", excerpt(key))));
+        }
+        seen.push((key, line_no));
         let number = |v: &str| -> Result<Real, LoadError> {
             v.parse::<Real>()
                 .ok()
                 .filter(|x| x.is_finite())
-                .ok_or_else(|| err(line_no, format!("`{key}`: `{v}` is not a finite number")))
+                .ok_or_else(|| err(line_no, format!("`{}`: `{}` is not a finite number", excerpt(key), excerpt(v))))
         };
         match key {
             "image" => {
@@ -182,37 +192,17 @@ pub fn parse_yaml(path: &Path, text: &str) -> Result<MapYaml, LoadError> {
             }
             "resolution" => {
                 let r = number(value)?;
-                if r <= 0.0 {
-                    return Err(err(line_no, format!("`resolution`: {r} must be > 0")));
+                if !(RESOLUTION_RANGE_M.0..=RESOLUTION_RANGE_M.1).contains(&r) {
+                    return Err(err(line_no, format!("`resolution`: {r:?} must be in [0.0001, 1000] m")));
                 }
                 resolution = Some(r);
             }
-            "origin" => {
-                let inner = value
-                    .strip_prefix('[')
-                    .and_then(|v| v.strip_suffix(']'))
-                    .ok_or_else(|| err(line_no, format!("`origin`: `{value}` is not a list [x, y, yaw]")))?;
-                let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
-                if parts.len() != 3 {
-                    return Err(err(
-                        line_no,
-                        format!("`origin`: expected 3 numbers [x, y, yaw], found {}", parts.len()),
-                    ));
-                }
-                let o = [number(parts[0])?, number(parts[1])?, number(parts[2])?];
-                if o[2] != 0.0 {
-                    return Err(err(
-                        line_no,
-                        format!("`origin`: yaw {} is not supported (only 0); rotate the image instead", o[2]),
-                    ));
-                }
-                origin = Some(o);
-            }
+            "origin" => origin = Some(parse_origin(value, &number).map_err(|m| err(line_no, m))?),
             "negate" => {
                 negate = match value {
                     "0" | "false" => false,
                     "1" | "true" => true,
-                    other => return Err(err(line_no, format!("`negate`: `{other}` must be 0 or 1"))),
+                    other => return Err(err(line_no, format!("`negate`: `{}` must be 0 or 1", excerpt(other)))),
                 };
             }
             "occupied_thresh" | "free_thresh" => {
@@ -228,9 +218,14 @@ pub fn parse_yaml(path: &Path, text: &str) -> Result<MapYaml, LoadError> {
             }
             "mode" => match value {
                 "trinary" | "scale" => {}
-                other => return Err(err(line_no, format!("`mode`: `{other}` is not supported (trinary or scale)"))),
+                other => {
+                    return Err(err(
+                        line_no,
+                        format!("`mode`: `{}` is not supported (trinary or scale)", excerpt(other)),
+                    ));
+                }
             },
-            other => return Err(err(line_no, format!("unknown key `{other}`"))),
+            other => return Err(err(line_no, format!("unknown key `{}`", excerpt(other)))),
         }
     }
     let missing = |key: &str| err(0, format!("missing required key `{key}`"));
@@ -245,6 +240,33 @@ pub fn parse_yaml(path: &Path, text: &str) -> Result<MapYaml, LoadError> {
         occupied_thresh,
         free_thresh,
     })
+}
+
+/// A map's `origin: [x, y, yaw]`, its numbers read by `number`; the error's
+/// message otherwise.
+fn parse_origin(value: &str, number: &dyn Fn(&str) -> Result<Real, LoadError>) -> Result<[Real; 3], String> {
+    let inner = value
+        .strip_prefix('[')
+        .and_then(|v| v.strip_suffix(']'))
+        .ok_or_else(|| format!("`origin`: `{}` is not a list [x, y, yaw]", excerpt(value)))?;
+    let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(format!("`origin`: expected 3 numbers [x, y, yaw], found {}", parts.len()));
+    }
+    let mut o = [0.0; 3];
+    for (v, part) in o.iter_mut().zip(&parts) {
+        *v = number(part).map_err(|e| match e {
+            LoadError::Yaml { message, .. } => message,
+            other => other.to_string(),
+        })?;
+    }
+    if let Some(far) = o[..2].iter().find(|v| v.abs() > COORDINATE_LIMIT_M) {
+        return Err(format!("`origin`: {far:?} is beyond ±1e10 m, the largest coordinate"));
+    }
+    if o[2] != 0.0 {
+        return Err(format!("`origin`: yaw {} is not supported (only 0); rotate the image instead", o[2]));
+    }
+    Ok(o)
 }
 
 fn strip_comment(line: &str) -> &str {
@@ -297,10 +319,50 @@ impl Pgm {
     }
 }
 
-/// Parses a binary (`P5`) or plain (`P2`) PGM image.
-pub fn parse_pgm(path: &Path, bytes: &[u8]) -> Result<Pgm, LoadError> {
+/// A PGM header: the format, the size, and where the pixels begin.
+#[derive(Clone, Copy, Debug)]
+struct PgmHeader {
+    binary: bool,
+    width: usize,
+    height: usize,
+    maxval: usize,
+    /// Offset of the first pixel byte (past the one whitespace byte that
+    /// ends a `P5` header; at the whitespace for `P2`).
+    data_start: usize,
+}
+
+impl PgmHeader {
+    /// The most bytes a file with this header is read to: a `P5` raster
+    /// exactly; a `P2` one at up to 8 bytes a sample (5 digits and
+    /// whitespace, generously), and a mebibyte more.
+    fn file_limit(&self) -> u64 {
+        let cells = (self.width * self.height) as u64;
+        if self.binary {
+            self.data_start as u64 + cells * if self.maxval < 256 { 1 } else { 2 }
+        } else {
+            self.data_start as u64 + 8 * cells + (1 << 20)
+        }
+    }
+}
+
+/// The most bytes a PGM header (magic, size, maxval and comments) may take.
+const PGM_HEADER_LIMIT: usize = 64 << 10;
+
+/// Parses a PGM header, its size checked against [`MAX_GRID_CELLS`].
+fn parse_pgm_header(path: &Path, bytes: &[u8]) -> Result<PgmHeader, LoadError> {
     let err = |message: String| LoadError::Pgm { path: path.to_owned(), message };
-    let mut pos = 0;
+    // Checked before anything is read as a token: a file that is not a PGM
+    // is not quoted.
+    let binary = match bytes {
+        [b'P', b'5' | b'2', rest @ ..] if rest.first().is_none_or(u8::is_ascii_whitespace) => bytes[1] == b'5',
+        // Another Netpbm image (P1–P7): its two-byte magic is no foreign text.
+        [b'P', digit @ b'1'..=b'7', rest @ ..] if rest.first().is_none_or(u8::is_ascii_whitespace) => {
+            let kind = if *digit == b'3' || *digit == b'6' { "a colour PPM" } else { "another Netpbm image" };
+            return Err(err(format!("magic number P{} is {kind}, not a PGM (P5 or P2)", char::from(*digit))));
+        }
+        _ => return Err(err("not a PGM image: it does not begin with the magic number P5 or P2".into())),
+    };
+    let mut pos = 2;
     // Reads one whitespace-separated header token, skipping `#` comments.
     let mut token = |what: &str| -> Result<String, LoadError> {
         loop {
@@ -320,17 +382,17 @@ pub fn parse_pgm(path: &Path, bytes: &[u8]) -> Result<Pgm, LoadError> {
             pos += 1;
         }
         if start == pos {
-            return Err(err(format!("the file ends before the {what}")));
+            return Err(err(if bytes.len() >= PGM_HEADER_LIMIT {
+                format!("the header is longer than {PGM_HEADER_LIMIT} bytes before the {what}")
+            } else {
+                format!("the file ends before the {what}")
+            }));
         }
         Ok(String::from_utf8_lossy(&bytes[start..pos]).into_owned())
     };
-    let magic = token("magic number")?;
-    if magic != "P5" && magic != "P2" {
-        return Err(err(format!("magic number `{magic}` is not a PGM (P5 or P2)")));
-    }
     let mut dim = |what: &str| -> Result<usize, LoadError> {
         let t = token(what)?;
-        t.parse::<usize>().map_err(|_| err(format!("{what} `{t}` is not a whole number")))
+        t.parse::<usize>().map_err(|_| err(format!("{what} `{}` is not a whole number", excerpt(&t))))
     };
     let width = dim("width")?;
     let height = dim("height")?;
@@ -338,14 +400,60 @@ pub fn parse_pgm(path: &Path, bytes: &[u8]) -> Result<Pgm, LoadError> {
     if maxval == 0 || maxval > 65535 {
         return Err(err(format!("maxval {maxval} must be in 1..=65535")));
     }
-    let cells = width
+    if width == 0 || height == 0 {
+        return Err(err(format!("a {width} x {height} image has no pixels")));
+    }
+    width
         .checked_mul(height)
         .filter(|&n| n <= MAX_GRID_CELLS)
         .ok_or_else(|| err(format!("{width} x {height} pixels exceeds the limit of {MAX_GRID_CELLS} cells")))?;
+    // Exactly one whitespace byte separates a binary header from the raster.
+    let data_start = if binary { pos + 1 } else { pos };
+    Ok(PgmHeader { binary, width, height, maxval, data_start })
+}
+
+/// Reads a PGM image: the header first, then no more than it says the
+/// pixels take ([`PgmHeader::file_limit`]), from a regular file only.
+pub fn read_pgm(path: &Path) -> Result<Pgm, LoadError> {
+    use std::io::Read;
+    let io = |source| LoadError::Io { path: path.to_owned(), source };
+    let (file, len) = super::open_bounded(path, u64::MAX)?;
+    let mut bytes = Vec::new();
+    let mut file = file;
+    (&mut file).take(PGM_HEADER_LIMIT as u64).read_to_end(&mut bytes).map_err(io)?;
+    let header = parse_pgm_header(path, &bytes)?;
+    let limit = header.file_limit();
+    if header.binary && len < limit {
+        let needed = limit - header.data_start as u64;
+        let found = len.saturating_sub(header.data_start as u64);
+        return Err(LoadError::Pgm {
+            path: path.to_owned(),
+            message: format!(
+                "pixel data is truncated: {} x {} needs {needed} bytes, found {found}",
+                header.width, header.height
+            ),
+        });
+    }
+    if !header.binary && len > limit {
+        return Err(LoadError::Pgm {
+            path: path.to_owned(),
+            message: format!("{len} bytes, more than a {} x {} plain PGM takes", header.width, header.height),
+        });
+    }
+    // A binary raster's trailing bytes, if any, are not read.
+    let rest = limit.saturating_sub(bytes.len() as u64);
+    file.take(rest).read_to_end(&mut bytes).map_err(io)?;
+    parse_pgm(path, &bytes)
+}
+
+/// Parses a binary (`P5`) or plain (`P2`) PGM image.
+pub fn parse_pgm(path: &Path, bytes: &[u8]) -> Result<Pgm, LoadError> {
+    let err = |message: String| LoadError::Pgm { path: path.to_owned(), message };
+    let PgmHeader { binary, width, height, maxval, data_start } = parse_pgm_header(path, bytes)?;
+    let cells = width * height;
     let maxval = maxval as u16;
-    let samples = if magic == "P5" {
-        // Exactly one whitespace byte separates the header from the raster.
-        let data = bytes.get(pos + 1..).unwrap_or(&[]);
+    let samples = if binary {
+        let data = bytes.get(data_start..).unwrap_or(&[]);
         let bytes_per = if maxval < 256 { 1 } else { 2 };
         if data.len() < cells * bytes_per {
             return Err(err(format!(
@@ -360,10 +468,10 @@ pub fn parse_pgm(path: &Path, bytes: &[u8]) -> Result<Pgm, LoadError> {
             data[..2 * cells].chunks_exact(2).map(|c| u16::from_be_bytes([c[0], c[1]])).collect()
         }
     } else {
-        let text = String::from_utf8_lossy(&bytes[pos..]);
+        let text = String::from_utf8_lossy(bytes.get(data_start..).unwrap_or(&[]));
         let mut samples = Vec::with_capacity(cells);
         for t in text.split_ascii_whitespace().take(cells) {
-            samples.push(t.parse::<u16>().map_err(|_| err(format!("sample `{t}` is not a whole number")))?);
+            samples.push(t.parse::<u16>().map_err(|_| err(format!("sample `{}` is not a whole number", excerpt(t))))?);
         }
         if samples.len() < cells {
             return Err(err(format!(

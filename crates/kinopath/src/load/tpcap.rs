@@ -9,7 +9,7 @@
 
 use super::LoadError;
 use crate::preset::{PARKING_RESOLUTION_M, PlannerPreset};
-use crate::scenario::{Bounds, MapSource, Obstacle, PlannerSettings, Scenario, VehicleChoice};
+use crate::scenario::{Bounds, COORDINATE_LIMIT_M, MapSource, Obstacle, PlannerSettings, Scenario, VehicleChoice};
 use kinopath_vehicle_model::{Footprint, Pose2, Real, VehicleParams};
 use std::path::Path;
 
@@ -43,9 +43,15 @@ pub fn parse(path: &Path, text: &str) -> Result<Scenario, LoadError> {
     let mut values = Vec::new();
     for (i, token) in lines[0].split(',').enumerate() {
         let token = token.trim();
-        let v: Real = token.parse().map_err(|_| err(i + 1, "a number", format!("`{token}` is not a number")))?;
+        let v: Real = token
+            .parse()
+            .map_err(|_| err(i + 1, "a number", format!("`{}` is not a number", super::excerpt(token))))?;
         if !v.is_finite() {
-            return Err(err(i + 1, "a number", format!("`{token}` is not finite")));
+            return Err(err(i + 1, "a number", format!("`{}` is not finite", super::excerpt(token))));
+        }
+        // Every value is a coordinate or a count: none is this large.
+        if v.abs() > COORDINATE_LIMIT_M {
+            return Err(err(i + 1, "a number", format!("{v:?} is beyond ±1e10 m, the largest coordinate")));
         }
         values.push(v);
     }
@@ -58,8 +64,11 @@ pub fn parse(path: &Path, text: &str) -> Result<Scenario, LoadError> {
     }
     let as_count = |i: usize, what: &str, min: usize| -> Result<usize, LoadError> {
         let v = values[i];
-        if v.fract() != 0.0 || v < min as Real || v > 1e6 {
+        if v.fract() != 0.0 || v < min as Real {
             return Err(err(i + 1, what, format!("{v} is not a whole number >= {min}")));
+        }
+        if v > 1e6 {
+            return Err(err(i + 1, what, format!("{v} is more than the limit of 1000000")));
         }
         Ok(v as usize)
     };

@@ -292,6 +292,32 @@ fn malformed_ros_maps_give_the_documented_errors() {
     assert!(e.contains("P6"), "{e}");
     let e = with_map("image: bad.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nfree_thresh: 0.9\n", Some(&pgm)).unwrap_err();
     assert!(e.contains("free_thresh"), "{e}");
+    // A file that is not an image is not quoted; a long line is quoted in part.
+    let e =
+        with_map("image: bad.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", Some(b"root:x:0:0:root:/root:/bin/bash\n"))
+            .unwrap_err();
+    assert!(e.contains("not a PGM") && !e.contains("root"), "{e}");
+    let long = format!("image: bad.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n{}\n", "x".repeat(100_000));
+    let e = with_map(&long, Some(&pgm)).unwrap_err();
+    assert!(e.contains("bad.yaml:4:") && e.len() < 300, "{e}");
+    // A missing key has no line; a key given twice is refused at its second line.
+    let e = with_map("image: bad.pgm\nresolution: 0.1\n", Some(&pgm)).unwrap_err();
+    assert!(e.contains("bad.yaml: missing"), "{e}");
+    let e = with_map("image: bad.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nresolution: 0.2\n", Some(&pgm)).unwrap_err();
+    assert!(e.contains("bad.yaml:4:") && e.contains("twice") && e.contains("line 2"), "{e}");
+    for (resolution, origin) in [("1e-300", "0"), ("1e300", "0"), ("0.1", "1e308")] {
+        let yaml = format!("image: bad.pgm\nresolution: {resolution}\norigin: [{origin}, 0, 0]\n");
+        let e = with_map(&yaml, Some(&pgm)).unwrap_err();
+        assert!(e.contains(if origin == "0" { resolution } else { origin }), "{e}");
+    }
+    let e = with_map("image: bad.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n", Some(b"P5\n0 0\n255\n")).unwrap_err();
+    assert!(e.contains("0 x 0"), "{e}");
+    // Only a regular file is read: not a device, a folder or a FIFO (which
+    // would block the read).
+    for image in ["/dev/zero", "/tmp"] {
+        let e = with_map(&format!("image: {image}\nresolution: 0.1\norigin: [0, 0, 0]\n"), None).unwrap_err();
+        assert!(e.contains("not a regular file"), "{e}");
+    }
     // The same file with good values loads.
     with_map("image: bad.pgm   # the image\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nmode: scale\n", Some(&pgm))
         .unwrap();
