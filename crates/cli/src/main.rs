@@ -195,6 +195,13 @@ impl Outputs {
     /// Renames every staged file into place and removes the stale ones;
     /// returns the final names written.
     fn commit(mut self) -> Result<Vec<PathBuf>> {
+        // A folder in a file's place would fail its rename half way through
+        // the set: refused before any file is replaced.
+        for (_, path) in &self.staged {
+            if std::fs::symlink_metadata(path).is_ok_and(|m| m.is_dir()) {
+                bail!("{}: cannot write: a folder is in the way", path.display());
+            }
+        }
         let mut written = Vec::new();
         for (staged, path) in std::mem::take(&mut self.staged) {
             std::fs::rename(&staged, &path).with_context(|| format!("{}: cannot write", path.display()))?;

@@ -412,3 +412,35 @@ fn every_documented_command_runs() {
         assert!(output.status.success(), "{where_}: {}", String::from_utf8_lossy(&output.stderr));
     }
 }
+
+#[test]
+fn outputs_replace_a_symlink_and_a_failed_run_leaves_the_folder_as_it_was() {
+    let dir = out_dir("atomic");
+    // A symlink at plan.json is replaced by the file, its target untouched.
+    let target = dir.join("precious.txt");
+    std::fs::write(&target, "keep me").unwrap();
+    let plan_json = dir.join("plan.json");
+    let _ = std::fs::remove_file(&plan_json);
+    std::os::unix::fs::symlink(&target, &plan_json).unwrap();
+    let ok = kinopath(&["plan", &fixture("tpcap/Case7.csv"), "--out", dir.to_str().unwrap()]);
+    assert_eq!(ok.status.code(), Some(0), "{}", String::from_utf8_lossy(&ok.stderr));
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep me");
+    let meta = std::fs::symlink_metadata(&plan_json).unwrap();
+    assert!(meta.is_file() && !meta.file_type().is_symlink());
+    let first = std::fs::read(&plan_json).unwrap();
+    // When plan.svg cannot be written (a folder stands in its place), no
+    // file of the run is replaced and no staged file is left behind.
+    let svg = dir.join("plan.svg");
+    std::fs::remove_file(&svg).unwrap();
+    std::fs::create_dir(&svg).unwrap();
+    let failed = kinopath(&["plan", &fixture("tpcap/Case1.csv"), "--out", dir.to_str().unwrap()]);
+    assert_eq!(failed.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&failed.stderr).contains("plan.svg"), "{failed:?}");
+    assert!(std::fs::read(&plan_json).unwrap() == first, "plan.json was replaced by a failed run");
+    let left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.') && n.contains(".tmp"))
+        .collect();
+    assert!(left.is_empty(), "staged files left: {left:?}");
+}

@@ -505,8 +505,10 @@ struct Resolved {
     steer_change_m: Real,
 }
 
-pub(crate) fn invalid(field: &'static str, value: impl std::fmt::Display, requirement: &'static str) -> FailureKind {
-    FailureKind::InvalidConfig { field, value: value.to_string(), requirement }
+/// A configuration error; the value is written as Rust's `Debug` writes it,
+/// so that 1e-300 reads `1e-300`, not three hundred digits.
+pub(crate) fn invalid(field: &'static str, value: impl std::fmt::Debug, requirement: &'static str) -> FailureKind {
+    FailureKind::InvalidConfig { field, value: format!("{value:?}"), requirement }
 }
 
 pub(crate) fn positive(field: &'static str, v: Real) -> Result<(), FailureKind> {
