@@ -215,6 +215,29 @@ impl OccupancyGrid {
         self.bits.iter().map(|w| w.count_ones() as usize).sum()
     }
 
+    /// A 64-bit fingerprint of the grid, its spec and every cell: what a
+    /// structure built from a grid keeps to tell later whether it is handed
+    /// the same grid (unchanged) again. Grids that differ in a cell or in
+    /// their spec differ here but by a chance of about 2⁻⁶⁴ (not against an
+    /// adversary). One multiply per 64 cells: about 60 µs for 4 M cells.
+    #[must_use]
+    pub fn fingerprint(&self) -> u64 {
+        const K: u64 = 0x9E37_79B9_7F4A_7C15;
+        let s = &self.spec;
+        let header = [
+            s.width() as u64,
+            s.height() as u64,
+            s.resolution_m().to_bits(),
+            s.origin().x.to_bits(),
+            s.origin().y.to_bits(),
+        ];
+        let mix = |h: u64, w: u64| (h ^ w).wrapping_mul(K).rotate_left(29);
+        let h = header.into_iter().chain(self.bits.iter().copied()).fold(K, mix);
+        // A final avalanche, so that every input bit reaches every output bit.
+        let h = (h ^ (h >> 33)).wrapping_mul(0xFF51_AFD7_ED55_8CCD);
+        h ^ (h >> 33)
+    }
+
     /// Number of free cells.
     #[must_use]
     pub fn free_count(&self) -> usize {
@@ -335,6 +358,25 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_fingerprint_tells_every_cell_and_the_spec() {
+        let mut g = OccupancyGrid::new_free(spec(70, 3));
+        let mut seen = vec![g.fingerprint()];
+        for (x, y) in [(0, 0), (69, 0), (63, 1), (64, 1), (5, 2)] {
+            g.occupy(x, y);
+            seen.push(g.fingerprint());
+        }
+        let shifted = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.5, 0.0), 1.0, 70, 3).unwrap());
+        let finer = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.5, 70, 3).unwrap());
+        let other_shape = OccupancyGrid::new_free(spec(3, 70));
+        seen.extend([shifted.fingerprint(), finer.fingerprint(), other_shape.fingerprint()]);
+        let mut unique = seen.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), seen.len(), "{seen:x?}");
+        assert_eq!(g.clone().fingerprint(), g.fingerprint());
     }
 
     #[test]

@@ -31,6 +31,7 @@
 use crate::radix_heap::RadixHeap;
 use kinopath_grid::OccupancyGrid;
 use kinopath_vehicle_model::{Point2, Real};
+use kinopath_voronoi_field::FieldConfig;
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
 
@@ -352,14 +353,25 @@ impl ObstacleHeuristic {
     }
 }
 
-/// Obstacle heuristics kept between queries on one map for one vehicle and
-/// settings: the cells once, and the last few goals' heuristics, so that a
-/// query to a goal planned to before grows the costs it has rather than
-/// starting again. Give one cache only queries of the same grid, field and
-/// vehicle (a `Planner` keeps one per map).
+/// What a cache's cells were made from besides their parameters: the grid,
+/// by its fingerprint, and the configuration of its field.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CellsSource {
+    /// [`kinopath_grid::OccupancyGrid::fingerprint`] of the grid.
+    pub grid_fingerprint: u64,
+    /// The configuration the grid's field was built with.
+    pub field: FieldConfig,
+}
+
+/// Obstacle heuristics kept between queries: the cells once, and the last
+/// few goals' heuristics, so that a query to a goal planned to before grows
+/// the costs it has rather than starting again. Queries of another grid, a
+/// changed one, another field configuration or other parameters make new
+/// cells (and drop the goals), so a cache is never stale; it serves best
+/// the queries of one map and vehicle (a `Planner` keeps one per map).
 #[derive(Debug, Default)]
 pub struct HeuristicCache {
-    cells: Mutex<Option<Arc<CostGrid>>>,
+    cells: Mutex<Option<(CellsSource, Arc<CostGrid>)>>,
     goals: Mutex<Vec<ObstacleHeuristic>>,
 }
 
@@ -380,17 +392,23 @@ impl HeuristicCache {
     /// which would then wait for the lock on the thread that holds it. Two
     /// queries that both find no cells may both build them; the first kept
     /// serves both.
-    pub fn cells(&self, params: &ObstacleHeuristicParams, build: impl FnOnce() -> CostGrid) -> Arc<CostGrid> {
+    pub fn cells(
+        &self,
+        params: &ObstacleHeuristicParams,
+        source: &CellsSource,
+        build: impl FnOnce() -> CostGrid,
+    ) -> Arc<CostGrid> {
         let lock = || self.cells.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        if let Some(cells) = lock().as_ref().filter(|cells| cells.params() == params) {
+        let fits = |(kept, cells): &(CellsSource, Arc<CostGrid>)| kept == source && cells.params() == params;
+        if let Some((_, cells)) = lock().as_ref().filter(|kept| fits(kept)) {
             return Arc::clone(cells);
         }
         let built = Arc::new(build());
         let mut kept = lock();
         match kept.as_ref() {
-            Some(cells) if cells.params() == params => Arc::clone(cells),
+            Some(entry @ (_, cells)) if fits(entry) => Arc::clone(cells),
             _ => {
-                *kept = Some(Arc::clone(&built));
+                *kept = Some((*source, Arc::clone(&built)));
                 self.goals.lock().unwrap_or_else(std::sync::PoisonError::into_inner).clear();
                 built
             }

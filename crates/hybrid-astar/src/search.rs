@@ -14,7 +14,7 @@
 //! and the first collision-free one ends the search.
 
 use crate::collision::{CollisionChecker, MotionStart};
-use crate::obstacle_heuristic::{CostGrid, HeuristicCache, ObstacleHeuristic, ObstacleHeuristicParams};
+use crate::obstacle_heuristic::{CellsSource, CostGrid, HeuristicCache, ObstacleHeuristic, ObstacleHeuristicParams};
 use crate::shot_pacing::ShotPacing;
 use crate::{dubins, reeds_shepp};
 use kinopath_grid::OccupancyGrid;
@@ -385,6 +385,12 @@ pub enum FailureKind {
         /// The limit.
         limit: usize,
     },
+    /// The problem's Voronoi field was not built from its grid as the grid
+    /// is now ([`VoronoiField::is_of`]): of another map, or of this one
+    /// before a cell changed. Searching on it would steer by obstacles that
+    /// are not there.
+    #[error("the Voronoi field was not built from this grid as it is now; rebuild it (VoronoiField::build or rebuild)")]
+    FieldOfAnotherGrid,
 }
 
 /// A failed search: why, and what it did before giving up.
@@ -772,12 +778,21 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
 /// [`plan`], with the obstacle heuristics kept in `cache` from query to
 /// query: the heuristic's cells are built once, at the first query, and a
 /// query to a goal planned to before, on the same map, grows that goal's
-/// heuristic further instead of starting it again. `cache` must only ever
-/// see one grid, field and vehicle.
+/// heuristic further instead of starting it again. A query of another grid
+/// (or the same one changed), field configuration or vehicle builds new
+/// cells, so the cache is never stale; it pays on one map and vehicle.
+///
+/// Refused with [`FailureKind::FieldOfAnotherGrid`] when `problem.field` was
+/// not built from `problem.grid` as it is now.
 #[allow(clippy::result_large_err)]
 pub fn plan_cached(problem: &Problem<'_>, config: &SearchConfig, cache: &HeuristicCache) -> Result<Plan, PlanFailure> {
     let fail = |kind, stats| PlanFailure { kind, stats };
     config.validate().map_err(|k| fail(k, SearchStats::default()))?;
+    // One pass over the grid's bits, for the check and the cache's key.
+    let grid_fingerprint = problem.grid.fingerprint();
+    if problem.field.spec() != problem.grid.spec() || problem.field.grid_fingerprint() != grid_fingerprint {
+        return Err(fail(FailureKind::FieldOfAnotherGrid, SearchStats::default()));
+    }
     let checker = CollisionChecker::new(problem.vehicle, problem.grid, problem.field);
     let (start, goal) = (problem.start, problem.goal);
     let off_map = |p: &Pose2| !checker.footprint_on_grid(p);
@@ -796,7 +811,8 @@ pub fn plan_cached(problem: &Problem<'_>, config: &SearchConfig, cache: &Heurist
     let started = Instant::now();
     // The heuristic's cells serve both ends: built here, before the race,
     // their build has the query's threads to itself.
-    let heuristics = Heuristics { cells: heuristic_cells(problem, config, &checker, cache), cache };
+    let source = CellsSource { grid_fingerprint, field: *problem.field.config() };
+    let heuristics = Heuristics { cells: heuristic_cells(problem, config, &checker, cache, &source), cache };
     let cells_time = started.elapsed();
     let one = |backward, race| search_one(problem, config, &checker, started, backward, race, &heuristics);
     let (outcome, other_expanded) = match (config.search_from, config.motion) {
@@ -957,6 +973,7 @@ fn heuristic_cells(
     config: &SearchConfig,
     checker: &CollisionChecker<'_>,
     cache: &HeuristicCache,
+    source: &CellsSource,
 ) -> Arc<CostGrid> {
     let footprint = checker.footprint();
     let resolution = problem.grid.spec().resolution_m();
@@ -969,7 +986,7 @@ fn heuristic_cells(
         factor,
         voronoi_penalty: config.voronoi_penalty,
     };
-    cache.cells(&params, || {
+    cache.cells(&params, source, || {
         CostGrid::new(problem.grid, problem.field.obstacle_distances(), problem.field.field_values(), &params)
     })
 }
@@ -1930,5 +1947,52 @@ mod tests {
         assert!(config.validate().unwrap_err().to_string().contains("reverse_penalty"));
         let config = SearchConfig { heuristic_weight: 0.5, ..SearchConfig::default() };
         assert!(config.validate().is_err());
+    }
+
+    #[test]
+    #[allow(clippy::result_large_err)] // as `plan` itself
+    fn a_cache_handed_another_grid_builds_its_cells_anew() {
+        // The open yard, then the same yard with its gap closed, on one
+        // cache: the second query must not route by the first's cells.
+        let car = VehicleParams::tpcap();
+        let (start, goal) = (Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 5.0, 0.0));
+        let config = SearchConfig { search_from: SearchFrom::Start, ..SearchConfig::default() };
+        let cache = HeuristicCache::new();
+        let run = |grid: &OccupancyGrid, cache: &HeuristicCache| {
+            let field = VoronoiField::build(grid, &FieldConfig::default()).unwrap();
+            plan_cached(&Problem { vehicle: &car, grid, field: &field, start, goal }, &config, cache)
+        };
+        let (open, closed) = (yard(false), yard(true));
+        let outcome = |r: Result<Plan, PlanFailure>| r.map(|p| p.poses).map_err(|f| (f.kind, f.stats.expanded));
+        // The closed yard's cells shut the way; the open yard must not be
+        // judged by them, nor the closed yard by the open one's.
+        assert!(run(&closed, &cache).is_err(), "the closed yard has no way through");
+        let shared = outcome(run(&open, &cache));
+        assert!(shared.is_ok(), "{shared:?}");
+        assert_eq!(shared, outcome(run(&open, &HeuristicCache::new())));
+        assert_eq!(outcome(run(&closed, &cache)), outcome(run(&closed, &HeuristicCache::new())));
+    }
+
+    #[test]
+    fn a_field_of_another_grid_is_refused() {
+        // The wall of the yard, with the field of an empty yard of the same
+        // size: the search would pass through the wall.
+        let walled = yard(true);
+        let empty = OccupancyGrid::new_free(*walled.spec());
+        let car = VehicleParams::tpcap();
+        let (start, goal) = (Pose2::new(6.0, 15.0, 0.0), Pose2::new(33.0, 15.0, 0.0));
+        let config = SearchConfig::default();
+        let stale = VoronoiField::build(&empty, &FieldConfig::default()).unwrap();
+        let refused = plan(&Problem { vehicle: &car, grid: &walled, field: &stale, start, goal }, &config).unwrap_err();
+        assert_eq!(refused.kind, FailureKind::FieldOfAnotherGrid);
+        // Nor a field of the grid before one cell changed.
+        let mut edited = empty.clone();
+        edited.fill_span(20, 20, 20);
+        let refused = plan(&Problem { vehicle: &car, grid: &edited, field: &stale, start, goal }, &config).unwrap_err();
+        assert_eq!(refused.kind, FailureKind::FieldOfAnotherGrid);
+        // The field of the walled grid itself is taken: the wall is closed.
+        let own = VoronoiField::build(&walled, &FieldConfig::default()).unwrap();
+        let closed = plan(&Problem { vehicle: &car, grid: &walled, field: &own, start, goal }, &config);
+        assert!(!matches!(closed, Err(PlanFailure { kind: FailureKind::FieldOfAnotherGrid, .. })));
     }
 }

@@ -436,6 +436,7 @@ pub fn status_name(result: &Result<Plan, PlanFailure>) -> &'static str {
             FailureKind::ExpansionLimit(_) => "expansion_limit",
             FailureKind::TimeLimit(_) => "time_limit",
             FailureKind::PathTooLong { .. } => "path_too_long",
+            FailureKind::FieldOfAnotherGrid => "field_of_another_grid",
             _ => "failed",
         },
     }

@@ -323,6 +323,11 @@ pub enum SmoothError {
         /// Its heading, rad.
         theta: Real,
     },
+    /// The problem's Voronoi field was not built from its grid as the grid
+    /// is now (`VoronoiField::is_of`): the smoothing would be pulled by
+    /// obstacles that are not there, and pushed through ones that are.
+    #[error("the Voronoi field was not built from this grid as it is now; rebuild it")]
+    FieldOfAnotherGrid,
     /// The output would have more poses than `max_poses`.
     #[error("the smoothed path would have about {poses} poses, more than max_poses = {limit}")]
     TooManyPoses {
@@ -499,6 +504,9 @@ struct SegmentResult {
 pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed, SmoothError> {
     let started = Instant::now();
     config.validate()?;
+    if !problem.field.is_of(problem.grid) {
+        return Err(SmoothError::FieldOfAnotherGrid);
+    }
     for (index, p) in problem.path.iter().enumerate() {
         if !p.pose.is_finite() {
             let q = p.pose;

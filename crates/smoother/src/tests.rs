@@ -392,6 +392,10 @@ fn invalid_config_names_the_field() {
             matches!(smooth(&problem(&w, &path), &bad), Err(SmoothError::InvalidConfig { field: f, .. }) if f == field)
         );
     }
+    // A field of the yard without its box is not this yard's.
+    let boxed = world(&[(20.0, 12.0, 24.0, 18.0)]);
+    let stale = Problem { field: &w.field, ..problem(&boxed, &path) };
+    assert_eq!(smooth(&stale, &SmootherConfig::default()).unwrap_err(), SmoothError::FieldOfAnotherGrid);
     let mut nan = path.clone();
     nan[3].pose = Pose2::new(Real::NAN, 1.0, 0.0);
     assert!(matches!(

@@ -33,6 +33,8 @@ pub struct FieldTimings {
 #[derive(Clone, Debug)]
 pub struct VoronoiField {
     spec: GridSpec,
+    /// The fingerprint of the grid it was built from ([`Self::is_of`]).
+    grid_fingerprint: u64,
     config: FieldConfig,
     obstacle_distance_m: Vec<f32>,
     nearest_obstacle: Vec<u32>,
@@ -163,6 +165,7 @@ impl VoronoiField {
         let n = grid.spec().cell_count();
         let mut field = Self {
             spec: *grid.spec(),
+            grid_fingerprint: 0,
             config: *config,
             obstacle_distance_m: zeroed(n),
             nearest_obstacle: zeroed(n),
@@ -299,6 +302,7 @@ impl VoronoiField {
         timings.total = start.elapsed();
 
         self.spec = spec;
+        self.grid_fingerprint = grid.fingerprint();
         self.inverse_resolution = 1.0 / spec.resolution_m();
         self.config = *config;
         self.gvd_words_per_row = words_per_row;
@@ -311,6 +315,22 @@ impl VoronoiField {
     #[must_use]
     pub fn spec(&self) -> &GridSpec {
         &self.spec
+    }
+
+    /// Whether this field was built from `grid` as it is now: the same spec
+    /// and the same cells ([`OccupancyGrid::fingerprint`]). A field of
+    /// another grid, or of this one before a cell changed, describes other
+    /// obstacles, and a planner given it would steer through walls.
+    #[must_use]
+    pub fn is_of(&self, grid: &OccupancyGrid) -> bool {
+        self.spec == *grid.spec() && self.grid_fingerprint == grid.fingerprint()
+    }
+
+    /// The fingerprint of the grid it was built from
+    /// ([`OccupancyGrid::fingerprint`]).
+    #[must_use]
+    pub fn grid_fingerprint(&self) -> u64 {
+        self.grid_fingerprint
     }
 
     /// The configuration it was built with.
