@@ -289,22 +289,25 @@ impl<'a> CollisionChecker<'a> {
         self.field.cover_bound_m(cover.centres_in_vehicle.iter().map(|&c| pose.to_world(c)), cover.radius_m)
     }
 
-    /// Whether the body at `pose` certainly overlaps an obstacle: the nearest
-    /// occupied cell centre to one of the inscribed discs' centres is inside
-    /// that disc. The map value is between cell centres, so the true distance
+    /// Whether the body at `pose` certainly overlaps an obstacle or leaves
+    /// the grid: the nearest occupied cell centre to one of the inscribed
+    /// discs' centres is inside that disc, or a centre is off the grid. The map value is between cell centres, so the true distance
     /// from the disc centre is at most the map value plus half a diagonal.
     fn certainly_hits(&self, pose: &PlacedPose) -> bool {
         self.inscribed_hit(|c| pose.to_world(c), self.certain_reach_m)
     }
 
     /// Whether one of the inscribed discs' centres, placed in the world by
-    /// `to_world`, lies in a cell nearer an occupied cell centre than
-    /// `reach_m` by the distance map.
+    /// `to_world`, lies off the grid or in a cell nearer an occupied cell
+    /// centre than `reach_m` by the distance map.
     fn inscribed_hit(&self, to_world: impl Fn(Point2) -> Point2, reach_m: Real) -> bool {
         let spec = self.grid.spec();
+        // A centre off the grid is a certain hit: off the grid counts as
+        // occupied, and the centre is inside the body. It also ends a coarse
+        // pass along a motion that leaves the grid, however long.
         self.inscribed
             .iter()
-            .any(|&c| spec.cell_of(to_world(c)).is_some_and(|cell| self.field.obstacle_distance_at(cell) < reach_m))
+            .any(|&c| spec.cell_of(to_world(c)).is_none_or(|cell| self.field.obstacle_distance_at(cell) < reach_m))
     }
 
     fn grown_is_free(&self, pose: &Pose2, margin_m: Real) -> bool {
@@ -432,6 +435,7 @@ impl<'a> CollisionChecker<'a> {
     /// [`Self::arc_certainly_hits`] from a kept start, its poses stepped
     /// ([`coarse_pass`]).
     fn arc_certainly_hits_from(&self, start: &MotionStart, kappa: Real, distance_m: Real) -> bool {
+        let distance_m = swept_distance_m(kappa, distance_m);
         let length = distance_m.abs();
         // A curvature that is not finite has no pose along it, the start's
         // included: nothing is certain.
@@ -546,6 +550,7 @@ impl<'a> CollisionChecker<'a> {
 
     /// [`Self::arc_sweep_is_free`] from a kept start.
     fn arc_sweep_is_free_from(&self, from: &MotionStart, kappa: Real, distance_m: Real) -> bool {
+        let distance_m = swept_distance_m(kappa, distance_m);
         let length = distance_m.abs();
         // A curvature that is not finite has no pose along it, the start's
         // included: no such motion is free.
@@ -593,6 +598,15 @@ impl<'a> CollisionChecker<'a> {
             s += step;
         }
     }
+}
+
+/// The part of a motion of `distance_m` at curvature `kappa` that sweeps
+/// all it sweeps: at most one full circle, past which the body only passes
+/// where it has been (so a motion of 10³⁰⁰ m round a circle is checked in
+/// the time of one turn). Signed as `distance_m`.
+fn swept_distance_m(kappa: Real, distance_m: Real) -> Real {
+    let turn = std::f64::consts::TAU / kappa.abs();
+    if kappa != 0.0 && distance_m.abs() > turn { turn.copysign(distance_m) } else { distance_m }
 }
 
 /// The convex hull of eight points, counter-clockwise (Andrew's monotone
@@ -690,7 +704,18 @@ mod tests {
         assert!(!check.arc_is_free(&start, 0.2, turn));
         assert!(!check.arc_is_free(&start, 0.2, -turn));
         // The same turn about the map's middle stays on it.
-        assert!(check.arc_is_free(&Pose2::new(10.0, 15.0, std::f64::consts::PI), 0.2, turn));
+        let middle = Pose2::new(10.0, 15.0, std::f64::consts::PI);
+        assert!(check.arc_is_free(&middle, 0.2, turn));
+        // However long a motion, it is checked in the time of one turn, or
+        // of its way off the grid: round and round the circle it sweeps
+        // nothing new; straight on it leaves.
+        for distance in [1e6, 1e300, -1e300] {
+            assert!(check.arc_is_free(&middle, 0.2, distance), "{distance}");
+            assert!(!check.arc_certainly_hits(&middle, 0.2, distance), "{distance}");
+            assert!(!check.arc_is_free(&middle, 0.0, distance), "{distance}");
+            assert!(check.arc_certainly_hits(&middle, 0.0, distance), "{distance}");
+        }
+        assert!(!check.arc_is_free(&start, 0.2, 1e300));
     }
 
     #[test]

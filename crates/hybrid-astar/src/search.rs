@@ -521,18 +521,24 @@ pub(crate) fn positive(field: &'static str, v: Real) -> Result<(), FailureKind> 
     if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(field, v, "must be finite and > 0")) }
 }
 
+/// A penalty or a length added to costs: finite, ≥ 0 and at most 10⁶, past
+/// which the costs it adds swamp every distance (and at 10³⁰⁰ overflow to
+/// infinity, which no node can be queued at).
 fn non_negative(field: &'static str, v: Real) -> Result<(), FailureKind> {
-    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(invalid(field, v, "must be finite and >= 0")) }
+    if (0.0..=1e6).contains(&v) { Ok(()) } else { Err(invalid(field, v, "must be finite and in [0, 1e6]")) }
 }
 
 impl SearchConfig {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), FailureKind> {
-        if let Some(c) = self.cell_size_m {
-            positive("cell_size_m", c)?;
-        }
-        if let Some(s) = self.step_m {
-            positive("step_m", s)?;
+        // A closed-set cell or a step of a micrometre or of a kilometre is no
+        // discretisation of a vehicle's motion.
+        for (field, v) in [("cell_size_m", self.cell_size_m), ("step_m", self.step_m)] {
+            if let Some(v) = v
+                && !(0.001..=100.0).contains(&v)
+            {
+                return Err(invalid(field, v, "must be finite and in [0.001, 100] m"));
+            }
         }
         if self.heading_bins == 0 || self.heading_bins > usize::from(u16::MAX) {
             return Err(invalid("heading_bins", self.heading_bins, "must be in 1..=65535"));
@@ -584,8 +590,10 @@ impl SearchConfig {
         if !(self.path_spacing_m.is_finite() && self.path_spacing_m >= 1e-4) {
             return Err(invalid("path_spacing_m", self.path_spacing_m, "must be finite and >= 0.0001 m"));
         }
-        if let Some(c) = self.heuristic_cell_m {
-            positive("heuristic_cell_m", c)?;
+        if let Some(c) = self.heuristic_cell_m
+            && !(0.001..=1000.0).contains(&c)
+        {
+            return Err(invalid("heuristic_cell_m", c, "must be finite and in [0.001, 1000] m"));
         }
         if !(self.heuristic_weight.is_finite() && self.heuristic_weight >= 1.0) {
             return Err(invalid("heuristic_weight", self.heuristic_weight, "must be finite and >= 1"));

@@ -221,6 +221,17 @@ impl TrackerConfig {
             check("disturbance.position_noise_m", d.position_noise_m, false)?;
             check("disturbance.heading_noise_rad", d.heading_noise_rad, false)?;
             check("disturbance.steering_delay_s", d.steering_delay_s, false)?;
+            // Past these the drive is no longer a drive: noise of metres,
+            // headings noisier than a half turn, a delay of more than 10 s.
+            for (field, value, max, requirement) in [
+                ("disturbance.position_noise_m", d.position_noise_m, 10.0, "at most 10 m"),
+                ("disturbance.heading_noise_rad", d.heading_noise_rad, std::f64::consts::PI, "at most pi rad"),
+                ("disturbance.steering_delay_s", d.steering_delay_s, 10.0, "at most 10 s"),
+            ] {
+                if value > max {
+                    return invalid(field, value, requirement);
+                }
+            }
         }
         Ok(())
     }

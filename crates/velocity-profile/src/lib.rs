@@ -72,7 +72,9 @@ impl ProfileConfig {
     /// Checks every value; the error names the bad field.
     pub fn validate(&self) -> Result<(), ProfileError> {
         match self.speed_limit_mps {
-            Some(limit) if !(limit.is_finite() && limit > 0.0) => Err(ProfileError::InvalidSpeedLimit(limit)),
+            // The vehicle's own speeds' range: a limit of 1e-300 m/s would
+            // never arrive.
+            Some(limit) if !(0.01..=100.0).contains(&limit) => Err(ProfileError::InvalidSpeedLimit(limit)),
             _ => Ok(()),
         }
     }
@@ -89,7 +91,7 @@ impl Default for ProfileConfig {
 #[non_exhaustive]
 pub enum ProfileError {
     /// The speed limit is not finite and positive.
-    #[error("profile config `speed_limit_mps` = {0} is invalid: must be finite and > 0")]
+    #[error("profile config `speed_limit_mps` = {0:?} is invalid: must be finite and in [0.01, 100] m/s")]
     InvalidSpeedLimit(Real),
     /// A path pose with a NaN or infinite component.
     #[error("path pose {index} ({x}, {y}, {theta}) is not finite")]
@@ -534,7 +536,7 @@ mod tests {
     #[test]
     fn bad_input_is_named() {
         let car = VehicleParams::tpcap();
-        for bad in [0.0, -1.0, f64::NAN] {
+        for bad in [0.0, -1.0, f64::NAN, 1e-300, 1e300] {
             let err = profile(
                 &line(3, 0.1, false),
                 &car,
