@@ -157,6 +157,79 @@ pub fn plan(data: &[u8]) {
     }
 }
 
+/// Values a fuzzed setting takes: the edges of every range the settings
+/// have, and far past them.
+const REALS: [&str; 16] = [
+    "0.0", "-1.0", "1e-300", "1e-9", "0.0001", "0.001", "0.01", "0.5", "1.0", "3.0", "100.0", "1000.0", "1e9", "1e300",
+    "inf", "NaN",
+];
+const COUNTS: [&str; 10] = ["0", "1", "2", "3", "16", "100", "65535", "10000000", "4294967296", "18446744073709551615"];
+
+/// A small world from the first part of the input (as [`plan`] makes it),
+/// with its every planner setting (search, pocket, field, smoother,
+/// profile, tracker and the budgets) replaced by a value the second part
+/// picks: a number at an edge of its range or far past it. The scenario
+/// is written to RON, its `planner` section's numbers replaced, and read
+/// back; one that reads must be refused by validation or planned without a
+/// panic, and what is found must be clear of the obstacles and on the
+/// goal. The work caps are then held to what one input may cost (the
+/// search's and the pocket's expansions, the smoother's iterations, the
+/// drive's simulated time), as the clock is set aside; every other value is
+/// as picked.
+pub fn settings(data: &[u8]) {
+    let (world, picks) = split(data);
+    let mut scenario = small_world(world);
+    // The clock decides nothing here either: a crash must reproduce.
+    scenario.planner.query_budget_s = 1e6;
+    scenario.planner.search.time_budget_s = 1e6;
+    let text = scenario.to_ron();
+    let Some(at) = text.find("planner:") else { return };
+    let mut b = Bytes(picks.iter());
+    let mut out = String::with_capacity(text.len());
+    out.push_str(&text[..at]);
+    for line in text[at..].split_inclusive('\n') {
+        out.push_str(&fuzz_setting(line, &mut b));
+    }
+    let Ok(mut fuzzed) = ronfile::parse(Path::new("fuzz.ron"), &out) else { return };
+    let p = &mut fuzzed.planner;
+    p.max_grid_cells = p.max_grid_cells.min(FUZZ_MAX_CELLS);
+    p.search.max_expansions = p.search.max_expansions.min(5_000);
+    p.pocket.max_expansions = p.pocket.max_expansions.min(5_000);
+    p.smoother.max_iterations = Some(p.smoother.max_iterations.unwrap_or(500).min(500));
+    // Comparisons, not `min`: a NaN stays for validation to refuse.
+    if p.tracker.max_time_s > 300.0 {
+        p.tracker.max_time_s = 300.0;
+    }
+    match soak::check(&fuzzed) {
+        SoakOutcome::Found | SoakOutcome::NoPath(_) | SoakOutcome::Invalid(_) => {}
+        SoakOutcome::Error(e) | SoakOutcome::Violation(e) => panic!("{e}\n{out}"),
+    }
+}
+
+/// `line` with the number after `key:` replaced by a pick from `b` (a zero
+/// byte keeps it), integers by counts and reals by reals.
+fn fuzz_setting(line: &str, b: &mut Bytes) -> String {
+    let Some((key, rest)) = line.split_once(": ") else { return line.to_owned() };
+    let value = rest.trim_end().trim_end_matches(',');
+    let (inner, wrap) = match value.strip_prefix("Some(").and_then(|v| v.strip_suffix(')')) {
+        Some(inner) => (inner, true),
+        None => (value, false),
+    };
+    let pick = usize::from(b.byte());
+    if pick == 0 {
+        return line.to_owned();
+    }
+    let new = if inner.parse::<u64>().is_ok() {
+        COUNTS[pick % COUNTS.len()]
+    } else if inner.parse::<f64>().is_ok() {
+        REALS[pick % REALS.len()]
+    } else {
+        return line.to_owned();
+    };
+    let end = &rest[rest.trim_end().trim_end_matches(',').len()..];
+    if wrap { format!("{key}: Some({new}){end}") } else { format!("{key}: {new}{end}") }
+}
+
 /// The world [`plan`] makes of its input (public for the regression test's messages).
 #[must_use]
 pub fn small_world(data: &[u8]) -> Scenario {

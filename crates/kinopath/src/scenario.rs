@@ -435,7 +435,16 @@ impl PlannerSettings {
         }
         self.field.resolve(None).validate()?;
         self.search.validate()?;
-        self.pocket.validate()?;
+        // The pocket's checks name their fields `pocket.…`: said as what
+        // they are, `planner.pocket.…`, not as the search's.
+        self.pocket.validate().map_err(|kind| match kind {
+            FailureKind::InvalidConfig { field, value, requirement } => ScenarioError::InvalidField {
+                field: format!("planner.{field}"),
+                value,
+                requirement: requirement.to_owned(),
+            },
+            other => ScenarioError::Search(other),
+        })?;
         self.smoother.validate()?;
         self.profile.validate()?;
         self.tracker.validate()?;

@@ -16,7 +16,9 @@ pub enum SoakOutcome {
     Found,
     /// No path, with the typed reason (`plan.json`'s `status`).
     NoPath(&'static str),
-    /// The scenario was refused as invalid (a generated soak world never is).
+    /// The scenario was refused as invalid (a generated soak world never is),
+    /// or the pipeline refused it for a property of its own (a grid too large
+    /// for the field, a smoothed path over `max_poses`).
     Invalid(String),
     /// The pipeline returned an error.
     Error(String),
@@ -47,6 +49,12 @@ pub fn check_timed(scenario: &Scenario) -> (SoakOutcome, Option<f64>) {
     };
     let outcome = match pipeline::run(&world) {
         Ok(o) => o,
+        // What the command line calls bad input (exit code 2): a property
+        // of the scenario, not a fault of the planner.
+        Err(
+            e @ (pipeline::PipelineError::Field(kinopath_voronoi_field::FieldError::GridTooLarge { .. })
+            | pipeline::PipelineError::Smoothing(kinopath_smoother::SmoothError::TooManyPoses { .. })),
+        ) => return (SoakOutcome::Invalid(e.to_string()), None),
         Err(e) => return (SoakOutcome::Error(e.to_string()), None),
     };
     let t = outcome.timings;

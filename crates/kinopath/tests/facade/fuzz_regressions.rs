@@ -11,12 +11,13 @@ use std::path::Path;
 /// A fuzz target's check of one input.
 type Check = fn(&[u8]);
 
-const TARGETS: [(&str, Check); 5] = [
+const TARGETS: [(&str, Check); 6] = [
     ("ron_scenario", checks::ron_scenario),
     ("tpcap_csv", checks::tpcap_csv),
     ("ros_map", checks::ros_map),
     ("movingai", checks::movingai),
     ("plan", checks::plan),
+    ("settings", checks::settings),
 ];
 
 #[test]
