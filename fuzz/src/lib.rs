@@ -193,7 +193,7 @@ pub fn settings(data: &[u8]) {
     let Ok(mut fuzzed) = ronfile::parse(Path::new("fuzz.ron"), &out) else { return };
     let p = &mut fuzzed.planner;
     p.max_grid_cells = p.max_grid_cells.min(FUZZ_MAX_CELLS);
-    p.search.max_expansions = p.search.max_expansions.min(5_000);
+    p.search.max_expansions = Some(p.search.max_expansions.map_or(5_000, |m| m.min(5_000)));
     p.pocket.max_expansions = p.pocket.max_expansions.min(5_000);
     p.smoother.max_iterations = Some(p.smoother.max_iterations.unwrap_or(500).min(500));
     // Comparisons, not `min`: a NaN stays for validation to refuse.
@@ -266,7 +266,7 @@ pub fn small_world(data: &[u8]) -> Scenario {
     // crash reproduces on any machine and under any sanitizer.
     let mut planner = PlannerSettings { query_budget_s: 1e6, ..PlannerSettings::default() };
     planner.search.time_budget_s = 1e6;
-    planner.search.max_expansions = 5_000;
+    planner.search.max_expansions = Some(5_000);
     Scenario {
         name: "fuzz:plan".into(),
         map: MapSource::Obstacles {

@@ -166,8 +166,15 @@ pub struct SearchConfig {
     /// Reeds–Shepp candidates with a segment shorter than this are rejected, m
     /// (0 keeps all).
     pub min_segment_m: Real,
-    /// Largest number of expansions before giving up.
-    pub max_expansions: usize,
+    /// Largest number of expansions of one round of the search (each of
+    /// `refinements` has its own) before it gives up. `None`, the default,
+    /// scales with the map and the vehicle: twice the round's states over the
+    /// map's free area (free area / cell² × heading bins × gears), so that a
+    /// search that could close every state is never cut short, and at most
+    /// [`Self::DEFAULT_MAX_EXPANSIONS`]. The clock (`time_budget_s`) is then a
+    /// safety net well above it, so that the outcome does not depend on the
+    /// machine or its load.
+    pub max_expansions: Option<usize>,
     /// Wall-clock budget for the whole query, s: the 2-D heuristic's build and
     /// the search, refinements included. The search looks at the clock every
     /// 64 expansions, so it stops within a millisecond or so of the budget;
@@ -224,8 +231,8 @@ impl Default for SearchConfig {
             analytic_interval: 10,
             shot_backoff: 64,
             min_segment_m: 0.0,
-            max_expansions: 500_000,
-            time_budget_s: 4.0,
+            max_expansions: None,
+            time_budget_s: Self::DEFAULT_TIME_BUDGET_S,
             max_path_poses: 100_000,
             path_spacing_m: 0.1,
             heuristic_cell_m: None,
@@ -499,6 +506,12 @@ const NO_PARENT: u32 = u32::MAX;
 /// Settings resolved against the vehicle and map.
 #[derive(Clone)]
 struct Resolved {
+    /// The expansions a round may make ([`SearchConfig::max_expansions`]).
+    max_expansions: usize,
+    /// The map's free area, m², and 2 with reverse, else 1: what the
+    /// default expansion limit scales with.
+    free_area_m2: Real,
+    gears: Real,
     cell_m: Real,
     step_m: Real,
     heading_bins: usize,
@@ -576,7 +589,7 @@ impl SearchConfig {
         if self.analytic_interval == 0 {
             return Err(invalid("analytic_interval", 0, "must be at least 1"));
         }
-        if self.max_expansions == 0 {
+        if self.max_expansions == Some(0) {
             return Err(invalid("max_expansions", 0, "must be at least 1"));
         }
         positive("time_budget_s", self.time_budget_s)?;
@@ -601,7 +614,9 @@ impl SearchConfig {
         Ok(())
     }
 
-    fn resolve(&self, vehicle: &VehicleParams) -> Resolved {
+    /// The search's resolved settings for `vehicle` on a map of
+    /// `free_area_m2` of free space.
+    fn resolve(&self, vehicle: &VehicleParams, free_area_m2: Real) -> Resolved {
         let cell_m = self.cell_size_m.unwrap_or(vehicle.width_m() / 3.0);
         let step_m = self.step_m.unwrap_or(cell_m * std::f64::consts::SQRT_2 * 1.05);
         let n = self.steering_steps as i64;
@@ -609,7 +624,10 @@ impl SearchConfig {
         let steers: Vec<Real> = (-n..=n).map(|i| max_steer * i as Real / n as Real).collect();
         let kappas = steers.iter().map(|&s| curvature_from_steer(vehicle.wheelbase_m(), s)).collect();
         let radius_m = vehicle.wheelbase_m() / max_steer.tan();
-        Resolved {
+        let mut resolved = Resolved {
+            max_expansions: 0,
+            free_area_m2,
+            gears: if self.motion == Motion::ForwardOnly { 1.0 } else { 2.0 },
             cell_m,
             step_m,
             heading_bins: self.heading_bins,
@@ -621,12 +639,36 @@ impl SearchConfig {
             steer_change_m: self
                 .steer_change_penalty_m
                 .unwrap_or(Self::STEER_CHANGE_PER_RADIUS * vehicle.min_turning_radius_m()),
-        }
+        };
+        resolved.max_expansions = self.expansion_limit(&resolved);
+        resolved
+    }
+
+    /// The expansion limit of a round with `resolved`'s cells and bins.
+    fn expansion_limit(&self, resolved: &Resolved) -> usize {
+        self.max_expansions.unwrap_or_else(|| {
+            let states = resolved.free_area_m2 / (resolved.cell_m * resolved.cell_m)
+                * resolved.heading_bins as Real
+                * resolved.gears;
+            // `as` saturates; at least one expansion.
+            ((2.0 * states) as usize).clamp(1, Self::DEFAULT_MAX_EXPANSIONS)
+        })
     }
 
     /// The most `max_path_poses` may be: ten million poses, a third of a
     /// gigabyte, a path of a thousand kilometres at the default spacing.
     pub const MAX_PATH_POSES: usize = 10_000_000;
+
+    /// The most expansions a round of the search makes when
+    /// `max_expansions` is `None`: about 3 s at the 100 k expansions a
+    /// second measured on building floors (`cargo xtask realmaps`), 19 s at
+    /// the slowest, 16 k a second on the 4 M-cell maps; the hardest solvable
+    /// query there needs 186 k.
+    pub const DEFAULT_MAX_EXPANSIONS: usize = 300_000;
+
+    /// The default `time_budget_s`, s: a safety net three times the time
+    /// the slowest measured rate takes to reach the expansion limit.
+    pub const DEFAULT_TIME_BUDGET_S: Real = 60.0;
 
     /// A full-lock step must turn the heading by at least this many bins.
     pub const MIN_BINS_PER_STEP: Real = 1.1;
@@ -658,6 +700,12 @@ impl Resolved {
         {
             self.heading_bins = (2 * self.heading_bins).min(max);
         }
+    }
+
+    /// [`Self::refine`], with the expansion limit of the finer round.
+    fn refine_for(&mut self, config: &SearchConfig) {
+        self.refine();
+        self.max_expansions = config.expansion_limit(self);
     }
 }
 
@@ -890,7 +938,8 @@ fn search_one(
     let mut stats = SearchStats { heuristic_time: t.elapsed(), from_goal: backward, ..SearchStats::default() };
     let settled_before = heuristic.settled();
     let t = Instant::now();
-    let mut resolved = config.resolve(seen.vehicle);
+    let free_area_m2 = seen.grid.free_count() as Real * seen.grid.spec().resolution_m().powi(2);
+    let mut resolved = config.resolve(seen.vehicle, free_area_m2);
     let mut heuristic = Some(heuristic);
     let mut round = 0;
     loop {
@@ -938,7 +987,7 @@ fn search_one(
             }
             Err(Halt::Failed(FailureKind::Exhausted)) if round < config.refinements => {
                 round += 1;
-                resolved.refine();
+                resolved.refine_for(config);
                 heuristic = Some(search.heuristic);
             }
             Err(halt) => {
@@ -1146,11 +1195,11 @@ impl Search<'_> {
                 }
             }
             // Out of budget with a path in hand, the path is the answer.
-            if self.stats.expanded >= self.config.max_expansions {
+            if self.stats.expanded >= self.resolved.max_expansions {
                 if found.is_some() {
                     break;
                 }
-                return Err(Halt::Failed(FailureKind::ExpansionLimit(self.config.max_expansions)));
+                return Err(Halt::Failed(FailureKind::ExpansionLimit(self.resolved.max_expansions)));
             }
             if self.stats.expanded.is_multiple_of(64) && started.elapsed() > budget {
                 if found.is_some() {
@@ -1625,7 +1674,7 @@ mod tests {
             backward,
             race: None,
             config,
-            resolved: config.resolve(&car),
+            resolved: config.resolve(&car, 1e4),
             checker,
             heuristic,
             nodes: Vec::new(),
@@ -1887,7 +1936,7 @@ mod tests {
     fn budgets_stop_the_search_with_its_statistics() {
         let grid = yard(false);
         let (start, goal) = (Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 5.0, 0.0));
-        let tight = SearchConfig { max_expansions: 5, ..SearchConfig::default() };
+        let tight = SearchConfig { max_expansions: Some(5), ..SearchConfig::default() };
         let failure = solve(&grid, start, goal, &tight).unwrap_err();
         assert_eq!(failure.kind, FailureKind::ExpansionLimit(5));
         assert_eq!(failure.stats.expanded, 5);
@@ -1955,6 +2004,30 @@ mod tests {
         assert!(config.validate().unwrap_err().to_string().contains("reverse_penalty"));
         let config = SearchConfig { heuristic_weight: 0.5, ..SearchConfig::default() };
         assert!(config.validate().is_err());
+    }
+
+    #[test]
+    fn the_default_expansion_limit_scales_with_the_free_area_and_the_cells() {
+        let car = VehicleParams::tpcap();
+        let config = SearchConfig::default();
+        // A 20 m × 20 m yard at cells of a third of the car's width, 72 bins,
+        // two gears: 2 × 400 / 0.647² × 144 ≈ 275 k expansions.
+        let mut small = config.resolve(&car, 400.0);
+        let states = 400.0 / small.cell_m.powi(2) * 72.0 * 2.0;
+        assert_eq!(small.max_expansions, (2.0 * states) as usize);
+        assert!(small.max_expansions < SearchConfig::DEFAULT_MAX_EXPANSIONS);
+        // A refinement's cells are half as large: four times the states, capped.
+        small.refine_for(&config);
+        assert_eq!(small.max_expansions, SearchConfig::DEFAULT_MAX_EXPANSIONS);
+        let forward = SearchConfig { motion: Motion::ForwardOnly, ..config.clone() }.resolve(&car, 100.0);
+        assert_eq!(forward.max_expansions, (2.0 * 100.0 / forward.cell_m.powi(2) * 72.0) as usize);
+        assert_eq!(config.resolve(&car, 1e9).max_expansions, SearchConfig::DEFAULT_MAX_EXPANSIONS);
+        assert_eq!(config.resolve(&car, 0.0).max_expansions, 1);
+        // A limit given is kept, on every round.
+        let given = SearchConfig { max_expansions: Some(1234), ..config };
+        let mut resolved = given.resolve(&car, 1e9);
+        resolved.refine_for(&given);
+        assert_eq!(resolved.max_expansions, 1234);
     }
 
     #[test]

@@ -239,7 +239,7 @@ pub fn soak(seed: u64) -> Scenario {
     let (start, goal) = (pose(), pose());
     // Bounded work per case: a soak runs hundreds.
     let mut planner = PlannerSettings { query_budget_s: 0.3, ..PlannerSettings::default() };
-    planner.search.max_expansions = 20_000;
+    planner.search.max_expansions = Some(20_000);
     Scenario {
         name: format!("soak:{seed}"),
         map: MapSource::Obstacles {

@@ -159,7 +159,8 @@ pub struct PlannerSettings {
     /// The largest grid the map may make, cells (1 ..= [`GRID_CELLS_CEILING`]);
     /// a scenario asking for more is refused before anything is allocated.
     pub max_grid_cells: usize,
-    /// Wall-clock budget of one query, s (> 0): the pocket search, the
+    /// Wall-clock budget of one query, s (> 0; 60 by default, a safety net
+    /// above what the default expansion limit takes): the pocket search, the
     /// heuristic, the search and the smoothing together (the pocket search is
     /// bounded by its expansions, not the clock). The search stops at the
     /// sooner of what is left and its own `search.time_budget_s`; the smoother
@@ -182,7 +183,7 @@ impl Default for PlannerSettings {
             profile: ProfileConfig::default(),
             tracker: TrackerConfig::default(),
             max_grid_cells: MAX_GRID_CELLS,
-            query_budget_s: 5.0,
+            query_budget_s: SearchConfig::DEFAULT_TIME_BUDGET_S,
         }
     }
 }
