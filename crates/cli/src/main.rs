@@ -100,10 +100,10 @@ enum Command {
 /// Which scenario to load, and what to override in it.
 #[derive(Args, Debug)]
 struct ScenarioArgs {
-    /// A `.ron` scenario, a `.csv` TPCAP case, a `.yaml` ROS map (planning
-    /// needs --start, --goal and --vehicle; `render` and `field` take it
-    /// without them), or a built-in: `parking`, `parking:BAY` (bay 0–23 empty),
-    /// `random-100`, `random-100:SEED`.
+    /// A `.ron` scenario, a `.csv` TPCAP case, a `.yaml` ROS map or a `.map`
+    /// Moving AI map (planning needs --start, --goal and --vehicle; `render`
+    /// and `field` take them without), or a built-in: `parking`, `parking:BAY`
+    /// (bay 0–23 empty), `random-100`, `random-100:SEED`.
     #[arg(value_name = "SCENARIO")]
     source: String,
     /// Replace the start pose: x,y in metres and heading in radians.
@@ -121,6 +121,10 @@ struct ScenarioArgs {
     /// cells). TPCAP cases and the built-in `parking` are planned with `parking`.
     #[arg(long, value_name = "PRESET")]
     preset: Option<String>,
+    /// The side of a Moving AI `.map`'s cells, in metres (the format has no
+    /// scale; default 1).
+    #[arg(long = "cell-m", value_name = "METRES")]
+    cell_m: Option<f64>,
 }
 
 fn parse_pose(flag: &str, text: &str) -> Result<Pose2> {
@@ -154,6 +158,7 @@ impl ScenarioArgs {
                     })
                 })
                 .transpose()?,
+            movingai_cell_m: self.cell_m,
         })
     }
 }
@@ -421,7 +426,14 @@ fn reeds_shepp(radius: f64, poses: &[f64]) -> Result<()> {
 
 fn run(cli: Cli) -> Result<Ended> {
     let command = cli.command.unwrap_or_else(|| Command::Plan {
-        scenario: ScenarioArgs { source: "parking".into(), start: None, goal: None, vehicle: None, preset: None },
+        scenario: ScenarioArgs {
+            source: "parking".into(),
+            start: None,
+            goal: None,
+            vehicle: None,
+            preset: None,
+            cell_m: None,
+        },
         out: PathBuf::from("out"),
     });
     match command {

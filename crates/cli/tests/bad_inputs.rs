@@ -15,9 +15,13 @@ const MEMORY_LIMIT_KIB: u64 = 4 << 20;
 
 /// A fresh copy of the corpus, with the project's fixtures filled in and the
 /// FIFO `fifo.pgm` made.
+fn fixtures() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures").canonicalize().expect("the project's fixtures")
+}
+
 fn corpus_copy() -> PathBuf {
     let here = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let fixtures = here.join("../../fixtures").canonicalize().expect("the project's fixtures");
+    let fixtures = fixtures();
     let copy = std::env::temp_dir().join(format!("kinopath-bad-inputs-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&copy);
     std::fs::create_dir_all(&copy).expect("a scratch folder");
@@ -84,8 +88,12 @@ fn every_bad_input_is_refused_cleanly_and_quickly() {
         let fields: Vec<&str> = line.split('|').map(str::trim).collect();
         let [command, code, texts] = fields[..] else { panic!("cases.txt:{}: expected three fields", n + 1) };
         let out = dir.join(format!("out-{}", n + 1));
-        let args: Vec<String> =
-            command.split_whitespace().map(|a| a.replace("{out}", &out.display().to_string())).collect();
+        let args: Vec<String> = command
+            .split_whitespace()
+            .map(|a| {
+                a.replace("{out}", &out.display().to_string()).replace("{fixtures}", &fixtures().display().to_string())
+            })
+            .collect();
         let expected: i32 = code.parse().expect("an exit code");
         let (got, text, took) = run(&dir, &args);
         count += 1;

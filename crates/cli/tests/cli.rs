@@ -444,3 +444,33 @@ fn outputs_replace_a_symlink_and_a_failed_run_leaves_the_folder_as_it_was() {
         .collect();
     assert!(left.is_empty(), "staged files left: {left:?}");
 }
+
+#[test]
+fn moving_ai_maps_are_drawn_fielded_and_planned_on() {
+    let dir = out_dir("movingai");
+    let map = fixture("movingai/Berlin_0_256.map");
+    let svg = dir.join("berlin.svg");
+    let drawn = kinopath(&["render", &map, "--cell-m", "0.5", "--out", svg.to_str().unwrap()]);
+    assert!(drawn.status.success(), "{drawn:?}");
+    assert!(String::from_utf8_lossy(&drawn.stdout).contains("256 x 256 cells at 0.5 m"), "{drawn:?}");
+    let field = kinopath(&["field", &map, "--out", dir.join("field").to_str().unwrap()]);
+    assert!(field.status.success(), "{field:?}");
+    // At the default metre a cell, a street of the map is driven by the car.
+    let planned = kinopath(&[
+        "plan",
+        &map,
+        "--start",
+        "150,240,0",
+        "--goal",
+        "240,240,0",
+        "--vehicle",
+        "tpcap",
+        "--out",
+        dir.join("plan").to_str().unwrap(),
+    ]);
+    assert_eq!(planned.status.code(), Some(0), "{planned:?}");
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("plan/plan.json")).unwrap()).unwrap();
+    assert_eq!(json["status"], "found");
+    let last = json["path"].as_array().unwrap().last().unwrap().clone();
+    assert!((last["x"].as_f64().unwrap() - 240.0).abs() < 1e-9 && (last["y"].as_f64().unwrap() - 240.0).abs() < 1e-9);
+}

@@ -11,6 +11,7 @@
 
 use crate::frame::LocalFrame;
 use crate::load::LoadError;
+use crate::load::movingai;
 use crate::load::rosmap::{self, UnknownSpace};
 use kinopath_grid::{GridError, GridSpec, OccupancyGrid, Outline};
 use kinopath_hybrid_astar::pocket::PocketConfig;
@@ -68,6 +69,16 @@ pub enum MapSource {
     RosMap {
         /// Path of the map's YAML file.
         yaml: PathBuf,
+    },
+    /// A Moving AI benchmark map (`.map`, Sturtevant 2012), its cells
+    /// `cell_m` on a side with the lower-left corner at the origin and the
+    /// file's top row at the top. A relative path is taken from the scenario
+    /// file's folder.
+    MovingAi {
+        /// Path of the `.map` file.
+        map: PathBuf,
+        /// Side of a cell, m (0.0001 … 1000).
+        cell_m: Real,
     },
 }
 
@@ -457,6 +468,11 @@ impl MapSource {
     /// Checks the map's own fields (a ROS map's file is checked when read),
     /// with at most `max_grid_cells` cells.
     pub fn validate(&self, max_grid_cells: usize) -> Result<(), ScenarioError> {
+        if let MapSource::MovingAi { cell_m, .. } = self
+            && !(1e-4..=1e3).contains(cell_m)
+        {
+            return Err(invalid("map.cell_m", &format!("{cell_m:?}"), "must be finite and in [0.0001, 1000] m"));
+        }
         let MapSource::Obstacles { bounds, resolution_m, obstacles } = self else { return Ok(()) };
         positive("map.resolution_m", *resolution_m)?;
         for (name, v) in
@@ -514,6 +530,22 @@ impl MapSource {
             MapSource::RosMap { yaml } => {
                 let path = if yaml.is_absolute() { yaml.clone() } else { base_dir.join(yaml) };
                 let (frame, grid) = rosmap::load_grid(&path, settings.unknown_space).map_err(Box::new)?;
+                (frame, grid, Vec::new())
+            }
+            MapSource::MovingAi { map, cell_m } => {
+                let path = if map.is_absolute() { map.clone() } else { base_dir.join(map) };
+                let parsed = movingai::load_map(&path).map_err(Box::new)?;
+                let cells = parsed.width * parsed.height;
+                if cells > settings.max_grid_cells {
+                    return Err(invalid(
+                        "map.map",
+                        &path.display(),
+                        &format!("has {cells} cells, more than planner.max_grid_cells = {}", settings.max_grid_cells),
+                    ));
+                }
+                let size = [parsed.width as Real * cell_m, parsed.height as Real * cell_m];
+                let frame = LocalFrame::for_extent([0.0, 0.0], size);
+                let grid = parsed.to_grid_at(frame.point_to_working(Point2::new(0.0, 0.0)), *cell_m)?;
                 (frame, grid, Vec::new())
             }
         };

@@ -9,7 +9,7 @@ pub mod tpcap;
 use crate::generate;
 use crate::preset::PlannerPreset;
 use crate::scenario::{Map, MapSource, PlannerSettings, Scenario, ScenarioError, VehicleChoice, World};
-use kinopath_vehicle_model::Pose2;
+use kinopath_vehicle_model::{Pose2, Real};
 use std::path::{Path, PathBuf};
 
 /// Why a scenario could not be loaded. Every message names the file, the line
@@ -88,7 +88,7 @@ pub enum LoadError {
         source: ScenarioError,
     },
     /// A path whose extension is not a known format, and not a built-in name.
-    #[error("{}: unknown scenario format; expected a .ron, .csv (TPCAP) or .yaml (ROS map) file, or a built-in name ({})", path.display(), generate::BUILTIN_NAMES)]
+    #[error("{}: unknown scenario format; expected a .ron, .csv (TPCAP), .yaml (ROS map) or .map (Moving AI) file, or a built-in name ({})", path.display(), generate::BUILTIN_NAMES)]
     UnknownFormat {
         /// The path given.
         path: PathBuf,
@@ -101,8 +101,9 @@ pub enum LoadError {
         /// What is wrong.
         message: String,
     },
-    /// A ROS map, which has no start, goal or vehicle, without that override.
-    #[error("{}: a ROS map has no {which} of its own; give one with --{which}", path.display())]
+    /// A map file (ROS or Moving AI), which has no start, goal or vehicle,
+    /// without that override.
+    #[error("{}: a map file (ROS or Moving AI) has no {which} of its own; give one with --{which}", path.display())]
     MissingField {
         /// The file.
         path: PathBuf,
@@ -131,7 +132,13 @@ pub struct LoadOptions {
     /// Replaces the planner settings, and a map of obstacles' grid
     /// resolution, with a preset's ([`PlannerPreset::apply`]).
     pub preset: Option<PlannerPreset>,
+    /// The side of a Moving AI map's cells, m, when one is loaded from its
+    /// `.map` file (the format has no scale); `None`: [`MOVINGAI_CELL_M`].
+    pub movingai_cell_m: Option<Real>,
 }
+
+/// The side of a Moving AI map's cells when none is given, m.
+pub const MOVINGAI_CELL_M: Real = 1.0;
 
 /// A loaded scenario and the folder its relative paths start from.
 #[derive(Clone, Debug)]
@@ -142,6 +149,14 @@ pub struct Loaded {
     pub base_dir: PathBuf,
     /// The file it came from, or the built-in name.
     pub source: PathBuf,
+}
+
+impl LoadOptions {
+    /// The side of a Moving AI map's cells, m.
+    #[must_use]
+    pub fn movingai_cell(&self) -> Real {
+        self.movingai_cell_m.unwrap_or(MOVINGAI_CELL_M)
+    }
 }
 
 impl Loaded {
@@ -235,13 +250,17 @@ pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded, LoadError> {
     let mut scenario = match extension.as_deref() {
         Some("ron") => ronfile::parse(&path, &read_text(&path, SCENARIO_LIMIT)?)?,
         Some("csv") => tpcap::parse(&path, &read_text(&path, SCENARIO_LIMIT)?)?,
-        Some("yaml" | "yml") => {
-            // A ROS map has no poses or vehicle of its own: they must be given.
+        Some(ext @ ("yaml" | "yml" | "map")) => {
+            // An image map has no poses or vehicle of its own: they must be given.
             let missing = |which| LoadError::MissingField { path: path.clone(), which };
             let start = options.start.ok_or_else(|| missing("start"))?;
             let goal = options.goal.ok_or_else(|| missing("goal"))?;
             let vehicle = options.vehicle.clone().ok_or_else(|| missing("vehicle"))?;
-            let mut scenario = rosmap::scenario_for_map(&path, start, goal, vehicle)?;
+            let mut scenario = if ext == "map" {
+                movingai::scenario_for_map(&path, options.movingai_cell(), start, goal, vehicle)?
+            } else {
+                rosmap::scenario_for_map(&path, start, goal, vehicle)?
+            };
             if let Some(preset) = options.preset {
                 preset.apply(&mut scenario);
             }
@@ -322,25 +341,27 @@ impl Scene {
     }
 }
 
-/// Loads `source` as [`load_world`] does, except that a ROS map given none
-/// of a start, a goal and a vehicle is a map alone: the field and a picture
-/// need none of them. Given some of them, it needs all three, as for planning.
+/// Loads `source` as [`load_world`] does, except that an image map (a ROS
+/// map's `.yaml`, a Moving AI `.map`) given none of a start, a goal and a
+/// vehicle is a map alone: the field and a picture need none of them. Given
+/// some of them, it needs all three, as for planning.
 pub fn load_scene(source: &str, options: &LoadOptions) -> Result<Scene, LoadError> {
     let path = Path::new(source);
-    let is_ros = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| matches!(e.to_ascii_lowercase().as_str(), "yaml" | "yml"));
-    if !is_ros || options.start.is_some() || options.goal.is_some() || options.vehicle.is_some() {
+    let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let map_source = match extension.as_deref() {
+        Some("yaml" | "yml") => MapSource::RosMap { yaml: path.to_owned() },
+        Some("map") => MapSource::MovingAi { map: path.to_owned(), cell_m: options.movingai_cell() },
+        _ => return load_world(source, options).map(Scene::World),
+    };
+    if options.start.is_some() || options.goal.is_some() || options.vehicle.is_some() {
         return load_world(source, options).map(Scene::World);
     }
     let settings = options.preset.map_or_else(PlannerSettings::default, PlannerPreset::settings);
     let name = rosmap::map_name(path);
-    let map =
-        MapSource::RosMap { yaml: path.to_owned() }.resolve(&name, &settings, Path::new("")).map_err(|e| match e {
-            // The map's own file at fault: its error names the file and line.
-            ScenarioError::Map(inner) => *inner,
-            source => LoadError::Scenario { path: path.to_owned(), source },
-        })?;
+    let map = map_source.resolve(&name, &settings, Path::new("")).map_err(|e| match e {
+        // The map's own file at fault: its error names the file and line.
+        ScenarioError::Map(inner) => *inner,
+        source => LoadError::Scenario { path: path.to_owned(), source },
+    })?;
     Ok(Scene::Map { map, settings })
 }

@@ -7,8 +7,9 @@
 
 use super::LoadError;
 use super::excerpt;
+use crate::scenario::{MapSource, PlannerSettings, Scenario, VehicleChoice};
 use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
-use kinopath_vehicle_model::{Point2, Real};
+use kinopath_vehicle_model::{Point2, Pose2, Real};
 use std::path::Path;
 
 /// A Moving AI map: blocked cells row by row, the first row the map's top.
@@ -54,7 +55,12 @@ impl MovingAiMap {
     /// corner at the origin: the file's top row becomes the grid's last row,
     /// so north stays up.
     pub fn to_grid(&self, cell_m: Real) -> Result<OccupancyGrid, kinopath_grid::GridError> {
-        let spec = GridSpec::new(Point2::new(0.0, 0.0), cell_m, self.width, self.height)?;
+        self.to_grid_at(Point2::new(0.0, 0.0), cell_m)
+    }
+
+    /// [`Self::to_grid`] with the lower-left corner at `origin`.
+    pub fn to_grid_at(&self, origin: Point2, cell_m: Real) -> Result<OccupancyGrid, kinopath_grid::GridError> {
+        let spec = GridSpec::new(origin, cell_m, self.width, self.height)?;
         let mut grid = OccupancyGrid::new_free(spec);
         for (i, _) in self.blocked.iter().enumerate().filter(|(_, b)| **b) {
             let (x, row) = (i % self.width, i / self.width);
@@ -146,6 +152,26 @@ pub fn parse_scen(path: &Path, text: &str) -> Result<Vec<ScenQuery>, LoadError> 
         });
     }
     Ok(queries)
+}
+
+/// A scenario whose map is the given `.map` file, its cells `cell_m` on a
+/// side; the file is read now, so that a bad one is reported at load time.
+pub fn scenario_for_map(
+    path: &Path,
+    cell_m: Real,
+    start: Pose2,
+    goal: Pose2,
+    vehicle: VehicleChoice,
+) -> Result<Scenario, LoadError> {
+    load_map(path)?;
+    Ok(Scenario {
+        name: path.file_stem().and_then(|s| s.to_str()).unwrap_or("map").to_owned(),
+        map: MapSource::MovingAi { map: path.to_owned(), cell_m },
+        start,
+        goal,
+        vehicle,
+        planner: PlannerSettings::default(),
+    })
 }
 
 /// Reads and parses a `.map` file.

@@ -110,7 +110,7 @@ fn presets_replace_the_planner_settings_and_grid_an_obstacle_map_finer() {
     use kinopath::PlannerPreset;
     let resolution = |s: &Scenario| match &s.map {
         MapSource::Obstacles { resolution_m, .. } => Some(*resolution_m),
-        MapSource::RosMap { .. } => None,
+        MapSource::RosMap { .. } | MapSource::MovingAi { .. } => None,
     };
     // TPCAP cases and the built-in `parking` come with the parking preset.
     let case = load::load(&fixture("tpcap/Case3.csv"), &LoadOptions::default()).unwrap().scenario;
@@ -138,6 +138,7 @@ fn presets_replace_the_planner_settings_and_grid_an_obstacle_map_finer() {
         goal: Some(Pose2::new(21.5, 7.0, 0.0)),
         vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
         preset: Some(PlannerPreset::Parking),
+        movingai_cell_m: None,
     };
     let ros = load::load_world(&fixture("ros/warehouse.yaml"), &options).unwrap();
     assert_eq!(ros.scenario.planner, PlannerPreset::Parking.settings());
@@ -165,6 +166,7 @@ fn ros_map_loads_with_the_image_upside_down() {
         goal: Some(Pose2::new(21.5, 7.0, 0.0)),
         vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
         preset: None,
+        movingai_cell_m: None,
     };
     let bare = load::load_world(&yaml, &options).unwrap();
     assert_eq!(bare.map.grid, world.map.grid);
@@ -332,6 +334,7 @@ fn plain_pgm_maps_rows_top_down() {
         goal: Some(Pose2::new(0.0, 0.0, 0.0)),
         vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
         preset: None,
+        movingai_cell_m: None,
     };
     let world = load::load_world(&y, &options).unwrap();
     // Image row 0 (top) is grid row 1.

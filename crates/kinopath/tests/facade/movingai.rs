@@ -93,3 +93,30 @@ fn malformed_files_are_named_by_line() {
         assert!(matches!(e, LoadError::MovingAi { .. }) && e.to_string().contains(expected), "{e}");
     }
 }
+
+#[test]
+fn a_scenario_names_a_moving_ai_map_and_its_cell_size() {
+    let dir = std::env::temp_dir().join(format!("kinopath-movingai-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let map_path = fixtures().join("movingai/Berlin_0_256.map");
+    let ron = format!(
+        "Scenario(name: \"berlin\", map: MovingAi(map: {map_path:?}, cell_m: 0.5), start: (x: 75.0, y: 120.0, theta: 0.0), goal: (x: 120.0, y: 120.0, theta: 0.0), vehicle: Preset(\"delivery_robot\"))"
+    );
+    let file = dir.join("berlin.ron");
+    std::fs::write(&file, &ron).unwrap();
+    let world = kinopath::load_world(file.to_str().unwrap(), &kinopath::load::LoadOptions::default()).unwrap();
+    let spec = world.map.grid.spec();
+    assert_eq!((spec.width(), spec.height(), spec.resolution_m()), (256, 256, 0.5));
+    // The file's cells, north up, at half a metre.
+    let map = movingai::load_map(&map_path).unwrap();
+    let expect = map.to_grid(0.5).unwrap();
+    assert_eq!(world.map.grid.to_cells(), expect.to_cells());
+    // The scenario survives its own RON.
+    let again = kinopath::load::ronfile::parse(&file, &world.scenario.to_ron()).unwrap();
+    assert_eq!(again, world.scenario);
+    // A cell size out of range is named.
+    std::fs::write(&file, ron.replace("cell_m: 0.5", "cell_m: -1.0")).unwrap();
+    let e = kinopath::load_world(file.to_str().unwrap(), &kinopath::load::LoadOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("map.cell_m"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

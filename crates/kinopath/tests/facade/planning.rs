@@ -295,6 +295,7 @@ fn goals_the_pocket_search_must_not_take() {
         goal: Some(Pose2::new(2.8, 6.8, 0.0)),
         vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
         preset: None,
+        movingai_cell_m: None,
     };
     let world = load::load_world(&super::fixture("ros/warehouse.yaml"), &options).unwrap();
     assert_eq!(status(&world), ("goal_in_collision", false));
@@ -369,6 +370,7 @@ fn a_map_far_from_the_origin_plans_as_it_does_at_the_origin() {
             goal: Some(Pose2::new(dx + 21.5, dy + 7.0, -1.57)),
             vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
             preset: None,
+            movingai_cell_m: None,
         };
         let world = load::load_world(source, &options).unwrap();
         (pipeline::run(&world).unwrap(), world.map.frame)
