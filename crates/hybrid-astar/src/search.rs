@@ -1158,6 +1158,7 @@ impl Search<'_> {
         }
         // A budget beyond what a Duration holds (about 5.8e11 years) is no budget.
         let budget = Duration::try_from_secs_f64(self.config.time_budget_s).unwrap_or(Duration::MAX);
+        let deadline = started.checked_add(budget);
         let near_goal = 2.0 * self.resolved.radius_m;
         // After the first shot that gets through, the search goes on for a
         // cheaper path (see `SearchConfig::shot_patience`): the cheapest so
@@ -1223,8 +1224,9 @@ impl Search<'_> {
             let interval = self.config.analytic_interval.saturating_mul(circles.saturating_add(1)).max(1);
             let ceiling = found.as_ref().map_or(Real::INFINITY, |(cost, _, _)| cost - current.g);
             let near = pacing.near_shot(self.stats.expanded, distance, found.is_some());
-            let shot =
-                (near || self.stats.expanded % interval == 1).then(|| self.analytic(&current, ceiling)).flatten();
+            let shot = (near || self.stats.expanded % interval == 1)
+                .then(|| self.analytic(&current, ceiling, deadline))
+                .flatten();
             if near && found.is_none() && shot.is_none() {
                 pacing.failed(self.stats.expanded);
             }
@@ -1345,8 +1347,10 @@ impl Search<'_> {
     /// Tries the analytic paths from `node` to the goal and gives the
     /// collision-free one of least cost (the first in the order of their
     /// costs without the field, then of their lengths, on an exact tie), with
-    /// its cost; only those costing less than `ceiling` are tried.
-    fn analytic(&mut self, node: &Node, ceiling: Real) -> Option<(Real, Shot)> {
+    /// its cost; only those costing less than `ceiling` are tried, and none
+    /// once `deadline` has passed (a shot's sweep is the longest piece of
+    /// work between two looks at the clock).
+    fn analytic(&mut self, node: &Node, ceiling: Real, deadline: Option<Instant>) -> Option<(Real, Shot)> {
         self.stats.analytic_attempts += 1;
         let r = self.resolved.radius_m;
         let goal = self.problem.goal;
@@ -1409,7 +1413,7 @@ impl Search<'_> {
         for &i in &order {
             let tried = &candidates[i];
             let beat = best.map_or(ceiling, |(cost, _)| cost);
-            if tried.bound >= beat {
+            if tried.bound >= beat || deadline.is_some_and(|d| Instant::now() > d) {
                 break;
             }
             if best.is_some() {
