@@ -102,8 +102,9 @@ enum Command {
 struct ScenarioArgs {
     /// A `.ron` scenario, a `.csv` TPCAP case, a `.yaml` ROS map or a `.map`
     /// Moving AI map (planning needs --start, --goal and --vehicle; `render`
-    /// and `field` take them without), or a built-in: `parking`, `parking:BAY`
-    /// (bay 0–23 empty), `random-100`, `random-100:SEED`.
+    /// and `field` take them without), a Moving AI `.scen` (planning needs
+    /// --vehicle; --query picks the query), or a built-in: `parking`,
+    /// `parking:BAY` (bay 0–23 empty), `random-100`, `random-100:SEED`.
     #[arg(value_name = "SCENARIO")]
     source: String,
     /// Replace the start pose: x,y in metres and heading in radians.
@@ -125,6 +126,10 @@ struct ScenarioArgs {
     /// scale; default 1).
     #[arg(long = "cell-m", value_name = "METRES")]
     cell_m: Option<f64>,
+    /// Which query of a Moving AI `.scen` to plan, from 0 (default 0): its
+    /// cells' centres, both headed from the start towards the goal.
+    #[arg(long, value_name = "N")]
+    query: Option<usize>,
 }
 
 fn parse_pose(flag: &str, text: &str) -> Result<Pose2> {
@@ -159,6 +164,7 @@ impl ScenarioArgs {
                 })
                 .transpose()?,
             movingai_cell_m: self.cell_m,
+            movingai_query: self.query,
         })
     }
 }
@@ -433,6 +439,7 @@ fn run(cli: Cli) -> Result<Ended> {
             vehicle: None,
             preset: None,
             cell_m: None,
+            query: None,
         },
         out: PathBuf::from("out"),
     });

@@ -473,4 +473,29 @@ fn moving_ai_maps_are_drawn_fielded_and_planned_on() {
     assert_eq!(json["status"], "found");
     let last = json["path"].as_array().unwrap().last().unwrap().clone();
     assert!((last["x"].as_f64().unwrap() - 240.0).abs() < 1e-9 && (last["y"].as_f64().unwrap() - 240.0).abs() < 1e-9);
+    // A query of the benchmark's `.scen`: from cell (x, y) counted from the
+    // top-left to its centre in metres, north up. The drive may be shorter
+    // than the benchmark's 8-connected optimum (any angle is allowed), by at
+    // most the octile metric's 8.24 %.
+    let scen = fixture("movingai/Berlin_0_256.map.scen");
+    let query = kinopath::load::movingai::load_scen(std::path::Path::new(&scen)).unwrap()[500].clone();
+    let planned = kinopath(&[
+        "plan",
+        &scen,
+        "--query",
+        "500",
+        "--vehicle",
+        "delivery_robot",
+        "--out",
+        dir.join("query").to_str().unwrap(),
+    ]);
+    assert_eq!(planned.status.code(), Some(0), "{planned:?}");
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("query/plan.json")).unwrap()).unwrap();
+    let path = json["path"].as_array().unwrap();
+    let at = |p: &serde_json::Value| (p["x"].as_f64().unwrap(), p["y"].as_f64().unwrap());
+    let centre = |(x, y): (usize, usize)| (x as f64 + 0.5, 255.0 - y as f64 + 0.5);
+    assert_eq!(at(&path[0]), centre(query.start));
+    assert_eq!(at(path.last().unwrap()), centre(query.goal));
+    let length = json["search"]["length_m"].as_f64().unwrap();
+    assert!(length * (4.0 - 2.0 * 2f64.sqrt()).sqrt() >= query.optimal - 1e-9, "{length} m for {query:?}");
 }

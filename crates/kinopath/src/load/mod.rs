@@ -88,7 +88,7 @@ pub enum LoadError {
         source: ScenarioError,
     },
     /// A path whose extension is not a known format, and not a built-in name.
-    #[error("{}: unknown scenario format; expected a .ron, .csv (TPCAP), .yaml (ROS map) or .map (Moving AI) file, or a built-in name ({})", path.display(), generate::BUILTIN_NAMES)]
+    #[error("{}: unknown scenario format; expected a .ron, .csv (TPCAP), .yaml (ROS map), .map or .scen (Moving AI) file, or a built-in name ({})", path.display(), generate::BUILTIN_NAMES)]
     UnknownFormat {
         /// The path given.
         path: PathBuf,
@@ -133,8 +133,11 @@ pub struct LoadOptions {
     /// resolution, with a preset's ([`PlannerPreset::apply`]).
     pub preset: Option<PlannerPreset>,
     /// The side of a Moving AI map's cells, m, when one is loaded from its
-    /// `.map` file (the format has no scale); `None`: [`MOVINGAI_CELL_M`].
+    /// `.map` or `.scen` file (the format has no scale); `None`:
+    /// [`MOVINGAI_CELL_M`].
     pub movingai_cell_m: Option<Real>,
+    /// Which query of a Moving AI `.scen` file to plan (0-based); `None`: 0.
+    pub movingai_query: Option<usize>,
 }
 
 /// The side of a Moving AI map's cells when none is given, m.
@@ -267,6 +270,19 @@ pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded, LoadError> {
             // Paths inside are then relative to the working directory, like the path given.
             return Ok(Loaded { scenario, base_dir: PathBuf::new(), source: path });
         }
+        Some("scen") => {
+            // The queries are cells without headings, for any vehicle.
+            let vehicle =
+                options.vehicle.clone().ok_or(LoadError::MissingField { path: path.clone(), which: "vehicle" })?;
+            let index = options.movingai_query.unwrap_or(0);
+            let mut scenario = movingai::scenario_for_query(&path, index, options.movingai_cell(), vehicle)?;
+            scenario.start = options.start.unwrap_or(scenario.start);
+            scenario.goal = options.goal.unwrap_or(scenario.goal);
+            if let Some(preset) = options.preset {
+                preset.apply(&mut scenario);
+            }
+            return Ok(Loaded { scenario, base_dir: PathBuf::new(), source: path });
+        }
         _ if !path.exists() => match generate::builtin(source) {
             Some(result) => result?,
             None => return Err(LoadError::UnknownFormat { path }),
@@ -351,6 +367,16 @@ pub fn load_scene(source: &str, options: &LoadOptions) -> Result<Scene, LoadErro
     let map_source = match extension.as_deref() {
         Some("yaml" | "yml") => MapSource::RosMap { yaml: path.to_owned() },
         Some("map") => MapSource::MovingAi { map: path.to_owned(), cell_m: options.movingai_cell() },
+        // A `.scen` without a vehicle: the map of its query, alone.
+        Some("scen") if options.vehicle.is_none() => {
+            let scenario = movingai::scenario_for_query(
+                path,
+                options.movingai_query.unwrap_or(0),
+                options.movingai_cell(),
+                VehicleChoice::Preset("tpcap".into()),
+            )?;
+            scenario.map
+        }
         _ => return load_world(source, options).map(Scene::World),
     };
     if options.start.is_some() || options.goal.is_some() || options.vehicle.is_some() {

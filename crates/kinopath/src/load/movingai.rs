@@ -174,6 +174,51 @@ pub fn scenario_for_map(
     })
 }
 
+/// Query `index` of a `.scen` file as a scenario: its map (named by the
+/// query, from the `.scen`'s folder) at `cell_m` a cell, the start and the
+/// goal at the centres of the query's cells, both headed from the start
+/// towards the goal (the benchmark has no headings; 0 when the cells are
+/// the same).
+pub fn scenario_for_query(
+    path: &Path,
+    index: usize,
+    cell_m: Real,
+    vehicle: VehicleChoice,
+) -> Result<Scenario, LoadError> {
+    let queries = load_scen(path)?;
+    let Some(q) = queries.get(index) else {
+        return Err(error(
+            path,
+            0,
+            format!("query {index}: the file has {} queries (0 to {})", queries.len(), queries.len().saturating_sub(1)),
+        ));
+    };
+    let map_path = path.parent().unwrap_or(Path::new("")).join(&q.map);
+    let map = load_map(&map_path)?;
+    if q.size != (map.width, map.height) {
+        return Err(error(
+            path,
+            index + 2,
+            format!(
+                "query {index} is for a {} x {} map; {} is {} x {}",
+                q.size.0, q.size.1, q.map, map.width, map.height
+            ),
+        ));
+    }
+    // Column x, row y from the top, as a cell centre in metres, north up.
+    let centre = |(x, y): (usize, usize)| [(x as Real + 0.5) * cell_m, ((map.height - 1 - y) as Real + 0.5) * cell_m];
+    let (a, b) = (centre(q.start), centre(q.goal));
+    let heading = if q.start == q.goal { 0.0 } else { (b[1] - a[1]).atan2(b[0] - a[0]) };
+    Ok(Scenario {
+        name: format!("{}#{index}", map_path.file_stem().and_then(|s| s.to_str()).unwrap_or("map")),
+        map: MapSource::MovingAi { map: map_path, cell_m },
+        start: Pose2::new(a[0], a[1], heading),
+        goal: Pose2::new(b[0], b[1], heading),
+        vehicle,
+        planner: PlannerSettings::default(),
+    })
+}
+
 /// Reads and parses a `.map` file.
 pub fn load_map(path: &Path) -> Result<MovingAiMap, LoadError> {
     let text = super::read_text(path, super::MOVINGAI_LIMIT)?;

@@ -139,6 +139,7 @@ fn presets_replace_the_planner_settings_and_grid_an_obstacle_map_finer() {
         vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
         preset: Some(PlannerPreset::Parking),
         movingai_cell_m: None,
+        movingai_query: None,
     };
     let ros = load::load_world(&fixture("ros/warehouse.yaml"), &options).unwrap();
     assert_eq!(ros.scenario.planner, PlannerPreset::Parking.settings());
@@ -167,6 +168,7 @@ fn ros_map_loads_with_the_image_upside_down() {
         vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
         preset: None,
         movingai_cell_m: None,
+        movingai_query: None,
     };
     let bare = load::load_world(&yaml, &options).unwrap();
     assert_eq!(bare.map.grid, world.map.grid);
@@ -335,6 +337,7 @@ fn plain_pgm_maps_rows_top_down() {
         vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
         preset: None,
         movingai_cell_m: None,
+        movingai_query: None,
     };
     let world = load::load_world(&y, &options).unwrap();
     // Image row 0 (top) is grid row 1.

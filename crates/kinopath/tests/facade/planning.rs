@@ -296,6 +296,7 @@ fn goals_the_pocket_search_must_not_take() {
         vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
         preset: None,
         movingai_cell_m: None,
+        movingai_query: None,
     };
     let world = load::load_world(&super::fixture("ros/warehouse.yaml"), &options).unwrap();
     assert_eq!(status(&world), ("goal_in_collision", false));
@@ -371,6 +372,7 @@ fn a_map_far_from_the_origin_plans_as_it_does_at_the_origin() {
             vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
             preset: None,
             movingai_cell_m: None,
+            movingai_query: None,
         };
         let world = load::load_world(source, &options).unwrap();
         (pipeline::run(&world).unwrap(), world.map.frame)
