@@ -143,7 +143,7 @@ fn parse_pose(flag: &str, text: &str) -> Result<Pose2> {
             .parse::<f64>()
             .ok()
             .filter(|x| x.is_finite())
-            .with_context(|| format!("--{flag} `{text}`: {name} = `{part}` is not a finite number"))?;
+            .with_context(|| format!("--{flag}: {name} = `{part}` is not a finite number"))?;
     }
     Ok(Pose2::new(v[0], v[1], v[2]))
 }
@@ -206,11 +206,16 @@ impl Outputs {
     /// Renames every staged file into place and removes the stale ones;
     /// returns the final names written.
     fn commit(mut self) -> Result<Vec<PathBuf>> {
-        // A folder in a file's place would fail its rename half way through
-        // the set: refused before any file is replaced.
+        // Only a regular file or a symlink is replaced: a folder would fail
+        // its rename half way through the set, and a device or a FIFO (say
+        // `--out /dev/null`) is no output to replace. Refused before any file
+        // is replaced.
         for (_, path) in &self.staged {
-            if std::fs::symlink_metadata(path).is_ok_and(|m| m.is_dir()) {
-                bail!("{}: cannot write: a folder is in the way", path.display());
+            if let Ok(meta) = std::fs::symlink_metadata(path)
+                && !(meta.is_file() || meta.file_type().is_symlink())
+            {
+                let what = if meta.is_dir() { "a folder" } else { "something that is not a regular file" };
+                bail!("{}: cannot write: {what} is in the way", path.display());
             }
         }
         let mut written = Vec::new();
@@ -246,7 +251,8 @@ fn field(scenario: &ScenarioArgs, out: &Path, threads: Option<usize>) -> Result<
     let load_time = t.elapsed();
     let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
     let map = scene.map();
-    let field = VoronoiField::build_with_threads(&map.grid, &scene.field_config(), threads)?;
+    let field = VoronoiField::build_with_threads(&map.grid, &scene.field_config(), threads)
+        .with_context(|| scenario.source.clone())?;
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the folder", out.display()))?;
     let spec = map.grid.spec();
     let (rows, cols) = (spec.height(), spec.width());
@@ -293,7 +299,7 @@ enum Ended {
 
 fn plan(scenario: &ScenarioArgs, out: &Path) -> Result<Ended> {
     let world = kinopath::load_world(&scenario.source, &scenario.options()?)?;
-    let outcome = pipeline::run(&world)?;
+    let outcome = pipeline::run(&world).with_context(|| scenario.source.clone())?;
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the folder", out.display()))?;
     let report = pipeline::PlanJson::new(&world, &outcome);
     let json = serde_json::to_string_pretty(&report).context("encoding plan.json")?;
@@ -493,7 +499,7 @@ fn exit_code_of(error: &anyhow::Error) -> u8 {
 
 /// The error and its causes, each said once: a cause whose text its
 /// context already quotes (a `thiserror` message that embeds its source) is
-/// not repeated.
+/// not repeated. What it quotes from the input is kept short ([`shortened`]).
 fn message_of(error: &anyhow::Error) -> String {
     let mut message = String::new();
     for cause in error.chain() {
@@ -506,7 +512,36 @@ fn message_of(error: &anyhow::Error) -> String {
         }
         message.push_str(&text);
     }
-    message
+    shortened(&message)
+}
+
+/// Longest quotation (between backticks) a message keeps, and longest
+/// message, in characters.
+const QUOTE_CHARS: usize = 40;
+const MESSAGE_CHARS: usize = 1000;
+
+/// `message` with every backtick quotation longer than [`QUOTE_CHARS`] cut
+/// to that and `…`, and the whole cut at [`MESSAGE_CHARS`]: a field name, a
+/// token or a path taken from a file or the command line may be megabytes.
+fn shortened(message: &str) -> String {
+    let mut out = String::with_capacity(message.len().min(4 * MESSAGE_CHARS));
+    for (i, part) in message.split('`').enumerate() {
+        if i > 0 {
+            out.push('`');
+        }
+        // Odd parts are inside backticks.
+        if i % 2 == 1 && part.chars().count() > QUOTE_CHARS {
+            out.extend(part.chars().take(QUOTE_CHARS));
+            out.push('…');
+        } else {
+            out.push_str(part);
+        }
+    }
+    if out.chars().count() > MESSAGE_CHARS {
+        out = out.chars().take(MESSAGE_CHARS).collect();
+        out.push('…');
+    }
+    out
 }
 
 fn main() -> ExitCode {
@@ -533,6 +568,16 @@ mod tests {
     use kinopath::pipeline::PipelineError;
     use kinopath::smoother::SmoothError;
     use kinopath::voronoi_field::FieldError;
+
+    #[test]
+    fn long_quotations_and_messages_are_cut() {
+        let long = "z".repeat(100_000);
+        let cut = shortened(&format!("f.ron:1:2: Unexpected field named `{long}`, expected `name`"));
+        assert_eq!(cut, format!("f.ron:1:2: Unexpected field named `{}…`, expected `name`", "z".repeat(40)));
+        let cut = shortened(&format!("{long}.pgm: cannot read"));
+        assert_eq!(cut.chars().count(), MESSAGE_CHARS + 1);
+        assert_eq!(shortened("a `short` one"), "a `short` one");
+    }
 
     #[test]
     fn each_cause_is_said_once() {

@@ -102,8 +102,10 @@ impl PocketConfig {
         if self.min_stroke_m > self.max_stroke_m {
             return Err(invalid("pocket.min_stroke_m", self.min_stroke_m, "must be at most max_stroke_m"));
         }
-        if self.max_expansions == 0 {
-            return Err(invalid("pocket.max_expansions", self.max_expansions, "must be at least 1"));
+        // Bounded by its expansions, not the clock: 10⁵ of them are a few
+        // seconds (2 × 10⁴ take 0.7 s on a tight box).
+        if !(1..=100_000).contains(&self.max_expansions) {
+            return Err(invalid("pocket.max_expansions", self.max_expansions, "must be in 1..=100000"));
         }
         Ok(())
     }

@@ -589,8 +589,11 @@ impl SearchConfig {
         if self.analytic_interval == 0 {
             return Err(invalid("analytic_interval", 0, "must be at least 1"));
         }
-        if self.max_expansions == Some(0) {
-            return Err(invalid("max_expansions", 0, "must be at least 1"));
+        // Every expansion keeps its node: 10⁷ of them are about a gigabyte.
+        if let Some(n) = self.max_expansions
+            && !(1..=10_000_000).contains(&n)
+        {
+            return Err(invalid("max_expansions", n, "must be in 1..=10000000"));
         }
         positive("time_budget_s", self.time_budget_s)?;
         if !(2..=Self::MAX_PATH_POSES).contains(&self.max_path_poses) {

@@ -29,9 +29,10 @@ use std::path::{Path, PathBuf};
 /// a ROS map's image, checked before it is read.
 pub const MAX_GRID_CELLS: usize = 100_000_000;
 
-/// The most [`PlannerSettings::max_grid_cells`] may be raised to: 2³⁰ cells,
-/// about 21 GB of field data, past which no machine we know of finishes.
-pub const GRID_CELLS_CEILING: usize = 1 << 30;
+/// The most [`PlannerSettings::max_grid_cells`] may be raised to: 2²⁷ cells
+/// (134 M), a map of 580 m × 580 m at 5 cm, which the whole pipeline plans
+/// on in under 4 GB (3 × 10⁸ cells took 4.3 GB).
+pub const GRID_CELLS_CEILING: usize = 1 << 27;
 
 /// A planning problem as the user wrote it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -437,7 +438,7 @@ impl PlannerSettings {
     /// Checks every setting; errors name the field under `planner.`.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         if !(1..=GRID_CELLS_CEILING).contains(&self.max_grid_cells) {
-            return Err(invalid("planner.max_grid_cells", &self.max_grid_cells, "must be in 1..=1073741824 (2^30)"));
+            return Err(invalid("planner.max_grid_cells", &self.max_grid_cells, "must be in 1..=134217728 (2^27)"));
         }
         if !(self.query_budget_s.is_finite() && self.query_budget_s > 0.0) {
             return Err(invalid("planner.query_budget_s", &self.query_budget_s, "must be finite and > 0"));
@@ -486,8 +487,16 @@ impl MapSource {
         if bounds.max_y <= bounds.min_y {
             return Err(invalid("map.bounds.max_y", &bounds.max_y, &format!("must be > min_y = {}", bounds.min_y)));
         }
-        let cells = ((bounds.max_x - bounds.min_x) / resolution_m).ceil()
-            * ((bounds.max_y - bounds.min_y) / resolution_m).ceil();
+        let sides = [(bounds.max_x - bounds.min_x) / resolution_m, (bounds.max_y - bounds.min_y) / resolution_m]
+            .map(Real::ceil);
+        if let Some(long) = sides.iter().find(|&&side| side > VoronoiField::MAX_SIDE as Real) {
+            return Err(invalid(
+                "map.resolution_m",
+                &resolution_m,
+                &format!("gives a side of {long:.0} cells, more than the field's {} a side", VoronoiField::MAX_SIDE),
+            ));
+        }
+        let cells = sides[0] * sides[1];
         if cells > max_grid_cells as Real {
             return Err(invalid(
                 "map.resolution_m",
@@ -651,11 +660,20 @@ mod tests {
 
         let mut s = small();
         s.map = MapSource::Obstacles {
-            bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: 1e6, max_y: 1e6 },
+            bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: 1e4, max_y: 1e4 },
             resolution_m: 0.01,
             obstacles: vec![],
         };
         assert!(s.validate().unwrap_err().to_string().contains("planner.max_grid_cells"));
+        // A side past the field's 2^20 cells is refused by the resolution's name.
+        let mut s = small();
+        s.map = MapSource::Obstacles {
+            bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: 1e6, max_y: 1.0 },
+            resolution_m: 0.5,
+            obstacles: vec![],
+        };
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains("map.resolution_m") && e.contains("2000000 cells"), "{e}");
 
         let mut s = small();
         s.start = Pose2::new(f64::NAN, 0.0, 0.0);

@@ -162,8 +162,7 @@ pub struct TrackerConfig {
     /// The simulation gives up after this long, s: at most
     /// [`Self::MAX_STEPS`] steps of `dt_s`.
     pub max_time_s: Real,
-    /// Record the driven pose every this many steps (≥ 1), at most
-    /// [`Self::MAX_RECORDED`] states over `max_time_s`.
+    /// Record the driven pose every this many steps (≥ 1).
     pub record_every: usize,
     /// Optional disturbances.
     pub disturbance: Option<Disturbance>,
@@ -172,10 +171,10 @@ pub struct TrackerConfig {
 impl TrackerConfig {
     /// The finest simulation step, s.
     pub const MIN_DT_S: Real = 1e-4;
-    /// The most steps a simulation may take (`max_time_s / dt_s`).
-    pub const MAX_STEPS: Real = 1e8;
-    /// The most states a drive may record (`max_time_s / dt_s / record_every`).
-    pub const MAX_RECORDED: Real = 1e7;
+    /// The most steps a simulation may take (`max_time_s / dt_s`): 5.5
+    /// hours of driving at the default step, some 10 s of simulation (10⁷
+    /// steps took over 30 s).
+    pub const MAX_STEPS: Real = 2e6;
 
     /// The default settings for `vehicle` (see [`TrackerConfig::default`]):
     /// the gains follow from them and the vehicle's wheelbase at every step,
@@ -212,10 +211,10 @@ impl TrackerConfig {
         // The simulation's work and memory grow with its steps.
         let steps = self.max_time_s / self.dt_s;
         if steps > Self::MAX_STEPS {
-            return invalid("max_time_s", self.max_time_s, "at most 10^8 steps of dt_s");
+            return invalid("max_time_s", self.max_time_s, "at most 2e6 steps of dt_s");
         }
-        if self.record_every == 0 || steps / self.record_every as Real > Self::MAX_RECORDED {
-            return invalid("record_every", self.record_every as Real, "at least 1 and at most 10^7 recorded states");
+        if self.record_every == 0 {
+            return invalid("record_every", 0.0, "at least 1");
         }
         if let Some(d) = &self.disturbance {
             check("disturbance.position_noise_m", d.position_noise_m, false)?;
@@ -1002,13 +1001,13 @@ mod tests {
             (TrackerConfig { dt_s: 1e-9, ..base.clone() }, "dt_s"),
             (TrackerConfig { dt_s: 2.0, ..base.clone() }, "dt_s"),
             (TrackerConfig { max_time_s: 1e300, ..base.clone() }, "max_time_s"),
-            (TrackerConfig { dt_s: 1e-4, max_time_s: 1e5, ..base.clone() }, "max_time_s"),
+            (TrackerConfig { dt_s: 1e-4, max_time_s: 1e3, ..base.clone() }, "max_time_s"),
+            (TrackerConfig { max_time_s: 1e5, ..base.clone() }, "max_time_s"),
             (TrackerConfig { record_every: 0, ..base.clone() }, "record_every"),
-            (TrackerConfig { dt_s: 1e-4, max_time_s: 9e3, record_every: 1, ..base.clone() }, "record_every"),
         ] {
             let err = bad.validate().unwrap_err().to_string();
             assert!(err.contains(&format!("`{field}`")), "{err}");
         }
-        TrackerConfig { dt_s: 1e-4, max_time_s: 1e4, record_every: 10, ..base }.validate().unwrap();
+        TrackerConfig { dt_s: 1e-4, max_time_s: 200.0, record_every: 1, ..base }.validate().unwrap();
     }
 }

@@ -180,6 +180,9 @@ impl VoronoiField {
         Ok(field)
     }
 
+    /// The most cells a side of a grid may have for its field: 2²⁰.
+    pub const MAX_SIDE: usize = crate::edt::MAX_SIDE;
+
     /// The most threads [`Self::build_with_threads`] takes: a pool of 10⁵
     /// threads takes longer to start than any field takes to build.
     pub const MAX_THREADS: usize = 1024;

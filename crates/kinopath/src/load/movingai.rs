@@ -205,6 +205,15 @@ pub fn scenario_for_query(
             ),
         ));
     }
+    for (which, (x, y)) in [("start", q.start), ("goal", q.goal)] {
+        if x >= map.width || y >= map.height {
+            return Err(error(
+                path,
+                index + 2,
+                format!("query {index}: {which} cell ({x}, {y}) is off the {} x {} map", map.width, map.height),
+            ));
+        }
+    }
     // Column x, row y from the top, as a cell centre in metres, north up.
     let centre = |(x, y): (usize, usize)| [(x as Real + 0.5) * cell_m, ((map.height - 1 - y) as Real + 0.5) * cell_m];
     let (a, b) = (centre(q.start), centre(q.goal));

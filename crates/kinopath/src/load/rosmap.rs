@@ -403,6 +403,10 @@ fn parse_pgm_header(path: &Path, bytes: &[u8]) -> Result<PgmHeader, LoadError> {
     if width == 0 || height == 0 {
         return Err(err(format!("a {width} x {height} image has no pixels")));
     }
+    let side = kinopath_voronoi_field::VoronoiField::MAX_SIDE;
+    if width.max(height) > side {
+        return Err(err(format!("a {width} x {height} image has a side of more than the field's {side} cells")));
+    }
     width
         .checked_mul(height)
         .filter(|&n| n <= MAX_GRID_CELLS)
