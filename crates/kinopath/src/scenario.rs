@@ -298,6 +298,12 @@ fn invalid(field: impl Into<String>, value: &dyn std::fmt::Display, requirement:
     ScenarioError::InvalidField { field: field.into(), value: value.to_string(), requirement: requirement.to_owned() }
 }
 
+/// The most rasterisation work a map of obstacles may ask for, in steps of
+/// about a nanosecond ([`MapSource::validate`]).
+pub const RASTER_WORK: Real = 5e9;
+/// What an edge costs on a row it spans, against a word of the row filled.
+const RASTER_WORK_PER_EDGE: Real = 32.0;
+
 /// The largest coordinate a scenario may give, m, either way: TPCAP's cases
 /// lie near 5·10⁹ m, and are worked on in a moved frame ([`crate::frame`]);
 /// past 10¹⁰ m a double no longer resolves a tenth of a millimetre.
@@ -394,6 +400,22 @@ impl Obstacle {
             },
             Obstacle::Segment { a, b } => Obstacle::Segment { a: m(a), b: m(b) },
             Obstacle::Circle { centre, radius_m } => Obstacle::Circle { centre: m(centre), radius_m: *radius_m },
+        }
+    }
+
+    /// The lowest and highest y the obstacle reaches, m, and its edges (a
+    /// circle counts as one).
+    fn row_span_m(&self) -> (Real, Real, usize) {
+        match self {
+            Obstacle::Segment { a, b } => (a[1].min(b[1]), a[1].max(b[1]), 1),
+            Obstacle::Circle { centre, radius_m } => (centre[1] - radius_m, centre[1] + radius_m, 1),
+            Obstacle::Polygon { .. } | Obstacle::Rectangle { .. } => {
+                let vertices = self.polygon().unwrap_or_default();
+                let (lo, hi) = vertices
+                    .iter()
+                    .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), p| (lo.min(p.y), hi.max(p.y)));
+                (lo, hi, vertices.len())
+            }
         }
     }
 
@@ -508,6 +530,27 @@ impl MapSource {
         }
         for (i, o) in obstacles.iter().enumerate() {
             o.validate(&format!("map.obstacles[{i}]"))?;
+        }
+        // Rasterising walks every row an obstacle spans once per edge, and
+        // fills it word by word: refused before the walk when that passes
+        // RASTER_WORK (about 5 s); 10 000 rectangles the size of a 1 km map
+        // at 0.1 m are 1.6 × 10¹⁰, and took 16 s.
+        let words = sides[0] / 64.0 + 1.0;
+        let mut work = 0.0;
+        for o in obstacles {
+            let (lo, hi, edges) = o.row_span_m();
+            let rows = ((hi.min(bounds.max_y) - lo.max(bounds.min_y)) / resolution_m).max(0.0).min(sides[1]) + 1.0;
+            work += rows * (RASTER_WORK_PER_EDGE * edges as Real + words);
+        }
+        if work > RASTER_WORK {
+            return Err(invalid(
+                "map.obstacles",
+                &format!("{} obstacles", obstacles.len()),
+                &format!(
+                    "would take {work:.1e} steps to rasterise (rows spanned × edges and row words), more than {RASTER_WORK:.0e}; \
+                     use fewer or smaller obstacles, or a coarser resolution"
+                ),
+            ));
         }
         Ok(())
     }
@@ -665,6 +708,26 @@ mod tests {
             obstacles: vec![],
         };
         assert!(s.validate().unwrap_err().to_string().contains("planner.max_grid_cells"));
+        // Rasterising work past RASTER_WORK is refused before it starts:
+        // 2 000 rectangles covering a 1 km map at 0.1 m (5.7e9 steps), not 1 000.
+        let covering = |n: usize| {
+            let mut s = small();
+            s.map = MapSource::Obstacles {
+                bounds: Bounds { min_x: 0.0, min_y: 0.0, max_x: 1000.0, max_y: 1000.0 },
+                resolution_m: 0.1,
+                obstacles: (0..n)
+                    .map(|i| Obstacle::Rectangle {
+                        centre: [500.0, 500.0],
+                        length_m: 1e4,
+                        width_m: 1e4,
+                        heading_rad: i as Real * 1e-3,
+                    })
+                    .collect(),
+            };
+            s.validate()
+        };
+        assert!(covering(2000).unwrap_err().to_string().contains("map.obstacles"));
+        assert!(covering(1000).is_ok());
         // A side past the field's 2^20 cells is refused by the resolution's name.
         let mut s = small();
         s.map = MapSource::Obstacles {
