@@ -612,6 +612,15 @@ impl Scenario {
         if self.name.trim().is_empty() {
             return Err(invalid("name", &"\"\"", "must not be empty"));
         }
+        // The name is printed and written into file names and pictures: no
+        // terminal escapes or line breaks.
+        if self.name.chars().any(char::is_control) {
+            return Err(invalid(
+                "name",
+                &format!("{:?}", crate::load::excerpt(&self.name)),
+                "must not contain control characters",
+            ));
+        }
         for (field, pose) in [("start", &self.start), ("goal", &self.goal)] {
             coordinate(&format!("{field}.x"), pose.x())?;
             coordinate(&format!("{field}.y"), pose.y())?;
@@ -737,6 +746,11 @@ mod tests {
         };
         let e = s.validate().unwrap_err().to_string();
         assert!(e.contains("map.resolution_m") && e.contains("2000000 cells"), "{e}");
+
+        let mut s = small();
+        s.name = "red \u{1b}[31m".into();
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains("`name`") && e.contains("control") && !e.contains('\u{1b}'), "{e}");
 
         let mut s = small();
         s.start = Pose2::new(f64::NAN, 0.0, 0.0);

@@ -354,9 +354,13 @@ fn parse_pgm_header(path: &Path, bytes: &[u8]) -> Result<PgmHeader, LoadError> {
     // Checked before anything is read as a token: a file that is not a PGM
     // is not quoted.
     let binary = match bytes {
-        [b'P', b'5' | b'2', rest @ ..] if rest.first().is_none_or(u8::is_ascii_whitespace) => bytes[1] == b'5',
+        [b'P', b'5' | b'2', rest @ ..] if rest.first().is_none_or(|&b| b.is_ascii_whitespace() || b == b'#') => {
+            bytes[1] == b'5'
+        }
         // Another Netpbm image (P1–P7): its two-byte magic is no foreign text.
-        [b'P', digit @ b'1'..=b'7', rest @ ..] if rest.first().is_none_or(u8::is_ascii_whitespace) => {
+        [b'P', digit @ b'1'..=b'7', rest @ ..]
+            if rest.first().is_none_or(|&b| b.is_ascii_whitespace() || b == b'#') =>
+        {
             let kind = if *digit == b'3' || *digit == b'6' { "a colour PPM" } else { "another Netpbm image" };
             return Err(err(format!("magic number P{} is {kind}, not a PGM (P5 or P2)", char::from(*digit))));
         }
@@ -378,7 +382,8 @@ fn parse_pgm_header(path: &Path, bytes: &[u8]) -> Result<PgmHeader, LoadError> {
             }
         }
         let start = pos;
-        while pos < bytes.len() && !bytes[pos].is_ascii_whitespace() {
+        // A `#` ends a token too: a comment may follow one directly.
+        while pos < bytes.len() && !bytes[pos].is_ascii_whitespace() && bytes[pos] != b'#' {
             pos += 1;
         }
         if start == pos {
@@ -412,6 +417,10 @@ fn parse_pgm_header(path: &Path, bytes: &[u8]) -> Result<PgmHeader, LoadError> {
         .filter(|&n| n <= MAX_GRID_CELLS)
         .ok_or_else(|| err(format!("{width} x {height} pixels exceeds the limit of {MAX_GRID_CELLS} cells")))?;
     // Exactly one whitespace byte separates a binary header from the raster.
+    // The raster follows the one whitespace byte that ends the maxval.
+    if binary && bytes.get(pos).is_some_and(|b| !b.is_ascii_whitespace()) {
+        return Err(err("the maxval must be followed by one whitespace byte before the pixels".into()));
+    }
     let data_start = if binary { pos + 1 } else { pos };
     Ok(PgmHeader { binary, width, height, maxval, data_start })
 }

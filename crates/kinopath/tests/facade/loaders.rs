@@ -342,6 +342,14 @@ fn plain_pgm_maps_rows_top_down() {
     let world = load::load_world(&y, &options).unwrap();
     // Image row 0 (top) is grid row 1.
     assert_eq!(world.map.grid.to_cells(), vec![false, false, true, true, false, false]);
+    // A comment may follow the magic number or a token with no space.
+    scratch("plain", "tiny.pgm", b"P2# made by hand\n3 2#size\n255\n0 254 254\n254 254 0\n");
+    let again = load::load_world(&y, &options).unwrap();
+    assert_eq!(again.map.grid.to_cells(), world.map.grid.to_cells());
+    // In a binary image the maxval ends at one whitespace byte, not a comment.
+    scratch("plain", "tiny.pgm", b"P5\n3 2\n255#c\n\x00\xfe\xfe\xfe\xfe\x00");
+    let e = load::load_world(&y, &options).unwrap_err().to_string();
+    assert!(e.contains("one whitespace byte"), "{e}");
     assert_eq!(world.map.grid.spec().origin(), Point2::new(1.0, 2.0));
 }
 
