@@ -239,6 +239,10 @@ pub(crate) fn excerpt(text: &str) -> String {
     out
 }
 
+/// The longest path a file may name (an image, a map), in characters: a
+/// path longer than this cannot be opened, and an error would print it.
+pub(crate) const PATH_CHARS: usize = 1024;
+
 /// How many characters of a file an error quotes.
 pub(crate) const EXCERPT_CHARS: usize = 40;
 

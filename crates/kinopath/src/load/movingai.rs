@@ -193,6 +193,18 @@ pub fn scenario_for_query(
             format!("query {index}: the file has {} queries (0 to {})", queries.len(), queries.len().saturating_sub(1)),
         ));
     };
+    if q.map.chars().count() > super::PATH_CHARS {
+        return Err(error(
+            path,
+            index + 2,
+            format!(
+                "query {index}: the map `{}` is {} characters long, more than a path may be ({})",
+                excerpt(&q.map),
+                q.map.chars().count(),
+                super::PATH_CHARS
+            ),
+        ));
+    }
     let map_path = path.parent().unwrap_or(Path::new("")).join(&q.map);
     let map = load_map(&map_path)?;
     if q.size != (map.width, map.height) {

@@ -188,6 +188,17 @@ pub fn parse_yaml(path: &Path, text: &str) -> Result<MapYaml, LoadError> {
                 if value.is_empty() {
                     return Err(err(line_no, "`image` is empty".into()));
                 }
+                if value.chars().count() > super::PATH_CHARS {
+                    return Err(err(
+                        line_no,
+                        format!(
+                            "`image`: `{}` is {} characters long, more than a path may be ({})",
+                            excerpt(value),
+                            value.chars().count(),
+                            super::PATH_CHARS
+                        ),
+                    ));
+                }
                 image = Some(PathBuf::from(value));
             }
             "resolution" => {
