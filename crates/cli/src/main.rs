@@ -483,17 +483,9 @@ fn run(cli: Cli) -> Result<Ended> {
 /// Everything else that fails (a file that does not load, a value out of
 /// range, a folder that cannot be written) is the input's: 2.
 fn exit_code_of(error: &anyhow::Error) -> u8 {
-    use kinopath::pipeline::PipelineError;
-    use kinopath::voronoi_field::FieldError;
-    match error.downcast_ref::<PipelineError>() {
-        // A grid too large for the field, or a smoothed path longer than
-        // the settings allow, is a property of the input.
-        Some(
-            PipelineError::Field(FieldError::GridTooLarge { .. })
-            | PipelineError::Smoothing(kinopath::smoother::SmoothError::TooManyPoses { .. }),
-        )
-        | None => 2,
-        Some(_) => 3,
+    match error.downcast_ref::<kinopath::pipeline::PipelineError>() {
+        Some(e) if !e.is_bad_input() => 3,
+        _ => 2,
     }
 }
 

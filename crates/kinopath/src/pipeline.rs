@@ -80,6 +80,21 @@ pub enum PipelineError {
     Tracking(#[from] TrackError),
 }
 
+impl PipelineError {
+    /// Whether the error is a property of the input, not a fault of the
+    /// planner: a grid too large for the field, or a smoothed path longer
+    /// than the settings allow. The command line exits with 2 on these (bad
+    /// input) and with 3 on the others.
+    #[must_use]
+    pub fn is_bad_input(&self) -> bool {
+        matches!(
+            self,
+            PipelineError::Field(FieldError::GridTooLarge { .. })
+                | PipelineError::Smoothing(SmoothError::TooManyPoses { .. })
+        )
+    }
+}
+
 /// Wall time of each stage, s.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Timings {

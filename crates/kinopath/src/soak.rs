@@ -49,12 +49,8 @@ pub fn check_timed(scenario: &Scenario) -> (SoakOutcome, Option<f64>) {
     };
     let outcome = match pipeline::run(&world) {
         Ok(o) => o,
-        // What the command line calls bad input (exit code 2): a property
-        // of the scenario, not a fault of the planner.
-        Err(
-            e @ (pipeline::PipelineError::Field(kinopath_voronoi_field::FieldError::GridTooLarge { .. })
-            | pipeline::PipelineError::Smoothing(kinopath_smoother::SmoothError::TooManyPoses { .. })),
-        ) => return (SoakOutcome::Invalid(e.to_string()), None),
+        // What the command line calls bad input (exit code 2).
+        Err(e) if e.is_bad_input() => return (SoakOutcome::Invalid(e.to_string()), None),
         Err(e) => return (SoakOutcome::Error(e.to_string()), None),
     };
     let t = outcome.timings;
