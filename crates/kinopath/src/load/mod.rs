@@ -257,34 +257,31 @@ pub fn load(source: &str, options: &LoadOptions) -> Result<Loaded, LoadError> {
     let mut scenario = match extension.as_deref() {
         Some("ron") => ronfile::parse(&path, &read_text(&path, SCENARIO_LIMIT)?)?,
         Some("csv") => tpcap::parse(&path, &read_text(&path, SCENARIO_LIMIT)?)?,
-        Some(ext @ ("yaml" | "yml" | "map")) => {
-            // An image map has no poses or vehicle of its own: they must be given.
+        Some(ext @ ("yaml" | "yml" | "map" | "scen")) => {
+            // A map file has no vehicle of its own, and but for a `.scen`'s
+            // query no poses: they must be given.
             let missing = |which| LoadError::MissingField { path: path.clone(), which };
-            let start = options.start.ok_or_else(|| missing("start"))?;
-            let goal = options.goal.ok_or_else(|| missing("goal"))?;
-            let vehicle = options.vehicle.clone().ok_or_else(|| missing("vehicle"))?;
-            let mut scenario = if ext == "map" {
-                movingai::scenario_for_map(&path, options.movingai_cell(), start, goal, vehicle)?
+            let mut scenario = if ext == "scen" {
+                let vehicle = options.vehicle.clone().ok_or_else(|| missing("vehicle"))?;
+                let index = options.movingai_query.unwrap_or(0);
+                let mut scenario = movingai::scenario_for_query(&path, index, options.movingai_cell(), vehicle)?;
+                scenario.start = options.start.unwrap_or(scenario.start);
+                scenario.goal = options.goal.unwrap_or(scenario.goal);
+                scenario
             } else {
-                rosmap::scenario_for_map(&path, start, goal, vehicle)?
+                let start = options.start.ok_or_else(|| missing("start"))?;
+                let goal = options.goal.ok_or_else(|| missing("goal"))?;
+                let vehicle = options.vehicle.clone().ok_or_else(|| missing("vehicle"))?;
+                if ext == "map" {
+                    movingai::scenario_for_map(&path, options.movingai_cell(), start, goal, vehicle)?
+                } else {
+                    rosmap::scenario_for_map(&path, start, goal, vehicle)?
+                }
             };
             if let Some(preset) = options.preset {
                 preset.apply(&mut scenario);
             }
             // Paths inside are then relative to the working directory, like the path given.
-            return Ok(Loaded { scenario, base_dir: PathBuf::new(), source: path });
-        }
-        Some("scen") => {
-            // The queries are cells without headings, for any vehicle.
-            let vehicle =
-                options.vehicle.clone().ok_or(LoadError::MissingField { path: path.clone(), which: "vehicle" })?;
-            let index = options.movingai_query.unwrap_or(0);
-            let mut scenario = movingai::scenario_for_query(&path, index, options.movingai_cell(), vehicle)?;
-            scenario.start = options.start.unwrap_or(scenario.start);
-            scenario.goal = options.goal.unwrap_or(scenario.goal);
-            if let Some(preset) = options.preset {
-                preset.apply(&mut scenario);
-            }
             return Ok(Loaded { scenario, base_dir: PathBuf::new(), source: path });
         }
         _ if !path.exists() => match generate::builtin(source) {
@@ -373,13 +370,9 @@ pub fn load_scene(source: &str, options: &LoadOptions) -> Result<Scene, LoadErro
         Some("map") => MapSource::MovingAi { map: path.to_owned(), cell_m: options.movingai_cell() },
         // A `.scen` without a vehicle: the map of its query, alone.
         Some("scen") if options.vehicle.is_none() => {
-            let scenario = movingai::scenario_for_query(
-                path,
-                options.movingai_query.unwrap_or(0),
-                options.movingai_cell(),
-                VehicleChoice::Preset("tpcap".into()),
-            )?;
-            scenario.map
+            let (map, _, _) =
+                movingai::query_poses(path, options.movingai_query.unwrap_or(0), options.movingai_cell())?;
+            MapSource::MovingAi { map, cell_m: options.movingai_cell() }
         }
         _ => return load_world(source, options).map(Scene::World),
     };

@@ -10,7 +10,7 @@ use super::excerpt;
 use crate::scenario::{MapSource, PlannerSettings, Scenario, VehicleChoice};
 use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
 use kinopath_vehicle_model::{Point2, Pose2, Real};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A Moving AI map: blocked cells row by row, the first row the map's top.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -175,16 +175,30 @@ pub fn scenario_for_map(
 }
 
 /// Query `index` of a `.scen` file as a scenario: its map (named by the
-/// query, from the `.scen`'s folder) at `cell_m` a cell, the start and the
-/// goal at the centres of the query's cells, both headed from the start
-/// towards the goal (the benchmark has no headings; 0 when the cells are
-/// the same).
+/// query, from the `.scen`'s folder) at `cell_m` a cell and the poses
+/// [`query_poses`] gives, named after the map and the query.
 pub fn scenario_for_query(
     path: &Path,
     index: usize,
     cell_m: Real,
     vehicle: VehicleChoice,
 ) -> Result<Scenario, LoadError> {
+    let (map_path, start, goal) = query_poses(path, index, cell_m)?;
+    Ok(Scenario {
+        name: format!("{}#{index}", map_path.file_stem().and_then(|s| s.to_str()).unwrap_or("map")),
+        map: MapSource::MovingAi { map: map_path, cell_m },
+        start,
+        goal,
+        vehicle,
+        planner: PlannerSettings::default(),
+    })
+}
+
+/// Query `index` of a `.scen` file: the path of the map it names (from the
+/// `.scen`'s folder), and the start and the goal at the centres of its
+/// cells with `cell_m` cells, both headed from the start towards the goal
+/// (the benchmark has no headings; 0 when the cells are the same).
+pub fn query_poses(path: &Path, index: usize, cell_m: Real) -> Result<(PathBuf, Pose2, Pose2), LoadError> {
     let queries = load_scen(path)?;
     let Some(q) = queries.get(index) else {
         return Err(error(
@@ -230,14 +244,7 @@ pub fn scenario_for_query(
     let centre = |(x, y): (usize, usize)| [(x as Real + 0.5) * cell_m, ((map.height - 1 - y) as Real + 0.5) * cell_m];
     let (a, b) = (centre(q.start), centre(q.goal));
     let heading = if q.start == q.goal { 0.0 } else { (b[1] - a[1]).atan2(b[0] - a[0]) };
-    Ok(Scenario {
-        name: format!("{}#{index}", map_path.file_stem().and_then(|s| s.to_str()).unwrap_or("map")),
-        map: MapSource::MovingAi { map: map_path, cell_m },
-        start: Pose2::new(a[0], a[1], heading),
-        goal: Pose2::new(b[0], b[1], heading),
-        vehicle,
-        planner: PlannerSettings::default(),
-    })
+    Ok((map_path, Pose2::new(a[0], a[1], heading), Pose2::new(b[0], b[1], heading)))
 }
 
 /// Reads and parses a `.map` file.
