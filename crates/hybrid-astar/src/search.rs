@@ -849,7 +849,7 @@ pub fn plan_cached(problem: &Problem<'_>, config: &SearchConfig, cache: &Heurist
     config.validate().map_err(|k| fail(k, SearchStats::default()))?;
     // One pass over the grid's bits, for the check and the cache's key.
     let grid_fingerprint = problem.grid.fingerprint();
-    if problem.field.spec() != problem.grid.spec() || problem.field.grid_fingerprint() != grid_fingerprint {
+    if !problem.field.is_of_fingerprint(problem.grid, grid_fingerprint) {
         return Err(fail(FailureKind::FieldOfAnotherGrid, SearchStats::default()));
     }
     let checker = CollisionChecker::new(problem.vehicle, problem.grid, problem.field);

@@ -326,14 +326,14 @@ impl VoronoiField {
     /// obstacles, and a planner given it would steer through walls.
     #[must_use]
     pub fn is_of(&self, grid: &OccupancyGrid) -> bool {
-        self.spec == *grid.spec() && self.grid_fingerprint == grid.fingerprint()
+        self.is_of_fingerprint(grid, grid.fingerprint())
     }
 
-    /// The fingerprint of the grid it was built from
-    /// ([`OccupancyGrid::fingerprint`]).
+    /// [`Self::is_of`] with `grid`'s fingerprint already taken (it costs a
+    /// pass over the grid).
     #[must_use]
-    pub fn grid_fingerprint(&self) -> u64 {
-        self.grid_fingerprint
+    pub fn is_of_fingerprint(&self, grid: &OccupancyGrid, fingerprint: u64) -> bool {
+        self.spec == *grid.spec() && self.grid_fingerprint == fingerprint
     }
 
     /// The configuration it was built with.
