@@ -16,6 +16,14 @@ fn out_dir(test: &str) -> PathBuf {
     dir
 }
 
+/// Runs `kinopath plan ARGS --out DIR`, which must exit 0, and reads its plan.json.
+fn plan_into(dir: &Path, args: &[&str]) -> serde_json::Value {
+    let out = dir.to_string_lossy();
+    let output = kinopath(&[&["plan"], args, &["--out", &out]].concat());
+    assert_eq!(output.status.code(), Some(0), "{args:?}: {}", String::from_utf8_lossy(&output.stderr));
+    serde_json::from_slice(&std::fs::read(dir.join("plan.json")).unwrap()).unwrap()
+}
+
 fn fixture(rel: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures").join(rel).to_string_lossy().into_owned()
 }
@@ -282,10 +290,7 @@ fn plan_json_is_in_the_input_files_coordinates() {
     for case in ["tpcap/Case13.csv", "tpcap/Case1.csv"] {
         let v = tpcap_values(case);
         let dir = out_dir(&format!("frame-{}", case.replace('/', "-")));
-        let output = kinopath(&["plan", &fixture(case), "--out", &dir.to_string_lossy()]);
-        assert!(output.status.success(), "{case}: {}", String::from_utf8_lossy(&output.stderr));
-        let doc: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
+        let doc = plan_into(&dir, &[&fixture(case)]);
         let xyt = |p: &serde_json::Value| ["x", "y", "theta"].map(|k| p[k].as_f64().unwrap());
         let ends = |key: &str| {
             let poses = doc[key].as_array().unwrap();
@@ -456,20 +461,8 @@ fn moving_ai_maps_are_drawn_fielded_and_planned_on() {
     let field = kinopath(&["field", &map, "--out", dir.join("field").to_str().unwrap()]);
     assert!(field.status.success(), "{field:?}");
     // At the default metre a cell, a street of the map is driven by the car.
-    let planned = kinopath(&[
-        "plan",
-        &map,
-        "--start",
-        "150,240,0",
-        "--goal",
-        "240,240,0",
-        "--vehicle",
-        "tpcap",
-        "--out",
-        dir.join("plan").to_str().unwrap(),
-    ]);
-    assert_eq!(planned.status.code(), Some(0), "{planned:?}");
-    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("plan/plan.json")).unwrap()).unwrap();
+    let json =
+        plan_into(&dir.join("plan"), &[&map, "--start", "150,240,0", "--goal", "240,240,0", "--vehicle", "tpcap"]);
     assert_eq!(json["status"], "found");
     let last = json["path"].as_array().unwrap().last().unwrap().clone();
     assert!((last["x"].as_f64().unwrap() - 240.0).abs() < 1e-9 && (last["y"].as_f64().unwrap() - 240.0).abs() < 1e-9);
@@ -479,18 +472,7 @@ fn moving_ai_maps_are_drawn_fielded_and_planned_on() {
     // most the octile metric's 8.24 %.
     let scen = fixture("movingai/Berlin_0_256.map.scen");
     let query = kinopath::load::movingai::load_scen(std::path::Path::new(&scen)).unwrap()[500].clone();
-    let planned = kinopath(&[
-        "plan",
-        &scen,
-        "--query",
-        "500",
-        "--vehicle",
-        "delivery_robot",
-        "--out",
-        dir.join("query").to_str().unwrap(),
-    ]);
-    assert_eq!(planned.status.code(), Some(0), "{planned:?}");
-    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("query/plan.json")).unwrap()).unwrap();
+    let json = plan_into(&dir.join("query"), &[&scen, "--query", "500", "--vehicle", "delivery_robot"]);
     let path = json["path"].as_array().unwrap();
     let at = |p: &serde_json::Value| (p["x"].as_f64().unwrap(), p["y"].as_f64().unwrap());
     let centre = |(x, y): (usize, usize)| (x as f64 + 0.5, 255.0 - y as f64 + 0.5);
