@@ -56,36 +56,69 @@ pub(crate) struct Transform {
 }
 
 /// For every band, the nearest site row strictly below the band and at or
-/// above its top edge, per column: `(below, above)`, each `bands × width`.
-/// Each band first records its own highest and lowest site per column, in
-/// parallel; a running maximum (minimum) over the bands, a few values per
-/// band and column, then turns those into the nearest below (above).
-fn band_edges(sites: Sites<'_>) -> (Vec<i32>, Vec<i32>) {
-    let (w, h) = (sites.width, sites.height);
-    let bands = h.div_ceil(BAND);
-    let mut below = vec![NO_SITE_BELOW; bands * w];
-    let mut above = vec![NO_SITE_ABOVE; bands * w];
-    below.par_chunks_mut(w).zip(above.par_chunks_mut(w)).enumerate().for_each(|(b, (highest, lowest))| {
-        for y in b * BAND..((b + 1) * BAND).min(h) {
-            for x in sites.columns(y) {
-                highest[x] = y as i32;
-                lowest[x] = lowest[x].min(y as i32);
+/// above its top edge, per column: `below` and `above`, each `bands × width`.
+#[derive(Clone, Debug)]
+pub(crate) struct Edges {
+    below: Vec<i32>,
+    above: Vec<i32>,
+}
+
+impl Edges {
+    /// The edges of every band. Each band first records its own highest and
+    /// lowest site per column, in parallel; a running maximum (minimum) over
+    /// the bands, a few values per band and column, then turns those into the
+    /// nearest below (above).
+    pub(crate) fn of(sites: Sites<'_>) -> Self {
+        let (w, h) = (sites.width, sites.height);
+        let bands = h.div_ceil(BAND);
+        let mut below = vec![NO_SITE_BELOW; bands * w];
+        let mut above = vec![NO_SITE_ABOVE; bands * w];
+        if w == 0 {
+            return Self { below, above };
+        }
+        below.par_chunks_mut(w).zip(above.par_chunks_mut(w)).enumerate().for_each(|(b, (highest, lowest))| {
+            for y in b * BAND..((b + 1) * BAND).min(h) {
+                for x in sites.columns(y) {
+                    highest[x] = y as i32;
+                    lowest[x] = lowest[x].min(y as i32);
+                }
+            }
+        });
+        let mut nearest = vec![NO_SITE_BELOW; w];
+        for band in below.chunks_mut(w) {
+            for (own, nearest) in band.iter_mut().zip(&mut nearest) {
+                (*own, *nearest) = (*nearest, (*nearest).max(*own));
             }
         }
-    });
-    let mut nearest = vec![NO_SITE_BELOW; w];
-    for band in below.chunks_mut(w) {
-        for (own, nearest) in band.iter_mut().zip(&mut nearest) {
-            (*own, *nearest) = (*nearest, (*nearest).max(*own));
+        nearest.fill(NO_SITE_ABOVE);
+        for band in above.chunks_mut(w).rev() {
+            for (own, nearest) in band.iter_mut().zip(&mut nearest) {
+                (*own, *nearest) = (*nearest, (*nearest).min(*own));
+            }
+        }
+        Self { below, above }
+    }
+
+    /// Brings column `x`'s edges up to date with `sites`, as [`Edges::of`]
+    /// would find them, in one walk up the column and one down.
+    pub(crate) fn refresh_column(&mut self, sites: Sites<'_>, x: usize) {
+        let (w, h) = (sites.width, sites.height);
+        let site = |y: usize| sites.bits[y * sites.words_per_row + x / 64] >> (x % 64) & 1 == 1;
+        let mut nearest = NO_SITE_BELOW;
+        for (b, start) in (0..h).step_by(BAND).enumerate() {
+            self.below[b * w + x] = nearest;
+            if let Some(y) = (start..(start + BAND).min(h)).rev().find(|&y| site(y)) {
+                nearest = y as i32;
+            }
+        }
+        nearest = NO_SITE_ABOVE;
+        for (b, start) in (0..h).step_by(BAND).enumerate().rev() {
+            self.above[b * w + x] = nearest;
+            if let Some(y) = (start..(start + BAND).min(h)).find(|&y| site(y)) {
+                nearest = y as i32;
+            }
         }
     }
-    nearest.fill(NO_SITE_ABOVE);
-    for band in above.chunks_mut(w).rev() {
-        for (own, nearest) in band.iter_mut().zip(&mut nearest) {
-            (*own, *nearest) = (*nearest, (*nearest).min(*own));
-        }
-    }
-    (below, above)
 }
 
 /// Scratch space for one band, reused across the bands a thread handles.
@@ -128,18 +161,18 @@ impl Scratch {
 
 /// Pass 1 for band `b`: sweep up from the sites below it, then down from the
 /// sites above it, keeping the nearer (the lower on a tie).
-fn column_pass(sites: Sites<'_>, b: usize, below: &[i32], above: &[i32], s: &mut Scratch) -> usize {
+fn column_pass(sites: Sites<'_>, b: usize, edges: &Edges, s: &mut Scratch) -> usize {
     let w = sites.width;
     let y0 = b * BAND;
     let rows = BAND.min(sites.height - y0);
-    s.sweep.copy_from_slice(&below[b * w..(b + 1) * w]);
+    s.sweep.copy_from_slice(&edges.below[b * w..(b + 1) * w]);
     for r in 0..rows {
         for x in sites.columns(y0 + r) {
             s.sweep[x] = (y0 + r) as i32;
         }
         s.nearest_row[r * w..(r + 1) * w].copy_from_slice(&s.sweep);
     }
-    s.sweep.copy_from_slice(&above[b * w..(b + 1) * w]);
+    s.sweep.copy_from_slice(&edges.above[b * w..(b + 1) * w]);
     for r in (0..rows).rev() {
         let y = (y0 + r) as i32;
         for x in sites.columns(y0 + r) {
@@ -312,34 +345,54 @@ pub(crate) fn transform_into(
     feature: Option<&mut [u32]>,
     derived: Option<Derive<'_>>,
 ) {
+    if sites.width == 0 || sites.height == 0 {
+        return;
+    }
+    transform_rows(sites, scale, &Edges::of(sites), None, distance, feature, derived);
+}
+
+/// [`transform_into`] of only the rows `rows` marks (all when `None`), with
+/// the band edges of `sites` given: the rows not marked keep their values.
+/// Each row is computed from the sites alone, so a row comes out the same
+/// whichever other rows are computed with it.
+pub(crate) fn transform_rows(
+    sites: Sites<'_>,
+    scale: f64,
+    edges: &Edges,
+    rows: Option<&[bool]>,
+    distance: Option<&mut [f32]>,
+    feature: Option<&mut [u32]>,
+    derived: Option<Derive<'_>>,
+) {
     let (w, h) = (sites.width, sites.height);
     if w == 0 || h == 0 {
         return;
     }
-    let (below, above) = band_edges(sites);
     let chunk = BAND * w;
     let bands = h.div_ceil(BAND);
     let (derived, derive) = match derived {
         Some((out, derive)) => (Some(out), Some(derive)),
         None => (None, None),
     };
+    let wanted = |y: usize| rows.is_none_or(|r| r[y]);
     let work: Vec<_> = shares(distance, chunk, bands)
         .into_iter()
         .zip(shares(feature, chunk, bands))
         .zip(shares(derived, chunk, bands))
         .enumerate()
+        .filter(|(b, _)| (b * BAND..((b + 1) * BAND).min(h)).any(wanted))
         .collect();
     work.into_par_iter().for_each_init(
         || (Scratch::new(w), Vec::new()),
         |(s, own_distance), (b, ((dist, mut feat), mut out))| {
-            let rows = column_pass(sites, b, &below, &above, s);
+            let band_rows = column_pass(sites, b, edges, s);
             let dist = if let Some(d) = dist {
                 d
             } else {
-                own_distance.resize(rows * w, 0.0);
-                &mut own_distance[..rows * w]
+                own_distance.resize(band_rows * w, 0.0);
+                &mut own_distance[..band_rows * w]
             };
-            for r in 0..rows {
+            for r in (0..band_rows).filter(|&r| wanted(b * BAND + r)) {
                 let cells = r * w..(r + 1) * w;
                 let f = feat.as_deref_mut().map(|f| &mut f[cells.clone()]);
                 row_pass(s, r, b * BAND + r, scale, &mut dist[cells.clone()], f);

@@ -1,6 +1,10 @@
 //! The Voronoi field over a grid: building it in parallel, and querying it at
 //! any world point.
 
+mod update;
+
+pub use update::UpdateStats;
+
 use crate::edt::{MAX_SIDE, NONE, Sites, transform, transform_into};
 use crate::labels::label;
 use crate::{FieldConfig, FieldError};
@@ -45,6 +49,11 @@ pub struct VoronoiField {
     inverse_resolution: Real,
     obstacle_count: usize,
     timings: FieldTimings,
+    /// The grid as the field describes it, for [`Self::update`] to find
+    /// which cells changed.
+    grid: OccupancyGrid,
+    /// What [`Self::update`] keeps between updates, made by the first one.
+    kept: Option<Box<update::Kept>>,
 }
 
 /// A value and its gradient at a point, by bilinear interpolation.
@@ -155,6 +164,71 @@ fn mark_gvd_row(
     }
 }
 
+/// `ρ_V` of row `y` from its `d_V` and the row's `d_O`, as
+/// [`crate::edt::transform_rows`] derives it from each finished row.
+pub(crate) fn rho_of_rows<'a>(
+    d_o: &'a [f32],
+    w: usize,
+    config: &'a FieldConfig,
+) -> impl Fn(usize, &[f32], &mut [f32]) + Sync + 'a {
+    move |y: usize, d_v: &[f32], out: &mut [f32]| {
+        for ((out, &d_o), &d_v) in out.iter_mut().zip(&d_o[y * w..(y + 1) * w]).zip(d_v) {
+            // Occupied cells, and only they, are at distance 0.
+            *out = config.rho(d_o == 0.0, d_o, d_v);
+        }
+    }
+}
+
+/// Marks the GVD cells of the rows `rows` marks (all when `None`) into
+/// `gvd`, from each cell's distance and feature and each occupied cell's
+/// obstacle label, a band of rows per parallel task. Rows not marked keep
+/// their bits.
+pub(crate) fn mark_gvd(
+    d_o: &[f32],
+    features: &[u32],
+    cell_labels: &[u32],
+    w: usize,
+    rows: Option<&[bool]>,
+    gvd: &mut [u64],
+) {
+    if w == 0 {
+        return;
+    }
+    let h = d_o.len() / w;
+    let words_per_row = w.div_ceil(64);
+    let wanted = |y: usize| rows.is_none_or(|r| r[y]);
+    let label_row = |y: usize, out: &mut [u32]| nearest_labels(&features[y * w..(y + 1) * w], cell_labels, out);
+    let d_row = |y: usize| &d_o[y * w..(y + 1) * w];
+    gvd.par_chunks_mut(words_per_row * GVD_BAND)
+        .enumerate()
+        .filter(|(b, _)| (b * GVD_BAND..((b + 1) * GVD_BAND).min(h)).any(wanted))
+        .for_each_init(
+            || (vec![0; w], vec![0; w], vec![0; w], vec![0; 64 * words_per_row]),
+            |(below, here, above, flags), (b, out)| {
+                // A rolling window of three rows of nearest-obstacle labels.
+                let y0 = b * GVD_BAND;
+                if y0 > 0 {
+                    label_row(y0 - 1, below);
+                }
+                label_row(y0, here);
+                for (r, out_row) in out.chunks_mut(words_per_row).enumerate() {
+                    let y = y0 + r;
+                    if y + 1 < h {
+                        label_row(y + 1, above);
+                    }
+                    if wanted(y) {
+                        // A missing row is stood in for by the row itself, which never differs.
+                        let row_below = if y > 0 { (&below[..], d_row(y - 1)) } else { (&here[..], d_row(y)) };
+                        let row_above = if y + 1 < h { (&above[..], d_row(y + 1)) } else { (&here[..], d_row(y)) };
+                        mark_gvd_row((here, d_row(y)), row_below, row_above, flags, out_row);
+                    }
+                    std::mem::swap(below, here);
+                    std::mem::swap(here, above);
+                }
+            },
+        );
+}
+
 impl VoronoiField {
     /// Builds the field on the current rayon pool (the global one unless called
     /// inside [`rayon::ThreadPool::install`]).
@@ -175,6 +249,8 @@ impl VoronoiField {
             inverse_resolution: 1.0 / grid.spec().resolution_m(),
             obstacle_count: 0,
             timings: FieldTimings::default(),
+            grid: grid.clone(),
+            kept: None,
         };
         field.rebuild(grid, config)?;
         Ok(field)
@@ -253,47 +329,16 @@ impl VoronoiField {
         self.gvd.clear();
         self.gvd.resize(words_per_row * h, 0);
         // With fewer than two obstacles no cell has two nearest obstacles.
-        if w > 0 && labels.count >= 2 {
-            let (d_o, features) = (&self.obstacle_distance_m, &self.nearest_obstacle);
+        if labels.count >= 2 {
             let cell_labels: &[u32] = bytemuck::cast_slice(&self.field[..]);
-            let label_row = |y: usize, out: &mut [u32]| nearest_labels(&features[y * w..(y + 1) * w], cell_labels, out);
-            let d_row = |y: usize| &d_o[y * w..(y + 1) * w];
-            self.gvd.par_chunks_mut(words_per_row * GVD_BAND).enumerate().for_each_init(
-                || (vec![0; w], vec![0; w], vec![0; w], vec![0; 64 * words_per_row]),
-                |(below, here, above, flags), (b, out)| {
-                    // A rolling window of three rows of nearest-obstacle labels.
-                    let y0 = b * GVD_BAND;
-                    if y0 > 0 {
-                        label_row(y0 - 1, below);
-                    }
-                    label_row(y0, here);
-                    for (r, out_row) in out.chunks_mut(words_per_row).enumerate() {
-                        let y = y0 + r;
-                        if y + 1 < h {
-                            label_row(y + 1, above);
-                        }
-                        // A missing row is stood in for by the row itself, which never differs.
-                        let row_below = if y > 0 { (&below[..], d_row(y - 1)) } else { (&here[..], d_row(y)) };
-                        let row_above = if y + 1 < h { (&above[..], d_row(y + 1)) } else { (&here[..], d_row(y)) };
-                        mark_gvd_row((here, d_row(y)), row_below, row_above, flags, out_row);
-                        std::mem::swap(below, here);
-                        std::mem::swap(here, above);
-                    }
-                },
-            );
+            mark_gvd(&self.obstacle_distance_m, &self.nearest_obstacle, cell_labels, w, None, &mut self.gvd);
         }
         timings.gvd = t.elapsed();
 
         // ρ_V is computed from each row of d_V as the transform finishes it;
         // d_V itself is not kept (see `voronoi_distances`).
         let t = Instant::now();
-        let d_o = &self.obstacle_distance_m;
-        let rho_row = |y: usize, d_v: &[f32], out: &mut [f32]| {
-            for ((out, &d_o), &d_v) in out.iter_mut().zip(&d_o[y * w..(y + 1) * w]).zip(d_v) {
-                // Occupied cells, and only they, are at distance 0.
-                *out = config.rho(d_o == 0.0, d_o, d_v);
-            }
-        };
+        let rho_row = rho_of_rows(&self.obstacle_distance_m, w, config);
         transform_into(
             Sites { width: w, height: h, words_per_row, bits: &self.gvd },
             res,
@@ -311,6 +356,8 @@ impl VoronoiField {
         self.gvd_words_per_row = words_per_row;
         self.obstacle_count = labels.count;
         self.timings = timings;
+        self.grid.clone_from(grid);
+        self.kept = None;
         Ok(())
     }
 
@@ -513,10 +560,12 @@ impl VoronoiField {
     }
 
     /// Bytes the field keeps per cell: `d_O` and `ρ_V` as `f32`, the
-    /// nearest obstacle cell as `u32` and one GVD bit (`d_V` is computed
-    /// again on demand). The build's one per-cell scratch, each occupied
-    /// cell's obstacle label, lives in the `ρ_V` buffer until `ρ_V` is written.
-    pub const BYTES_PER_CELL: f64 = 12.125;
+    /// nearest obstacle cell as `u32`, one GVD bit and one bit of the grid
+    /// it describes (for [`Self::update`]; `d_V` is computed again on
+    /// demand). The build's one per-cell scratch, each occupied cell's
+    /// obstacle label, lives in the `ρ_V` buffer until `ρ_V` is written.
+    /// The first [`Self::update`] adds 4.5 bytes a cell it keeps.
+    pub const BYTES_PER_CELL: f64 = 12.25;
 }
 
 #[cfg(test)]

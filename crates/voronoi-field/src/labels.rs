@@ -3,11 +3,13 @@
 //! occupied cells (a union–find over runs, not cells), then written out row by
 //! row in parallel.
 
+use crate::edt::NONE;
 use kinopath_grid::OccupancyGrid;
 use rayon::prelude::*;
 
 /// Obstacle labels (0-based, in order of first appearance scanning rows
 /// upward), stored per run of occupied cells rather than per cell.
+#[derive(Clone, Debug)]
 pub(crate) struct Labels {
     /// Runs `[start, end]` of occupied columns in each row.
     runs: Vec<Vec<(u32, u32)>>,
@@ -34,14 +36,44 @@ impl Labels {
         });
     }
 
-    /// The label of an occupied cell, [`crate::edt::NONE`] for a free one.
+    /// Whether `self` and `other`, the labels of two grids of one size, split
+    /// the cells occupied in both into the same obstacles: no obstacle of
+    /// one meets two of the other there (nothing joined or split). Runs of
+    /// the two are walked side by side, row by row.
+    pub fn same_partition(&self, other: &Self) -> bool {
+        let (mut to_other, mut to_self) = (vec![NONE; self.count], vec![NONE; other.count]);
+        for y in 0..self.runs.len().min(other.runs.len()) {
+            let (a, b) = (&self.runs[y], &other.runs[y]);
+            let (mut i, mut j) = (0, 0);
+            while i < a.len() && j < b.len() {
+                if a[i].0.max(b[j].0) <= a[i].1.min(b[j].1) {
+                    let (la, lb) = (self.run_label[self.first_id[y] + i], other.run_label[other.first_id[y] + j]);
+                    for (map, from, to) in [(&mut to_other, la, lb), (&mut to_self, lb, la)] {
+                        match map[from as usize] {
+                            NONE => map[from as usize] = to,
+                            seen if seen != to => return false,
+                            _ => {}
+                        }
+                    }
+                }
+                if a[i].1 < b[j].1 {
+                    i += 1;
+                } else {
+                    j += 1;
+                }
+            }
+        }
+        true
+    }
+
+    /// The label of an occupied cell, [`NONE`] for a free one.
     #[cfg(test)]
     pub fn at(&self, x: usize, y: usize) -> u32 {
         let runs = &self.runs[y];
         let i = runs.partition_point(|&(_, end)| (end as usize) < x);
         match runs.get(i) {
             Some(&(start, _)) if start as usize <= x => self.run_label[self.first_id[y] + i],
-            _ => crate::edt::NONE,
+            _ => NONE,
         }
     }
 }
@@ -95,12 +127,12 @@ pub(crate) fn label(grid: &OccupancyGrid) -> Labels {
         }
     }
     // Dense labels in order of each component's first run.
-    let mut dense = vec![crate::edt::NONE; total];
+    let mut dense = vec![NONE; total];
     let mut count = 0u32;
     let mut run_label = vec![0u32; total];
     for (id, out) in run_label.iter_mut().enumerate() {
         let root = find(&mut parent, id as u32) as usize;
-        if dense[root] == crate::edt::NONE {
+        if dense[root] == NONE {
             dense[root] = count;
             count += 1;
         }
@@ -163,7 +195,7 @@ mod tests {
             let mut map = std::collections::HashMap::new();
             for i in 0..w * h {
                 match want[i] {
-                    None => prop_assert_eq!(got[i], crate::edt::NONE),
+                    None => prop_assert_eq!(got[i], NONE),
                     Some(b) => {
                         let g = *map.entry(b).or_insert(got[i]);
                         prop_assert_eq!(g, got[i]);
@@ -194,6 +226,6 @@ mod tests {
         assert_eq!(l.count, 1 + 1);
         assert_eq!(l.at(0, 2), l.at(1, 1));
         assert_ne!(l.at(3, 0), l.at(1, 1));
-        assert_eq!(l.at(1, 0), crate::edt::NONE);
+        assert_eq!(l.at(1, 0), NONE);
     }
 }

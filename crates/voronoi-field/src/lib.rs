@@ -14,9 +14,10 @@
 //!
 //! The result is the same bit for bit on any number of threads.
 //!
-//! **Memory.** The finished field keeps 12.125 bytes per cell
+//! **Memory.** The finished field keeps 12.25 bytes per cell
 //! ([`VoronoiField::BYTES_PER_CELL`]): `d_O` and `ρ_V` as `f32`, the nearest
-//! obstacle cell as `u32` and a GVD bit; 12 MB for a 1000 × 1000 grid. `d_V`
+//! obstacle cell as `u32`, a GVD bit and a bit of the grid it describes;
+//! 12 MB for a 1000 × 1000 grid. `d_V`
 //! is computed a band of rows at a time for `ρ_V` and not kept
 //! ([`VoronoiField::voronoi_distances`] computes it again, bit for bit, when
 //! asked): fewer fresh pages make a fresh build faster. Building needs only
@@ -26,6 +27,10 @@
 //! memory. Distances are computed exactly in integers, scaled to metres in `f64`
 //! and rounded once to `f32`: a relative error of at most 2⁻²⁴ (6·10⁻⁸), under
 //! 0.1 mm for any distance below 1.6 km.
+//!
+//! **Updates.** [`VoronoiField::update`] brings a field up to date after
+//! some cells of its grid changed, computing again only the rows whose
+//! values can change, and equals a fresh build bit for bit.
 //!
 //! **Empty cases.** On a grid without obstacles `d_O` and `d_V` are infinite
 //! (not capped) and `ρ_V` is 0 everywhere; on a grid with one obstacle there is
@@ -61,7 +66,7 @@ mod edt;
 mod field;
 mod labels;
 
-pub use field::{FieldTimings, Sample, VoronoiField};
+pub use field::{FieldTimings, Sample, UpdateStats, VoronoiField};
 
 use kinopath_grid::{Cell, OccupancyGrid};
 
