@@ -16,6 +16,7 @@ use crate::frame::LocalFrame;
 use crate::geometry::ExactObstacles;
 use crate::scenario::MapSource;
 use crate::scenario::World;
+use kinopath_grid::{GridSpec, OccupancyGrid};
 use kinopath_hybrid_astar::collision::CollisionChecker;
 use kinopath_hybrid_astar::obstacle_heuristic::HeuristicCache;
 use kinopath_hybrid_astar::pocket::{self, Escape};
@@ -26,7 +27,7 @@ use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, SmootherConf
 use kinopath_tracker::{Drive, DrivenState, Metrics, TrackError, TrackerConfig, track};
 use kinopath_vehicle_model::{Footprint, PlacedPose, Pose2, Real, VehicleSpec};
 use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, TrajectoryPoint, profile};
-use kinopath_voronoi_field::{FieldError, VoronoiField};
+use kinopath_voronoi_field::{FieldError, UpdateStats, VoronoiField};
 use serde::Serialize;
 use std::sync::Arc;
 use std::time::Instant;
@@ -78,6 +79,19 @@ pub enum PipelineError {
     /// The drive could not be simulated.
     #[error("tracker: {0}")]
     Tracking(#[from] TrackError),
+    /// [`Planner::update_grid`] was given a grid of another size or geometry
+    /// than the planner's map.
+    #[error(
+        "update_grid: the grid is {} x {} cells of {} m from ({}, {}), but the map is {} x {} cells of {} m from ({}, {})",
+        given.width(), given.height(), given.resolution_m(), given.origin().x, given.origin().y,
+        map.width(), map.height(), map.resolution_m(), map.origin().x, map.origin().y
+    )]
+    OtherGrid {
+        /// The planner's map.
+        map: GridSpec,
+        /// The grid given.
+        given: GridSpec,
+    },
 }
 
 impl PipelineError {
@@ -91,6 +105,7 @@ impl PipelineError {
             self,
             PipelineError::Field(FieldError::GridTooLarge { .. })
                 | PipelineError::Smoothing(SmoothError::TooManyPoses { .. })
+                | PipelineError::OtherGrid { .. }
         )
     }
 }
@@ -134,6 +149,18 @@ pub fn smoothing_problem<'a>(
     kinopath_smoother::Problem { vehicle: &world.vehicle, grid: &world.map.grid, field, path }
 }
 
+/// A world with its field built once, for planning repeatedly on one map.
+#[derive(Debug)]
+pub struct Planner<'w> {
+    world: &'w World,
+    /// The map as edited by [`Planner::update_grid`], when it was.
+    edited: Option<OccupancyGrid>,
+    field: Arc<VoronoiField>,
+    field_time_s: Real,
+    /// The obstacle heuristics of the goals planned to, for replanning.
+    heuristics: HeuristicCache,
+}
+
 /// Runs the whole pipeline on `world` with its scenario's settings, from its
 /// start to its goal.
 pub fn run(world: &World) -> Result<Outcome, PipelineError> {
@@ -145,16 +172,6 @@ pub fn run(world: &World) -> Result<Outcome, PipelineError> {
     Ok(outcome)
 }
 
-/// A world with its field built once, for planning repeatedly on one map.
-#[derive(Debug)]
-pub struct Planner<'w> {
-    world: &'w World,
-    field: Arc<VoronoiField>,
-    field_time_s: Real,
-    /// The obstacle heuristics of the goals planned to, for replanning.
-    heuristics: HeuristicCache,
-}
-
 impl<'w> Planner<'w> {
     /// Builds the Voronoi field of `world`.
     pub fn new(world: &'w World) -> Result<Self, PipelineError> {
@@ -163,13 +180,39 @@ impl<'w> Planner<'w> {
         let field = Arc::new(world.voronoi_field()?);
         let field_time_s = t.elapsed().as_secs_f64();
         debug!(ms = field_time_s * 1e3, obstacles = field.obstacle_count(), "field built");
-        Ok(Self { world, field, field_time_s, heuristics: HeuristicCache::new() })
+        Ok(Self { world, edited: None, field, field_time_s, heuristics: HeuristicCache::new() })
     }
 
     /// The field, shared with every outcome.
     #[must_use]
     pub fn field(&self) -> &VoronoiField {
         &self.field
+    }
+
+    /// The map planned on: the world's, or the last grid given to
+    /// [`Planner::update_grid`].
+    #[must_use]
+    pub fn grid(&self) -> &OccupancyGrid {
+        self.edited.as_ref().unwrap_or(&self.world.map.grid)
+    }
+
+    /// Plans from now on over `grid`, the map with some cells changed (an
+    /// obstacle that appeared or went, a costmap update), with the field
+    /// brought up to date where the cells changed rather than built again
+    /// ([`VoronoiField::update`]; outcomes already returned keep the field
+    /// they were planned on). `grid` must have the map's size and geometry.
+    /// Obstacles given as polygons are then known only by their cells: the
+    /// way out of a pocket is checked against the grid.
+    pub fn update_grid(&mut self, grid: OccupancyGrid) -> Result<UpdateStats, PipelineError> {
+        let map = *self.world.map.grid.spec();
+        if *grid.spec() != map {
+            return Err(PipelineError::OtherGrid { map, given: *grid.spec() });
+        }
+        let _span = debug_span!("field update").entered();
+        let stats = Arc::make_mut(&mut self.field).update(&grid)?;
+        debug!(ms = stats.total.as_secs_f64() * 1e3, cells = stats.changed_cells, "field updated");
+        self.edited = Some(grid);
+        Ok(stats)
     }
 
     /// Searches, smooths, profiles and drives from `start` to `goal` (in the
@@ -186,7 +229,7 @@ impl<'w> Planner<'w> {
         // A start so enclosed is left the same way, the strokes driven out.
         let (searched, escape, start_escape) = {
             let _span = debug_span!("pocket").entered();
-            let checker = CollisionChecker::new(&world.vehicle, &world.map.grid, &self.field);
+            let checker = CollisionChecker::new(&world.vehicle, self.grid(), &self.field);
             let (searched_goal, escape) = self.escape(&checker, &goal);
             let (searched_start, start_escape) = self.escape(&checker, &start);
             (searched_goal || searched_start, escape, start_escape)
@@ -196,7 +239,8 @@ impl<'w> Planner<'w> {
         let budget_left = if searched { (budget - pocket_time_s).max(0.0) } else { budget };
         let search_goal = escape.as_ref().map_or(goal, |e| e.exit);
         let search_start = start_escape.as_ref().map_or(start, |e| e.exit);
-        let problem = Problem { start: search_start, goal: search_goal, ..problem(world, &self.field) };
+        let problem =
+            Problem { start: search_start, goal: search_goal, grid: self.grid(), ..problem(world, &self.field) };
         let mut result = {
             let _span = debug_span!("search").entered();
             let search = SearchConfig {
@@ -243,7 +287,11 @@ impl<'w> Planner<'w> {
                     time_budget_s: Some(settings.smoother.time_budget_s.map_or(left, |own| own.min(left))),
                     ..settings.smoother.clone()
                 };
-                smooth(&smoothing_problem(world, &self.field, &found.poses), &smoother)?
+                let problem = kinopath_smoother::Problem {
+                    grid: self.grid(),
+                    ..smoothing_problem(world, &self.field, &found.poses)
+                };
+                smooth(&problem, &smoother)?
             };
             timings.smoothing = done.stats.time.as_secs_f64();
             debug!(ms = timings.smoothing * 1e3, iterations = done.stats.iterations, "smoothed");
@@ -289,7 +337,7 @@ impl<'w> Planner<'w> {
             return (false, None);
         }
         let spacing = settings.search.path_spacing_m;
-        let found = if matches!(world.scenario.map, MapSource::Obstacles { .. }) {
+        let found = if matches!(world.scenario.map, MapSource::Obstacles { .. }) && self.edited.is_none() {
             let exact = ExactObstacles::new(&world.map.obstacles);
             let footprint = Footprint::of(&world.vehicle);
             let spec = world.map.grid.spec();

@@ -417,3 +417,58 @@ fn patience_spares_random_100_its_reversing() {
         assert!(patient.cost < hasty.cost, "seed {seed}: {} against {}", patient.cost, hasty.cost);
     }
 }
+
+#[test]
+fn an_obstacle_dropped_on_the_path_is_driven_around_after_updating_the_field() {
+    use kinopath::grid::Cell;
+    use kinopath::scenario::Obstacle;
+    use kinopath::voronoi_field::VoronoiField;
+    // A crate of 3 m × 3 m set down on the middle of the planned path.
+    let world = load::load_world("random-100:1", &LoadOptions::default()).unwrap();
+    let mut planner = pipeline::Planner::new(&world).unwrap();
+    let first = planner.plan(world.start, world.goal).unwrap();
+    let poses = &first.result.as_ref().unwrap().poses;
+    let middle = poses[poses.len() / 2].pose;
+    let (cx, cy, half) = (middle.x(), middle.y(), 1.5);
+    let mut grid = planner.grid().clone();
+    let spec = *grid.spec();
+    for iy in 0..spec.height() {
+        for ix in 0..spec.width() {
+            let c = spec.cell_centre(Cell { ix, iy });
+            if (c.x - cx).abs() <= half && (c.y - cy).abs() <= half {
+                grid.set(Cell { ix, iy }, true);
+            }
+        }
+    }
+    assert!(poses.iter().any(|p| (p.pose.x() - cx).abs() < half && (p.pose.y() - cy).abs() < half));
+    let stats = planner.update_grid(grid.clone()).unwrap();
+    assert!(stats.changed_cells > 0 && !stats.rebuilt, "{stats:?}");
+    // The field updated in place is the field built afresh on the new map.
+    let fresh = VoronoiField::build(&grid, &world.field_config()).unwrap();
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(planner.field().obstacle_distances()), bits(fresh.obstacle_distances()));
+    assert_eq!(bits(planner.field().field_values()), bits(fresh.field_values()));
+    assert!(planner.field().is_of(&grid));
+    // The new plan keeps clear of the pallet, and is the plan of a planner
+    // made afresh on the edited map.
+    let second = planner.plan(world.start, world.goal).unwrap();
+    let Ok(found) = &second.result else {
+        panic!("no path around the crate: {}", pipeline::status_name(&second.result))
+    };
+    let path = &found.poses;
+    let pallet = Obstacle::Rectangle { centre: [cx, cy], length_m: 2.0 * half, width_m: 2.0 * half, heading_rad: 0.0 };
+    let fp = Footprint::of(&world.vehicle);
+    for p in path {
+        assert!(clearance(std::slice::from_ref(&pallet), &fp, &p.pose) > 0.0, "{:?} is on the crate", p.pose);
+    }
+    let mut edited = world.clone();
+    edited.map.grid = grid;
+    let again = pipeline::Planner::new(&edited).unwrap().plan(world.start, world.goal).unwrap();
+    assert_eq!(again.result.as_ref().map(|p| &p.poses).ok(), Some(path));
+    // A grid of another size is refused, by name.
+    let other = kinopath::grid::OccupancyGrid::new_free(
+        kinopath::grid::GridSpec::new(spec.origin(), spec.resolution_m(), spec.width() + 1, spec.height()).unwrap(),
+    );
+    let e = planner.update_grid(other).unwrap_err();
+    assert!(e.is_bad_input() && e.to_string().contains("update_grid"), "{e}");
+}
