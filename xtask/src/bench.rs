@@ -265,7 +265,11 @@ fn field_scaling(settings: &Settings, out: &mut String, report: &mut serde_json:
         "\n## The whole field against grid size: random-100 (200 m × 200 m), median of {} builds",
         settings.repeats.min(5)
     );
-    let _ = writeln!(out, "     cells   1 thread ms  2 threads ms  speed-up   ns per cell (2 threads)");
+    let _ = writeln!(
+        out,
+        "     cells   1 thread ms  2 threads ms  speed-up   ns per cell (2 threads)   (the field keeps {} bytes a cell)",
+        VoronoiField::BYTES_PER_CELL
+    );
     let mut rows = Vec::new();
     for &side in &settings.sides {
         let world = at_side(&base, side)?;
@@ -293,6 +297,71 @@ fn field_scaling(settings: &Settings, out: &mut String, report: &mut serde_json:
         rows.push(json!({ "side": side, "one_thread_s": medians[0], "two_threads_s": medians[1] }));
     }
     report["field_scaling"] = json!(rows);
+    Ok(())
+}
+
+/// Updating the field after an edit of the grid against building it afresh:
+/// squares of 1, 100 and 10 000 cells set down at seeded random places on a
+/// 2000 × 2000 map (each taken away again, untimed, before the next).
+fn field_updates(settings: &Settings, out: &mut String, report: &mut serde_json::Value) -> Result<()> {
+    let side = 2000;
+    let world = at_side(&kinopath::load_world("random-100:1", &LoadOptions::default())?, side)?;
+    let config = world.field_config();
+    let mut grid = world.map.grid.clone();
+    let builds: Vec<f64> = (0..settings.repeats.min(5))
+        .map(|_| {
+            let t = Instant::now();
+            VoronoiField::build(&grid, &config).map(|_| t.elapsed().as_secs_f64())
+        })
+        .collect::<Result<_, _>>()?;
+    let build = median_p90(&builds).0;
+    let mut field = VoronoiField::build(&grid, &config)?;
+    let _ = writeln!(
+        out,
+        "\n## Updating the field after an edit: random-100 at {side}², a square set down at {} random places, medians",
+        2 * settings.repeats
+    );
+    let _ = writeln!(out, "edit cells   update ms   rows of d_O / of ρ_V recomputed   build ms   update / build");
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = |n: usize| {
+        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        (state >> 33) as usize % n
+    };
+    let mut rows = Vec::new();
+    for edge in [1, 10, 100] {
+        let (mut times, mut obstacle_rows, mut field_rows) = (Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..2 * settings.repeats {
+            let (x0, y0) = (next(side - edge), next(side - edge));
+            let square = |grid: &mut kinopath::grid::OccupancyGrid, occupied: bool| {
+                for iy in y0..y0 + edge {
+                    for ix in x0..x0 + edge {
+                        grid.set(kinopath::grid::Cell { ix, iy }, occupied);
+                    }
+                }
+            };
+            let before = grid.clone();
+            square(&mut grid, true);
+            let stats = field.update(&grid)?;
+            times.push(stats.total.saturating_sub(stats.prepare).as_secs_f64());
+            obstacle_rows.push(stats.obstacle_rows as f64);
+            field_rows.push(stats.field_rows as f64);
+            grid = before;
+            field.update(&grid)?;
+        }
+        let t = median_p90(&times).0;
+        let _ = writeln!(
+            out,
+            "{:>10}   {}   {:>14.0} / {:<14.0}  {}      {:5.2}",
+            edge * edge,
+            ms(t),
+            median_p90(&obstacle_rows).0,
+            median_p90(&field_rows).0,
+            ms(build),
+            t / build
+        );
+        rows.push(json!({ "cells": edge * edge, "update_s": t, "build_s": build }));
+    }
+    report["field_updates"] = json!(rows);
     Ok(())
 }
 
@@ -337,13 +406,14 @@ pub fn run(settings: &Settings) -> Result<()> {
         table_1(settings, &mut out, &mut report)?;
         table_2(&mut out, &mut report)?;
         field_scaling(settings, &mut out, &mut report)?;
+        field_updates(settings, &mut out, &mut report)?;
         replanning(settings, &mut out, &mut report)
     })?;
     let _ = writeln!(out, "\n(all in {:.0} s, rayon pool of {THREADS} threads)", started.elapsed().as_secs_f64());
     print!("{out}");
     if *settings == Settings::default() {
         let section = format!(
-            "## The paper's tables\n\n`cargo xtask bench`: the paper's Tables 1 and 2 on this machine beside the paper's own figures, the field's time against grid size on 1 and 2 threads, and re-planning on a kept field.\n\n```text\n{out}```\n"
+            "## The paper's tables\n\n`cargo xtask bench`: the paper's Tables 1 and 2 on this machine beside the paper's own figures, the field's time against grid size on 1 and 2 threads, updating the field after an edit, and re-planning on a kept field.\n\n```text\n{out}```\n"
         );
         crate::realmaps::write_section(Path::new("docs/benchmarks.md"), "bench", &section)?;
         println!("wrote the tables into docs/benchmarks.md");
