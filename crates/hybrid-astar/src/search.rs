@@ -847,11 +847,10 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
 pub fn plan_cached(problem: &Problem<'_>, config: &SearchConfig, cache: &HeuristicCache) -> Result<Plan, PlanFailure> {
     let fail = |kind, stats| PlanFailure { kind, stats };
     config.validate().map_err(|k| fail(k, SearchStats::default()))?;
-    // One pass over the grid's bits, for the check and the cache's key.
-    let grid_fingerprint = problem.grid.fingerprint();
-    if !problem.field.is_of_fingerprint(problem.grid, grid_fingerprint) {
+    if !problem.field.is_of(problem.grid) {
         return Err(fail(FailureKind::FieldOfAnotherGrid, SearchStats::default()));
     }
+    let grid_fingerprint = problem.grid.fingerprint();
     let checker = CollisionChecker::new(problem.vehicle, problem.grid, problem.field);
     let (start, goal) = (problem.start, problem.goal);
     let off_map = |p: &Pose2| !checker.footprint_on_grid(p);

@@ -37,8 +37,6 @@ pub struct FieldTimings {
 #[derive(Clone, Debug)]
 pub struct VoronoiField {
     spec: GridSpec,
-    /// The fingerprint of the grid it was built from ([`Self::is_of`]).
-    grid_fingerprint: u64,
     config: FieldConfig,
     obstacle_distance_m: Vec<f32>,
     nearest_obstacle: Vec<u32>,
@@ -239,7 +237,6 @@ impl VoronoiField {
         let n = grid.spec().cell_count();
         let mut field = Self {
             spec: *grid.spec(),
-            grid_fingerprint: 0,
             config: *config,
             obstacle_distance_m: zeroed(n),
             nearest_obstacle: zeroed(n),
@@ -350,7 +347,6 @@ impl VoronoiField {
         timings.total = start.elapsed();
 
         self.spec = spec;
-        self.grid_fingerprint = grid.fingerprint();
         self.inverse_resolution = 1.0 / spec.resolution_m();
         self.config = *config;
         self.gvd_words_per_row = words_per_row;
@@ -368,19 +364,12 @@ impl VoronoiField {
     }
 
     /// Whether this field was built from `grid` as it is now: the same spec
-    /// and the same cells ([`OccupancyGrid::fingerprint`]). A field of
+    /// and the same cells, compared with the copy the field keeps. A field of
     /// another grid, or of this one before a cell changed, describes other
     /// obstacles, and a planner given it would steer through walls.
     #[must_use]
     pub fn is_of(&self, grid: &OccupancyGrid) -> bool {
-        self.is_of_fingerprint(grid, grid.fingerprint())
-    }
-
-    /// [`Self::is_of`] with `grid`'s fingerprint already taken (it costs a
-    /// pass over the grid).
-    #[must_use]
-    pub fn is_of_fingerprint(&self, grid: &OccupancyGrid, fingerprint: u64) -> bool {
-        self.spec == *grid.spec() && self.grid_fingerprint == fingerprint
+        self.grid == *grid
     }
 
     /// The configuration it was built with.

@@ -192,7 +192,6 @@ impl VoronoiField {
         kept.labels = labels;
         self.kept = Some(kept);
         self.grid.clone_from(grid);
-        self.grid_fingerprint = grid.fingerprint();
         stats.total = start.elapsed();
         Ok(stats)
     }
