@@ -38,7 +38,18 @@ pub(crate) struct Sites<'a> {
     pub bits: &'a [u64],
 }
 
-impl Sites<'_> {
+impl<'a> Sites<'a> {
+    /// The cells of `grid` that are occupied.
+    pub(crate) fn of_grid(grid: &'a kinopath_grid::OccupancyGrid) -> Self {
+        let spec = grid.spec();
+        Sites { width: spec.width(), height: spec.height(), words_per_row: grid.words_per_row(), bits: grid.words() }
+    }
+
+    /// Whether cell `(x, y)` is a site.
+    pub(crate) fn has(&self, x: usize, y: usize) -> bool {
+        self.bits[y * self.words_per_row + x / 64] >> (x % 64) & 1 == 1
+    }
+
     /// The columns of the sites in row `y`, in order.
     fn columns(&self, y: usize) -> impl Iterator<Item = usize> + '_ {
         kinopath_grid::set_bits(&self.bits[y * self.words_per_row..][..self.words_per_row])
@@ -103,18 +114,17 @@ impl Edges {
     /// would find them, in one walk up the column and one down.
     pub(crate) fn refresh_column(&mut self, sites: Sites<'_>, x: usize) {
         let (w, h) = (sites.width, sites.height);
-        let site = |y: usize| sites.bits[y * sites.words_per_row + x / 64] >> (x % 64) & 1 == 1;
         let mut nearest = NO_SITE_BELOW;
         for (b, start) in (0..h).step_by(BAND).enumerate() {
             self.below[b * w + x] = nearest;
-            if let Some(y) = (start..(start + BAND).min(h)).rev().find(|&y| site(y)) {
+            if let Some(y) = (start..(start + BAND).min(h)).rev().find(|&y| sites.has(x, y)) {
                 nearest = y as i32;
             }
         }
         nearest = NO_SITE_ABOVE;
         for (b, start) in (0..h).step_by(BAND).enumerate().rev() {
             self.above[b * w + x] = nearest;
-            if let Some(y) = (start..(start + BAND).min(h)).find(|&y| site(y)) {
+            if let Some(y) = (start..(start + BAND).min(h)).find(|&y| sites.has(x, y)) {
                 nearest = y as i32;
             }
         }
@@ -345,9 +355,6 @@ pub(crate) fn transform_into(
     feature: Option<&mut [u32]>,
     derived: Option<Derive<'_>>,
 ) {
-    if sites.width == 0 || sites.height == 0 {
-        return;
-    }
     transform_rows(sites, scale, &Edges::of(sites), None, distance, feature, derived);
 }
 

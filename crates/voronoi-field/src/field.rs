@@ -296,7 +296,7 @@ impl VoronoiField {
         // The labels are needed only from the GVD on: they are found beside
         // the obstacle distance, on whichever thread is free.
         let start = Instant::now();
-        let sites = Sites { width: w, height: h, words_per_row: grid.words_per_row(), bits: grid.words() };
+        let sites = Sites::of_grid(grid);
         // Each occupied cell's obstacle label is needed only until the GVD is
         // marked, and `ρ_V` is written only after: the labels borrow its buffer.
         let (d_o, features) = (&mut self.obstacle_distance_m, &mut self.nearest_obstacle);

@@ -87,13 +87,7 @@ impl DistanceMap {
     pub fn of_grid(grid: &OccupancyGrid) -> Result<Self, FieldError> {
         field::check_size(grid)?;
         let spec = grid.spec();
-        let sites = edt::Sites {
-            width: spec.width(),
-            height: spec.height(),
-            words_per_row: grid.words_per_row(),
-            bits: grid.words(),
-        };
-        let t = edt::transform(sites, spec.resolution_m(), true);
+        let t = edt::transform(edt::Sites::of_grid(grid), spec.resolution_m(), true);
         Ok(Self { width: spec.width(), distance_m: t.distance, nearest: t.feature })
     }
 

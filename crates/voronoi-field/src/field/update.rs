@@ -83,16 +83,10 @@ fn mark_rows(sites: Sites<'_>, spans: &[Option<(usize, usize)>], edges: &mut Edg
     for (x, span) in spans.iter().enumerate() {
         let Some((lo, hi)) = *span else { continue };
         edges.refresh_column(sites, x);
-        let site = |y: usize| sites.bits[y * sites.words_per_row + x / 64] >> (x % 64) & 1 == 1;
-        let from = (0..lo).rev().find(|&y| site(y)).map_or(0, |y| y + 1);
-        let to = (hi + 1..h).find(|&y| site(y)).unwrap_or(h);
+        let from = (0..lo).rev().find(|&y| sites.has(x, y)).map_or(0, |y| y + 1);
+        let to = (hi + 1..h).find(|&y| sites.has(x, y)).unwrap_or(h);
         rows[from..to].fill(true);
     }
-}
-
-fn sites_of(grid: &OccupancyGrid) -> Sites<'_> {
-    let spec = grid.spec();
-    Sites { width: spec.width(), height: spec.height(), words_per_row: grid.words_per_row(), bits: grid.words() }
 }
 
 impl VoronoiField {
@@ -130,7 +124,7 @@ impl VoronoiField {
         };
         stats.prepare = t.elapsed();
         let res = self.spec.resolution_m();
-        let sites = sites_of(grid);
+        let sites = Sites::of_grid(grid);
 
         // d_O and the nearest obstacles.
         let mut obstacle_rows = vec![false; h];
@@ -154,12 +148,8 @@ impl VoronoiField {
         } else {
             (0..h).map(|y| obstacle_rows[y.saturating_sub(1)..(y + 2).min(h)].iter().any(|&r| r)).collect()
         };
+        // Every word of a row marked is written anew.
         let old_gvd = self.gvd.clone();
-        for (y, row) in self.gvd.chunks_mut(self.gvd_words_per_row).enumerate() {
-            if gvd_rows[y] {
-                row.fill(0);
-            }
-        }
         mark_gvd(
             &self.obstacle_distance_m,
             &self.nearest_obstacle,
@@ -203,7 +193,12 @@ impl VoronoiField {
         let labels = label(&self.grid);
         let mut cell_labels = vec![NONE; w * h];
         labels.fill_cells(w, &mut cell_labels);
-        Kept { obstacle_edges: Edges::of(sites_of(&self.grid)), gvd_edges: Edges::of(gvd_sites), labels, cell_labels }
+        Kept {
+            obstacle_edges: Edges::of(Sites::of_grid(&self.grid)),
+            gvd_edges: Edges::of(gvd_sites),
+            labels,
+            cell_labels,
+        }
     }
 }
 
