@@ -149,6 +149,17 @@ pub fn smoothing_problem<'a>(
     kinopath_smoother::Problem { vehicle: &world.vehicle, grid: &world.map.grid, field, path }
 }
 
+/// Runs the whole pipeline on `world` with its scenario's settings, from its
+/// start to its goal.
+pub fn run(world: &World) -> Result<Outcome, PipelineError> {
+    let t = Instant::now();
+    let planner = Planner::new(world)?;
+    let mut outcome = planner.plan(world.start, world.goal)?;
+    outcome.timings.field = planner.field_time_s;
+    outcome.timings.total = t.elapsed().as_secs_f64();
+    Ok(outcome)
+}
+
 /// A world with its field built once, for planning repeatedly on one map.
 #[derive(Debug)]
 pub struct Planner<'w> {
@@ -159,17 +170,6 @@ pub struct Planner<'w> {
     field_time_s: Real,
     /// The obstacle heuristics of the goals planned to, for replanning.
     heuristics: HeuristicCache,
-}
-
-/// Runs the whole pipeline on `world` with its scenario's settings, from its
-/// start to its goal.
-pub fn run(world: &World) -> Result<Outcome, PipelineError> {
-    let t = Instant::now();
-    let planner = Planner::new(world)?;
-    let mut outcome = planner.plan(world.start, world.goal)?;
-    outcome.timings.field = planner.field_time_s;
-    outcome.timings.total = t.elapsed().as_secs_f64();
-    Ok(outcome)
 }
 
 impl<'w> Planner<'w> {
