@@ -322,25 +322,19 @@ fn field_updates(settings: &Settings, out: &mut String, report: &mut serde_json:
         2 * settings.repeats
     );
     let _ = writeln!(out, "edit cells   update ms   rows of d_O / of ρ_V recomputed   build ms   update / build");
-    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-    let mut next = |n: usize| {
-        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        (state >> 33) as usize % n
-    };
+    let mut rng = kinopath::generate::SplitMix64::new(1);
+    let mut next = |n: usize| (rng.next_u64() % n as u64) as usize;
     let mut rows = Vec::new();
     for edge in [1, 10, 100] {
         let (mut times, mut obstacle_rows, mut field_rows) = (Vec::new(), Vec::new(), Vec::new());
         for _ in 0..2 * settings.repeats {
             let (x0, y0) = (next(side - edge), next(side - edge));
-            let square = |grid: &mut kinopath::grid::OccupancyGrid, occupied: bool| {
-                for iy in y0..y0 + edge {
-                    for ix in x0..x0 + edge {
-                        grid.set(kinopath::grid::Cell { ix, iy }, occupied);
-                    }
-                }
-            };
             let before = grid.clone();
-            square(&mut grid, true);
+            for iy in y0..y0 + edge {
+                for ix in x0..x0 + edge {
+                    grid.set(kinopath::grid::Cell { ix, iy }, true);
+                }
+            }
             let stats = field.update(&grid)?;
             times.push(stats.total.saturating_sub(stats.prepare).as_secs_f64());
             obstacle_rows.push(stats.obstacle_rows as f64);
