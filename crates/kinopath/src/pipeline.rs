@@ -164,8 +164,8 @@ pub fn run(world: &World) -> Result<Outcome, PipelineError> {
 #[derive(Debug)]
 pub struct Planner<'w> {
     world: &'w World,
-    /// The map as edited by [`Planner::update_grid`], when it was.
-    edited: Option<OccupancyGrid>,
+    /// Whether [`Planner::update_grid`] has changed the map.
+    edited: bool,
     field: Arc<VoronoiField>,
     field_time_s: Real,
     /// The obstacle heuristics of the goals planned to, for replanning.
@@ -180,7 +180,7 @@ impl<'w> Planner<'w> {
         let field = Arc::new(world.voronoi_field()?);
         let field_time_s = t.elapsed().as_secs_f64();
         debug!(ms = field_time_s * 1e3, obstacles = field.obstacle_count(), "field built");
-        Ok(Self { world, edited: None, field, field_time_s, heuristics: HeuristicCache::new() })
+        Ok(Self { world, edited: false, field, field_time_s, heuristics: HeuristicCache::new() })
     }
 
     /// The field, shared with every outcome.
@@ -190,10 +190,10 @@ impl<'w> Planner<'w> {
     }
 
     /// The map planned on: the world's, or the last grid given to
-    /// [`Planner::update_grid`].
+    /// [`Planner::update_grid`] (the one the field describes).
     #[must_use]
     pub fn grid(&self) -> &OccupancyGrid {
-        self.edited.as_ref().unwrap_or(&self.world.map.grid)
+        self.field.grid()
     }
 
     /// Plans from now on over `grid`, the map with some cells changed (an
@@ -203,15 +203,15 @@ impl<'w> Planner<'w> {
     /// they were planned on). `grid` must have the map's size and geometry.
     /// Obstacles given as polygons are then known only by their cells: the
     /// way out of a pocket is checked against the grid.
-    pub fn update_grid(&mut self, grid: OccupancyGrid) -> Result<UpdateStats, PipelineError> {
+    pub fn update_grid(&mut self, grid: &OccupancyGrid) -> Result<UpdateStats, PipelineError> {
         let map = *self.world.map.grid.spec();
         if *grid.spec() != map {
             return Err(PipelineError::OtherGrid { map, given: *grid.spec() });
         }
         let _span = debug_span!("field update").entered();
-        let stats = Arc::make_mut(&mut self.field).update(&grid)?;
+        let stats = Arc::make_mut(&mut self.field).update(grid)?;
         debug!(ms = stats.total.as_secs_f64() * 1e3, cells = stats.changed_cells, "field updated");
-        self.edited = Some(grid);
+        self.edited = true;
         Ok(stats)
     }
 
@@ -337,7 +337,7 @@ impl<'w> Planner<'w> {
             return (false, None);
         }
         let spacing = settings.search.path_spacing_m;
-        let found = if matches!(world.scenario.map, MapSource::Obstacles { .. }) && self.edited.is_none() {
+        let found = if matches!(world.scenario.map, MapSource::Obstacles { .. }) && !self.edited {
             let exact = ExactObstacles::new(&world.map.obstacles);
             let footprint = Footprint::of(&world.vehicle);
             let spec = world.map.grid.spec();

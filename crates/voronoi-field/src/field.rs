@@ -372,6 +372,13 @@ impl VoronoiField {
         self.grid == *grid
     }
 
+    /// The grid the field describes: the one it was built from, or the last
+    /// one given to [`Self::update`].
+    #[must_use]
+    pub fn grid(&self) -> &OccupancyGrid {
+        &self.grid
+    }
+
     /// The configuration it was built with.
     #[must_use]
     pub fn config(&self) -> &FieldConfig {

@@ -441,7 +441,7 @@ fn an_obstacle_dropped_on_the_path_is_driven_around_after_updating_the_field() {
         }
     }
     assert!(poses.iter().any(|p| (p.pose.x() - cx).abs() < half && (p.pose.y() - cy).abs() < half));
-    let stats = planner.update_grid(grid.clone()).unwrap();
+    let stats = planner.update_grid(&grid).unwrap();
     assert!(stats.changed_cells > 0 && !stats.rebuilt, "{stats:?}");
     // The field updated in place is the field built afresh on the new map.
     let fresh = VoronoiField::build(&grid, &world.field_config()).unwrap();
@@ -469,6 +469,6 @@ fn an_obstacle_dropped_on_the_path_is_driven_around_after_updating_the_field() {
     let other = kinopath::grid::OccupancyGrid::new_free(
         kinopath::grid::GridSpec::new(spec.origin(), spec.resolution_m(), spec.width() + 1, spec.height()).unwrap(),
     );
-    let e = planner.update_grid(other).unwrap_err();
+    let e = planner.update_grid(&other).unwrap_err();
     assert!(e.is_bad_input() && e.to_string().contains("update_grid"), "{e}");
 }
