@@ -321,12 +321,12 @@ fn field_updates(settings: &Settings, out: &mut String, report: &mut serde_json:
         "\n## Updating the field after an edit: random-100 at {side}², a square set down at {} random places, medians",
         2 * settings.repeats
     );
-    let _ = writeln!(out, "edit cells   update ms   rows of d_O / of ρ_V recomputed   build ms   update / build");
+    let _ = writeln!(out, "edit cells   update ms   cells of d_O / of ρ_V recomputed   build ms   update / build");
     let mut rng = kinopath::generate::SplitMix64::new(1);
     let mut next = |n: usize| (rng.next_u64() % n as u64) as usize;
     let mut rows = Vec::new();
     for edge in [1, 10, 100] {
-        let (mut times, mut obstacle_rows, mut field_rows) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut times, mut obstacle_cells, mut field_cells) = (Vec::new(), Vec::new(), Vec::new());
         for _ in 0..2 * settings.repeats {
             let (x0, y0) = (next(side - edge), next(side - edge));
             let before = grid.clone();
@@ -337,23 +337,29 @@ fn field_updates(settings: &Settings, out: &mut String, report: &mut serde_json:
             }
             let stats = field.update(&grid)?;
             times.push(stats.total.saturating_sub(stats.prepare).as_secs_f64());
-            obstacle_rows.push(stats.obstacle_rows as f64);
-            field_rows.push(stats.field_rows as f64);
+            obstacle_cells.push(stats.obstacle_cells as f64);
+            field_cells.push(stats.field_cells as f64);
             grid = before;
             field.update(&grid)?;
         }
         let t = median_p90(&times).0;
         let _ = writeln!(
             out,
-            "{:>10}   {}   {:>14.0} / {:<14.0}  {}      {:5.2}",
+            "{:>10}   {}   {:>15.0} / {:<15.0}  {}      {:6.3}",
             edge * edge,
             ms(t),
-            median_p90(&obstacle_rows).0,
-            median_p90(&field_rows).0,
+            median_p90(&obstacle_cells).0,
+            median_p90(&field_cells).0,
             ms(build),
             t / build
         );
-        rows.push(json!({ "cells": edge * edge, "update_s": t, "build_s": build }));
+        rows.push(json!({
+            "cells": edge * edge,
+            "update_s": t,
+            "build_s": build,
+            "obstacle_cells": median_p90(&obstacle_cells).0,
+            "field_cells": median_p90(&field_cells).0,
+        }));
     }
     report["field_updates"] = json!(rows);
     Ok(())

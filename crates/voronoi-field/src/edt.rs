@@ -54,6 +54,28 @@ impl<'a> Sites<'a> {
     fn columns(&self, y: usize) -> impl Iterator<Item = usize> + '_ {
         kinopath_grid::set_bits(&self.bits[y * self.words_per_row..][..self.words_per_row])
     }
+
+    /// The columns of the sites in row `y` among `from..=to`, in order.
+    fn columns_in(&self, y: usize, from: usize, to: usize) -> impl Iterator<Item = usize> + '_ {
+        let (first, last) = (from / 64, to / 64);
+        let row = y * self.words_per_row;
+        (first..=last).flat_map(move |i| {
+            let mut word = self.bits[row + i];
+            if i == first {
+                word &= u64::MAX << (from % 64);
+            }
+            if i == last {
+                word &= u64::MAX >> (63 - to % 64);
+            }
+            std::iter::from_fn(move || {
+                (word != 0).then(|| {
+                    let bit = word.trailing_zeros() as usize;
+                    word &= word - 1;
+                    64 * i + bit
+                })
+            })
+        })
+    }
 }
 
 /// The transform's output, row-major.
@@ -110,22 +132,40 @@ impl Edges {
         Self { below, above }
     }
 
-    /// Brings column `x`'s edges up to date with `sites`, as [`Edges::of`]
-    /// would find them, in one walk up the column and one down.
-    pub(crate) fn refresh_column(&mut self, sites: Sites<'_>, x: usize) {
+    /// Brings column `x`'s edges up to date with `sites` after its cells in
+    /// rows `lo..=hi` (and no others) changed, as [`Edges::of`] would find
+    /// them: from the band of `lo` up and from the band of `hi` down, each as
+    /// far as an edge changes.
+    pub(crate) fn refresh_rows(&mut self, sites: Sites<'_>, x: usize, lo: usize, hi: usize) {
         let (w, h) = (sites.width, sites.height);
-        let mut nearest = NO_SITE_BELOW;
-        for (b, start) in (0..h).step_by(BAND).enumerate() {
-            self.below[b * w + x] = nearest;
-            if let Some(y) = (start..(start + BAND).min(h)).rev().find(|&y| sites.has(x, y)) {
+        let bands = h.div_ceil(BAND);
+        let rows_of = |b: usize| b * BAND..((b + 1) * BAND).min(h);
+        let (first, last) = (lo / BAND, hi / BAND);
+        // `below[b]` is the highest site under band `b`: unchanged up to the
+        // band of `lo`, then carried up band by band.
+        let mut nearest = self.below[first * w + x];
+        for b in first..bands - 1 {
+            if let Some(y) = rows_of(b).rev().find(|&y| sites.has(x, y)) {
                 nearest = y as i32;
             }
+            let slot = &mut self.below[(b + 1) * w + x];
+            let same = *slot == nearest;
+            *slot = nearest;
+            if b >= last && same {
+                break;
+            }
         }
-        nearest = NO_SITE_ABOVE;
-        for (b, start) in (0..h).step_by(BAND).enumerate().rev() {
-            self.above[b * w + x] = nearest;
-            if let Some(y) = (start..(start + BAND).min(h)).find(|&y| sites.has(x, y)) {
+        // `above[b]` is the lowest site over band `b`, carried down.
+        let mut nearest = self.above[last * w + x];
+        for b in (1..=last).rev() {
+            if let Some(y) = rows_of(b).find(|&y| sites.has(x, y)) {
                 nearest = y as i32;
+            }
+            let slot = &mut self.above[(b - 1) * w + x];
+            let same = *slot == nearest;
+            *slot = nearest;
+            if b <= first && same {
+                break;
             }
         }
     }
@@ -133,12 +173,13 @@ impl Edges {
 
 /// Scratch space for one band, reused across the bands a thread handles.
 struct Scratch {
-    /// Pass 1: the nearest site row of each cell of the band, row-major.
+    /// Pass 1: the nearest site row of each cell of the band, row-major over
+    /// the columns the pass covers.
     nearest_row: Vec<i32>,
     /// The running nearest row during a sweep.
     sweep: Vec<i32>,
-    /// Pass 2: the squared column distance of each column of the row, with
-    /// a column of "no site" at either end.
+    /// Pass 2: the squared column distance of each column of the row's
+    /// envelope, with the column either side.
     squared: Vec<i64>,
     /// The parabolas on a row's envelope, left to right.
     envelope: Vec<Parabola>,
@@ -169,26 +210,34 @@ impl Scratch {
     }
 }
 
-/// Pass 1 for band `b`: sweep up from the sites below it, then down from the
-/// sites above it, keeping the nearer (the lower on a tie).
-fn column_pass(sites: Sites<'_>, b: usize, edges: &Edges, s: &mut Scratch) -> usize {
+/// Pass 1 for band `b` over columns `first..=last`: sweep up from the sites
+/// below the band, then down from the sites above it, keeping the nearer
+/// (the lower on a tie). Returns the band's rows.
+fn column_pass(sites: Sites<'_>, b: usize, edges: &Edges, (first, last): (usize, usize), s: &mut Scratch) -> usize {
     let w = sites.width;
+    let cols = last - first + 1;
     let y0 = b * BAND;
     let rows = BAND.min(sites.height - y0);
-    s.sweep.copy_from_slice(&edges.below[b * w..(b + 1) * w]);
-    for r in 0..rows {
-        for x in sites.columns(y0 + r) {
-            s.sweep[x] = (y0 + r) as i32;
+    let sweep = &mut s.sweep[..cols];
+    // A whole row's sites need no masking.
+    let whole = first == 0 && last + 1 == w;
+    let mark = |sweep: &mut [i32], r: usize, value: i32| {
+        if whole {
+            sites.columns(y0 + r).for_each(|x| sweep[x] = value);
+        } else {
+            sites.columns_in(y0 + r, first, last).for_each(|x| sweep[x - first] = value);
         }
-        s.nearest_row[r * w..(r + 1) * w].copy_from_slice(&s.sweep);
+    };
+    sweep.copy_from_slice(&edges.below[b * w + first..=b * w + last]);
+    for r in 0..rows {
+        mark(sweep, r, (y0 + r) as i32);
+        s.nearest_row[r * cols..(r + 1) * cols].copy_from_slice(sweep);
     }
-    s.sweep.copy_from_slice(&edges.above[b * w..(b + 1) * w]);
+    sweep.copy_from_slice(&edges.above[b * w + first..=b * w + last]);
     for r in (0..rows).rev() {
         let y = (y0 + r) as i32;
-        for x in sites.columns(y0 + r) {
-            s.sweep[x] = y;
-        }
-        keep_nearer(&mut s.nearest_row[r * w..(r + 1) * w], &s.sweep, y);
+        mark(sweep, r, y);
+        keep_nearer(&mut s.nearest_row[r * cols..(r + 1) * cols], sweep, y);
     }
     rows
 }
@@ -225,23 +274,61 @@ fn frac_le(a: i64, b: i64, c: i64, d: i64) -> bool {
     a * d <= c * b
 }
 
-/// Pass 2 for one row: the lower envelope of `(x − q)² + f(q)` over the columns
-/// that have a site, then one branch-free loop per envelope segment. Writes the
-/// scaled distance and, when asked, the feature of every cell of the row.
-fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32], feat_row: Option<&mut [u32]>) {
-    let w = dist_row.len();
-    let rows = &s.nearest_row[r * w..(r + 1) * w];
+/// The columns one row pass reads and writes, `first ≤ a ≤ lo ≤ hi ≤ b`:
+/// the lower envelope is built over the parabolas of columns `a..=b`,
+/// reading pass 1's rows from column `first` on (which holds `a − 1` and
+/// `b + 1` where they are on the grid, for pruning), and cells `lo..=hi`
+/// are written.
+#[derive(Clone, Copy, Debug)]
+struct Window {
+    first: usize,
+    a: usize,
+    b: usize,
+    lo: usize,
+    hi: usize,
+}
+
+/// Pass 2 for one row: the lower envelope of `(x − q)² + f(q)` over the
+/// columns of the window that have a site, then one branch-free loop per
+/// envelope segment. Writes the scaled distance and, when asked, the feature
+/// of cells `lo..=hi` of the row into `dist` and `feat` (which start at
+/// `lo`). Returns the columns within which the nearest sites of those cells
+/// lie, as found in the window: `lo − D(lo) ..= hi + D(hi)` in whole cells
+/// (the distance to the nearest site is 1-Lipschitz, so no cell between
+/// reaches farther); `None` when the window has no site.
+#[allow(clippy::too_many_arguments, reason = "the one inner loop of the transform, called with a row's buffers")]
+fn row_pass(
+    s: &mut Scratch,
+    r: usize,
+    win: Window,
+    y: usize,
+    w: usize,
+    scale: f64,
+    dist: &mut [f32],
+    feat: Option<&mut [u32]>,
+) -> Option<(i64, i64)> {
+    let Window { first, a, b, lo, hi } = win;
+    let last = (b + 1).min(w - 1);
+    let cols = last - first + 1;
+    let rows = &s.nearest_row[r * cols..(r + 1) * cols];
+    let row_of = |x: usize| rows[x - first];
     // Squared column distance of each column, "infinite" (at least `far`, a
     // value no real one reaches, with room to add to it) where the column
-    // has no site and beyond either end.
+    // has no site and beyond either end of the grid.
     let far = 1i64 << 50;
-    let squared = &mut s.squared[..w + 2];
-    squared_distances(rows, y as i32, &mut squared[1..=w]);
-    (squared[0], squared[w + 1]) = (far, far);
+    let n_cols = b - a + 1;
+    let squared = &mut s.squared[..n_cols + 2];
+    squared_distances(&rows[a - first..=b - first], y as i32, &mut squared[1..=n_cols]);
+    let square = |x: usize| {
+        let dy = i64::from(row_of(x) - y as i32);
+        dy * dy
+    };
+    squared[0] = if a > 0 { square(a - 1) } else { far };
+    squared[n_cols + 1] = if b + 1 < w { square(b + 1) } else { far };
     let mut n = 0;
     let mut inside = false;
-    for q in 0..w {
-        let (fl, fq, f_right) = (squared[q], squared[q + 1], squared[q + 2]);
+    for i in 0..n_cols {
+        let (fl, fq, f_right) = (squared[i], squared[i + 1], squared[i + 2]);
         if fq >= far {
             continue;
         }
@@ -264,7 +351,7 @@ fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32
             inside = true;
             continue;
         }
-        let q = q as i64;
+        let q = (a + i) as i64;
         let hq = fq + q * q;
         let env = &mut s.envelope;
         while n > 0 {
@@ -282,55 +369,70 @@ fn row_pass(s: &mut Scratch, r: usize, y: usize, scale: f64, dist_row: &mut [f32
         n += 1;
     }
     if n == 0 {
-        dist_row.fill(f32::INFINITY);
-        if let Some(f) = feat_row {
+        dist.fill(f32::INFINITY);
+        if let Some(f) = feat {
             f.fill(NONE);
         }
-        return;
+        return None;
     }
     // Parabola k is lowest on (z[k−1], z[k]]: on integer columns from
     // floor(z[k−1]) + 1 to floor(z[k]), ties going to the left one.
-    let mut feat_row = feat_row;
-    let mut x_start = 0i64;
+    let mut feat = feat;
+    let (lo_i, hi_i) = (lo as i64, hi as i64);
+    let (mut reach_lo, mut reach_hi) = (0, 0);
+    let mut x_start = lo_i;
     for k in 0..n {
         let p = s.envelope[k];
-        let x_end = if k + 1 < n { p.break_num.div_euclid(p.break_den).min(w as i64 - 1) } else { w as i64 - 1 };
+        let x_end = if k + 1 < n { p.break_num.div_euclid(p.break_den).min(hi_i) } else { hi_i };
         if x_end < x_start {
             continue;
         }
         let q = p.apex;
+        let f_int = p.offset - q * q;
+        if x_start == lo_i {
+            reach_lo = ((lo_i - q).pow(2) + f_int).isqrt();
+        }
+        if x_end == hi_i {
+            reach_hi = ((hi_i - q).pow(2) + f_int).isqrt();
+        }
         // Exact in f64: every value here is an integer below 2⁵³.
-        let f = (p.offset - q * q) as f64;
-        let (lo, hi) = (x_start as usize, x_end as usize);
+        let f = f_int as f64;
+        let (from, to) = ((x_start - lo_i) as usize, (x_end - lo_i) as usize);
         let first_dx = (x_start - q) as i32;
-        for (i, out) in dist_row[lo..=hi].iter_mut().enumerate() {
+        for (i, out) in dist[from..=to].iter_mut().enumerate() {
             let dx = f64::from(first_dx + i as i32);
             *out = ((dx * dx + f).sqrt() * scale) as f32;
         }
-        if let Some(fr) = feat_row.as_deref_mut() {
-            fr[lo..=hi].fill(rows[q as usize] as u32 * w as u32 + q as u32);
+        if let Some(fr) = feat.as_deref_mut() {
+            fr[from..=to].fill(row_of(q as usize) as u32 * w as u32 + q as u32);
         }
         x_start = x_end + 1;
+        if x_start > hi_i {
+            break;
+        }
     }
     // The sites left out: distance 0, and each its own feature.
     if inside {
+        let own_rows = &rows[lo - first..=hi - first];
         let y = y as i32;
-        for (out, &row) in dist_row.iter_mut().zip(rows) {
+        for (out, &row) in dist.iter_mut().zip(own_rows) {
             *out = if row == y { 0.0 } else { *out };
         }
-        if let Some(fr) = feat_row {
-            let own = y as u32 * w as u32;
-            for (x, (out, &row)) in fr.iter_mut().zip(rows).enumerate() {
+        if let Some(fr) = feat {
+            let own = y as u32 * w as u32 + lo as u32;
+            for (x, (out, &row)) in fr.iter_mut().zip(own_rows).enumerate() {
                 *out = if row == y { own + x as u32 } else { *out };
             }
         }
     }
+    Some((lo_i - reach_lo, hi_i + reach_hi))
 }
 
-/// A per-cell value computed from each finished row of distances, into its
-/// own buffer: `derive(y, distances_of_row_y, out_row)`. Done while the row is
-/// still in cache, it saves a pass over the whole grid.
-pub(crate) type Derive<'a> = (&'a mut [f32], &'a (dyn Fn(usize, &[f32], &mut [f32]) + Sync));
+/// A per-cell value computed from each finished run of distances, into its
+/// own buffer: `derive(y, lo, distances, out)` for the cells of row `y` from
+/// column `lo` on. Done while the distances are still in cache, it saves a
+/// pass over the whole grid.
+pub(crate) type Derive<'a> = (&'a mut [f32], &'a (dyn Fn(usize, usize, &[f32], &mut [f32]) + Sync));
 
 /// Each band's share of an optional buffer, `None` where not asked for.
 fn shares<T>(buffer: Option<&mut [T]>, chunk: usize, bands: usize) -> Vec<Option<&mut [T]>> {
@@ -389,10 +491,11 @@ pub(crate) fn transform_rows(
         .enumerate()
         .filter(|(b, _)| (b * BAND..((b + 1) * BAND).min(h)).any(wanted))
         .collect();
+    let whole = Window { first: 0, a: 0, b: w - 1, lo: 0, hi: w - 1 };
     work.into_par_iter().for_each_init(
         || (Scratch::new(w), Vec::new()),
         |(s, own_distance), (b, ((dist, mut feat), mut out))| {
-            let band_rows = column_pass(sites, b, edges, s);
+            let band_rows = column_pass(sites, b, edges, (0, w - 1), s);
             let dist = if let Some(d) = dist {
                 d
             } else {
@@ -402,13 +505,129 @@ pub(crate) fn transform_rows(
             for r in (0..band_rows).filter(|&r| wanted(b * BAND + r)) {
                 let cells = r * w..(r + 1) * w;
                 let f = feat.as_deref_mut().map(|f| &mut f[cells.clone()]);
-                row_pass(s, r, b * BAND + r, scale, &mut dist[cells.clone()], f);
+                row_pass(s, r, whole, b * BAND + r, w, scale, &mut dist[cells.clone()], f);
                 if let (Some(out), Some(derive)) = (out.as_deref_mut(), derive) {
-                    derive(b * BAND + r, &dist[cells.clone()], &mut out[cells]);
+                    derive(b * BAND + r, 0, &dist[cells.clone()], &mut out[cells]);
                 }
             }
         },
     );
+}
+
+/// The cells of one row that [`transform_spans`] computes, columns
+/// `lo..=hi`, and `reach`: how far, in cells, their nearest sites are
+/// thought to be. The envelope is built over `lo − reach ..= hi + reach`,
+/// and, should a cell's nearest site in it lie farther than that, built
+/// again as far out as that site.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Span {
+    pub lo: usize,
+    pub hi: usize,
+    pub reach: usize,
+}
+
+/// [`transform_rows`] of only the cells `spans` names, row by row (`None`
+/// for a row with none), into `distance`, `feature` and `derived`, each
+/// `width × height`; the other cells keep their values. Each cell comes out
+/// as the whole transform computes it: a cell's nearest site is the leftmost
+/// of the lowest parabolas the envelope keeps, whichever other parabolas it
+/// holds, and a parabola is kept or left out by its own column and the two
+/// beside it, all of which a window read. A window is wide enough when it
+/// holds every column within the cells' distance found in it, which is no
+/// less than their true distance. Returns, per row, the first and last
+/// column whose distance or feature changed.
+pub(crate) fn transform_spans(
+    sites: Sites<'_>,
+    scale: f64,
+    edges: &Edges,
+    spans: &[Option<Span>],
+    distance: &mut [f32],
+    feature: Option<&mut [u32]>,
+    derived: Option<Derive<'_>>,
+) -> Vec<Option<(usize, usize)>> {
+    let (w, h) = (sites.width, sites.height);
+    let mut changed = vec![None; h];
+    if w == 0 || h == 0 {
+        return changed;
+    }
+    let chunk = BAND * w;
+    let bands = h.div_ceil(BAND);
+    let (derived, derive) = match derived {
+        Some((out, derive)) => (Some(out), Some(derive)),
+        None => (None, None),
+    };
+    let with_feature = feature.is_some();
+    let work: Vec<_> = distance
+        .chunks_mut(chunk)
+        .zip(shares(feature, chunk, bands))
+        .zip(shares(derived, chunk, bands))
+        .enumerate()
+        .filter(|(b, _)| spans[b * BAND..((b + 1) * BAND).min(h)].iter().any(Option::is_some))
+        .collect();
+    let found: Vec<Vec<(usize, usize, usize)>> = work
+        .into_par_iter()
+        .map_init(
+            || (Scratch::new(w), Vec::new(), Vec::new()),
+            |(s, new_dist, new_feat), (b, ((dist, mut feat), mut out))| {
+                let y0 = b * BAND;
+                let band = &spans[y0..(y0 + BAND).min(h)];
+                let (mut a, mut z) = (usize::MAX, 0);
+                for span in band.iter().flatten() {
+                    a = a.min(span.lo.saturating_sub(span.reach));
+                    z = z.max(span.hi.saturating_add(span.reach).min(w - 1));
+                }
+                let mut todo: Vec<usize> = (0..band.len()).filter(|&r| band[r].is_some()).collect();
+                let mut changed = Vec::new();
+                let mut widened = false;
+                while !todo.is_empty() {
+                    let first = a.saturating_sub(1);
+                    column_pass(sites, b, edges, (first, (z + 1).min(w - 1)), s);
+                    let (mut wide_a, mut wide_z) = (a, z);
+                    let mut again = Vec::new();
+                    for &r in &todo {
+                        let Some(Span { lo, hi, .. }) = band[r] else { continue };
+                        let n = hi - lo + 1;
+                        new_dist.resize(n, 0.0);
+                        new_feat.resize(if with_feature { n } else { 0 }, 0);
+                        let win = Window { first, a, b: z, lo, hi };
+                        let f = if with_feature { Some(&mut new_feat[..n]) } else { None };
+                        let reach = row_pass(s, r, win, y0 + r, w, scale, &mut new_dist[..n], f);
+                        let (left, right) = reach.unwrap_or((i64::MIN, i64::MAX));
+                        let fits = (a == 0 || left >= a as i64) && (z == w - 1 || right <= z as i64);
+                        if !fits {
+                            // The cells' distances in this window bound their true ones.
+                            debug_assert!(!widened, "a window as wide as its cells' distances is wide enough");
+                            again.push(r);
+                            wide_a = wide_a.min(left.clamp(0, w as i64 - 1) as usize);
+                            wide_z = wide_z.max(right.clamp(0, w as i64 - 1) as usize);
+                            continue;
+                        }
+                        let cells = r * w + lo..=r * w + hi;
+                        let differs = |i: usize| {
+                            dist[r * w + lo + i].to_bits() != new_dist[i].to_bits()
+                                || feat.as_deref().is_some_and(|f| f[r * w + lo + i] != new_feat[i])
+                        };
+                        if let (Some(i), Some(j)) = ((0..n).find(|&i| differs(i)), (0..n).rev().find(|&i| differs(i))) {
+                            changed.push((y0 + r, lo + i, lo + j));
+                        }
+                        dist[cells.clone()].copy_from_slice(&new_dist[..n]);
+                        if let Some(f) = feat.as_deref_mut() {
+                            f[cells.clone()].copy_from_slice(&new_feat[..n]);
+                        }
+                        if let (Some(out), Some(derive)) = (out.as_deref_mut(), derive) {
+                            derive(y0 + r, lo, &new_dist[..n], &mut out[cells]);
+                        }
+                    }
+                    (todo, a, z, widened) = (again, wide_a, wide_z, true);
+                }
+                changed
+            },
+        )
+        .collect();
+    for (y, lo, hi) in found.into_iter().flatten() {
+        changed[y] = Some((lo, hi));
+    }
+    changed
 }
 
 /// [`transform_into`] into fresh buffers.

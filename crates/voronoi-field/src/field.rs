@@ -113,17 +113,13 @@ fn nearest_labels(features: &[u32], cell_labels: &[u32], out: &mut [u32]) {
 /// bits, so without carries) or past 63.
 const GATHER: u64 = 0x0102_0408_1020_4080;
 
-/// Marks the GVD cells of one row, given each cell's nearest-obstacle label
-/// and distance on the row and the rows below and above; `flags` is scratch of
-/// the row's words' 64 cells a word (zero past the row's end).
+/// Whether each cell of a run of a row is on the GVD (1) or not (0), into
+/// `flags` (as long as the run), given each cell's nearest-obstacle label
+/// and distance on the run and on the rows below and above. The run's end
+/// cells are taken for the row's: a caller marking cells inside a row reads
+/// one more on either side.
 #[allow(clippy::needless_bitwise_bool, reason = "eager `&` keeps the loop free of branches, so it vectorises")]
-fn mark_gvd_row(
-    here: (&[u32], &[f32]),
-    below: (&[u32], &[f32]),
-    above: (&[u32], &[f32]),
-    flags: &mut [u8],
-    out: &mut [u64],
-) {
+fn gvd_flags(here: (&[u32], &[f32]), below: (&[u32], &[f32]), above: (&[u32], &[f32]), flags: &mut [u8]) {
     let (labels, d) = here;
     let w = labels.len();
     // Non-short-circuit `&` and `|` over slices of one length: no branches and
@@ -153,7 +149,11 @@ fn mark_gvd_row(
             *flag = on(lm[i], dm[i], [(ll[i], dl[i]), (lr[i], dr[i]), (lb[i], db[i]), (la[i], da[i])]);
         }
     }
-    debug_assert_eq!(flags.len(), 64 * out.len(), "a flag for every bit of the row's words");
+}
+
+/// Packs 0/1 flags into bits, 64 to a word.
+fn pack_flags(flags: &[u8], out: &mut [u64]) {
+    debug_assert_eq!(flags.len(), 64 * out.len(), "a flag for every bit of the words");
     for (word, chunk) in out.iter_mut().zip(flags.chunks_exact(64)) {
         *word =
             chunk.as_chunks::<8>().0.iter().enumerate().fold(0u64, |bits, (j, &eight)| {
@@ -162,15 +162,15 @@ fn mark_gvd_row(
     }
 }
 
-/// `ρ_V` of row `y` from its `d_V` and the row's `d_O`, as
-/// [`crate::edt::transform_rows`] derives it from each finished row.
+/// `ρ_V` of the cells of row `y` from column `lo` on, from their `d_V` and
+/// `d_O`, as [`crate::edt::transform_rows`] derives it from each finished row.
 pub(crate) fn rho_of_rows<'a>(
     d_o: &'a [f32],
     w: usize,
     config: &'a FieldConfig,
-) -> impl Fn(usize, &[f32], &mut [f32]) + Sync + 'a {
-    move |y: usize, d_v: &[f32], out: &mut [f32]| {
-        for ((out, &d_o), &d_v) in out.iter_mut().zip(&d_o[y * w..(y + 1) * w]).zip(d_v) {
+) -> impl Fn(usize, usize, &[f32], &mut [f32]) + Sync + 'a {
+    move |y: usize, lo: usize, d_v: &[f32], out: &mut [f32]| {
+        for ((out, &d_o), &d_v) in out.iter_mut().zip(&d_o[y * w + lo..(y + 1) * w]).zip(d_v) {
             // Occupied cells, and only they, are at distance 0.
             *out = config.rho(d_o == 0.0, d_o, d_v);
         }
@@ -218,13 +218,62 @@ pub(crate) fn mark_gvd(
                         // A missing row is stood in for by the row itself, which never differs.
                         let row_below = if y > 0 { (&below[..], d_row(y - 1)) } else { (&here[..], d_row(y)) };
                         let row_above = if y + 1 < h { (&above[..], d_row(y + 1)) } else { (&here[..], d_row(y)) };
-                        mark_gvd_row((here, d_row(y)), row_below, row_above, flags, out_row);
+                        gvd_flags((here, d_row(y)), row_below, row_above, &mut flags[..w]);
+                        pack_flags(flags, out_row);
                     }
                     std::mem::swap(below, here);
                     std::mem::swap(here, above);
                 }
             },
         );
+}
+
+/// Marks again the GVD words of each row `y` that hold columns
+/// `spans[y]` (none where `None`), as [`mark_gvd`] would mark them. Returns
+/// each rewritten word that changed: its row, its index in the row, and the
+/// bits that flipped.
+pub(crate) fn mark_gvd_spans(
+    d_o: &[f32],
+    features: &[u32],
+    cell_labels: &[u32],
+    w: usize,
+    spans: &[Option<(usize, usize)>],
+    gvd: &mut [u64],
+) -> Vec<(usize, usize, u64)> {
+    let h = spans.len();
+    let words_per_row = w.div_ceil(64);
+    let (mut labels, mut flags, mut words) = ([Vec::new(), Vec::new(), Vec::new()], Vec::new(), Vec::new());
+    let mut flipped = Vec::new();
+    for (y, &(lo, hi)) in spans.iter().enumerate().filter_map(|(y, s)| s.as_ref().map(|s| (y, s))) {
+        let (first_word, last_word) = (lo / 64, hi / 64);
+        let (c0, c1) = (first_word * 64, (64 * last_word + 63).min(w - 1));
+        // One more column either side, so that the run's own ends are read
+        // with their true neighbours; a missing row is stood in for by the
+        // row itself, which never differs.
+        let (s0, s1) = (c0.saturating_sub(1), (c1 + 1).min(w - 1));
+        let rows = [y.saturating_sub(1), y, (y + 1).min(h - 1)];
+        for (out, &row) in labels.iter_mut().zip(&rows) {
+            out.resize(s1 - s0 + 1, 0);
+            nearest_labels(&features[row * w + s0..=row * w + s1], cell_labels, out);
+        }
+        let d = |row: usize| &d_o[row * w + s0..=row * w + s1];
+        flags.clear();
+        flags.resize(s1 - s0 + 1, 0);
+        gvd_flags((&labels[1], d(rows[1])), (&labels[0], d(rows[0])), (&labels[2], d(rows[2])), &mut flags);
+        // Aligned to the first word, zero past the row's end.
+        let mut aligned: Vec<u8> = flags[c0 - s0..=c1 - s0].to_vec();
+        aligned.resize(64 * (last_word - first_word + 1), 0);
+        words.resize(last_word - first_word + 1, 0);
+        pack_flags(&aligned, &mut words);
+        let row = &mut gvd[y * words_per_row + first_word..=y * words_per_row + last_word];
+        for (i, (old, &new)) in row.iter_mut().zip(&words).enumerate() {
+            if *old != new {
+                flipped.push((y, first_word + i, *old ^ new));
+                *old = new;
+            }
+        }
+    }
+    flipped
 }
 
 impl VoronoiField {
@@ -560,7 +609,8 @@ impl VoronoiField {
     /// it describes (for [`Self::update`]; `d_V` is computed again on
     /// demand). The build's one per-cell scratch, each occupied cell's
     /// obstacle label, lives in the `ρ_V` buffer until `ρ_V` is written.
-    /// The first [`Self::update`] adds 4.5 bytes a cell it keeps.
+    /// The first [`Self::update`] adds 8.5 bytes a cell it keeps (`d_V`,
+    /// the obstacle labels and the transforms' band edges).
     pub const BYTES_PER_CELL: f64 = 12.25;
 }
 

@@ -3,7 +3,7 @@
 //! occupied cells (a union–find over runs, not cells), then written out row by
 //! row in parallel.
 
-use crate::edt::NONE;
+use crate::edt::{NONE, Sites};
 use kinopath_grid::OccupancyGrid;
 use rayon::prelude::*;
 
@@ -34,36 +34,6 @@ impl Labels {
                 row[a as usize..=b as usize].fill(self.run_label[self.first_id[y] + i]);
             }
         });
-    }
-
-    /// Whether `self` and `other`, the labels of two grids of one size, split
-    /// the cells occupied in both into the same obstacles: no obstacle of
-    /// one meets two of the other there (nothing joined or split). Runs of
-    /// the two are walked side by side, row by row.
-    pub fn same_partition(&self, other: &Self) -> bool {
-        let (mut to_other, mut to_self) = (vec![NONE; self.count], vec![NONE; other.count]);
-        for y in 0..self.runs.len().min(other.runs.len()) {
-            let (a, b) = (&self.runs[y], &other.runs[y]);
-            let (mut i, mut j) = (0, 0);
-            while i < a.len() && j < b.len() {
-                if a[i].0.max(b[j].0) <= a[i].1.min(b[j].1) {
-                    let (la, lb) = (self.run_label[self.first_id[y] + i], other.run_label[other.first_id[y] + j]);
-                    for (map, from, to) in [(&mut to_other, la, lb), (&mut to_self, lb, la)] {
-                        match map[from as usize] {
-                            NONE => map[from as usize] = to,
-                            seen if seen != to => return false,
-                            _ => {}
-                        }
-                    }
-                }
-                if a[i].1 < b[j].1 {
-                    i += 1;
-                } else {
-                    j += 1;
-                }
-            }
-        }
-        true
     }
 
     /// The label of an occupied cell, [`NONE`] for a free one.
@@ -139,6 +109,173 @@ pub(crate) fn label(grid: &OccupancyGrid) -> Labels {
         *out = dense[root];
     }
     Labels { runs, first_id, run_label, count: count as usize }
+}
+
+/// The most cells a local relabelling looks at per changed cell (plus a
+/// fixed allowance) before it gives up and the caller labels the whole grid.
+const LOOK_PER_CELL: usize = 64;
+const LOOK_BASE: usize = 4096;
+
+/// Brings `cell_labels` (one label per obstacle, read on occupied cells
+/// only) from grid `old` to grid `new` of one size, which differ in
+/// `changed` (and nowhere else), by looking only about the changed cells:
+/// cells added to one obstacle take its label, cells added apart from any
+/// take a fresh one (`next_label` on), and an obstacle that lost cells
+/// keeps its label where what is left of it still hangs together about
+/// them. Returns the change in the number of obstacles, or `None` when the
+/// edit joined obstacles or may have split one (then the labels are left
+/// part-way and the caller labels the grid afresh).
+pub(crate) fn relabel_around(
+    old: Sites<'_>,
+    new: Sites<'_>,
+    changed: &[(usize, usize)],
+    cell_labels: &mut [u32],
+    next_label: &mut u32,
+) -> Option<isize> {
+    let (w, h) = (new.width, new.height);
+    // Occupied before and after: what neither the removal nor the addition touched.
+    let kept = |x: usize, y: usize| old.has(x, y) && new.has(x, y);
+    let around = move |x: usize, y: usize| {
+        (y.saturating_sub(1)..=(y + 1).min(h - 1))
+            .flat_map(move |ny| (x.saturating_sub(1)..=(x + 1).min(w - 1)).map(move |nx| (nx, ny)))
+            .filter(move |&n| n != (x, y))
+    };
+    let mut delta = 0isize;
+
+    // Removed cells, obstacle by obstacle: what is left of each must still
+    // hang together about the hole (then any path that crossed it goes round).
+    let mut removed: Vec<(u32, usize, usize)> =
+        changed.iter().filter(|&&(x, y)| old.has(x, y)).map(|&(x, y)| (cell_labels[y * w + x], x, y)).collect();
+    removed.sort_unstable();
+    for group in removed.chunk_by(|a, b| a.0 == b.0) {
+        let bounds = Bounds::of(group.iter().map(|&(_, x, y)| (x, y))).grown(2, w, h);
+        if bounds.area() > LOOK_PER_CELL * group.len() + LOOK_BASE {
+            return None;
+        }
+        let mut seen = vec![false; bounds.area()];
+        let mut ring = Vec::new();
+        for &(_, x, y) in group {
+            for (nx, ny) in around(x, y) {
+                let i = bounds.index(nx, ny);
+                if kept(nx, ny) && !seen[i] {
+                    seen[i] = true;
+                    ring.push((nx, ny));
+                }
+            }
+        }
+        let Some(&start) = ring.first() else {
+            // Nothing of the obstacle is left next to the cells it lost:
+            // being connected, it lost all its cells.
+            delta -= 1;
+            continue;
+        };
+        // A flood from one cell of the ring, within the bounds, must reach the rest.
+        let in_ring = seen;
+        let mut reached = vec![false; bounds.area()];
+        reached[bounds.index(start.0, start.1)] = true;
+        let (mut stack, mut found) = (vec![start], 1);
+        while let Some((x, y)) = stack.pop() {
+            for (nx, ny) in around(x, y).filter(|&(nx, ny)| bounds.holds(nx, ny)) {
+                let i = bounds.index(nx, ny);
+                if !reached[i] && kept(nx, ny) {
+                    reached[i] = true;
+                    found += usize::from(in_ring[i]);
+                    stack.push((nx, ny));
+                }
+            }
+        }
+        if found < ring.len() {
+            return None;
+        }
+    }
+
+    // Added cells, by their 8-connected groups: a group touching no kept
+    // cell is a new obstacle, one touching one obstacle joins it.
+    let added: Vec<(usize, usize)> = changed.iter().copied().filter(|&(x, y)| new.has(x, y)).collect();
+    if added.is_empty() {
+        return Some(delta);
+    }
+    let bounds = Bounds::of(added.iter().copied());
+    if bounds.area() > LOOK_PER_CELL * added.len() + LOOK_BASE {
+        return None;
+    }
+    let mut grouped = vec![false; bounds.area()];
+    for &start in &added {
+        if grouped[bounds.index(start.0, start.1)] {
+            continue;
+        }
+        grouped[bounds.index(start.0, start.1)] = true;
+        let (mut stack, mut group) = (vec![start], Vec::new());
+        let mut touched: Option<u32> = None;
+        while let Some((x, y)) = stack.pop() {
+            group.push((x, y));
+            for (nx, ny) in around(x, y) {
+                if kept(nx, ny) {
+                    let label = cell_labels[ny * w + nx];
+                    match touched {
+                        None => touched = Some(label),
+                        Some(other) if other != label => return None,
+                        Some(_) => {}
+                    }
+                } else if new.has(nx, ny) && bounds.holds(nx, ny) && !grouped[bounds.index(nx, ny)] {
+                    grouped[bounds.index(nx, ny)] = true;
+                    stack.push((nx, ny));
+                }
+            }
+        }
+        let label = touched.unwrap_or_else(|| {
+            delta += 1;
+            *next_label += 1;
+            *next_label - 1
+        });
+        for (x, y) in group {
+            cell_labels[y * w + x] = label;
+        }
+    }
+    Some(delta)
+}
+
+/// A rectangle of cells, `x0..=x1` by `y0..=y1`.
+#[derive(Clone, Copy, Debug)]
+struct Bounds {
+    x0: usize,
+    y0: usize,
+    x1: usize,
+    y1: usize,
+}
+
+impl Bounds {
+    /// The smallest rectangle holding `cells` (at least one).
+    fn of(cells: impl Iterator<Item = (usize, usize)>) -> Self {
+        cells.fold(Bounds { x0: usize::MAX, y0: usize::MAX, x1: 0, y1: 0 }, |b, (x, y)| Bounds {
+            x0: b.x0.min(x),
+            y0: b.y0.min(y),
+            x1: b.x1.max(x),
+            y1: b.y1.max(y),
+        })
+    }
+
+    /// Grown by `by` cells on every side, within a `w × h` grid.
+    fn grown(self, by: usize, w: usize, h: usize) -> Self {
+        Bounds {
+            x0: self.x0.saturating_sub(by),
+            y0: self.y0.saturating_sub(by),
+            x1: (self.x1 + by).min(w - 1),
+            y1: (self.y1 + by).min(h - 1),
+        }
+    }
+
+    fn area(self) -> usize {
+        (self.x1 - self.x0 + 1) * (self.y1 - self.y0 + 1)
+    }
+
+    fn holds(self, x: usize, y: usize) -> bool {
+        (self.x0..=self.x1).contains(&x) && (self.y0..=self.y1).contains(&y)
+    }
+
+    fn index(self, x: usize, y: usize) -> usize {
+        (y - self.y0) * (self.x1 - self.x0 + 1) + (x - self.x0)
+    }
 }
 
 #[cfg(test)]

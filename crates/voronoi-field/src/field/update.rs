@@ -1,36 +1,60 @@
 //! Bringing a field up to date after some cells of its grid changed, without
-//! building it again: only the rows whose values can change are computed,
+//! building it again: only the cells whose values can change are computed,
 //! each by the same code and from the same inputs as a build computes it, so
 //! an update equals a rebuild bit for bit.
 //!
-//! - `d_O`: in a column with changed cells, the nearest site in the column
-//!   changes only between the nearest unchanged sites below and above the
-//!   changes; those rows are transformed again (their bands' column pass,
-//!   then each row's envelope over the whole row).
+//! - `d_O`: a cell's distance or nearest obstacle can change only if a
+//!   changed cell is no farther from it than its old distance `D`. (A larger
+//!   distance means every old nearest site went; a smaller one, that the new
+//!   nearest came. An equal one with another nearest cell means a nearest
+//!   site came or went, or the row pass kept or left out a parabola it did
+//!   not before: a column beside a changed one, left out only where it ties
+//!   both its neighbours at one point, so that the changed column is lowest
+//!   there too, its nearer site, a changed cell, at distance `D`.) Those
+//!   cells are found by tiles (a tile counts when its largest old distance
+//!   reaches a box about the changed cells), and on each row the span from
+//!   the first tile that counts to the last is transformed again, each
+//!   row's envelope over a window of columns checked to hold the nearest
+//!   sites of the span's cells, and widened where it did not.
+//! - Obstacle labels: looked at only about the changed cells (see
+//!   [`relabel_around`]); where an edit joins obstacles or may split one,
+//!   the grid is labelled afresh and the whole GVD marked again.
 //! - GVD: a cell's mark depends on its own and its 4-neighbours' distance
-//!   and nearest obstacle, so the rows above are marked again with one row
-//!   either side, unless the edit joined or split obstacles: then labels
-//!   that were equal no longer are (or the reverse) anywhere along those
-//!   obstacles, and every row is marked again.
-//! - `d_V` and `ρ_V`: the rows where the GVD changed, found as for `d_O`,
-//!   and the rows where `d_O` changed.
+//!   and nearest obstacle, so the cells next to those whose `d_O` or
+//!   nearest obstacle changed are marked again.
+//! - `d_V` and `ρ_V`: as for `d_O`, about the GVD cells that changed, in
+//!   the tiles that hold a cell whose `ρ_V` reads `d_V` (free, with
+//!   `d_O ≤ d_O^max`), and wherever `d_O` changed.
 
-use super::{VoronoiField, mark_gvd, rho_of_rows};
+use super::{VoronoiField, mark_gvd, mark_gvd_spans, rho_of_rows};
 use crate::FieldError;
-use crate::edt::{Edges, NONE, Sites, transform_rows};
-use crate::labels::{Labels, label};
+use crate::edt::{Edges, NONE, Sites, Span, transform_into, transform_spans};
+use crate::labels::{label, relabel_around};
 use kinopath_grid::OccupancyGrid;
+use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
-/// What [`VoronoiField::update`] keeps between updates: the band edges of
-/// both transforms' sites and the obstacle labels.
+/// What [`VoronoiField::update`] keeps between updates.
 #[derive(Clone, Debug)]
 pub(crate) struct Kept {
+    /// The band edges of the obstacle transform's sites and of the GVD's.
     obstacle_edges: Edges,
     gvd_edges: Edges,
-    labels: Labels,
-    /// The obstacle label of each occupied cell (others are stale).
+    /// The obstacle label of each occupied cell (others are stale); labels
+    /// need not be dense, only equal within one obstacle and different
+    /// between two.
     cell_labels: Vec<u32>,
+    /// A label no obstacle has.
+    next_label: u32,
+    /// `d_V`, m, which the build does not keep: exact on the cells whose
+    /// `ρ_V` reads it (free cells with `d_O ≤ d_O^max`; elsewhere `ρ_V` is 0
+    /// or 1 whatever `d_V` is, see [`crate::FieldConfig::rho`]), which are
+    /// all an update keeps up to date; elsewhere it may be stale (a cell
+    /// that comes to be read is one whose `d_O` changed, computed then).
+    gvd_distance: Vec<f32>,
+    /// The tile maxima of `d_O` and of `d_V`.
+    obstacle_tiles: Tiles,
+    gvd_tiles: Tiles,
 }
 
 /// What one [`VoronoiField::update`] did.
@@ -38,13 +62,14 @@ pub(crate) struct Kept {
 pub struct UpdateStats {
     /// Cells whose occupancy differed from the grid the field described.
     pub changed_cells: usize,
-    /// Rows whose `d_O` and nearest obstacles were computed again.
-    pub obstacle_rows: usize,
-    /// Rows whose GVD marks were computed again.
-    pub gvd_rows: usize,
-    /// Rows whose `d_V` and `ρ_V` were computed again.
-    pub field_rows: usize,
-    /// The edit joined or split obstacles, so the whole GVD was marked again.
+    /// Cells whose `d_O` and nearest obstacle were computed again.
+    pub obstacle_cells: usize,
+    /// Cells whose GVD mark was computed again.
+    pub gvd_cells: usize,
+    /// Cells whose `d_V` and `ρ_V` were computed again.
+    pub field_cells: usize,
+    /// The edit joined obstacles or may have split one, so the obstacles were
+    /// labelled afresh and the whole GVD marked again.
     pub obstacles_regrouped: bool,
     /// The grid's size or geometry differed, so the field was built afresh.
     pub rebuilt: bool,
@@ -54,54 +79,257 @@ pub struct UpdateStats {
     pub total: Duration,
 }
 
-/// Per column, the lowest and highest row where two bit grids of one layout
-/// differ (`None` where they agree), and how many cells differ.
-fn differences(old: &[u64], new: &[u64], w: usize, words_per_row: usize) -> (Vec<Option<(usize, usize)>>, usize) {
-    let mut spans = vec![None; w];
-    let mut count = 0;
-    for (i, (&a, &b)) in old.iter().zip(new).enumerate() {
-        let mut diff = a ^ b;
-        let (y, word) = (i / words_per_row, i % words_per_row);
-        while diff != 0 {
-            let x = word * 64 + diff.trailing_zeros() as usize;
-            diff &= diff - 1;
-            count += 1;
-            let span: &mut Option<(usize, usize)> = &mut spans[x];
-            *span = Some(span.map_or((y, y), |(lo, hi)| (lo.min(y), hi.max(y))));
-        }
-    }
-    (spans, count)
+/// The most boxes the changed cells are gathered in; more are merged into one.
+const MAX_BOXES: usize = 16;
+
+/// Side of the tiles by which changed cells are gathered into boxes.
+const TILE: usize = 32;
+
+/// A rectangle of cells, `x0..=x1` by `y0..=y1`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Rect {
+    x0: usize,
+    y0: usize,
+    x1: usize,
+    y1: usize,
 }
 
-/// Marks in `rows` the rows where the nearest site in some changed column may
-/// differ: in each column of `spans`, from above the nearest site of `sites`
-/// below the changes to below the nearest site above them (the sites outside
-/// the changes are the same before and after, and rows beyond them keep
-/// their nearest). Brings those columns' band edges up to date.
-fn mark_rows(sites: Sites<'_>, spans: &[Option<(usize, usize)>], edges: &mut Edges, rows: &mut [bool]) {
-    let h = sites.height;
-    for (x, span) in spans.iter().enumerate() {
-        let Some((lo, hi)) = *span else { continue };
-        edges.refresh_column(sites, x);
-        let from = (0..lo).rev().find(|&y| sites.has(x, y)).map_or(0, |y| y + 1);
-        let to = (hi + 1..h).find(|&y| sites.has(x, y)).unwrap_or(h);
-        rows[from..to].fill(true);
+impl Rect {
+    fn cell(x: usize, y: usize) -> Self {
+        Rect { x0: x, y0: y, x1: x, y1: y }
     }
+
+    fn union(self, o: Self) -> Self {
+        Rect { x0: self.x0.min(o.x0), y0: self.y0.min(o.y0), x1: self.x1.max(o.x1), y1: self.y1.max(o.y1) }
+    }
+
+    /// Distance between the nearest cells of two rectangles, in cells.
+    fn gap(self, o: Self) -> f64 {
+        let gap =
+            |lo: usize, hi: usize, o_lo: usize, o_hi: usize| (o_lo.saturating_sub(hi) + lo.saturating_sub(o_hi)) as f64;
+        let (dx, dy) = (gap(self.x0, self.x1, o.x0, o.x1), gap(self.y0, self.y1, o.y0, o.y1));
+        (dx * dx + dy * dy).sqrt()
+    }
+}
+
+/// The cells where two bit grids of one layout differ.
+struct Changes {
+    /// Per column, the lowest and highest changed row.
+    columns: Vec<Option<(usize, usize)>>,
+    /// Every changed cell, `(x, y)`.
+    cells: Vec<(usize, usize)>,
+    /// Boxes holding every changed cell: those of the groups of touching
+    /// tiles with changes, or one box about all.
+    boxes: Vec<Rect>,
+}
+
+impl Changes {
+    /// From the words that differ: `(row, word in the row, bits that differ)`.
+    fn of(words: impl Iterator<Item = (usize, usize, u64)>, w: usize) -> Self {
+        let mut columns = vec![None; w];
+        let mut cells = Vec::new();
+        for (y, word, mut diff) in words {
+            while diff != 0 {
+                let x = word * 64 + diff.trailing_zeros() as usize;
+                diff &= diff - 1;
+                cells.push((x, y));
+                let span: &mut Option<(usize, usize)> = &mut columns[x];
+                *span = Some(span.map_or((y, y), |(lo, hi)| (lo.min(y), hi.max(y))));
+            }
+        }
+        let boxes = Self::boxes(&cells);
+        Changes { columns, cells, boxes }
+    }
+
+    /// Boxes about the changed cells of each 8-connected group of tiles.
+    fn boxes(cells: &[(usize, usize)]) -> Vec<Rect> {
+        let mut tiles: Vec<((usize, usize), Rect)> =
+            cells.iter().map(|&(x, y)| ((y / TILE, x / TILE), Rect::cell(x, y))).collect();
+        tiles.sort_unstable_by_key(|t| t.0);
+        tiles.dedup_by(|b, a| {
+            let same = a.0 == b.0;
+            if same {
+                a.1 = a.1.union(b.1);
+            }
+            same
+        });
+        // Groups by a union–find over tiles that touch, found in the sorted list.
+        let mut parent: Vec<usize> = (0..tiles.len()).collect();
+        for (i, &((ty, tx), _)) in tiles.iter().enumerate() {
+            for (ny, nx) in [(ty, tx + 1), (ty + 1, tx.wrapping_sub(1)), (ty + 1, tx), (ty + 1, tx + 1)] {
+                if let Ok(j) = tiles.binary_search_by_key(&(ny, nx), |t| t.0) {
+                    let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                    parent[a.max(b)] = a.min(b);
+                }
+            }
+        }
+        let mut boxes: Vec<Option<Rect>> = vec![None; tiles.len()];
+        for (i, &(_, tile)) in tiles.iter().enumerate() {
+            let r = root(&mut parent, i);
+            boxes[r] = Some(boxes[r].map_or(tile, |b| b.union(tile)));
+        }
+        let boxes: Vec<Rect> = boxes.into_iter().flatten().collect();
+        if boxes.len() > MAX_BOXES {
+            vec![boxes.iter().copied().reduce(Rect::union).expect("more than one box")]
+        } else {
+            boxes
+        }
+    }
+}
+
+/// The root of `i` in a union–find forest, halving the path on the way.
+fn root(parent: &mut [usize], mut i: usize) -> usize {
+    while parent[i] != i {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    i
+}
+
+/// The words where two bit grids of one layout differ: `(row, word, bits)`.
+fn differences<'a>(
+    old: &'a [u64],
+    new: &'a [u64],
+    words_per_row: usize,
+) -> impl Iterator<Item = (usize, usize, u64)> + 'a {
+    old.iter()
+        .zip(new)
+        .enumerate()
+        .filter(|(_, (a, b))| a != b)
+        .map(move |(i, (a, b))| (i / words_per_row, i % words_per_row, a ^ b))
+}
+
+/// A distance of the field (m, `f32`) in cells, rounded up past any error of
+/// its rounding to `f32` (a few parts in 10⁷).
+fn cells_at_least(distance_m: f32, inverse_resolution: f64) -> f64 {
+    f64::from(distance_m) * inverse_resolution * (1.0 + 1e-5) + 1e-3
+}
+
+/// The span `lo..=hi` of a row with its reach: the larger old distance of
+/// its end cells, in whole cells, and one more (the whole row where one is
+/// infinite). Were only sites added, that is as far as the nearest sites of
+/// its cells lie: a cell's distance is 1-Lipschitz, so `x − D(x)` and
+/// `x + D(x)` grow with `x`, and the end cells reach farthest.
+fn with_reach(lo: usize, hi: usize, row: &[f32], inverse_resolution: f64) -> Span {
+    let far = row[lo].max(row[hi]);
+    let reach = cells_at_least(far, inverse_resolution).ceil();
+    let reach = if reach < row.len() as f64 { reach as usize + 1 } else { row.len() };
+    Span { lo, hi, reach }
+}
+
+/// The least and largest of a per-cell distance over each tile of
+/// `TILE × TILE` cells, so that the cells within their distance of a box are
+/// found by tiles, without reading the cells.
+#[derive(Clone, Debug)]
+struct Tiles {
+    across: usize,
+    least: Vec<f32>,
+    most: Vec<f32>,
+}
+
+impl Tiles {
+    fn of(values: &[f32], w: usize) -> Self {
+        let across = w.div_ceil(TILE);
+        let (least, most): (Vec<f32>, Vec<f32>) = values
+            .par_chunks(TILE * w)
+            .flat_map_iter(|band| {
+                let mut range = vec![(f32::INFINITY, 0f32); across];
+                for row in band.chunks(w) {
+                    for (r, tile) in range.iter_mut().zip(row.chunks(TILE)) {
+                        *r = tile.iter().fold(*r, |(lo, hi), &v| (lo.min(v), hi.max(v)));
+                    }
+                }
+                range
+            })
+            .unzip();
+        Tiles { across, least, most }
+    }
+
+    /// The rectangle of tile `t` in a grid `w × h`.
+    fn rect(&self, t: usize, w: usize, h: usize) -> Rect {
+        let (tx, ty) = (t % self.across, t / self.across);
+        Rect { x0: tx * TILE, y0: ty * TILE, x1: ((tx + 1) * TILE).min(w) - 1, y1: ((ty + 1) * TILE).min(h) - 1 }
+    }
+
+    /// Brings the tiles that `spans` touch up to date with `values`.
+    fn refresh(&mut self, values: &[f32], w: usize, spans: &[Option<Span>]) {
+        let h = spans.len();
+        let across = self.across;
+        let mut touched: Vec<usize> = spans
+            .iter()
+            .enumerate()
+            .filter_map(|(y, s)| s.map(|s| (y / TILE * across + s.lo / TILE)..=(y / TILE * across + s.hi / TILE)))
+            .flatten()
+            .collect();
+        touched.sort_unstable();
+        touched.dedup();
+        for t in touched {
+            let r = self.rect(t, w, h);
+            (self.least[t], self.most[t]) = (r.y0..=r.y1)
+                .flat_map(|y| &values[y * w + r.x0..=y * w + r.x1])
+                .fold((f32::INFINITY, 0f32), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        }
+    }
+}
+
+/// Per row, the cells that may be no farther from some box than from their
+/// old nearest site: every cell whose nearest site can change when sites in
+/// the boxes change lies among them. They are found by tiles: a tile is
+/// passed over when it is farther from every box than the largest old
+/// distance in it (`old`, m, its tiles `tiles`), or, when `read` is given
+/// (`d_O`'s tiles and `d_O^max`), when none of its cells is one whose `d_V`
+/// the field reads (free, `d_O ≤ d_O^max`). A row's span runs from its
+/// first tile kept to its last.
+fn spans_near(
+    boxes: &[Rect],
+    old: &[f32],
+    tiles: &Tiles,
+    read: Option<(&Tiles, f64)>,
+    w: usize,
+    inverse_resolution: f64,
+) -> Vec<Option<Span>> {
+    let h = old.len() / w;
+    let across = tiles.across;
+    let kept: Vec<bool> = (0..tiles.most.len())
+        .map(|t| {
+            let gap = boxes.iter().fold(f64::INFINITY, |m, b| m.min(b.gap(tiles.rect(t, w, h))));
+            let reads = read.is_none_or(|(d_o, d_o_max_m)| d_o.most[t] > 0.0 && f64::from(d_o.least[t]) <= d_o_max_m);
+            reads && gap <= cells_at_least(tiles.most[t], inverse_resolution)
+        })
+        .collect();
+    let tile_rows: Vec<Option<(usize, usize)>> = kept
+        .chunks(across)
+        .map(|row| {
+            let first = row.iter().position(|&k| k)?;
+            let last = row.iter().rposition(|&k| k)?;
+            Some((first * TILE, ((last + 1) * TILE).min(w) - 1))
+        })
+        .collect();
+    old.chunks(w)
+        .enumerate()
+        .map(|(y, row)| tile_rows[y / TILE].map(|(lo, hi)| with_reach(lo, hi, row, inverse_resolution)))
+        .collect()
+}
+
+/// The cells of some spans.
+fn cell_count(spans: &[Option<Span>]) -> usize {
+    spans.iter().flatten().map(|s| s.hi - s.lo + 1).sum()
 }
 
 impl VoronoiField {
     /// Brings the field up to date with `grid`, the grid it was built from
     /// with some cells changed (an obstacle that appeared or went, a costmap
     /// update), on the current rayon pool. The cells that changed are found by
-    /// comparing with the grid the field describes; only the rows whose
+    /// comparing with the grid the field describes; only the cells whose
     /// values can change are computed again, so the cost grows with the
     /// edit's reach, not the map. The result equals [`Self::build`]'s on
     /// `grid`, bit for bit. A grid of another size or geometry is built
     /// afresh.
     ///
     /// The first update after a build also prepares what later ones reuse
-    /// (the band edges of both transforms and the obstacle labels: 4.5
-    /// bytes a cell), about a tenth of a build.
+    /// (`d_V`, which the build does not keep, the band edges of both
+    /// transforms and the obstacle labels: 8.5 bytes a cell), about half a
+    /// build.
     pub fn update(&mut self, grid: &OccupancyGrid) -> Result<UpdateStats, FieldError> {
         let start = Instant::now();
         if self.spec != *grid.spec() {
@@ -109,11 +337,10 @@ impl VoronoiField {
             self.rebuild(grid, &config)?;
             return Ok(UpdateStats { rebuilt: true, total: start.elapsed(), ..UpdateStats::default() });
         }
-        let (w, h) = (self.spec.width(), self.spec.height());
-        let words_per_row = grid.words_per_row();
-        let (spans, changed_cells) = differences(self.grid.words(), grid.words(), w, words_per_row);
-        let mut stats = UpdateStats { changed_cells, ..UpdateStats::default() };
-        if changed_cells == 0 {
+        let w = self.spec.width();
+        let changes = Changes::of(differences(self.grid.words(), grid.words(), grid.words_per_row()), w);
+        let mut stats = UpdateStats { changed_cells: changes.cells.len(), ..UpdateStats::default() };
+        if changes.cells.is_empty() {
             stats.total = start.elapsed();
             return Ok(stats);
         }
@@ -123,67 +350,128 @@ impl VoronoiField {
             None => Box::new(self.prepare()),
         };
         stats.prepare = t.elapsed();
-        let res = self.spec.resolution_m();
-        let sites = Sites::of_grid(grid);
-
-        // d_O and the nearest obstacles.
-        let mut obstacle_rows = vec![false; h];
-        mark_rows(sites, &spans, &mut kept.obstacle_edges, &mut obstacle_rows);
-        transform_rows(
-            sites,
-            res,
-            &kept.obstacle_edges,
-            Some(&obstacle_rows),
-            Some(&mut self.obstacle_distance_m),
-            Some(&mut self.nearest_obstacle),
-            None,
-        );
-
-        // The GVD.
-        let labels = label(grid);
-        stats.obstacles_regrouped = !kept.labels.same_partition(&labels);
-        labels.fill_cells(w, &mut kept.cell_labels);
-        let gvd_rows: Vec<bool> = if stats.obstacles_regrouped {
-            vec![true; h]
-        } else {
-            (0..h).map(|y| obstacle_rows[y.saturating_sub(1)..(y + 2).min(h)].iter().any(|&r| r)).collect()
-        };
-        // Every word of a row marked is written anew.
-        let old_gvd = self.gvd.clone();
-        mark_gvd(
-            &self.obstacle_distance_m,
-            &self.nearest_obstacle,
-            &kept.cell_labels,
-            w,
-            Some(&gvd_rows),
-            &mut self.gvd,
-        );
-
-        // d_V and ρ_V.
-        let (gvd_spans, _) = differences(&old_gvd, &self.gvd, w, self.gvd_words_per_row);
-        let gvd_sites = Sites { width: w, height: h, words_per_row: self.gvd_words_per_row, bits: &self.gvd };
-        let mut field_rows = obstacle_rows.clone();
-        mark_rows(gvd_sites, &gvd_spans, &mut kept.gvd_edges, &mut field_rows);
-        let rho_row = rho_of_rows(&self.obstacle_distance_m, w, &self.config);
-        transform_rows(
-            gvd_sites,
-            res,
-            &kept.gvd_edges,
-            Some(&field_rows),
-            None,
-            None,
-            Some((&mut self.field, &rho_row)),
-        );
-
-        let count = |rows: &[bool]| rows.iter().filter(|&&r| r).count();
-        (stats.obstacle_rows, stats.gvd_rows, stats.field_rows) =
-            (count(&obstacle_rows), count(&gvd_rows), count(&field_rows));
-        self.obstacle_count = labels.count;
-        kept.labels = labels;
+        let moved = self.update_obstacle_distance(&mut kept, grid, &changes, &mut stats);
+        stats.obstacles_regrouped = !self.update_labels(&mut kept, grid, &changes);
+        let gvd_changes = self.update_gvd(&mut kept, &moved, &mut stats);
+        self.update_voronoi_distance(&mut kept, &gvd_changes, &moved, &mut stats);
         self.kept = Some(kept);
         self.grid.clone_from(grid);
         stats.total = start.elapsed();
         Ok(stats)
+    }
+
+    /// `d_O` and the nearest obstacles, about the changed cells. Returns, per
+    /// row, the first and last cell whose values changed.
+    fn update_obstacle_distance(
+        &mut self,
+        kept: &mut Kept,
+        grid: &OccupancyGrid,
+        changes: &Changes,
+        stats: &mut UpdateStats,
+    ) -> Vec<Option<(usize, usize)>> {
+        let w = self.spec.width();
+        let sites = Sites::of_grid(grid);
+        for (x, &(lo, hi)) in changes.columns.iter().enumerate().filter_map(|(x, c)| c.as_ref().map(|c| (x, c))) {
+            kept.obstacle_edges.refresh_rows(sites, x, lo, hi);
+        }
+        let (d_o, tiles) = (&self.obstacle_distance_m, &kept.obstacle_tiles);
+        let spans = spans_near(&changes.boxes, d_o, tiles, None, w, self.inverse_resolution);
+        stats.obstacle_cells = cell_count(&spans);
+        let moved = transform_spans(
+            sites,
+            self.spec.resolution_m(),
+            &kept.obstacle_edges,
+            &spans,
+            &mut self.obstacle_distance_m,
+            Some(&mut self.nearest_obstacle),
+            None,
+        );
+        kept.obstacle_tiles.refresh(&self.obstacle_distance_m, w, &spans);
+        moved
+    }
+
+    /// The obstacle labels, about the changed cells where that settles them
+    /// (returns `true`), else afresh (`false`).
+    fn update_labels(&mut self, kept: &mut Kept, grid: &OccupancyGrid, changes: &Changes) -> bool {
+        let old = Sites::of_grid(&self.grid);
+        let delta =
+            relabel_around(old, Sites::of_grid(grid), &changes.cells, &mut kept.cell_labels, &mut kept.next_label);
+        if let Some(delta) = delta {
+            self.obstacle_count =
+                self.obstacle_count.checked_add_signed(delta).expect("no more obstacles go than there were");
+            true
+        } else {
+            let labels = label(grid);
+            labels.fill_cells(self.spec.width(), &mut kept.cell_labels);
+            kept.next_label = labels.count as u32;
+            self.obstacle_count = labels.count;
+            false
+        }
+    }
+
+    /// The GVD: about the cells whose `d_O` or nearest obstacle changed
+    /// (`moved`), or everywhere when the obstacles were regrouped. Returns
+    /// the GVD cells that changed.
+    fn update_gvd(&mut self, kept: &mut Kept, moved: &[Option<(usize, usize)>], stats: &mut UpdateStats) -> Changes {
+        let (w, h) = (self.spec.width(), self.spec.height());
+        let (d_o, features) = (&self.obstacle_distance_m, &self.nearest_obstacle);
+        if stats.obstacles_regrouped {
+            let old_gvd = self.gvd.clone();
+            mark_gvd(d_o, features, &kept.cell_labels, w, None, &mut self.gvd);
+            stats.gvd_cells = w * h;
+            return Changes::of(differences(&old_gvd, &self.gvd, self.gvd_words_per_row), w);
+        }
+        let mut near: Vec<Option<(usize, usize)>> = vec![None; h];
+        for (y, &(lo, hi)) in moved.iter().enumerate().filter_map(|(y, m)| m.as_ref().map(|m| (y, m))) {
+            for slot in &mut near[y.saturating_sub(1)..(y + 2).min(h)] {
+                let (lo, hi) = (lo.saturating_sub(1), (hi + 1).min(w - 1));
+                *slot = Some(slot.map_or((lo, hi), |(a, b)| (a.min(lo), b.max(hi))));
+            }
+        }
+        stats.gvd_cells = near.iter().flatten().map(|(lo, hi)| hi - lo + 1).sum();
+        let flipped = mark_gvd_spans(d_o, features, &kept.cell_labels, w, &near, &mut self.gvd);
+        Changes::of(flipped.into_iter(), w)
+    }
+
+    /// `d_V` and `ρ_V`, about the GVD cells that changed and wherever `d_O` did.
+    fn update_voronoi_distance(
+        &mut self,
+        kept: &mut Kept,
+        gvd_changes: &Changes,
+        moved: &[Option<(usize, usize)>],
+        stats: &mut UpdateStats,
+    ) {
+        let (w, h) = (self.spec.width(), self.spec.height());
+        let gvd_sites = Sites { width: w, height: h, words_per_row: self.gvd_words_per_row, bits: &self.gvd };
+        for (x, &(lo, hi)) in gvd_changes.columns.iter().enumerate().filter_map(|(x, c)| c.as_ref().map(|c| (x, c))) {
+            kept.gvd_edges.refresh_rows(gvd_sites, x, lo, hi);
+        }
+        let mut spans = if gvd_changes.cells.is_empty() {
+            vec![None; h]
+        } else {
+            let read = Some((&kept.obstacle_tiles, self.config.d_o_max_m));
+            spans_near(&gvd_changes.boxes, &kept.gvd_distance, &kept.gvd_tiles, read, w, self.inverse_resolution)
+        };
+        for (y, (span, moved)) in spans.iter_mut().zip(moved).enumerate() {
+            let row = &kept.gvd_distance[y * w..(y + 1) * w];
+            *span = match (*span, *moved) {
+                (span, None) => span,
+                (None, Some((lo, hi))) => Some(with_reach(lo, hi, row, self.inverse_resolution)),
+                (Some(s), Some((lo, hi))) => Some(with_reach(s.lo.min(lo), s.hi.max(hi), row, self.inverse_resolution)),
+            };
+        }
+        stats.field_cells = cell_count(&spans);
+        let rho_row = rho_of_rows(&self.obstacle_distance_m, w, &self.config);
+        transform_spans(
+            gvd_sites,
+            self.spec.resolution_m(),
+            &kept.gvd_edges,
+            &spans,
+            &mut kept.gvd_distance,
+            None,
+            Some((&mut self.field, &rho_row)),
+        );
+        kept.gvd_tiles.refresh(&kept.gvd_distance, w, &spans);
     }
 
     /// The state [`Self::update`] keeps, for the grid the field describes.
@@ -193,11 +481,16 @@ impl VoronoiField {
         let labels = label(&self.grid);
         let mut cell_labels = vec![NONE; w * h];
         labels.fill_cells(w, &mut cell_labels);
+        let mut gvd_distance = vec![0f32; w * h];
+        transform_into(gvd_sites, self.spec.resolution_m(), Some(&mut gvd_distance), None, None);
         Kept {
+            obstacle_tiles: Tiles::of(&self.obstacle_distance_m, w),
+            gvd_tiles: Tiles::of(&gvd_distance, w),
             obstacle_edges: Edges::of(Sites::of_grid(&self.grid)),
             gvd_edges: Edges::of(gvd_sites),
-            labels,
             cell_labels,
+            next_label: labels.count as u32,
+            gvd_distance,
         }
     }
 }
@@ -245,7 +538,7 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+        #![proptest_config(ProptestConfig { cases: 1000, ..ProptestConfig::default() })]
         /// Random scenes of rectangles (several bands of rows tall), then
         /// edits one after another: each update equals a fresh build.
         #[test]
@@ -269,7 +562,14 @@ mod tests {
                 let fresh = VoronoiField::build(&grid, &config).unwrap();
                 prop_assert!(contents(&field) == contents(&fresh), "after {:?} ({:?})", batch, stats);
                 prop_assert!(field.is_of(&grid));
-                prop_assert!(stats.obstacle_rows <= h && stats.field_rows <= h);
+                prop_assert!(stats.obstacle_cells <= w * h && stats.field_cells <= w * h);
+                // What later updates start from is the fresh build's too.
+                if let Some(kept) = &field.kept {
+                    let d_o = fresh.obstacle_distances();
+                    let read = |i: usize| d_o[i] > 0.0 && f64::from(d_o[i]) <= config.d_o_max_m;
+                    let fresh_d_v = contents(&fresh).3;
+                    prop_assert!((0..w * h).filter(|&i| read(i)).all(|i| kept.gvd_distance[i].to_bits() == fresh_d_v[i]));
+                }
             }
         }
     }
@@ -278,20 +578,57 @@ mod tests {
     fn an_unchanged_grid_changes_nothing_and_another_size_rebuilds() {
         let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.5, 90, 70).unwrap());
         apply(&mut grid, &(0.2, 0.2, 5, 5, true));
-        apply(&mut grid, &(0.2, 0.8, 5, 5, true));
         apply(&mut grid, &(0.7, 0.6, 5, 5, true));
         let config = FieldConfig::default();
         let mut field = VoronoiField::build(&grid, &config).unwrap();
         assert_eq!(field.update(&grid).unwrap().changed_cells, 0);
-        // One cell between two obstacles of its column: only the rows between them.
-        apply(&mut grid, &(0.2, 0.5, 1, 1, true));
-        let stats = field.update(&grid).unwrap();
-        assert_eq!(stats.changed_cells, 1);
-        assert!(!stats.obstacles_regrouped && !stats.rebuilt);
-        assert!(stats.obstacle_rows < 70, "{stats:?}");
         let other = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.5, 30, 20).unwrap());
         assert!(field.update(&other).unwrap().rebuilt);
         assert_eq!(contents(&field), contents(&VoronoiField::build(&other, &config).unwrap()));
+    }
+
+    /// A lattice of small obstacles 30 cells apart, and one cell added beside
+    /// one of them: only the tiles about it are computed again.
+    #[test]
+    fn a_small_edit_computes_only_what_is_near_it() {
+        let (w, h) = (480, 320);
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, w, h).unwrap());
+        for (x, y) in (0..16_usize).flat_map(|i| (0..10_usize).map(move |j| (i * 30 + 10, j * 30 + 10))) {
+            apply(&mut grid, &(x as f64 / w as f64, y as f64 / h as f64, 4, 4, true));
+        }
+        let config = FieldConfig { alpha_m: 0.5, d_o_max_m: 1.0 };
+        let mut field = VoronoiField::build(&grid, &config).unwrap();
+        grid.set(Cell { ix: 254, iy: 160 }, true);
+        let stats = field.update(&grid).unwrap();
+        assert_eq!(stats.changed_cells, 1);
+        assert!(!stats.obstacles_regrouped && !stats.rebuilt);
+        assert!(stats.obstacle_cells < w * h / 20 && stats.field_cells < w * h / 10, "{stats:?}");
+        assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
+    }
+
+    #[test]
+    fn cutting_an_obstacle_in_two_regroups_it() {
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.5, 60, 40).unwrap());
+        apply(&mut grid, &(0.1, 0.4, 40, 2, true));
+        apply(&mut grid, &(0.5, 0.8, 5, 5, true));
+        let config = FieldConfig::default();
+        let mut field = VoronoiField::build(&grid, &config).unwrap();
+        assert_eq!(field.obstacle_count(), 2);
+        // A notch that leaves the bar whole, then a cut through it.
+        grid.set(Cell { ix: 20, iy: 16 }, false);
+        let stats = field.update(&grid).unwrap();
+        assert!(!stats.obstacles_regrouped, "{stats:?}");
+        assert_eq!(field.obstacle_count(), 2);
+        grid.set(Cell { ix: 20, iy: 17 }, false);
+        let stats = field.update(&grid).unwrap();
+        assert!(stats.obstacles_regrouped, "{stats:?}");
+        assert_eq!(field.obstacle_count(), 3);
+        assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
+        // Taking the whole second obstacle away.
+        apply(&mut grid, &(0.5, 0.8, 5, 5, false));
+        field.update(&grid).unwrap();
+        assert_eq!(field.obstacle_count(), 2);
+        assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
     }
 
     #[test]
