@@ -210,6 +210,46 @@ impl Scratch {
     }
 }
 
+/// A thread's scratch and buffers for transforming bands of a grid `width` wide.
+struct Buffers {
+    width: usize,
+    scratch: Scratch,
+    /// A band's distances when the caller keeps none.
+    own_distance: Vec<f32>,
+    /// A row's new distances and features, before they are compared and copied.
+    new_distance: Vec<f32>,
+    new_feature: Vec<u32>,
+}
+
+/// The widest grid whose buffers a thread keeps between transforms (about
+/// 2 MB of them): wider ones are made afresh each time rather than held.
+const KEPT_WIDTH: usize = 8192;
+
+thread_local! {
+    /// Each thread's buffers, kept from one transform to the next: fresh ones
+    /// cost the page faults of their first touch, which small updates, each
+    /// a few bands, would pay over and over.
+    static BUFFERS: std::cell::RefCell<Option<Buffers>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `f` with this thread's buffers for a grid `w` wide.
+fn with_buffers<R>(w: usize, f: impl FnOnce(&mut Buffers) -> R) -> R {
+    let fresh = || Buffers {
+        width: w,
+        scratch: Scratch::new(w),
+        own_distance: Vec::new(),
+        new_distance: Vec::new(),
+        new_feature: Vec::new(),
+    };
+    if w > KEPT_WIDTH {
+        return f(&mut fresh());
+    }
+    BUFFERS.with_borrow_mut(|kept| match kept {
+        Some(b) if b.width == w => f(b),
+        _ => f(kept.insert(fresh())),
+    })
+}
+
 /// Pass 1 for band `b` over columns `first..=last`: sweep up from the sites
 /// below the band, then down from the sites above it, keeping the nearer
 /// (the lower on a tie). Returns the band's rows.
@@ -492,9 +532,9 @@ pub(crate) fn transform_rows(
         .filter(|(b, _)| (b * BAND..((b + 1) * BAND).min(h)).any(wanted))
         .collect();
     let whole = Window { first: 0, a: 0, b: w - 1, lo: 0, hi: w - 1 };
-    work.into_par_iter().for_each_init(
-        || (Scratch::new(w), Vec::new()),
-        |(s, own_distance), (b, ((dist, mut feat), mut out))| {
+    work.into_par_iter().for_each(|(b, ((dist, mut feat), mut out))| {
+        with_buffers(w, |buffers| {
+            let Buffers { scratch: s, own_distance, .. } = buffers;
             let band_rows = column_pass(sites, b, edges, (0, w - 1), s);
             let dist = if let Some(d) = dist {
                 d
@@ -510,8 +550,8 @@ pub(crate) fn transform_rows(
                     derive(b * BAND + r, 0, &dist[cells.clone()], &mut out[cells]);
                 }
             }
-        },
-    );
+        });
+    });
 }
 
 /// The cells of one row that [`transform_spans`] computes, columns
@@ -566,9 +606,9 @@ pub(crate) fn transform_spans(
         .collect();
     let found: Vec<Vec<(usize, usize, usize)>> = work
         .into_par_iter()
-        .map_init(
-            || (Scratch::new(w), Vec::new(), Vec::new()),
-            |(s, new_dist, new_feat), (b, ((dist, mut feat), mut out))| {
+        .map(|(b, ((dist, mut feat), mut out))| {
+            with_buffers(w, |buffers| {
+                let Buffers { scratch: s, new_distance: new_dist, new_feature: new_feat, .. } = buffers;
                 let y0 = b * BAND;
                 let band = &spans[y0..(y0 + BAND).min(h)];
                 let (mut a, mut z) = (usize::MAX, 0);
@@ -621,8 +661,8 @@ pub(crate) fn transform_spans(
                     (todo, a, z, widened) = (again, wide_a, wide_z, true);
                 }
                 changed
-            },
-        )
+            })
+        })
         .collect();
     for (y, lo, hi) in found.into_iter().flatten() {
         changed[y] = Some((lo, hi));
