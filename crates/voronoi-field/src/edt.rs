@@ -232,7 +232,9 @@ thread_local! {
     static BUFFERS: std::cell::RefCell<Option<Buffers>> = const { std::cell::RefCell::new(None) };
 }
 
-/// Runs `f` with this thread's buffers for a grid `w` wide.
+/// Runs `f` with this thread's buffers for a grid `w` wide. `f` must not
+/// run rayon work: a task stolen meanwhile on this thread would find the
+/// buffers borrowed.
 fn with_buffers<R>(w: usize, f: impl FnOnce(&mut Buffers) -> R) -> R {
     let fresh = || Buffers {
         width: w,
@@ -314,16 +316,16 @@ fn frac_le(a: i64, b: i64, c: i64, d: i64) -> bool {
     a * d <= c * b
 }
 
-/// The columns one row pass reads and writes, `first ≤ a ≤ lo ≤ hi ≤ b`:
-/// the lower envelope is built over the parabolas of columns `a..=b`,
-/// reading pass 1's rows from column `first` on (which holds `a − 1` and
-/// `b + 1` where they are on the grid, for pruning), and cells `lo..=hi`
-/// are written.
+/// The columns one row pass reads and writes, `first ≤ from ≤ lo ≤ hi ≤
+/// to`: the lower envelope is built over the parabolas of columns
+/// `from..=to`, reading pass 1's rows from column `first` on (which holds
+/// `from − 1` and `to + 1` where they are on the grid, for pruning), and
+/// cells `lo..=hi` are written.
 #[derive(Clone, Copy, Debug)]
 struct Window {
     first: usize,
-    a: usize,
-    b: usize,
+    from: usize,
+    to: usize,
     lo: usize,
     hi: usize,
 }
@@ -347,7 +349,7 @@ fn row_pass(
     dist: &mut [f32],
     feat: Option<&mut [u32]>,
 ) -> Option<(i64, i64)> {
-    let Window { first, a, b, lo, hi } = win;
+    let Window { first, from: a, to: b, lo, hi } = win;
     let last = (b + 1).min(w - 1);
     let cols = last - first + 1;
     let rows = &s.nearest_row[r * cols..(r + 1) * cols];
@@ -531,7 +533,7 @@ pub(crate) fn transform_rows(
         .enumerate()
         .filter(|(b, _)| (b * BAND..((b + 1) * BAND).min(h)).any(wanted))
         .collect();
-    let whole = Window { first: 0, a: 0, b: w - 1, lo: 0, hi: w - 1 };
+    let whole = Window { first: 0, from: 0, to: w - 1, lo: 0, hi: w - 1 };
     work.into_par_iter().for_each(|(b, ((dist, mut feat), mut out))| {
         with_buffers(w, |buffers| {
             let Buffers { scratch: s, own_distance, .. } = buffers;
@@ -558,7 +560,8 @@ pub(crate) fn transform_rows(
 /// `lo..=hi`, and `reach`: how far, in cells, their nearest sites are
 /// thought to be. The envelope is built over `lo − reach ..= hi + reach`,
 /// and, should a cell's nearest site in it lie farther than that, built
-/// again as far out as that site.
+/// again as far out as that site: `reach` is a guess, and any guess gives
+/// the same result.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Span {
     pub lo: usize,
@@ -629,7 +632,7 @@ pub(crate) fn transform_spans(
                         let n = hi - lo + 1;
                         new_dist.resize(n, 0.0);
                         new_feat.resize(if with_feature { n } else { 0 }, 0);
-                        let win = Window { first, a, b: z, lo, hi };
+                        let win = Window { first, from: a, to: z, lo, hi };
                         let f = if with_feature { Some(&mut new_feat[..n]) } else { None };
                         let reach = row_pass(s, r, win, y0 + r, w, scale, &mut new_dist[..n], f);
                         let (left, right) = reach.unwrap_or((i64::MIN, i64::MAX));

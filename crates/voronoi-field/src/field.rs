@@ -242,7 +242,8 @@ pub(crate) fn mark_gvd_spans(
 ) -> Vec<(usize, usize, u64)> {
     let h = spans.len();
     let words_per_row = w.div_ceil(64);
-    let (mut labels, mut flags, mut words) = ([Vec::new(), Vec::new(), Vec::new()], Vec::new(), Vec::new());
+    let (mut labels, mut flags, mut aligned, mut words) =
+        ([Vec::new(), Vec::new(), Vec::new()], Vec::new(), Vec::new(), Vec::new());
     let mut flipped = Vec::new();
     for (y, &(lo, hi)) in spans.iter().enumerate().filter_map(|(y, s)| s.as_ref().map(|s| (y, s))) {
         let (first_word, last_word) = (lo / 64, hi / 64);
@@ -261,7 +262,8 @@ pub(crate) fn mark_gvd_spans(
         flags.resize(s1 - s0 + 1, 0);
         gvd_flags((&labels[1], d(rows[1])), (&labels[0], d(rows[0])), (&labels[2], d(rows[2])), &mut flags);
         // Aligned to the first word, zero past the row's end.
-        let mut aligned: Vec<u8> = flags[c0 - s0..=c1 - s0].to_vec();
+        aligned.clear();
+        aligned.extend_from_slice(&flags[c0 - s0..=c1 - s0]);
         aligned.resize(64 * (last_word - first_word + 1), 0);
         words.resize(last_word - first_word + 1, 0);
         pack_flags(&aligned, &mut words);

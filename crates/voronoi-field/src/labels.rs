@@ -111,10 +111,48 @@ pub(crate) fn label(grid: &OccupancyGrid) -> Labels {
     Labels { runs, first_id, run_label, count: count as usize }
 }
 
-/// The most cells a local relabelling looks at per changed cell (plus a
-/// fixed allowance) before it gives up and the caller labels the whole grid.
+/// The most cells a local relabelling floods about a group of removed
+/// cells, per cell of the group (plus a fixed allowance), before it gives up
+/// and the caller labels the whole grid.
 const LOOK_PER_CELL: usize = 64;
 const LOOK_BASE: usize = 4096;
+
+/// The 8-neighbours of `(x, y)` on a `w × h` grid.
+fn around(x: usize, y: usize, w: usize, h: usize) -> impl Iterator<Item = (usize, usize)> {
+    (y.saturating_sub(1)..=(y + 1).min(h - 1))
+        .flat_map(move |ny| (x.saturating_sub(1)..=(x + 1).min(w - 1)).map(move |nx| (nx, ny)))
+        .filter(move |&n| n != (x, y))
+}
+
+/// The 8-connected groups of `cells` on a `w × h` grid.
+fn groups(cells: impl Iterator<Item = (usize, usize)>, w: usize, h: usize) -> Vec<Vec<(usize, usize)>> {
+    let mut sorted: Vec<(usize, usize)> = cells.map(|(x, y)| (y, x)).collect();
+    sorted.sort_unstable();
+    sorted.dedup();
+    let mut seen = vec![false; sorted.len()];
+    let mut groups = Vec::new();
+    for first in 0..sorted.len() {
+        if seen[first] {
+            continue;
+        }
+        seen[first] = true;
+        let (mut stack, mut group) = (vec![first], Vec::new());
+        while let Some(i) = stack.pop() {
+            let (y, x) = sorted[i];
+            group.push((x, y));
+            for (nx, ny) in around(x, y, w, h) {
+                if let Ok(j) = sorted.binary_search(&(ny, nx))
+                    && !seen[j]
+                {
+                    seen[j] = true;
+                    stack.push(j);
+                }
+            }
+        }
+        groups.push(group);
+    }
+    groups
+}
 
 /// Brings `cell_labels` (one label per obstacle, read on occupied cells
 /// only) from grid `old` to grid `new` of one size, which differ in
@@ -135,47 +173,38 @@ pub(crate) fn relabel_around(
     let (w, h) = (new.width, new.height);
     // Occupied before and after: what neither the removal nor the addition touched.
     let kept = |x: usize, y: usize| old.has(x, y) && new.has(x, y);
-    let around = move |x: usize, y: usize| {
-        (y.saturating_sub(1)..=(y + 1).min(h - 1))
-            .flat_map(move |ny| (x.saturating_sub(1)..=(x + 1).min(w - 1)).map(move |nx| (nx, ny)))
-            .filter(move |&n| n != (x, y))
-    };
     let mut delta = 0isize;
 
-    // Removed cells, obstacle by obstacle: what is left of each must still
-    // hang together about the hole (then any path that crossed it goes round).
-    let mut removed: Vec<(u32, usize, usize)> =
-        changed.iter().filter(|&&(x, y)| old.has(x, y)).map(|&(x, y)| (cell_labels[y * w + x], x, y)).collect();
-    removed.sort_unstable();
-    for group in removed.chunk_by(|a, b| a.0 == b.0) {
-        let bounds = Bounds::of(group.iter().map(|&(_, x, y)| (x, y))).grown(2, w, h);
+    // Each 8-connected group of removed cells lay in one obstacle. What is
+    // left of that obstacle next to the group (its ring) must hang together
+    // about it; then any path that crossed the group goes round it, and the
+    // obstacle is still whole. A group with no ring was a whole obstacle.
+    for group in groups(changed.iter().copied().filter(|&(x, y)| old.has(x, y)), w, h) {
+        let bounds = Bounds::of(group.iter().copied()).grown(2, w, h);
         if bounds.area() > LOOK_PER_CELL * group.len() + LOOK_BASE {
             return None;
         }
-        let mut seen = vec![false; bounds.area()];
+        let mut in_ring = vec![false; bounds.area()];
         let mut ring = Vec::new();
-        for &(_, x, y) in group {
-            for (nx, ny) in around(x, y) {
+        for &(x, y) in &group {
+            for (nx, ny) in around(x, y, w, h) {
                 let i = bounds.index(nx, ny);
-                if kept(nx, ny) && !seen[i] {
-                    seen[i] = true;
+                if kept(nx, ny) && !in_ring[i] {
+                    in_ring[i] = true;
                     ring.push((nx, ny));
                 }
             }
         }
         let Some(&start) = ring.first() else {
-            // Nothing of the obstacle is left next to the cells it lost:
-            // being connected, it lost all its cells.
             delta -= 1;
             continue;
         };
         // A flood from one cell of the ring, within the bounds, must reach the rest.
-        let in_ring = seen;
         let mut reached = vec![false; bounds.area()];
         reached[bounds.index(start.0, start.1)] = true;
         let (mut stack, mut found) = (vec![start], 1);
         while let Some((x, y)) = stack.pop() {
-            for (nx, ny) in around(x, y).filter(|&(nx, ny)| bounds.holds(nx, ny)) {
+            for (nx, ny) in around(x, y, w, h).filter(|&(nx, ny)| bounds.holds(nx, ny)) {
                 let i = bounds.index(nx, ny);
                 if !reached[i] && kept(nx, ny) {
                     reached[i] = true;
@@ -189,45 +218,30 @@ pub(crate) fn relabel_around(
         }
     }
 
-    // Added cells, by their 8-connected groups: a group touching no kept
-    // cell is a new obstacle, one touching one obstacle joins it.
-    let added: Vec<(usize, usize)> = changed.iter().copied().filter(|&(x, y)| new.has(x, y)).collect();
-    if added.is_empty() {
-        return Some(delta);
-    }
-    let bounds = Bounds::of(added.iter().copied());
-    if bounds.area() > LOOK_PER_CELL * added.len() + LOOK_BASE {
-        return None;
-    }
-    let mut grouped = vec![false; bounds.area()];
-    for &start in &added {
-        if grouped[bounds.index(start.0, start.1)] {
-            continue;
-        }
-        grouped[bounds.index(start.0, start.1)] = true;
-        let (mut stack, mut group) = (vec![start], Vec::new());
+    // Each 8-connected group of added cells touching no kept cell is a new
+    // obstacle; one touching one obstacle joins it; one touching two joins them.
+    for group in groups(changed.iter().copied().filter(|&(x, y)| new.has(x, y)), w, h) {
         let mut touched: Option<u32> = None;
-        while let Some((x, y)) = stack.pop() {
-            group.push((x, y));
-            for (nx, ny) in around(x, y) {
-                if kept(nx, ny) {
-                    let label = cell_labels[ny * w + nx];
-                    match touched {
-                        None => touched = Some(label),
-                        Some(other) if other != label => return None,
-                        Some(_) => {}
-                    }
-                } else if new.has(nx, ny) && bounds.holds(nx, ny) && !grouped[bounds.index(nx, ny)] {
-                    grouped[bounds.index(nx, ny)] = true;
-                    stack.push((nx, ny));
+        for &(x, y) in &group {
+            for (nx, ny) in around(x, y, w, h).filter(|&(nx, ny)| kept(nx, ny)) {
+                let label = cell_labels[ny * w + nx];
+                match touched {
+                    None => touched = Some(label),
+                    Some(other) if other != label => return None,
+                    Some(_) => {}
                 }
             }
         }
-        let label = touched.unwrap_or_else(|| {
-            delta += 1;
-            *next_label += 1;
-            *next_label - 1
-        });
+        let label = match touched {
+            Some(label) => label,
+            // Fresh labels run out only after some 4·10⁹ new obstacles.
+            None if *next_label < NONE - 1 => {
+                delta += 1;
+                *next_label += 1;
+                *next_label - 1
+            }
+            None => return None,
+        };
         for (x, y) in group {
             cell_labels[y * w + x] = label;
         }

@@ -606,6 +606,43 @@ mod tests {
         assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
     }
 
+    /// Long runs of scattered edits (more boxes than are kept apart, single
+    /// cells added and taken away far from each other), on a grid wider than
+    /// the buffers a thread keeps and on one with `d_O^max` under a cell:
+    /// every update equals a fresh build, and scattered edits that neither
+    /// join nor split obstacles are done without labelling the grid afresh.
+    #[test]
+    fn scattered_edits_on_wide_and_fine_grids() {
+        let mut state = 7u64;
+        let mut next = |n: usize| {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (state >> 33) as usize % n
+        };
+        for (w, h, config) in [
+            (8300, 34, FieldConfig { alpha_m: 1.0, d_o_max_m: 3.0 }),
+            (300, 260, FieldConfig { alpha_m: 0.1, d_o_max_m: 0.2 }),
+        ] {
+            let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.25, w, h).unwrap());
+            for _ in 0..40 {
+                let (x, y, rw, rh) = (next(w), next(h), 1 + next(12), 1 + next(12));
+                apply(&mut grid, &(x as f64 / w as f64, y as f64 / h as f64, rw, rh, true));
+            }
+            let mut field = VoronoiField::build(&grid, &config).unwrap();
+            let mut local = 0;
+            for _ in 0..12 {
+                // Twenty single cells flipped at random: some added, some taken away.
+                for _ in 0..20 {
+                    let cell = Cell { ix: next(w), iy: next(h) };
+                    grid.set(cell, !grid.is_occupied(cell));
+                }
+                let stats = field.update(&grid).unwrap();
+                local += usize::from(!stats.obstacles_regrouped);
+                assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()), "{stats:?}");
+            }
+            assert!(local >= 10, "scattered edits labelled locally in {local} of 12 updates");
+        }
+    }
+
     #[test]
     fn cutting_an_obstacle_in_two_regroups_it() {
         let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.5, 60, 40).unwrap());
