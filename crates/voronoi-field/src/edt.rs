@@ -337,7 +337,8 @@ struct Window {
 /// `lo`). Returns the columns within which the nearest sites of those cells
 /// lie, as found in the window: `lo − D(lo) ..= hi + D(hi)` in whole cells
 /// (the distance to the nearest site is 1-Lipschitz, so no cell between
-/// reaches farther); `None` when the window has no site.
+/// reaches farther); `None` when the window keeps no parabola and some
+/// cell written is not a site.
 #[allow(clippy::too_many_arguments, reason = "the one inner loop of the transform, called with a row's buffers")]
 fn row_pass(
     s: &mut Scratch,
@@ -410,12 +411,17 @@ fn row_pass(
         env[n] = Parabola { apex: q, offset: hq, break_num: 0, break_den: 1 };
         n += 1;
     }
+    let own_rows = &rows[lo - first..=hi - first];
     if n == 0 {
         dist.fill(f32::INFINITY);
-        if let Some(f) = feat {
+        let mut feat = feat;
+        if let Some(f) = feat.as_deref_mut() {
             f.fill(NONE);
         }
-        return None;
+        // Every cell a site inside an obstacle: each is its own nearest,
+        // whatever lies beyond the window.
+        write_sites(own_rows, y, w, lo, dist, feat);
+        return own_rows.iter().all(|&row| row == y as i32).then_some((lo as i64, hi as i64));
     }
     // Parabola k is lowest on (z[k−1], z[k]]: on integer columns from
     // floor(z[k−1]) + 1 to floor(z[k]), ties going to the left one.
@@ -455,19 +461,24 @@ fn row_pass(
     }
     // The sites left out: distance 0, and each its own feature.
     if inside {
-        let own_rows = &rows[lo - first..=hi - first];
-        let y = y as i32;
-        for (out, &row) in dist.iter_mut().zip(own_rows) {
-            *out = if row == y { 0.0 } else { *out };
-        }
-        if let Some(fr) = feat {
-            let own = y as u32 * w as u32 + lo as u32;
-            for (x, (out, &row)) in fr.iter_mut().zip(own_rows).enumerate() {
-                *out = if row == y { own + x as u32 } else { *out };
-            }
-        }
+        write_sites(own_rows, y, w, lo, dist, feat);
     }
     Some((lo_i - reach_lo, hi_i + reach_hi))
+}
+
+/// Writes distance 0, and itself as feature, on each cell of row `y` from
+/// column `lo` on that is a site (its nearest site row in `own_rows` is `y`).
+fn write_sites(own_rows: &[i32], y: usize, w: usize, lo: usize, dist: &mut [f32], feat: Option<&mut [u32]>) {
+    let y = y as i32;
+    for (out, &row) in dist.iter_mut().zip(own_rows) {
+        *out = if row == y { 0.0 } else { *out };
+    }
+    if let Some(fr) = feat {
+        let own = y as u32 * w as u32 + lo as u32;
+        for (x, (out, &row)) in fr.iter_mut().zip(own_rows).enumerate() {
+            *out = if row == y { own + x as u32 } else { *out };
+        }
+    }
 }
 
 /// A per-cell value computed from each finished run of distances, into its

@@ -242,40 +242,47 @@ pub(crate) fn mark_gvd_spans(
 ) -> Vec<(usize, usize, u64)> {
     let h = spans.len();
     let words_per_row = w.div_ceil(64);
-    let (mut labels, mut flags, mut aligned, mut words) =
-        ([Vec::new(), Vec::new(), Vec::new()], Vec::new(), Vec::new(), Vec::new());
-    let mut flipped = Vec::new();
-    for (y, &(lo, hi)) in spans.iter().enumerate().filter_map(|(y, s)| s.as_ref().map(|s| (y, s))) {
-        let (first_word, last_word) = (lo / 64, hi / 64);
-        let (c0, c1) = (first_word * 64, (64 * last_word + 63).min(w - 1));
-        // One more column either side, so that the run's own ends are read
-        // with their true neighbours; a missing row is stood in for by the
-        // row itself, which never differs.
-        let (s0, s1) = (c0.saturating_sub(1), (c1 + 1).min(w - 1));
-        let rows = [y.saturating_sub(1), y, (y + 1).min(h - 1)];
-        for (out, &row) in labels.iter_mut().zip(&rows) {
-            out.resize(s1 - s0 + 1, 0);
-            nearest_labels(&features[row * w + s0..=row * w + s1], cell_labels, out);
-        }
-        let d = |row: usize| &d_o[row * w + s0..=row * w + s1];
-        flags.clear();
-        flags.resize(s1 - s0 + 1, 0);
-        gvd_flags((&labels[1], d(rows[1])), (&labels[0], d(rows[0])), (&labels[2], d(rows[2])), &mut flags);
-        // Aligned to the first word, zero past the row's end.
-        aligned.clear();
-        aligned.extend_from_slice(&flags[c0 - s0..=c1 - s0]);
-        aligned.resize(64 * (last_word - first_word + 1), 0);
-        words.resize(last_word - first_word + 1, 0);
-        pack_flags(&aligned, &mut words);
-        let row = &mut gvd[y * words_per_row + first_word..=y * words_per_row + last_word];
-        for (i, (old, &new)) in row.iter_mut().zip(&words).enumerate() {
-            if *old != new {
-                flipped.push((y, first_word + i, *old ^ new));
-                *old = new;
-            }
-        }
-    }
-    flipped
+    let flipped: Vec<Vec<(usize, usize, u64)>> = gvd
+        .par_chunks_mut(words_per_row)
+        .zip(spans.par_iter())
+        .enumerate()
+        .filter_map(|(y, (row, span))| span.map(|span| (y, row, span)))
+        .map_init(
+            || ([Vec::new(), Vec::new(), Vec::new()], Vec::new(), Vec::new(), Vec::new()),
+            |(labels, flags, aligned, words), (y, row, (lo, hi))| {
+                let (first_word, last_word) = (lo / 64, hi / 64);
+                let (c0, c1) = (first_word * 64, (64 * last_word + 63).min(w - 1));
+                // One more column either side, so that the run's own ends are
+                // read with their true neighbours; a missing row is stood in
+                // for by the row itself, which never differs.
+                let (s0, s1) = (c0.saturating_sub(1), (c1 + 1).min(w - 1));
+                let rows = [y.saturating_sub(1), y, (y + 1).min(h - 1)];
+                for (out, &r) in labels.iter_mut().zip(&rows) {
+                    out.resize(s1 - s0 + 1, 0);
+                    nearest_labels(&features[r * w + s0..=r * w + s1], cell_labels, out);
+                }
+                let d = |r: usize| &d_o[r * w + s0..=r * w + s1];
+                flags.clear();
+                flags.resize(s1 - s0 + 1, 0);
+                gvd_flags((&labels[1], d(rows[1])), (&labels[0], d(rows[0])), (&labels[2], d(rows[2])), flags);
+                // Aligned to the first word, zero past the row's end.
+                aligned.clear();
+                aligned.extend_from_slice(&flags[c0 - s0..=c1 - s0]);
+                aligned.resize(64 * (last_word - first_word + 1), 0);
+                words.resize(last_word - first_word + 1, 0);
+                pack_flags(aligned, words);
+                let mut flipped = Vec::new();
+                for (i, (old, &new)) in row[first_word..=last_word].iter_mut().zip(words.iter()).enumerate() {
+                    if *old != new {
+                        flipped.push((y, first_word + i, *old ^ new));
+                        *old = new;
+                    }
+                }
+                flipped
+            },
+        )
+        .collect();
+    flipped.into_iter().flatten().collect()
 }
 
 impl VoronoiField {

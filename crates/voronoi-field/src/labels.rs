@@ -124,30 +124,65 @@ fn around(x: usize, y: usize, w: usize, h: usize) -> impl Iterator<Item = (usize
         .filter(move |&n| n != (x, y))
 }
 
+/// Cells not yet put in a group: a flat map of their bounds where that is
+/// small beside them (an edit in one place), else a sorted list (cells
+/// spread far apart).
+enum Waiting {
+    Map(Bounds, Vec<bool>),
+    Sorted(Vec<((usize, usize), bool)>),
+}
+
+impl Waiting {
+    fn of(cells: &[(usize, usize)]) -> Self {
+        let bounds = Bounds::of(cells.iter().copied());
+        if bounds.area() <= LOOK_PER_CELL * cells.len() + LOOK_BASE {
+            let mut map = vec![false; bounds.area()];
+            for &(x, y) in cells {
+                map[bounds.index(x, y)] = true;
+            }
+            Waiting::Map(bounds, map)
+        } else {
+            let mut sorted: Vec<((usize, usize), bool)> = cells.iter().map(|&(x, y)| ((y, x), true)).collect();
+            sorted.sort_unstable();
+            sorted.dedup();
+            Waiting::Sorted(sorted)
+        }
+    }
+
+    /// Whether `(x, y)` was waiting; it is not any more.
+    fn take(&mut self, x: usize, y: usize) -> bool {
+        let slot = match self {
+            Waiting::Map(bounds, map) => {
+                if !bounds.holds(x, y) {
+                    return false;
+                }
+                &mut map[bounds.index(x, y)]
+            }
+            Waiting::Sorted(sorted) => match sorted.binary_search_by_key(&(y, x), |c| c.0) {
+                Ok(i) => &mut sorted[i].1,
+                Err(_) => return false,
+            },
+        };
+        std::mem::replace(slot, false)
+    }
+}
+
 /// The 8-connected groups of `cells` on a `w × h` grid.
 fn groups(cells: impl Iterator<Item = (usize, usize)>, w: usize, h: usize) -> Vec<Vec<(usize, usize)>> {
-    let mut sorted: Vec<(usize, usize)> = cells.map(|(x, y)| (y, x)).collect();
-    sorted.sort_unstable();
-    sorted.dedup();
-    let mut seen = vec![false; sorted.len()];
+    let cells: Vec<(usize, usize)> = cells.collect();
+    if cells.is_empty() {
+        return Vec::new();
+    }
+    let mut waiting = Waiting::of(&cells);
     let mut groups = Vec::new();
-    for first in 0..sorted.len() {
-        if seen[first] {
+    for &first in &cells {
+        if !waiting.take(first.0, first.1) {
             continue;
         }
-        seen[first] = true;
         let (mut stack, mut group) = (vec![first], Vec::new());
-        while let Some(i) = stack.pop() {
-            let (y, x) = sorted[i];
+        while let Some((x, y)) = stack.pop() {
             group.push((x, y));
-            for (nx, ny) in around(x, y, w, h) {
-                if let Ok(j) = sorted.binary_search(&(ny, nx))
-                    && !seen[j]
-                {
-                    seen[j] = true;
-                    stack.push(j);
-                }
-            }
+            stack.extend(around(x, y, w, h).filter(|&(nx, ny)| waiting.take(nx, ny)));
         }
         groups.push(group);
     }
