@@ -325,6 +325,7 @@ fn field_updates(settings: &Settings, out: &mut String, report: &mut serde_json:
     let mut rng = kinopath::generate::SplitMix64::new(1);
     let mut next = |n: usize| (rng.next_u64() % n as u64) as usize;
     let mut rows = Vec::new();
+    let mut prepare = None;
     for edge in [1, 10, 100] {
         let (mut times, mut obstacle_cells, mut field_cells) = (Vec::new(), Vec::new(), Vec::new());
         for _ in 0..2 * settings.repeats {
@@ -336,6 +337,7 @@ fn field_updates(settings: &Settings, out: &mut String, report: &mut serde_json:
                 }
             }
             let stats = field.update(&grid)?;
+            prepare.get_or_insert(stats.prepare.as_secs_f64());
             times.push(stats.total.saturating_sub(stats.prepare).as_secs_f64());
             obstacle_cells.push(stats.obstacle_cells as f64);
             field_cells.push(stats.field_cells as f64);
@@ -361,7 +363,14 @@ fn field_updates(settings: &Settings, out: &mut String, report: &mut serde_json:
             "field_cells": median_p90(&field_cells).0,
         }));
     }
-    report["field_updates"] = json!(rows);
+    let prepare = prepare.unwrap_or_default();
+    let _ = writeln!(
+        out,
+        "(the first update after a build also prepares what later ones keep: {} ms, {:.2} of a build, untimed above)",
+        ms(prepare).trim(),
+        prepare / build
+    );
+    report["field_updates"] = json!({ "edits": rows, "prepare_s": prepare });
     Ok(())
 }
 
