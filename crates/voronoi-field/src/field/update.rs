@@ -26,7 +26,8 @@
 //!   the tiles that hold a cell whose `ρ_V` reads `d_V` (free, with
 //!   `d_O ≤ d_O^max`), and wherever `d_O` changed.
 
-use super::{VoronoiField, mark_gvd, mark_gvd_spans, rho_of_rows};
+use super::gvd::{mark_gvd, mark_gvd_spans};
+use super::{VoronoiField, rho_of_rows};
 use crate::FieldError;
 use crate::edt::{Edges, NONE, Sites, Span, transform_into, transform_spans};
 use crate::labels::{label, relabel_around};
