@@ -3,6 +3,7 @@
 //! SLAM maps checked against their pixels, and driving.
 
 mod driving;
+mod field_hashes;
 mod fuzz_regressions;
 mod loaders;
 mod movingai;
