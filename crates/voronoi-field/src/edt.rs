@@ -585,7 +585,7 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    fn bits_from(width: usize, height: usize, cells: &[bool]) -> (usize, Vec<u64>) {
+    pub(super) fn bits_from(width: usize, height: usize, cells: &[bool]) -> (usize, Vec<u64>) {
         let wpr = width.div_ceil(64);
         let mut bits = vec![0u64; wpr * height];
         for (i, _) in cells.iter().enumerate().filter(|(_, c)| **c) {
@@ -596,7 +596,7 @@ mod tests {
     }
 
     /// Wide grids and tall ones (several bands of rows), from all-free to all-occupied.
-    fn grid() -> impl Strategy<Value = (usize, usize, Vec<bool>)> {
+    pub(super) fn grid() -> impl Strategy<Value = (usize, usize, Vec<bool>)> {
         let shape = prop_oneof![(1..70_usize, 1..40_usize), (1..12_usize, 40..150_usize)];
         (shape, 0.0..1.0_f64, any::<u64>()).prop_map(|((w, h), density, seed)| {
             // Density from all-free through sparse to all-occupied.

@@ -121,3 +121,54 @@ pub(crate) fn transform_spans(
     }
     changed
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::{bits_from, grid};
+    use super::super::{NONE, transform};
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Any spans, with any guess of their reach (0 included, so that
+        /// windows are widened): the cells named come out as the whole
+        /// transform computes them, the others keep their values, and the
+        /// changes reported are those that happened.
+        #[test]
+        fn spans_equal_the_whole_transform(
+            (w, h, cells) in grid(),
+            rows in proptest::collection::vec(any::<bool>(), 150),
+            (a, b, reach) in (0.0..1.0_f64, 0.0..1.0_f64, prop_oneof![Just(0_usize), 0..80_usize]),
+        ) {
+            let (wpr, bits) = bits_from(w, h, &cells);
+            let sites = Sites { width: w, height: h, words_per_row: wpr, bits: &bits };
+            let whole = transform(sites, 0.5, true);
+            // One span on chosen rows, so that a band's window is the span's
+            // own and a short reach leaves it too narrow.
+            let (a, b) = ((a * w as f64) as usize, (b * w as f64) as usize);
+            let span = Span { lo: a.min(b), hi: a.max(b), reach };
+            let spans: Vec<Option<Span>> = (0..h).map(|y| rows[y % rows.len()].then_some(span)).collect();
+            // Stale values in the cells to compute: distances of 7 and no feature.
+            let (mut distance, mut feature) = (whole.distance.clone(), whole.feature.clone());
+            for (y, span) in spans.iter().enumerate() {
+                if let Some(s) = span {
+                    distance[y * w + s.lo..=y * w + s.hi].fill(7.0);
+                    feature[y * w + s.lo..=y * w + s.hi].fill(NONE);
+                }
+            }
+            let before = (distance.clone(), feature.clone());
+            let changed = transform_spans(sites, 0.5, &Edges::of(sites), &spans, &mut distance, Some(&mut feature), None);
+            prop_assert!(distance.iter().zip(&whole.distance).all(|(a, b)| a.to_bits() == b.to_bits()));
+            prop_assert_eq!(&feature, &whole.feature);
+            for (y, &reported) in changed.iter().enumerate() {
+                let differs = |x: usize| {
+                    let i = y * w + x;
+                    before.0[i].to_bits() != distance[i].to_bits() || before.1[i] != feature[i]
+                };
+                let first = (0..w).find(|&x| differs(x));
+                let last = (0..w).rev().find(|&x| differs(x));
+                prop_assert_eq!(reported, first.zip(last), "row {}", y);
+            }
+        }
+    }
+}
