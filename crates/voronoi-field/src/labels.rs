@@ -6,6 +6,7 @@
 use crate::edt::{NONE, Sites};
 use kinopath_grid::OccupancyGrid;
 use rayon::prelude::*;
+use std::collections::HashMap;
 
 /// Obstacle labels (0-based, in order of first appearance scanning rows
 /// upward), stored per run of occupied cells rather than per cell.
@@ -195,25 +196,34 @@ fn groups(cells: impl Iterator<Item = (usize, usize)>, w: usize, h: usize) -> Ve
 /// cells added to one obstacle take its label, cells added apart from any
 /// take a fresh one (`next_label` on), and an obstacle that lost cells
 /// keeps its label where what is left of it still hangs together about
-/// them. Returns the change in the number of obstacles, or `None` when the
-/// edit joined obstacles or may have split one (then the labels are left
-/// part-way and the caller labels the grid afresh).
+/// them; obstacles that added cells join take one label. Returns the
+/// change in the number of obstacles and the labels of obstacles that were
+/// joined, or `None` when the edit may have split an obstacle, or joined
+/// ones too large to relabel cheaply (then the labels are left part-way
+/// and the caller labels the grid afresh).
 pub(crate) fn relabel_around(
     old: Sites<'_>,
     new: Sites<'_>,
     changed: &[(usize, usize)],
     cell_labels: &mut [u32],
     next_label: &mut u32,
-) -> Option<isize> {
+) -> Option<(isize, Vec<u32>)> {
+    let gone = removals_leave_obstacles_whole(old, new, changed)?;
+    let (delta, joined) = label_additions(old, new, changed, cell_labels, next_label)?;
+    Some((delta - gone, joined))
+}
+
+/// The number of obstacles `changed` took away whole, or `None` when it may
+/// have split one. Each 8-connected group of removed cells lay in one
+/// obstacle. What is left of that obstacle next to the group (its ring) must
+/// hang together about it; then any path that crossed the group goes round
+/// it, and the obstacle is still whole. A group with no ring was a whole
+/// obstacle.
+fn removals_leave_obstacles_whole(old: Sites<'_>, new: Sites<'_>, changed: &[(usize, usize)]) -> Option<isize> {
     let (w, h) = (new.width, new.height);
     // Occupied before and after: what neither the removal nor the addition touched.
     let kept = |x: usize, y: usize| old.has(x, y) && new.has(x, y);
     let mut delta = 0isize;
-
-    // Each 8-connected group of removed cells lay in one obstacle. What is
-    // left of that obstacle next to the group (its ring) must hang together
-    // about it; then any path that crossed the group goes round it, and the
-    // obstacle is still whole. A group with no ring was a whole obstacle.
     for group in groups(changed.iter().copied().filter(|&(x, y)| old.has(x, y)), w, h) {
         let bounds = Bounds::of(group.iter().copied()).grown(2, w, h);
         if bounds.area() > LOOK_PER_CELL * group.len() + LOOK_BASE {
@@ -231,7 +241,7 @@ pub(crate) fn relabel_around(
             }
         }
         let Some(&start) = ring.first() else {
-            delta -= 1;
+            delta += 1;
             continue;
         };
         // A flood from one cell of the ring, within the bounds, must reach the rest.
@@ -252,23 +262,57 @@ pub(crate) fn relabel_around(
             return None;
         }
     }
+    Some(delta)
+}
 
-    // Each 8-connected group of added cells touching no kept cell is a new
-    // obstacle; one touching one obstacle joins it; one touching two joins them.
-    for group in groups(changed.iter().copied().filter(|&(x, y)| new.has(x, y)), w, h) {
-        let mut touched: Option<u32> = None;
-        for &(x, y) in &group {
+/// The root of label `l` among `parent`'s joins.
+fn root(parent: &HashMap<u32, u32>, mut l: u32) -> u32 {
+    while let Some(&p) = parent.get(&l).filter(|&&p| p != l) {
+        l = p;
+    }
+    l
+}
+
+/// Labels the cells `changed` added: each 8-connected group touching no
+/// kept cell is a new obstacle; one touching one obstacle joins it; one
+/// touching several joins them into one, under one of their labels. Returns
+/// the change in the number of obstacles and the labels of the obstacles
+/// joined, or `None` when fresh labels ran out or a join is too large to
+/// relabel cheaply.
+fn label_additions(
+    old: Sites<'_>,
+    new: Sites<'_>,
+    changed: &[(usize, usize)],
+    cell_labels: &mut [u32],
+    next_label: &mut u32,
+) -> Option<(isize, Vec<u32>)> {
+    let (w, h) = (new.width, new.height);
+    let kept = |x: usize, y: usize| old.has(x, y) && new.has(x, y);
+    let mut delta = 0isize;
+    let added = groups(changed.iter().copied().filter(|&(x, y)| new.has(x, y)), w, h);
+    let mut parent: HashMap<u32, u32> = HashMap::new();
+    let mut some_cell: HashMap<u32, (usize, usize)> = HashMap::new();
+    let mut touched_by: Vec<Option<u32>> = Vec::with_capacity(added.len());
+    for group in &added {
+        let mut first: Option<u32> = None;
+        for &(x, y) in group {
             for (nx, ny) in around(x, y, w, h).filter(|&(nx, ny)| kept(nx, ny)) {
                 let label = cell_labels[ny * w + nx];
-                match touched {
-                    None => touched = Some(label),
-                    Some(other) if other != label => return None,
-                    Some(_) => {}
+                some_cell.entry(label).or_insert((nx, ny));
+                let (a, b) = (root(&parent, first.unwrap_or(label)), root(&parent, label));
+                if a != b {
+                    // Two obstacles become one.
+                    parent.insert(a.max(b), a.min(b));
+                    delta -= 1;
                 }
+                first.get_or_insert(label);
             }
         }
+        touched_by.push(first);
+    }
+    for (group, touched) in added.into_iter().zip(touched_by) {
         let label = match touched {
-            Some(label) => label,
+            Some(label) => root(&parent, label),
             // Fresh labels run out only after some 4·10⁹ new obstacles.
             None if *next_label < NONE - 1 => {
                 delta += 1;
@@ -281,7 +325,31 @@ pub(crate) fn relabel_around(
             cell_labels[y * w + x] = label;
         }
     }
-    Some(delta)
+    // The kept cells of each obstacle joined to another take the label of
+    // the one they joined, by a flood from a cell of theirs; an obstacle too
+    // large to flood cheaply sends the caller to label the grid afresh.
+    let mut joined: Vec<u32> = Vec::new();
+    let mut budget = w * h / 8;
+    let merged: Vec<u32> = parent.keys().copied().filter(|&l| root(&parent, l) != l).collect();
+    for l in merged {
+        let to = root(&parent, l);
+        joined.push(to);
+        let start = some_cell[&l];
+        cell_labels[start.1 * w + start.0] = to;
+        let mut stack = vec![start];
+        while let Some((x, y)) = stack.pop() {
+            budget = budget.checked_sub(1)?;
+            for (nx, ny) in around(x, y, w, h) {
+                if kept(nx, ny) && cell_labels[ny * w + nx] == l {
+                    cell_labels[ny * w + nx] = to;
+                    stack.push((nx, ny));
+                }
+            }
+        }
+    }
+    joined.sort_unstable();
+    joined.dedup();
+    Some((delta, joined))
 }
 
 /// A rectangle of cells, `x0..=x1` by `y0..=y1`.

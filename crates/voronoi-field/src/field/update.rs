@@ -17,11 +17,12 @@
 //!   row's envelope over a window of columns checked to hold the nearest
 //!   sites of the span's cells, and widened where it did not.
 //! - Obstacle labels: looked at only about the changed cells (see
-//!   [`relabel_around`]); where an edit joins obstacles or may split one,
-//!   the grid is labelled afresh and the whole GVD marked again.
+//!   [`relabel_around`]); where an edit may split an obstacle, the grid is
+//!   labelled afresh and the whole GVD marked again.
 //! - GVD: a cell's mark depends on its own and its 4-neighbours' distance
 //!   and nearest obstacle, so the cells next to those whose `d_O` or
-//!   nearest obstacle changed are marked again.
+//!   nearest obstacle changed are marked again, and, where obstacles were
+//!   joined, the old GVD cells nearest them.
 //! - `d_V` and `ρ_V`: as for `d_O`, about the GVD cells that changed, in
 //!   the tiles that hold a cell whose `ρ_V` reads `d_V` (free, with
 //!   `d_O ≤ d_O^max`), and wherever `d_O` changed.
@@ -352,8 +353,9 @@ impl VoronoiField {
         };
         stats.prepare = t.elapsed();
         let moved = self.update_obstacle_distance(&mut kept, grid, &changes, &mut stats);
-        stats.obstacles_regrouped = !self.update_labels(&mut kept, grid, &changes);
-        let gvd_changes = self.update_gvd(&mut kept, &moved, &mut stats);
+        let joined = self.update_labels(&mut kept, grid, &changes);
+        stats.obstacles_regrouped = joined.is_none();
+        let gvd_changes = self.update_gvd(&mut kept, &moved, joined.as_deref().unwrap_or_default(), &mut stats);
         self.update_voronoi_distance(&mut kept, &gvd_changes, &moved, &mut stats);
         self.kept = Some(kept);
         self.grid.clone_from(grid);
@@ -392,28 +394,37 @@ impl VoronoiField {
     }
 
     /// The obstacle labels, about the changed cells where that settles them
-    /// (returns `true`), else afresh (`false`).
-    fn update_labels(&mut self, kept: &mut Kept, grid: &OccupancyGrid, changes: &Changes) -> bool {
+    /// (returns the labels of obstacles joined into one), else afresh
+    /// (`None`).
+    fn update_labels(&mut self, kept: &mut Kept, grid: &OccupancyGrid, changes: &Changes) -> Option<Vec<u32>> {
         let old = Sites::of_grid(&self.grid);
-        let delta =
+        let local =
             relabel_around(old, Sites::of_grid(grid), &changes.cells, &mut kept.cell_labels, &mut kept.next_label);
-        if let Some(delta) = delta {
+        if let Some((delta, joined)) = local {
             self.obstacle_count =
                 self.obstacle_count.checked_add_signed(delta).expect("no more obstacles go than there were");
-            true
+            Some(joined)
         } else {
             let labels = label(grid);
             labels.fill_cells(self.spec.width(), &mut kept.cell_labels);
             kept.next_label = labels.count as u32;
             self.obstacle_count = labels.count;
-            false
+            None
         }
     }
 
     /// The GVD: about the cells whose `d_O` or nearest obstacle changed
-    /// (`moved`), or everywhere when the obstacles were regrouped. Returns
-    /// the GVD cells that changed.
-    fn update_gvd(&mut self, kept: &mut Kept, moved: &[Option<(usize, usize)>], stats: &mut UpdateStats) -> Changes {
+    /// (`moved`), and on the old GVD cells nearest an obstacle that was
+    /// joined to another (`joined`: a join only takes GVD cells away, where
+    /// two obstacles became one), or everywhere when the obstacles were
+    /// labelled afresh. Returns the GVD cells that changed.
+    fn update_gvd(
+        &mut self,
+        kept: &mut Kept,
+        moved: &[Option<(usize, usize)>],
+        joined: &[u32],
+        stats: &mut UpdateStats,
+    ) -> Changes {
         let (w, h) = (self.spec.width(), self.spec.height());
         let (d_o, features) = (&self.obstacle_distance_m, &self.nearest_obstacle);
         if stats.obstacles_regrouped {
@@ -427,6 +438,19 @@ impl VoronoiField {
             for slot in &mut near[y.saturating_sub(1)..(y + 2).min(h)] {
                 let (lo, hi) = (lo.saturating_sub(1), (hi + 1).min(w - 1));
                 *slot = Some(slot.map_or((lo, hi), |(a, b)| (a.min(lo), b.max(hi))));
+            }
+        }
+        if !joined.is_empty() {
+            let wpr = self.gvd_words_per_row;
+            for (i, &word) in self.gvd.iter().enumerate().filter(|(_, w)| **w != 0) {
+                let y = i / wpr;
+                for x in kinopath_grid::set_bits(&[word]).map(|b| (i % wpr) * 64 + b) {
+                    let nearest = features[y * w + x] as usize;
+                    if joined.binary_search(&kept.cell_labels[nearest]).is_ok() {
+                        let slot = &mut near[y];
+                        *slot = Some(slot.map_or((x, x), |(a, b)| (a.min(x), b.max(x))));
+                    }
+                }
             }
         }
         stats.gvd_cells = near.iter().flatten().map(|(lo, hi)| hi - lo + 1).sum();
@@ -669,19 +693,36 @@ mod tests {
         assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
     }
 
+    /// A bridge joins two of three obstacles, then a block joins all three:
+    /// each join is done about the edit (the GVD between the joined ones
+    /// goes), and taking the bridge away again splits them afresh.
     #[test]
-    fn joining_two_obstacles_regroups_them() {
+    fn joining_obstacles_is_done_about_the_edit() {
         let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.5, 60, 40).unwrap());
         apply(&mut grid, &(0.1, 0.4, 10, 3, true));
         apply(&mut grid, &(0.5, 0.4, 10, 3, true));
+        apply(&mut grid, &(0.3, 0.8, 4, 4, true));
         let config = FieldConfig::default();
         let mut field = VoronoiField::build(&grid, &config).unwrap();
-        assert_eq!(field.obstacle_count(), 2);
-        // A bridge between them.
+        assert_eq!(field.obstacle_count(), 3);
+        let gvd_before = field.gvd_count();
         apply(&mut grid, &(0.25, 0.4, 16, 1, true));
         let stats = field.update(&grid).unwrap();
-        assert!(stats.obstacles_regrouped, "{stats:?}");
+        assert!(!stats.obstacles_regrouped, "{stats:?}");
+        assert_eq!(field.obstacle_count(), 2);
+        assert!(field.gvd_count() < gvd_before);
+        assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
+        // A block touching the bar and the third obstacle.
+        apply(&mut grid, &(0.3, 0.425, 2, 15, true));
+        let stats = field.update(&grid).unwrap();
+        assert!(!stats.obstacles_regrouped, "{stats:?}");
         assert_eq!(field.obstacle_count(), 1);
+        assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
+        // The bridge taken away: the left bar is cut off again.
+        apply(&mut grid, &(0.25, 0.4, 3, 1, false));
+        let stats = field.update(&grid).unwrap();
+        assert!(stats.obstacles_regrouped, "{stats:?}");
+        assert_eq!(field.obstacle_count(), 2);
         assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
     }
 }
