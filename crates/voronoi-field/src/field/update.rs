@@ -70,8 +70,9 @@ pub struct UpdateStats {
     pub gvd_cells: usize,
     /// Cells whose `d_V` and `ρ_V` were computed again.
     pub field_cells: usize,
-    /// The edit joined obstacles or may have split one, so the obstacles were
-    /// labelled afresh and the whole GVD marked again.
+    /// The edit may have split an obstacle (or joined ones too large to
+    /// relabel about the edit), so the obstacles were labelled afresh and
+    /// the whole GVD marked again.
     pub obstacles_regrouped: bool,
     /// The grid's size or geometry differed, so the field was built afresh.
     pub rebuilt: bool,
