@@ -4,6 +4,7 @@
 //! row in parallel.
 
 use crate::edt::{NONE, Sites};
+use crate::rect::Rect;
 use kinopath_grid::OccupancyGrid;
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -49,7 +50,8 @@ impl Labels {
     }
 }
 
-fn find(parent: &mut [u32], mut i: u32) -> u32 {
+/// The root of `i` in a union–find forest, halving the path on the way.
+pub(crate) fn find(parent: &mut [u32], mut i: u32) -> u32 {
     while parent[i as usize] != i {
         parent[i as usize] = parent[parent[i as usize] as usize];
         i = parent[i as usize];
@@ -129,13 +131,13 @@ fn around(x: usize, y: usize, w: usize, h: usize) -> impl Iterator<Item = (usize
 /// small beside them (an edit in one place), else a sorted list (cells
 /// spread far apart).
 enum Waiting {
-    Map(Bounds, Vec<bool>),
+    Map(Rect, Vec<bool>),
     Sorted(Vec<((usize, usize), bool)>),
 }
 
 impl Waiting {
     fn of(cells: &[(usize, usize)]) -> Self {
-        let bounds = Bounds::of(cells.iter().copied());
+        let bounds = Rect::of(cells.iter().copied());
         if bounds.area() <= LOOK_PER_CELL * cells.len() + LOOK_BASE {
             let mut map = vec![false; bounds.area()];
             for &(x, y) in cells {
@@ -225,7 +227,7 @@ fn removals_leave_obstacles_whole(old: Sites<'_>, new: Sites<'_>, changed: &[(us
     let kept = |x: usize, y: usize| old.has(x, y) && new.has(x, y);
     let mut delta = 0isize;
     for group in groups(changed.iter().copied().filter(|&(x, y)| old.has(x, y)), w, h) {
-        let bounds = Bounds::of(group.iter().copied()).grown(2, w, h);
+        let bounds = Rect::of(group.iter().copied()).grown(2, w, h);
         if bounds.area() > LOOK_PER_CELL * group.len() + LOOK_BASE {
             return None;
         }
@@ -350,49 +352,6 @@ fn label_additions(
     joined.sort_unstable();
     joined.dedup();
     Some((delta, joined))
-}
-
-/// A rectangle of cells, `x0..=x1` by `y0..=y1`.
-#[derive(Clone, Copy, Debug)]
-struct Bounds {
-    x0: usize,
-    y0: usize,
-    x1: usize,
-    y1: usize,
-}
-
-impl Bounds {
-    /// The smallest rectangle holding `cells` (at least one).
-    fn of(cells: impl Iterator<Item = (usize, usize)>) -> Self {
-        cells.fold(Bounds { x0: usize::MAX, y0: usize::MAX, x1: 0, y1: 0 }, |b, (x, y)| Bounds {
-            x0: b.x0.min(x),
-            y0: b.y0.min(y),
-            x1: b.x1.max(x),
-            y1: b.y1.max(y),
-        })
-    }
-
-    /// Grown by `by` cells on every side, within a `w × h` grid.
-    fn grown(self, by: usize, w: usize, h: usize) -> Self {
-        Bounds {
-            x0: self.x0.saturating_sub(by),
-            y0: self.y0.saturating_sub(by),
-            x1: (self.x1 + by).min(w - 1),
-            y1: (self.y1 + by).min(h - 1),
-        }
-    }
-
-    fn area(self) -> usize {
-        (self.x1 - self.x0 + 1) * (self.y1 - self.y0 + 1)
-    }
-
-    fn holds(self, x: usize, y: usize) -> bool {
-        (self.x0..=self.x1).contains(&x) && (self.y0..=self.y1).contains(&y)
-    }
-
-    fn index(self, x: usize, y: usize) -> usize {
-        (y - self.y0) * (self.x1 - self.x0 + 1) + (x - self.x0)
-    }
 }
 
 #[cfg(test)]

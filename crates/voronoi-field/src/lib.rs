@@ -65,6 +65,7 @@
 mod edt;
 mod field;
 mod labels;
+mod rect;
 
 pub use field::{FieldTimings, Sample, UpdateStats, VoronoiField};
 

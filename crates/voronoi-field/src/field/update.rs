@@ -31,7 +31,8 @@ use super::gvd::{mark_gvd, mark_gvd_spans};
 use super::{VoronoiField, rho_of_rows};
 use crate::FieldError;
 use crate::edt::{Edges, NONE, Sites, Span, transform_into, transform_spans};
-use crate::labels::{label, relabel_around};
+use crate::labels::{find, label, relabel_around};
+use crate::rect::Rect;
 use kinopath_grid::OccupancyGrid;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
@@ -88,33 +89,6 @@ const MAX_BOXES: usize = 16;
 /// Side of the tiles by which changed cells are gathered into boxes.
 const TILE: usize = 32;
 
-/// A rectangle of cells, `x0..=x1` by `y0..=y1`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Rect {
-    x0: usize,
-    y0: usize,
-    x1: usize,
-    y1: usize,
-}
-
-impl Rect {
-    fn cell(x: usize, y: usize) -> Self {
-        Rect { x0: x, y0: y, x1: x, y1: y }
-    }
-
-    fn union(self, o: Self) -> Self {
-        Rect { x0: self.x0.min(o.x0), y0: self.y0.min(o.y0), x1: self.x1.max(o.x1), y1: self.y1.max(o.y1) }
-    }
-
-    /// Distance between the nearest cells of two rectangles, in cells.
-    fn gap(self, o: Self) -> f64 {
-        let gap =
-            |lo: usize, hi: usize, o_lo: usize, o_hi: usize| (o_lo.saturating_sub(hi) + lo.saturating_sub(o_hi)) as f64;
-        let (dx, dy) = (gap(self.x0, self.x1, o.x0, o.x1), gap(self.y0, self.y1, o.y0, o.y1));
-        (dx * dx + dy * dy).sqrt()
-    }
-}
-
 /// The cells where two bit grids of one layout differ.
 struct Changes {
     /// Per column, the lowest and highest changed row.
@@ -157,18 +131,18 @@ impl Changes {
             same
         });
         // Groups by a union–find over tiles that touch, found in the sorted list.
-        let mut parent: Vec<usize> = (0..tiles.len()).collect();
+        let mut parent: Vec<u32> = (0..tiles.len() as u32).collect();
         for (i, &((ty, tx), _)) in tiles.iter().enumerate() {
             for (ny, nx) in [(ty, tx + 1), (ty + 1, tx.wrapping_sub(1)), (ty + 1, tx), (ty + 1, tx + 1)] {
                 if let Ok(j) = tiles.binary_search_by_key(&(ny, nx), |t| t.0) {
-                    let (a, b) = (root(&mut parent, i), root(&mut parent, j));
-                    parent[a.max(b)] = a.min(b);
+                    let (a, b) = (find(&mut parent, i as u32), find(&mut parent, j as u32));
+                    parent[a.max(b) as usize] = a.min(b);
                 }
             }
         }
         let mut boxes: Vec<Option<Rect>> = vec![None; tiles.len()];
         for (i, &(_, tile)) in tiles.iter().enumerate() {
-            let r = root(&mut parent, i);
+            let r = find(&mut parent, i as u32) as usize;
             boxes[r] = Some(boxes[r].map_or(tile, |b| b.union(tile)));
         }
         let boxes: Vec<Rect> = boxes.into_iter().flatten().collect();
@@ -178,15 +152,6 @@ impl Changes {
             boxes
         }
     }
-}
-
-/// The root of `i` in a union–find forest, halving the path on the way.
-fn root(parent: &mut [usize], mut i: usize) -> usize {
-    while parent[i] != i {
-        parent[i] = parent[parent[i]];
-        i = parent[i];
-    }
-    i
 }
 
 /// The words where two bit grids of one layout differ: `(row, word, bits)`.
