@@ -510,6 +510,17 @@ mod tests {
         )
     }
 
+    /// A free grid of `w × h` cells of `resolution_m`, at the origin.
+    fn free_grid(resolution_m: f64, w: usize, h: usize) -> OccupancyGrid {
+        OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), resolution_m, w, h).unwrap())
+    }
+
+    /// `field` holds what a fresh build on `grid` would.
+    #[track_caller]
+    fn assert_is_fresh(field: &VoronoiField, grid: &OccupancyGrid, config: &FieldConfig) {
+        assert_eq!(contents(field), contents(&VoronoiField::build(grid, config).unwrap()));
+    }
+
     /// A rectangle set to occupied or free: `(x, y, width, height, occupied)`
     /// with the corner as a fraction of the grid.
     type Edit = (f64, f64, usize, usize, bool);
@@ -567,13 +578,13 @@ mod tests {
 
     #[test]
     fn an_unchanged_grid_changes_nothing_and_another_size_rebuilds() {
-        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.5, 90, 70).unwrap());
+        let mut grid = free_grid(0.5, 90, 70);
         apply(&mut grid, &(0.2, 0.2, 5, 5, true));
         apply(&mut grid, &(0.7, 0.6, 5, 5, true));
         let config = FieldConfig::default();
         let mut field = VoronoiField::build(&grid, &config).unwrap();
         assert_eq!(field.update(&grid).unwrap().changed_cells, 0);
-        let other = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.5, 30, 20).unwrap());
+        let other = free_grid(0.5, 30, 20);
         assert!(field.update(&other).unwrap().rebuilt);
         assert_eq!(contents(&field), contents(&VoronoiField::build(&other, &config).unwrap()));
     }
@@ -583,7 +594,7 @@ mod tests {
     #[test]
     fn a_small_edit_computes_only_what_is_near_it() {
         let (w, h) = (480, 320);
-        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, w, h).unwrap());
+        let mut grid = free_grid(0.1, w, h);
         for (x, y) in (0..16_usize).flat_map(|i| (0..10_usize).map(move |j| (i * 30 + 10, j * 30 + 10))) {
             apply(&mut grid, &(x as f64 / w as f64, y as f64 / h as f64, 4, 4, true));
         }
@@ -594,7 +605,7 @@ mod tests {
         assert_eq!(stats.changed_cells, 1);
         assert!(!stats.obstacles_regrouped && !stats.rebuilt);
         assert!(stats.obstacle_cells < w * h / 20 && stats.field_cells < w * h / 10, "{stats:?}");
-        assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
+        assert_is_fresh(&field, &grid, &config);
     }
 
     /// Long runs of scattered edits (more boxes than are kept apart, single
@@ -613,7 +624,7 @@ mod tests {
             (8300, 34, FieldConfig { alpha_m: 1.0, d_o_max_m: 3.0 }),
             (300, 260, FieldConfig { alpha_m: 0.1, d_o_max_m: 0.2 }),
         ] {
-            let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.25, w, h).unwrap());
+            let mut grid = free_grid(0.25, w, h);
             for _ in 0..40 {
                 let (x, y, rw, rh) = (next(w), next(h), 1 + next(12), 1 + next(12));
                 apply(&mut grid, &(x as f64 / w as f64, y as f64 / h as f64, rw, rh, true));
@@ -636,7 +647,7 @@ mod tests {
 
     #[test]
     fn cutting_an_obstacle_in_two_regroups_it() {
-        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.5, 60, 40).unwrap());
+        let mut grid = free_grid(0.5, 60, 40);
         apply(&mut grid, &(0.1, 0.4, 40, 2, true));
         apply(&mut grid, &(0.5, 0.8, 5, 5, true));
         let config = FieldConfig::default();
@@ -651,12 +662,12 @@ mod tests {
         let stats = field.update(&grid).unwrap();
         assert!(stats.obstacles_regrouped, "{stats:?}");
         assert_eq!(field.obstacle_count(), 3);
-        assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
+        assert_is_fresh(&field, &grid, &config);
         // Taking the whole second obstacle away.
         apply(&mut grid, &(0.5, 0.8, 5, 5, false));
         field.update(&grid).unwrap();
         assert_eq!(field.obstacle_count(), 2);
-        assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
+        assert_is_fresh(&field, &grid, &config);
     }
 
     /// A bridge joins two of three obstacles, then a block joins all three:
@@ -664,7 +675,7 @@ mod tests {
     /// goes), and taking the bridge away again splits them afresh.
     #[test]
     fn joining_obstacles_is_done_about_the_edit() {
-        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.5, 60, 40).unwrap());
+        let mut grid = free_grid(0.5, 60, 40);
         apply(&mut grid, &(0.1, 0.4, 10, 3, true));
         apply(&mut grid, &(0.5, 0.4, 10, 3, true));
         apply(&mut grid, &(0.3, 0.8, 4, 4, true));
@@ -677,18 +688,18 @@ mod tests {
         assert!(!stats.obstacles_regrouped, "{stats:?}");
         assert_eq!(field.obstacle_count(), 2);
         assert!(field.gvd_count() < gvd_before);
-        assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
+        assert_is_fresh(&field, &grid, &config);
         // A block touching the bar and the third obstacle.
         apply(&mut grid, &(0.3, 0.425, 2, 15, true));
         let stats = field.update(&grid).unwrap();
         assert!(!stats.obstacles_regrouped, "{stats:?}");
         assert_eq!(field.obstacle_count(), 1);
-        assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
+        assert_is_fresh(&field, &grid, &config);
         // The bridge taken away: the left bar is cut off again.
         apply(&mut grid, &(0.25, 0.4, 3, 1, false));
         let stats = field.update(&grid).unwrap();
         assert!(stats.obstacles_regrouped, "{stats:?}");
         assert_eq!(field.obstacle_count(), 2);
-        assert_eq!(contents(&field), contents(&VoronoiField::build(&grid, &config).unwrap()));
+        assert_is_fresh(&field, &grid, &config);
     }
 }
