@@ -75,17 +75,25 @@ fn round_to(v: Real, decimals: i32) -> Real {
     (v * scale).round() / scale
 }
 
-/// `scenario` turned by `rotation_rad` about the origin, after mirroring it
-/// in the x axis when `mirror` (y and headings negated): the same problem
-/// in another pose of the world, to judge a planner or a tracker on more
-/// than the layouts it was built on. A map of obstacles gets bounds that
+/// `scenario` turned by `rotation_rad` about the centre of its bounds, after
+/// mirroring it in the horizontal line through that centre when `mirror`
+/// (y about the centre and headings negated): the same problem in another
+/// pose of the world, to judge a planner or a tracker on more than the
+/// layouts it was built on. Turning about the map's own centre keeps it
+/// where it was, so a map far from the origin (TPCAP's cases lie some
+/// 10⁹ m out) stays within the coordinate limit. A map of obstacles gets bounds that
 /// hold the turned ones; a ROS map cannot be turned and is returned as it is.
 #[must_use]
 pub fn turned(scenario: &Scenario, rotation_rad: Real, mirror: bool) -> Scenario {
     let (s, c) = rotation_rad.sin_cos();
+    let centre = match &scenario.map {
+        MapSource::Obstacles { bounds, .. } => [0.5 * (bounds.min_x + bounds.max_x), 0.5 * (bounds.min_y + bounds.max_y)],
+        _ => [0.0; 2],
+    };
     let point = |p: [Real; 2]| {
-        let (x, y) = (p[0], if mirror { -p[1] } else { p[1] });
-        [c * x - s * y, s * x + c * y]
+        let (x, y) = (p[0] - centre[0], p[1] - centre[1]);
+        let y = if mirror { -y } else { y };
+        [centre[0] + c * x - s * y, centre[1] + s * x + c * y]
     };
     let heading = |theta: Real| (if mirror { -theta } else { theta }) + rotation_rad;
     let pose = |p: &Pose2| {
@@ -366,6 +374,7 @@ pub fn parking_bay(bay: usize) -> Option<Scenario> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::FRAC_PI_4;
 
     #[test]
     fn splitmix_matches_reference_values() {
@@ -399,5 +408,36 @@ mod tests {
         assert!(builtin("random-100:x").unwrap().is_err());
         assert!(builtin("nothing").is_none());
         assert_eq!(builtin("parking").unwrap().unwrap().name, "parking");
+    }
+
+    /// A map far from the origin (TPCAP's lie some 10⁹ m out) is turned
+    /// about its own centre: it stays where it was and within the limit.
+    #[test]
+    fn a_far_map_is_turned_about_its_centre() {
+        let (dx, dy) = (7e9, -8e9);
+        let shift = |p: [Real; 2]| [p[0] + dx, p[1] + dy];
+        let mut far = parking();
+        let MapSource::Obstacles { bounds, obstacles, .. } = &mut far.map else { panic!("obstacles") };
+        for o in obstacles.iter_mut() {
+            match o {
+                Obstacle::Polygon { vertices } => vertices.iter_mut().for_each(|v| *v = shift(*v)),
+                Obstacle::Rectangle { centre, .. } => *centre = shift(*centre),
+                _ => panic!("parking has polygons and rectangles"),
+            }
+        }
+        let b = *bounds;
+        *bounds = Bounds { min_x: b.min_x + dx, max_x: b.max_x + dx, min_y: b.min_y + dy, max_y: b.max_y + dy };
+        let centre = [0.5 * (bounds.min_x + bounds.max_x), 0.5 * (bounds.min_y + bounds.max_y)];
+        for pose in [&mut far.start, &mut far.goal] {
+            *pose = Pose2::new(pose.x() + dx, pose.y() + dy, pose.theta());
+        }
+        for (angle, mirror) in [(FRAC_PI_4, false), (PI, true), (3.0 * FRAC_PI_4, false)] {
+            let t = turned(&far, angle, mirror);
+            t.resolve(std::path::Path::new("")).unwrap_or_else(|e| panic!("{}: {e}", t.name));
+            let MapSource::Obstacles { bounds, .. } = &t.map else { panic!("obstacles") };
+            let turned_centre = [0.5 * (bounds.min_x + bounds.max_x), 0.5 * (bounds.min_y + bounds.max_y)];
+            assert!((turned_centre[0] - centre[0]).abs() < 1e-3, "{turned_centre:?} against {centre:?}");
+            assert!((turned_centre[1] - centre[1]).abs() < 1e-3, "{turned_centre:?} against {centre:?}");
+        }
     }
 }
