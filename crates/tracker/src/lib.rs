@@ -24,17 +24,18 @@
 //!
 //! **Longitudinal control.** A PI loop with the profile's acceleration as
 //! feed-forward follows the profile's speed within the acceleration limits,
-//! under a braking curve at 70 % of the deceleration limit, and creeps at the
-//! end of each segment until the vehicle is within the stop tolerance of the
-//! cusp or goal, braking there just as hard as stopping needs; it stops before
-//! changing direction, and before moving off it turns the wheels at rest to
-//! the curvature the segment begins with
-//! ([`TrackerConfig::align_at_rest_rad`]). A segment that ends in a short
-//! hook (its steering jumping by a swing within the last 0.3 m, as an exact
-//! ending can) is stopped before the hook as at a cusp (when
-//! [`TrackerConfig::align_at_rest_rad`] is set, as by default); the wheels are set
-//! at rest to the one angle that turns the heading onto the stop's over the
-//! distance left, and held there to the stop.
+//! under braking curves at 70 % of the deceleration limit towards the stop
+//! and towards every slower point of the profile ahead (a kink, where the
+//! wheels swing), and creeps at the end of each segment until one step of
+//! creeping is left to the cusp or goal, braking there just as hard as
+//! stopping needs; it stops before changing direction, and before moving
+//! off it turns the wheels at rest to the curvature the segment begins with
+//! ([`TrackerConfig::align_at_rest_rad`]). A segment that ends in short
+//! hooks (its steering turning by a swing within the last 0.3 m, as an exact
+//! ending or the last strokes into a pocket do) is stopped before each hook
+//! as at a cusp (when [`TrackerConfig::align_at_rest_rad`] is set, as by
+//! default); the wheels are set at rest to the one angle that turns the
+//! heading onto the hook's end over its length, and held there to its end.
 //!
 //! ```
 //! use kinopath_tracker::{TrackerConfig, track};
@@ -58,7 +59,7 @@ pub use kinopath_vehicle_model::SteeringReversals;
 use kinopath_vehicle_model::{
     BicycleInput, Pose2, Real, VehicleParams, normalize_angle, simulate_step, steer_from_curvature,
 };
-use kinopath_velocity_profile::Trajectory;
+use kinopath_velocity_profile::{Trajectory, TrajectoryPoint};
 
 /// Within this distance of leaving or reaching a stop the vehicle may creep
 /// faster than the profile (which is 0 there), m.
@@ -134,8 +135,10 @@ pub struct TrackerConfig {
     pub speed_ki_per_s2: Real,
     /// Speed at which the vehicle creeps to a stop point, m/s.
     pub creep_speed_mps: Real,
-    /// Distance to a stop point (a cusp, the goal, or the start of a last
-    /// hook) at which the vehicle stops, m.
+    /// A stop point (a cusp, the goal, or the start of a last hook) is
+    /// reached when the vehicle is at rest within this of it, m. It creeps
+    /// on until one step of creeping (`creep_speed_mps × dt_s`) is left, or
+    /// this if less, and brakes there.
     pub stop_tolerance_m: Real,
     /// Before moving off from rest (at the start, at every cusp and before a
     /// last hook of a segment, see the crate documentation) the
@@ -360,36 +363,73 @@ impl Noise {
     }
 }
 
-/// Where the stretch `lo..=hi` of one gear ends in a hook: within
-/// [`CREEP_ZONE_M`] of its end and more than the stop tolerance from it, the
-/// point about which the path's steering (of its curvature, from the point
-/// before to the point after: equation 6 spreads a kink over two steps)
-/// jumps the most, if by more than a swing ([`SWING_RAD`]). A hook that
-/// short is over before the wheels, turning at their rate, have swung into
-/// it while the vehicle creeps on, and the heading it turns is lost at the
-/// goal; stopping before it, the wheels are swung at rest (as at a cusp) to
-/// the angle that turns the heading onto the stop's over the distance left,
-/// and held (the path's feedback would only wobble them over a few
-/// centimetres). Without [`TrackerConfig::align_at_rest_rad`] nothing is
-/// swung at rest, and no stretch is split.
-fn final_hook(
+/// The share of the deceleration limit the tracker brakes at on its own
+/// braking curves, leaving the rest for the speed loop to catch up with.
+const BRAKING: Real = 0.7;
+
+/// For each point of one gear's stretch, the highest speed from which the
+/// vehicle, braking at `decel`, comes down to the profile's speed at every
+/// point after it (and at it) by the time it gets there: the profile's
+/// slower points ahead (where the wheels swing at a kink) seen from afar.
+/// Braking into a kink on the speed loop alone, the vehicle comes in fast,
+/// the wheels swing late, and the heading lost has the feedback steer past
+/// the path's angle (to the lock) and back: a correction the path never
+/// asked for.
+fn braking_ahead(pts: &[TrajectoryPoint], decel: Real) -> Vec<Real> {
+    // An interval is entered at the lower of its ends' speeds: the wheels'
+    // command, interpolated along it, swings from its start.
+    let mut out: Vec<Real> =
+        pts.iter().zip(pts.iter().skip(1).chain(pts.last())).map(|(p, next)| p.v_mps.min(next.v_mps)).collect();
+    for k in (0..pts.len().saturating_sub(1)).rev() {
+        let from_next = (out[k + 1] * out[k + 1] + 2.0 * decel * (pts[k + 1].s_m - pts[k].s_m)).sqrt();
+        out[k] = out[k].min(from_next);
+    }
+    out
+}
+
+/// Where the stretch `lo..=hi` of one gear ends in hooks: within
+/// [`CREEP_ZONE_M`] of its end and more than the stop tolerance from it, each
+/// point where the path's steering (of the curvature of the arcs between its
+/// poses, exact for a path of arcs) turns by more than a swing
+/// ([`SWING_RAD`]), in order. A hook that short is over before the wheels,
+/// turning at their rate, have swung into it while the vehicle creeps on,
+/// and the heading it turns is lost at the goal; stopping before it, the
+/// wheels are swung at rest (as at a cusp) to the angle that turns the
+/// heading onto the hook's end over its length, and held (the path's
+/// feedback would only wobble them over a few centimetres). The last
+/// strokes into a pocket are such hooks one after another. Without
+/// [`TrackerConfig::align_at_rest_rad`] nothing is swung at rest, and no
+/// stretch is split.
+fn final_hooks(
     trajectory: &Trajectory,
     vehicle: &VehicleParams,
     config: &TrackerConfig,
     lo: usize,
     hi: usize,
-) -> Option<usize> {
-    config.align_at_rest_rad?;
+) -> Vec<usize> {
+    if config.align_at_rest_rad.is_none() {
+        return Vec::new();
+    }
     let pts = &trajectory.points;
-    let steer = |k: usize| steer_from_curvature(vehicle.wheelbase_m(), pts[k].kappa);
-    ((lo + 1)..hi)
+    let pose = |k: usize| Pose2::new(pts[k].x, pts[k].y, pts[k].theta);
+    // The wheel angle of the arc from point `k` to the next, signed as the
+    // profile's curvature is (per signed distance).
+    let steer = |k: usize| {
+        let (a, b) = (pose(k), pose(k + 1));
+        let chord = a.distance_to(&b);
+        let turn = normalize_angle(b.theta() - a.theta());
+        let kappa = if chord > 0.0 { 2.0 * (0.5 * turn).sin() / chord } else { 0.0 };
+        let sign = if pts[k + 1].reverse { -1.0 } else { 1.0 };
+        steer_from_curvature(vehicle.wheelbase_m(), sign * kappa)
+    };
+    let mut hooks: Vec<usize> = ((lo + 1)..hi)
         .rev()
         .take_while(|&k| pts[hi].s_m - pts[k].s_m < CREEP_ZONE_M)
         .filter(|&k| pts[hi].s_m - pts[k].s_m > config.stop_tolerance_m)
-        .map(|k| (k, (steer(k + 1) - steer(k - 1)).abs()))
-        .filter(|&(_, jump)| jump > SWING_RAD)
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(k, _)| k)
+        .filter(|&k| (steer(k) - steer(k - 1)).abs() > SWING_RAD)
+        .collect();
+    hooks.reverse();
+    hooks
 }
 
 /// The reference point nearest to `pose` on the polyline `points[lo..=hi]`,
@@ -471,11 +511,11 @@ pub fn track_from(
     let goal = Pose2::new(last.x, last.y, last.theta);
     let gears: Vec<usize> =
         std::iter::once(0).chain(trajectory.cusps.iter().copied()).chain(std::iter::once(pts.len() - 1)).collect();
-    // Each gear's stretch, split before a last hook (see `final_hook`): the
-    // vehicle stops there, swings its wheels at rest and drives the hook.
+    // Each gear's stretch, split before its last hooks (see `final_hooks`):
+    // the vehicle stops there, swings its wheels at rest and drives the hook.
     let mut bounds = vec![0];
     for pair in gears.windows(2) {
-        bounds.extend(final_hook(trajectory, vehicle, config, pair[0], pair[1]));
+        bounds.extend(final_hooks(trajectory, vehicle, config, pair[0], pair[1]));
         bounds.push(pair[1]);
     }
     let mut noise = config.disturbance.as_ref().map(|d| Noise(d.seed));
@@ -502,6 +542,7 @@ pub fn track_from(
         let reverse = pts[(lo + 1).min(hi)].reverse;
         let sign = if reverse { -1.0 } else { 1.0 };
         let (mut index, mut integral) = (lo, 0.0);
+        let ahead = braking_ahead(&pts[lo..=hi], BRAKING * vehicle.max_decel_mps2());
         let mut speed_integral = 0.0;
         let mut aligning = config.align_at_rest_rad.is_some();
         // A last hook is driven on one steering angle, set at rest: the
@@ -616,7 +657,18 @@ pub fn track_from(
             let top = if reverse { vehicle.max_reverse_speed_mps() } else { vehicle.max_forward_speed_mps() };
             // A braking curve at 70 % of the deceleration limit, leaving the rest
             // for the speed loop to catch up with.
-            let braking = (2.0 * 0.7 * vehicle.max_decel_mps2() * remaining).sqrt();
+            let decel = vehicle.max_decel_mps2();
+            let braking = (2.0 * BRAKING * decel * remaining).sqrt();
+            // The same curve towards each of the profile's slower points
+            // ahead (where the wheels swing at a kink), so that the vehicle is
+            // down to their speed as it reaches them: braking into a kink on
+            // the speed loop alone, it comes in fast, the wheels swing late
+            // and the heading lost has the feedback steer past the path's
+            // angle (to the lock) and back, a correction the path never asked
+            // for.
+            let next = (i + 1).min(hi);
+            let s_now = pts[i].s_m + frac.clamp(0.0, 1.0) * (pts[next].s_m - pts[i].s_m);
+            let braking = braking.min((ahead[next - lo].powi(2) + 2.0 * BRAKING * decel * (pts[next].s_m - s_now)).sqrt());
             // Creeping only to leave a stop and to reach one: in between the
             // profile's own low speeds (a steering-rate limit at a kink) hold,
             // above a floor that keeps the vehicle from stalling.
@@ -636,7 +688,9 @@ pub fn track_from(
             } else {
                 Real::INFINITY
             };
-            let v_ref = if remaining <= config.stop_tolerance_m {
+            // Braking from creeping speed at a step's distance from the stop
+            // point, the vehicle stops within millimetres of it.
+            let v_ref = if remaining <= (config.creep_speed_mps * config.dt_s).min(config.stop_tolerance_m) {
                 0.0
             } else {
                 v_profile.max(floor).min(braking).min(top).min(catch_up.max(0.1 * config.creep_speed_mps))
@@ -841,6 +895,72 @@ mod tests {
             let drive = track_from(&traj, &car, &moving_off, None).unwrap();
             assert!(drive.metrics.reached_goal && drive.metrics.goal_position_error_m < 0.05, "{:?}", drive.metrics);
         }
+    }
+
+    /// Strokes of `(curvature, length)` in turn, each sampled every
+    /// `spacing` or closer, gears alternating from forwards, from `start`.
+    fn strokes(start: Pose2, gears: &[&[(Real, Real)]], spacing: Real) -> Vec<PathPoint> {
+        let mut out = vec![PathPoint { pose: start, reverse: false }];
+        for (g, gear) in gears.iter().enumerate() {
+            let reverse = g % 2 == 1;
+            for &(kappa, length) in *gear {
+                let from = out.last().unwrap().pose;
+                let n = (length / spacing).ceil();
+                for k in 1..=n as usize {
+                    let s = length * k as Real / n;
+                    out.push(PathPoint { pose: arc_pose(from, kappa, if reverse { -s } else { s }), reverse });
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn the_last_strokes_into_a_pocket_are_each_driven_as_a_hook() {
+        // A pocket's way in: after an approach, gears of a few centimetres
+        // to a few decimetres, each of strokes at full lock one way, straight
+        // and full lock the other way, as the pocket search gives them. Each
+        // stroke within the last 0.3 m of its gear is driven on its own
+        // angle from rest, and each gear crept to within a step of its end:
+        // every stop within 1.2 mm and 0.012° (with one hook a gear, stopped
+        // when 2 cm were left, 4.8 mm and 0.1°).
+        let car = VehicleParams::tpcap();
+        let k = car.kappa_max();
+        let shuffle: &[(Real, Real)] = &[(k, 0.12), (0.0, 0.05), (-k, 0.15)];
+        let back: &[(Real, Real)] = &[(-k, 0.1), (k, 0.14)];
+        let approach: &[(Real, Real)] = &[(0.0, 3.0), (k, 0.12), (-k, 0.12)];
+        let mut gears = vec![approach];
+        for _ in 0..6 {
+            gears.extend([back, shuffle]);
+        }
+        let path = strokes(Pose2::new(0.0, 0.0, 0.3), &gears, 0.07);
+        let traj = profile(&path, &car, &ProfileConfig::default()).unwrap();
+        let drive = track(&traj, &car, &TrackerConfig::for_vehicle(&car)).unwrap();
+        let m = &drive.metrics;
+        assert!(m.reached_goal, "{m:?}");
+        assert_eq!(m.segment_stops.len(), gears.len());
+        for (g, stop) in m.segment_stops.iter().enumerate() {
+            assert!(stop.position_m < 0.002 && stop.heading_rad < 0.05_f64.to_radians(), "gear {g}: {stop:?}");
+        }
+    }
+
+    #[test]
+    fn a_kink_is_braked_for_and_the_wheels_swing_onto_the_new_arc() {
+        // The bus on 8 m at 90 % of full lock one way and 8 m the other: the
+        // wheels swing lock to lock at the kink. Braking into it on the speed
+        // loop alone, the bus came in fast, the wheels swung late, and the
+        // feedback caught the lost heading by steering 0.042 rad past the new
+        // arc's angle; braked for from afar, it is 0.014 rad.
+        let bus = VehicleParams::gaz_a65r32();
+        let kappa = 0.9 * bus.kappa_max();
+        let path = strokes(Pose2::new(0.0, 0.0, 0.0), &[&[(kappa, 8.0), (-kappa, 8.0)]], 0.1);
+        let traj = profile(&path, &bus, &ProfileConfig::default()).unwrap();
+        let drive = track(&traj, &bus, &TrackerConfig { record_every: 1, ..TrackerConfig::for_vehicle(&bus) }).unwrap();
+        let m = &drive.metrics;
+        assert!(m.reached_goal && m.goal_position_error_m < 0.005, "{m:?}");
+        let arc = steer_from_curvature(bus.wheelbase_m(), -kappa);
+        let past = drive.states.iter().map(|s| arc - s.steer_rad).fold(Real::NEG_INFINITY, Real::max);
+        assert!(past < 0.02, "the wheels went {past} rad past the arc's angle");
     }
 
     #[test]
