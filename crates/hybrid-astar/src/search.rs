@@ -105,6 +105,14 @@ pub struct SearchConfig {
     /// Cost per radian of change in steering between motions, m; `None`
     /// means 0.06 minimum turning radii (0.2 m for the TPCAP car).
     pub steer_change_penalty_m: Option<Real>,
+    /// Cost of each reversal of the steering along the path (the wheels
+    /// turned back the other way, as from turning left to straightening),
+    /// m; `None` means half a minimum turning radius (1.7 m for the TPCAP
+    /// car, 2.7 m for the bus, 0.5 m for a 0.5 m robot). A turn left, a
+    /// straight and a turn left again turns the wheels back twice; the
+    /// tracker counts each as a direction correction. Analytic shots are
+    /// charged alike.
+    pub steer_reversal_penalty_m: Option<Real>,
     /// How long the search from the start goes on after the first analytic
     /// shot that gets through, as a multiple of the expansions it took to find
     /// it: it keeps trying shots, and stops when no open node's estimate is
@@ -113,8 +121,7 @@ pub struct SearchConfig {
     /// estimates). The first shot is the cheapest from its node, not the
     /// cheapest path: on open maps it is often a long stretch in reverse from
     /// far off, which a few more expansions replace (`random-100` seeds 1–20:
-    /// 8 paths with reversing, 702 m of it, with 0; 2 paths, 150 m, with 1,
-    /// for 1.3 % more expansions and 11 % less cost).
+    /// 8 paths with reversing, 918 m of it, with 0; 2 paths, 130 m, with 1).
     pub shot_patience: Real,
     /// The same for the search from the goal (infinite by default: it waits
     /// for the estimates). Its shots aim at a start in the open and get
@@ -224,6 +231,7 @@ impl Default for SearchConfig {
             switch_penalty_m: None,
             steer_penalty: 0.05,
             steer_change_penalty_m: None,
+            steer_reversal_penalty_m: None,
             shot_patience: 1.0,
             shot_patience_from_goal: Real::INFINITY,
             gear_rate_heuristic_from_goal: true,
@@ -455,10 +463,16 @@ struct Node {
     placed: PlacedPose,
     reverse: bool,
     steer: Real,
+    /// The sign of the last change of `steer` along the path to this node
+    /// (0 before any).
+    turning: i8,
     g: Real,
     parent: u32,
     key: Key,
 }
+
+/// Changes of the wheel angle smaller than this are no change, rad.
+const STEER_EPSILON_RAD: Real = 1e-9;
 
 /// Closed-set cell: x, y, heading bin, direction.
 type Key = (i32, i32, u16, bool);
@@ -522,6 +536,7 @@ struct Resolved {
     shot_steer_rad: Real,
     switch_m: Real,
     steer_change_m: Real,
+    steer_reversal_m: Real,
 }
 
 /// A configuration error; the value is written as Rust's `Debug` writes it,
@@ -577,6 +592,9 @@ impl SearchConfig {
         non_negative("steer_penalty", self.steer_penalty)?;
         if let Some(p) = self.steer_change_penalty_m {
             non_negative("steer_change_penalty_m", p)?;
+        }
+        if let Some(p) = self.steer_reversal_penalty_m {
+            non_negative("steer_reversal_penalty_m", p)?;
         }
         non_negative("min_segment_m", self.min_segment_m)?;
         for (field, patience) in
@@ -642,6 +660,9 @@ impl SearchConfig {
             steer_change_m: self
                 .steer_change_penalty_m
                 .unwrap_or(Self::STEER_CHANGE_PER_RADIUS * vehicle.min_turning_radius_m()),
+            steer_reversal_m: self
+                .steer_reversal_penalty_m
+                .unwrap_or(Self::STEER_REVERSAL_PER_RADIUS * vehicle.min_turning_radius_m()),
         };
         resolved.max_expansions = self.expansion_limit(&resolved);
         resolved
@@ -681,6 +702,9 @@ impl SearchConfig {
     /// The steering-change cost per radian per minimum turning radius when
     /// `steer_change_penalty_m` is `None`.
     pub const STEER_CHANGE_PER_RADIUS: Real = 0.06;
+    /// The cost of a reversal of the steering per minimum turning radius
+    /// when `steer_reversal_penalty_m` is `None`.
+    pub const STEER_REVERSAL_PER_RADIUS: Real = 0.5;
 
     /// σ for `vehicle`, m: the setting, or 1.5 turning radii.
     #[must_use]
@@ -1156,7 +1180,7 @@ impl Search<'_> {
         };
         for &reverse in directions {
             let key = self.key(&start, reverse);
-            self.push(Node { placed: PlacedPose::new(start), reverse, steer: 0.0, g: 0.0, parent: NO_PARENT, key });
+            self.push(Node { placed: PlacedPose::new(start), reverse, steer: 0.0, turning: 0, g: 0.0, parent: NO_PARENT, key });
         }
         // A budget beyond what a Duration holds (about 5.8e11 years) is no budget.
         let budget = Duration::try_from_secs_f64(self.config.time_budget_s).unwrap_or(Duration::MAX);
@@ -1266,7 +1290,8 @@ impl Search<'_> {
                 let switch = current.parent != NO_PARENT && reverse != current.reverse;
                 let rev = self.reverse_charge(reverse);
                 let switch_m = if switch { self.resolved.switch_m } else { 0.0 };
-                let steer_change_m = self.resolved.steer_change_m * (steer - current.steer).abs();
+                let (turning, reversal_m) = self.steer_reversal(current.turning, steer - current.steer);
+                let steer_change_m = self.resolved.steer_change_m * (steer - current.steer).abs() + reversal_m;
                 // A successor no cheaper than what its cell holds is dropped
                 // whether or not it collides: test that first, as the motion's
                 // collision check costs a hundred times more. The cost without
@@ -1293,9 +1318,24 @@ impl Search<'_> {
                     continue;
                 }
                 self.stats.generated += 1;
-                self.push(Node { placed, reverse, steer, g, parent: index, key });
+                self.push(Node { placed, reverse, steer, turning, g, parent: index, key });
             }
         }
+    }
+
+    /// The sign of the steering's last change after a change of `change`
+    /// from a path whose last change had sign `turning`, and the cost of the
+    /// change: the reversal penalty when it turns the wheels back.
+    fn steer_reversal(&self, turning: i8, change: Real) -> (i8, Real) {
+        // A shot's turns and the motions at full lock differ by rounding.
+        let sign = if change > STEER_EPSILON_RAD {
+            1
+        } else if change < -STEER_EPSILON_RAD {
+            -1
+        } else {
+            return (turning, 0.0);
+        };
+        (sign, if turning == -sign { self.resolved.steer_reversal_m } else { 0.0 })
     }
 
     /// The reverse penalty per metre of a motion this search makes in gear
@@ -1312,6 +1352,7 @@ impl Search<'_> {
         let mut reverse = from.reverse;
         let mut pose = from.placed.pose;
         let first = from.parent == NO_PARENT;
+        let (mut turning, mut last_steer) = (from.turning, from.steer);
         for (i, &(back, kappa, length)) in segments.iter().enumerate() {
             if back != reverse && !(first && i == 0) {
                 cost += self.resolved.switch_m;
@@ -1337,6 +1378,10 @@ impl Search<'_> {
             } else {
                 steer_from_curvature(self.problem.vehicle.wheelbase_m(), kappa).abs()
             };
+            let signed_steer = if kappa == 0.0 { 0.0 } else { steer.copysign(kappa) };
+            let (now_turning, reversal_m) = self.steer_reversal(turning, signed_steer - last_steer);
+            cost += reversal_m;
+            (turning, last_steer) = (now_turning, signed_steer);
             cost += length * (1.0 + self.reverse_charge(back) + c.steer_penalty * steer)
                 + c.voronoi_penalty * field_sum * length / pieces as Real;
             if with_field {
@@ -2010,6 +2055,35 @@ mod tests {
         assert!(config.validate().unwrap_err().to_string().contains("reverse_penalty"));
         let config = SearchConfig { heuristic_weight: 0.5, ..SearchConfig::default() };
         assert!(config.validate().is_err());
+        let config = SearchConfig { steer_reversal_penalty_m: Some(-1.0), ..SearchConfig::default() };
+        assert!(config.validate().unwrap_err().to_string().contains("steer_reversal_penalty_m"));
+    }
+
+    /// The reversals of the wheels a path asks for, of the arcs between its
+    /// poses, from straight wheels.
+    fn steering_reversals(plan: &Plan, car: &VehicleParams) -> usize {
+        let kappas = plan.poses.windows(2).map(|w| {
+            let turn = kinopath_vehicle_model::normalize_angle(w[1].pose.theta() - w[0].pose.theta());
+            let s = w[0].pose.distance_to(&w[1].pose);
+            if s > 0.0 { turn / s * if w[1].reverse { -1.0 } else { 1.0 } } else { 0.0 }
+        });
+        kinopath_vehicle_model::SteeringReversals::of_curvatures_from_straight(kappas, car.wheelbase_m(), 0.01)
+    }
+
+    #[test]
+    fn turning_the_wheels_back_is_charged() {
+        // Round the end of a wall to the far side of the yard: without the
+        // charge the search wanders between its steering angles; with it
+        // (the default) the path asks the wheels to turn back less often
+        // (4 times against 8).
+        let grid = yard(false);
+        let car = VehicleParams::tpcap();
+        let (start, goal) = (Pose2::new(6.0, 5.0, 0.0), Pose2::new(33.0, 5.0, 0.0));
+        let free = SearchConfig { steer_reversal_penalty_m: Some(0.0), ..SearchConfig::default() };
+        let wandering = solve(&grid, start, goal, &free).unwrap();
+        let charged = solve(&grid, start, goal, &SearchConfig::default()).unwrap();
+        let (w, c) = (steering_reversals(&wandering, &car), steering_reversals(&charged, &car));
+        assert!(c < w, "{c} reversals charged, {w} without");
     }
 
     #[test]

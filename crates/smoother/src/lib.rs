@@ -150,7 +150,8 @@ pub struct SmootherConfig {
     /// the segments that still asked for more.
     pub heading_tube_rad: Real,
     /// A smoothed segment may ask for no more reversals of the steering (of
-    /// `atan(L·κ)`, each a turn back by more than this, rad) than the
+    /// `atan(L·κ)`, κ the velocity profile's curvature of the poses, each a
+    /// turn back by more than this, rad) than the
     /// segment as given, both counted on, as the tracker counts, from the
     /// count over the given path before the segment (from straight wheels
     /// at its start); one that asks for more is given back as it was, so
@@ -450,8 +451,9 @@ impl Segment {
     fn asks_more_reversals(&self, samples: &[Sample], vehicle: &VehicleParams) -> bool {
         let wheelbase = vehicle.wheelbase_m();
         let (mut smoothed, mut given) = (self.entry, self.entry);
-        smoothed.push_curvatures(samples.iter().map(|a| a.kappa), wheelbase);
-        given.push_curvatures(self.raw_kappa.iter().copied(), wheelbase);
+        let poses: Vec<Pose2> = samples.iter().map(|a| a.pose).collect();
+        smoothed.push_curvatures(steering_curvatures(&poses, self.reverse), wheelbase);
+        given.push_curvatures(steering_curvatures(&self.raw, self.reverse), wheelbase);
         smoothed.count() > given.count()
     }
 
@@ -570,6 +572,10 @@ pub fn smooth(problem: &Problem<'_>, config: &SmootherConfig) -> Result<Smoothed
         done.sort_by_key(|&(i, _)| i);
         done.into_iter().map(|(_, r)| r).collect()
     });
+    let results = match config.steering_dead_band_rad {
+        Some(band) => no_more_reversals(&segments, results, problem.vehicle.wheelbase_m(), band),
+        None => results,
+    };
     // The input's clearances are known wherever they are below the floor.
     let input_least = results.iter().fold(Real::INFINITY, |a, r| a.min(r.input_least));
     let mut stats = SmoothStats { segments: segments.len(), ..SmoothStats::default() };
@@ -628,6 +634,58 @@ fn body_reach(footprint: &Footprint, axis: &[Real]) -> Real {
     (0.5 * footprint.width_m()).hypot(0.5 * step)
 }
 
+/// The segments' results, smoothed ones given back as they were until,
+/// counted over the whole path as driven (from straight wheels at the
+/// start), the path up to the end of each segment asks for no more steering
+/// reversals than the given path up to there: first the segment itself, then
+/// the smoothed ones before it, latest first. Each segment is first held to
+/// no more than the given one from where the given path stands as it starts
+/// ([`Segment::asks_more_reversals`]); a smoothed segment may still end with
+/// its wheels turning another way than the given one's, which the next
+/// segment then pays for.
+fn no_more_reversals(segments: &[Segment], results: Vec<SegmentResult>, wheelbase_m: Real, band: Real) -> Vec<SegmentResult> {
+    let raw: Vec<Vec<Real>> = segments.iter().map(|s| steering_curvatures(&s.raw, s.reverse).collect()).collect();
+    let smoothed: Vec<Vec<Real>> = segments
+        .iter()
+        .zip(&results)
+        .map(|(s, r)| {
+            let poses: Vec<Pose2> = r.samples.iter().map(|a| a.pose).collect();
+            steering_curvatures(&poses, s.reverse).collect()
+        })
+        .collect();
+    let mut kept: Vec<bool> = results.iter().map(|r| !r.unchanged).collect();
+    // The reversals over segments `..=j`, each as kept or as given.
+    let count = |kept: &[bool], j: usize, all_given: bool| {
+        let mut counter = SteeringReversals::new(0.0, band);
+        for i in 0..=j {
+            let kappas = if kept[i] && !all_given { &smoothed[i] } else { &raw[i] };
+            counter.push_curvatures(kappas.iter().copied(), wheelbase_m);
+        }
+        counter.count()
+    };
+    for j in 0..segments.len() {
+        let given = count(&kept, j, true);
+        let mut back = (0..=j).rev();
+        while count(&kept, j, false) > given {
+            // All given back, the count is the given one's: this ends.
+            let Some(i) = back.find(|&i| kept[i]) else { break };
+            kept[i] = false;
+        }
+    }
+    segments
+        .iter()
+        .zip(results)
+        .zip(kept)
+        .map(|((segment, result), kept)| {
+            if kept || result.unchanged {
+                return result;
+            }
+            let counts = Counts { iterations: result.iterations, free: result.free, pulled_back: result.pulled_back };
+            segment.as_given(result.before, counts, result.input_least)
+        })
+        .collect()
+}
+
 /// Splits a path at its cusps; the cusp pose ends one segment and starts the
 /// next. Each segment's `entry` counts the steering reversals (beyond
 /// `dead_band_rad`, of a vehicle of `wheelbase_m`) over the path before it.
@@ -650,10 +708,21 @@ fn split(path: &[PathPose], wheelbase_m: Real, dead_band_rad: Real) -> Vec<Segme
             let mut raw_kappa: Vec<Real> = raw.windows(2).map(|w| arc_curvature(&w[0], &w[1], reverse)).collect();
             raw_kappa.push(raw_kappa.last().copied().unwrap_or(0.0));
             let entry = counter;
-            counter.push_curvatures(raw_kappa.iter().copied(), wheelbase_m);
+            counter.push_curvatures(steering_curvatures(&raw, reverse), wheelbase_m);
             Segment { raw, raw_kappa, reverse, entry }
         })
         .collect()
+}
+
+/// The curvature a tracker is asked to steer along a stretch of one gear:
+/// the velocity profile's, from the poses' geometry
+/// ([`kinopath_vehicle_model::stretch_curvatures`]), signed as the steering
+/// (positive left in either gear). Steering reversals are counted on it for
+/// the smoothed stretch and the given one alike, so that the smoothed path
+/// asks the wheels for no more than the given one would as driven.
+fn steering_curvatures(poses: &[Pose2], reverse: bool) -> impl Iterator<Item = Real> {
+    let sign = if reverse { -1.0 } else { 1.0 };
+    kinopath_vehicle_model::stretch_curvatures(poses).into_iter().map(move |k| sign * k)
 }
 
 /// The signed curvature of the arc that joins two poses (tangent at both).

@@ -248,38 +248,108 @@ fn reversals_are_counted_on_from_where_the_wheels_are() {
     assert_eq!(segments.len(), 2);
     assert_eq!(segments[0].entry, SteeringReversals::new(0.0, band));
     let mut after_first = SteeringReversals::new(0.0, band);
-    after_first.push_curvatures(segments[0].raw_kappa.iter().copied(), car.wheelbase_m());
+    after_first.push_curvatures(steering_curvatures(&segments[0].raw, false), car.wheelbase_m());
     assert_eq!(segments[1].entry, after_first);
+    // Poses along `length` m from `start`, each step on the curvature
+    // `f(t)` gives at its share `t` of the way: samples that curve as given.
+    let curving = |start: Pose2, length: Real, reverse: bool, f: &dyn Fn(Real) -> Real| -> Vec<Sample> {
+        let n = 30;
+        let step = if reverse { -length / Real::from(n) } else { length / Real::from(n) };
+        let mut pose = start;
+        let mut out = vec![Sample { pose, kappa: f(0.0), interval: 0 }];
+        for k in 1..=n {
+            let t = Real::from(k) / Real::from(n);
+            // The curvature per signed distance: the steering's, in either gear.
+            pose = arc_pose(pose, f(t), step);
+            out.push(Sample { pose, kappa: f(t), interval: k as usize });
+        }
+        out
+    };
     // Curving left first and then right asks the wheels, straight at the
     // start, to turn back once; the given segment (right all along) never.
     // Counted from its own first value the smoothed one would look as good.
     let first = &segments[0];
-    let with_kappas = |segment: &Segment, f: &dyn Fn(Real) -> Real| -> Vec<Sample> {
-        let n = (segment.raw.len() - 1) as Real;
-        segment.raw.iter().enumerate().map(|(k, &pose)| Sample { pose, kappa: f(k as Real / n), interval: k }).collect()
-    };
-    let samples = with_kappas(first, &|t| 0.05 - 0.15 * t);
+    let samples = curving(first.raw[0], 3.0, false, &|t| 0.05 - 0.15 * t);
     assert_eq!(SteeringReversals::of_curvatures(samples.iter().map(|a| a.kappa), car.wheelbase_m(), band), 0);
     assert!(first.asks_more_reversals(&samples, &car));
-    assert!(!first.asks_more_reversals(&with_kappas(first, &|t| -0.05 - 0.05 * t), &car));
+    assert!(!first.asks_more_reversals(&curving(first.raw[0], 3.0, false, &|t| -0.05 - 0.05 * t), &car));
     // After a cusp the count goes on with the way the wheels were turning:
     // right, to -0.10 rad. A segment given from there on to -0.20 asks for
     // no reversal, one smoothed back to -0.05 for one (counted afresh from
-    // -0.10 it would be none).
+    // -0.10 it would be none). The counts are of the curvature the poses
+    // curve by, as the velocity profile finds it, not of the samples' own.
     let mut turning_right = SteeringReversals::new(0.0, band);
     for a in [-0.05, -0.10] {
         turning_right.push(a);
     }
+    let cusp = segments[1].raw[0];
+    let given_samples = curving(cusp, 1.0, true, &|t| kappa(-0.10 - 0.10 * t));
     let given = Segment {
-        raw: segments[1].raw[..11].to_vec(),
-        raw_kappa: (0..=10).map(|i| kappa(-0.10 - 0.01 * Real::from(i))).collect(),
+        raw: given_samples.iter().map(|a| a.pose).collect(),
+        raw_kappa: given_samples.iter().map(|a| a.kappa).collect(),
         reverse: true,
         entry: turning_right,
     };
-    let back = with_kappas(&given, &|t| kappa(-0.10 + 0.05 * t));
+    let back = curving(cusp, 1.0, true, &|t| kappa(-0.10 + 0.05 * t));
     assert_eq!(SteeringReversals::of_curvatures(back.iter().map(|a| a.kappa), car.wheelbase_m(), band), 0);
     assert!(given.asks_more_reversals(&back, &car));
-    assert!(!given.asks_more_reversals(&with_kappas(&given, &|t| kappa(-0.10 - 0.05 * t)), &car));
+    assert!(!given.asks_more_reversals(&curving(cusp, 1.0, true, &|t| kappa(-0.10 - 0.05 * t)), &car));
+    // Samples whose own curvatures say nothing of their poses are judged by
+    // the poses: the same poses under a steady curvature still ask for one.
+    let relabelled: Vec<Sample> = back.iter().map(|a| Sample { kappa: kappa(-0.10), ..*a }).collect();
+    assert!(given.asks_more_reversals(&relabelled, &car));
+}
+
+#[test]
+fn the_whole_path_asks_for_no_more_reversals_than_given() {
+    // Given: right at a steady 0.33 rad for 3 m, then in reverse on to
+    // 0.40 rad: the wheels only ever turn one way. A smoothed first segment
+    // that turns on to 0.45 rad asks for no reversal itself, but the second,
+    // given from 0.33 rad, then turns the wheels back: over the whole path
+    // one reversal more than given, and the first segment is given back.
+    let car = VehicleParams::tpcap();
+    let band = 0.01;
+    let kappa = |steer: Real| steer.tan() / car.wheelbase_m();
+    let curving = |start: Pose2, length: Real, reverse: bool, f: &dyn Fn(Real) -> Real| -> Vec<Pose2> {
+        let n = 30;
+        let step = if reverse { -length / Real::from(n) } else { length / Real::from(n) };
+        let mut pose = start;
+        let mut out = vec![pose];
+        for k in 1..=n {
+            let t = Real::from(k) / Real::from(n);
+            pose = arc_pose(pose, f(t), step);
+            out.push(pose);
+        }
+        out
+    };
+    let forward = curving(Pose2::new(5.0, 10.0, 0.0), 3.0, false, &|_| kappa(-0.33));
+    let backward = curving(forward[forward.len() - 1], 2.0, true, &|t| kappa(-0.33 - 0.07 * t));
+    let path: Vec<PathPose> = forward
+        .iter()
+        .map(|&pose| PathPose { pose, reverse: false })
+        .chain(backward.iter().skip(1).map(|&pose| PathPose { pose, reverse: true }))
+        .collect();
+    let segments = split(&path, car.wheelbase_m(), band);
+    assert_eq!(segments.len(), 2);
+    let result = |samples: Vec<Pose2>, unchanged: bool| SegmentResult {
+        samples: samples.into_iter().enumerate().map(|(k, pose)| Sample { pose, kappa: 0.0, interval: k }).collect(),
+        iterations: 1,
+        free: 1,
+        before: 1.0,
+        after: 0.5,
+        pulled_back: 0,
+        unchanged,
+        input_least: Real::INFINITY,
+    };
+    let further = curving(forward[0], 3.0, false, &|t| kappa(-0.33 - 0.12 * t));
+    assert!(!segments[0].asks_more_reversals(&result(further.clone(), false).samples, &car));
+    let kept = |first: Vec<Pose2>| {
+        let results = vec![result(first, false), result(segments[1].raw.clone(), true)];
+        no_more_reversals(&segments, results, car.wheelbase_m(), band).iter().map(|r| r.unchanged).collect::<Vec<_>>()
+    };
+    assert_eq!(kept(further), [true, true]);
+    // Smoothed to the same steady turn, it is kept.
+    assert_eq!(kept(curving(forward[0], 3.0, false, &|_| kappa(-0.33))), [false, true]);
 }
 
 #[test]

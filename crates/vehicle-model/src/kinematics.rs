@@ -7,6 +7,55 @@ use crate::{Point2, Pose2, Real, VehicleParams};
 /// correction, which is exact to rounding there and avoids dividing by κ ≈ 0.
 const STRAIGHT_TURN_RAD: Real = 1e-9;
 
+/// The curvature at each pose of one gear's stretch of a path, from its
+/// geometry (equation 6 of the paper): the change of the direction of motion
+/// at a pose over the spacing, signed positive turning left as the poses run
+/// (negate it for a stretch driven in reverse to have the steering's sign).
+/// Repeated poses are looked past, to the nearest distinct one either side;
+/// the first and last pose carry their neighbour's, and a stretch of one step
+/// the curvature of the arc its two poses' headings give. This is what the
+/// velocity profile times the wheels by, and so what a tracker is asked to
+/// steer.
+#[must_use]
+pub fn stretch_curvatures(poses: &[Pose2]) -> Vec<Real> {
+    match poses.len() {
+        0 => Vec::new(),
+        1 => vec![0.0],
+        2 => vec![step_curvature(&poses[0], &poses[1]); 2],
+        n => (0..n).map(|i| turn_curvature(poses, i.clamp(1, n - 2))).collect(),
+    }
+}
+
+/// Equation 6 at `poses[i]`, an inner pose; 0 where no distinct pose lies on
+/// one side.
+fn turn_curvature(poses: &[Pose2], i: usize) -> Real {
+    let b = poses[i];
+    let distinct = |k: &usize| poses[*k].distance_to(&b) > 0.0;
+    let (Some(before), Some(after)) = ((0..i).rev().find(distinct), (i + 1..poses.len()).find(distinct)) else {
+        return 0.0;
+    };
+    let (a, c) = (poses[before], poses[after]);
+    let (d1x, d1y) = (b.x() - a.x(), b.y() - a.y());
+    let (d2x, d2y) = (c.x() - b.x(), c.y() - b.y());
+    let (l1, l2) = (d1x.hypot(d1y), d2x.hypot(d2y));
+    let turn = (d1x * d2y - d1y * d2x).atan2(d1x * d2x + d1y * d2y);
+    turn / (0.5 * (l1 + l2))
+}
+
+/// The curvature of a stretch of one step, in its frame of travel: three
+/// poses are not there to give it, but the headings are. The arc from `a`
+/// to `b` turns by `Δθ` over `chord · (Δθ/2) / sin(Δθ/2)`; a parking
+/// stroke of a few centimetres at full lock is no straight line.
+fn step_curvature(a: &Pose2, b: &Pose2) -> Real {
+    let turn = crate::normalize_angle(b.theta() - a.theta());
+    let chord = a.distance_to(b);
+    if chord == 0.0 || turn == 0.0 {
+        return 0.0;
+    }
+    let half = 0.5 * turn;
+    turn / (chord * half / half.sin())
+}
+
 /// Path curvature (1/m, positive to the left) of a bicycle with front-wheel angle
 /// `steer_rad`.
 #[must_use]

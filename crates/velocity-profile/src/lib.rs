@@ -43,7 +43,7 @@
 // Tests compare floats exactly where exactness is the property.
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
-use kinopath_vehicle_model::{Pose2, Real, VehicleParams, normalize_angle};
+use kinopath_vehicle_model::{Pose2, Real, VehicleParams, stretch_curvatures};
 
 /// One point of the input path.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -166,42 +166,6 @@ impl Trajectory {
     }
 }
 
-/// The curvature at point `i` from the path's geometry: the change of the
-/// direction of motion at `i` over the spacing (equation 6), signed (positive
-/// turning left as the points run). Repeated points are looked past, to the
-/// nearest distinct point either side within `lo..=hi`; 0 at the ends of a
-/// segment and where there is no such point.
-fn signed_curvature(points: &[PathPoint], i: usize, lo: usize, hi: usize) -> Real {
-    if i <= lo || i >= hi {
-        return 0.0;
-    }
-    let b = points[i].pose;
-    let distinct = |k: &usize| points[*k].pose.distance_to(&b) > 0.0;
-    let (Some(before), Some(after)) = ((lo..i).rev().find(distinct), (i + 1..=hi).find(distinct)) else {
-        return 0.0;
-    };
-    let (a, c) = (points[before].pose, points[after].pose);
-    let (d1x, d1y) = (b.x() - a.x(), b.y() - a.y());
-    let (d2x, d2y) = (c.x() - b.x(), c.y() - b.y());
-    let (l1, l2) = (d1x.hypot(d1y), d2x.hypot(d2y));
-    let turn = (d1x * d2y - d1y * d2x).atan2(d1x * d2x + d1y * d2y);
-    turn / (0.5 * (l1 + l2))
-}
-
-/// The curvature of a segment of one step, in its frame of travel: three
-/// points are not there to give it, but the headings are. The arc from `a`
-/// to `b` turns by `Δθ` over `chord · (Δθ/2) / sin(Δθ/2)`; a parking
-/// stroke of a few centimetres at full lock is no straight line.
-fn step_curvature(a: &Pose2, b: &Pose2) -> Real {
-    let turn = normalize_angle(b.theta() - a.theta());
-    let chord = a.distance_to(b);
-    if chord == 0.0 || turn == 0.0 {
-        return 0.0;
-    }
-    let half = 0.5 * turn;
-    turn / (chord * half / half.sin())
-}
-
 /// The steering-rate limit on the speeds of `v[lo..=hi]`: over each step the
 /// wheels turn by `Δδ` in the time `2 Δs / (v₀ + v₁)`, so both ends are held
 /// to `δ̇_max Δs / Δδ`. Steps of no length are left out (they take no time).
@@ -246,6 +210,7 @@ pub fn profile(
     let step: Vec<Real> =
         (0..n).map(|i| if i == 0 { 0.0 } else { path[i].pose.distance_to(&path[i - 1].pose) }).collect();
 
+    let poses: Vec<Pose2> = path.iter().map(|p| p.pose).collect();
     let mut signed = vec![0.0; n];
     let mut v = vec![0.0; n];
     // Segments [lo, hi] between the start, the cusps and the goal.
@@ -261,13 +226,8 @@ pub fn profile(
         }
         // The ends carry their neighbour's curvature; a cusp keeps the one of
         // the motion into it, as its other fields do.
-        for i in lo..=hi {
-            let at = if hi >= lo + 2 { i.clamp(lo + 1, hi - 1) } else { i };
-            let kappa = if hi == lo + 1 {
-                step_curvature(&path[lo].pose, &path[hi].pose)
-            } else {
-                signed_curvature(path, at, lo, hi)
-            };
+        let kappas = stretch_curvatures(&poses[lo..=hi]);
+        for (i, &kappa) in (lo..=hi).zip(&kappas) {
             if i > lo || lo == 0 {
                 signed[i] = kappa;
             }

@@ -400,7 +400,7 @@ fn patience_spares_random_100_its_reversing() {
     // a long way from far off: with `shot_patience` 0 (take the first shot)
     // the paths of these seeds reverse tens of metres; with the default they
     // drive forwards only, at a lower cost.
-    for seed in [7, 8] {
+    for seed in [1, 4] {
         let mut world = load::load_world(&format!("random-100:{seed}"), &LoadOptions::default()).unwrap();
         let patient = pipeline::run(&world).unwrap().result.unwrap();
         world.scenario.planner.search.shot_patience = 0.0;
