@@ -1180,7 +1180,15 @@ impl Search<'_> {
         };
         for &reverse in directions {
             let key = self.key(&start, reverse);
-            self.push(Node { placed: PlacedPose::new(start), reverse, steer: 0.0, turning: 0, g: 0.0, parent: NO_PARENT, key });
+            self.push(Node {
+                placed: PlacedPose::new(start),
+                reverse,
+                steer: 0.0,
+                turning: 0,
+                g: 0.0,
+                parent: NO_PARENT,
+                key,
+            });
         }
         // A budget beyond what a Duration holds (about 5.8e11 years) is no budget.
         let budget = Duration::try_from_secs_f64(self.config.time_budget_s).unwrap_or(Duration::MAX);

@@ -87,7 +87,9 @@ fn round_to(v: Real, decimals: i32) -> Real {
 pub fn turned(scenario: &Scenario, rotation_rad: Real, mirror: bool) -> Scenario {
     let (s, c) = rotation_rad.sin_cos();
     let centre = match &scenario.map {
-        MapSource::Obstacles { bounds, .. } => [0.5 * (bounds.min_x + bounds.max_x), 0.5 * (bounds.min_y + bounds.max_y)],
+        MapSource::Obstacles { bounds, .. } => {
+            [0.5 * (bounds.min_x + bounds.max_x), 0.5 * (bounds.min_y + bounds.max_y)]
+        }
         _ => [0.0; 2],
     };
     let point = |p: [Real; 2]| {

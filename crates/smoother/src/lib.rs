@@ -643,7 +643,12 @@ fn body_reach(footprint: &Footprint, axis: &[Real]) -> Real {
 /// ([`Segment::asks_more_reversals`]); a smoothed segment may still end with
 /// its wheels turning another way than the given one's, which the next
 /// segment then pays for.
-fn no_more_reversals(segments: &[Segment], results: Vec<SegmentResult>, wheelbase_m: Real, band: Real) -> Vec<SegmentResult> {
+fn no_more_reversals(
+    segments: &[Segment],
+    results: Vec<SegmentResult>,
+    wheelbase_m: Real,
+    band: Real,
+) -> Vec<SegmentResult> {
     let raw: Vec<Vec<Real>> = segments.iter().map(|s| steering_curvatures(&s.raw, s.reverse).collect()).collect();
     let smoothed: Vec<Vec<Real>> = segments
         .iter()

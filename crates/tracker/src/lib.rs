@@ -668,7 +668,8 @@ pub fn track_from(
             // for.
             let next = (i + 1).min(hi);
             let s_now = pts[i].s_m + frac.clamp(0.0, 1.0) * (pts[next].s_m - pts[i].s_m);
-            let braking = braking.min((ahead[next - lo].powi(2) + 2.0 * BRAKING * decel * (pts[next].s_m - s_now)).sqrt());
+            let braking =
+                braking.min((ahead[next - lo].powi(2) + 2.0 * BRAKING * decel * (pts[next].s_m - s_now)).sqrt());
             // Creeping only to leave a stop and to reach one: in between the
             // profile's own low speeds (a steering-rate limit at a kink) hold,
             // above a floor that keeps the vehicle from stalling.
