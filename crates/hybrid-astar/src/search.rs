@@ -1299,7 +1299,7 @@ impl Search<'_> {
                 let rev = self.reverse_charge(reverse);
                 let switch_m = if switch { self.resolved.switch_m } else { 0.0 };
                 let (turning, reversal_m) = self.steer_reversal(current.turning, steer - current.steer);
-                let steer_change_m = self.resolved.steer_change_m * (steer - current.steer).abs() + reversal_m;
+                let steering_m = self.resolved.steer_change_m * (steer - current.steer).abs() + reversal_m;
                 // A successor no cheaper than what its cell holds is dropped
                 // whether or not it collides: test that first, as the motion's
                 // collision check costs a hundred times more. The cost without
@@ -1308,7 +1308,7 @@ impl Search<'_> {
                 let key = self.key(&pose, reverse);
                 let held = self.best.get(&key).map(|&other| self.nodes[other as usize].g);
                 let g_without_field =
-                    current.g + step * (1.0 + rev + c.steer_penalty * steer.abs()) + switch_m + steer_change_m;
+                    current.g + step * (1.0 + rev + c.steer_penalty * steer.abs()) + switch_m + steering_m;
                 if held.is_some_and(|held| held <= g_without_field) {
                     continue;
                 }
@@ -1318,7 +1318,7 @@ impl Search<'_> {
                 let g = current.g
                     + step * (1.0 + rev + c.voronoi_penalty * self.field_at(driven_to) + c.steer_penalty * steer.abs())
                     + switch_m
-                    + steer_change_m;
+                    + steering_m;
                 if held.is_some_and(|held| held <= g) {
                     continue;
                 }
@@ -2071,9 +2071,8 @@ mod tests {
     /// poses, from straight wheels.
     fn steering_reversals(plan: &Plan, car: &VehicleParams) -> usize {
         let kappas = plan.poses.windows(2).map(|w| {
-            let turn = kinopath_vehicle_model::normalize_angle(w[1].pose.theta() - w[0].pose.theta());
-            let s = w[0].pose.distance_to(&w[1].pose);
-            if s > 0.0 { turn / s * if w[1].reverse { -1.0 } else { 1.0 } } else { 0.0 }
+            let sign = if w[1].reverse { -1.0 } else { 1.0 };
+            sign * kinopath_vehicle_model::arc_curvature(&w[0].pose, &w[1].pose)
         });
         kinopath_vehicle_model::SteeringReversals::of_curvatures_from_straight(kappas, car.wheelbase_m(), 0.01)
     }

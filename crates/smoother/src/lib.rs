@@ -434,6 +434,10 @@ const PIN_REACH: usize = 1;
 struct Segment {
     raw: Vec<Pose2>,
     raw_kappa: Vec<Real>,
+    /// The curvature the tracker is asked to steer along `raw`, as the
+    /// velocity profile finds it ([`steering_curvatures`]): what the
+    /// steering reversals of the segment as given are counted on.
+    raw_steering: Vec<Real>,
     reverse: bool,
     /// The count of the wheels' reversals as the segment starts, as the
     /// tracker keeps it: from straight wheels at the path's start over the
@@ -453,7 +457,7 @@ impl Segment {
         let (mut smoothed, mut given) = (self.entry, self.entry);
         let poses: Vec<Pose2> = samples.iter().map(|a| a.pose).collect();
         smoothed.push_curvatures(steering_curvatures(&poses, self.reverse), wheelbase);
-        given.push_curvatures(steering_curvatures(&self.raw, self.reverse), wheelbase);
+        given.push_curvatures(self.raw_steering.iter().copied(), wheelbase);
         smoothed.count() > given.count()
     }
 
@@ -649,7 +653,6 @@ fn no_more_reversals(
     wheelbase_m: Real,
     band: Real,
 ) -> Vec<SegmentResult> {
-    let raw: Vec<Vec<Real>> = segments.iter().map(|s| steering_curvatures(&s.raw, s.reverse).collect()).collect();
     let smoothed: Vec<Vec<Real>> = segments
         .iter()
         .zip(&results)
@@ -660,18 +663,19 @@ fn no_more_reversals(
         .collect();
     let mut kept: Vec<bool> = results.iter().map(|r| !r.unchanged).collect();
     // The reversals over segments `..=j`, each as kept or as given.
-    let count = |kept: &[bool], j: usize, all_given: bool| {
+    let driven = |kept: &[bool], j: usize| {
         let mut counter = SteeringReversals::new(0.0, band);
-        for i in 0..=j {
-            let kappas = if kept[i] && !all_given { &smoothed[i] } else { &raw[i] };
+        for (i, segment) in segments.iter().enumerate().take(j + 1) {
+            let kappas = if kept[i] { &smoothed[i] } else { &segment.raw_steering };
             counter.push_curvatures(kappas.iter().copied(), wheelbase_m);
         }
         counter.count()
     };
-    for j in 0..segments.len() {
-        let given = count(&kept, j, true);
+    let mut given = SteeringReversals::new(0.0, band);
+    for (j, segment) in segments.iter().enumerate() {
+        given.push_curvatures(segment.raw_steering.iter().copied(), wheelbase_m);
         let mut back = (0..=j).rev();
-        while count(&kept, j, false) > given {
+        while driven(&kept, j) > given.count() {
             // All given back, the count is the given one's: this ends.
             let Some(i) = back.find(|&i| kept[i]) else { break };
             kept[i] = false;
@@ -699,7 +703,8 @@ fn split(path: &[PathPose], wheelbase_m: Real, dead_band_rad: Real) -> Vec<Segme
     match path {
         [] => return Vec::new(),
         [only] => {
-            return vec![Segment { raw: vec![only.pose], raw_kappa: vec![0.0], reverse: only.reverse, entry: counter }];
+            let (raw, raw_kappa, raw_steering) = (vec![only.pose], vec![0.0], vec![0.0]);
+            return vec![Segment { raw, raw_kappa, raw_steering, reverse: only.reverse, entry: counter }];
         }
         _ => {}
     }
@@ -712,9 +717,10 @@ fn split(path: &[PathPose], wheelbase_m: Real, dead_band_rad: Real) -> Vec<Segme
             let raw: Vec<Pose2> = path[lo..=hi].iter().map(|p| p.pose).collect();
             let mut raw_kappa: Vec<Real> = raw.windows(2).map(|w| arc_curvature(&w[0], &w[1], reverse)).collect();
             raw_kappa.push(raw_kappa.last().copied().unwrap_or(0.0));
+            let raw_steering: Vec<Real> = steering_curvatures(&raw, reverse).collect();
             let entry = counter;
-            counter.push_curvatures(steering_curvatures(&raw, reverse), wheelbase_m);
-            Segment { raw, raw_kappa, reverse, entry }
+            counter.push_curvatures(raw_steering.iter().copied(), wheelbase_m);
+            Segment { raw, raw_kappa, raw_steering, reverse, entry }
         })
         .collect()
 }

@@ -284,8 +284,10 @@ fn reversals_are_counted_on_from_where_the_wheels_are() {
     }
     let cusp = segments[1].raw[0];
     let given_samples = curving(cusp, 1.0, true, &|t| kappa(-0.10 - 0.10 * t));
+    let raw: Vec<Pose2> = given_samples.iter().map(|a| a.pose).collect();
     let given = Segment {
-        raw: given_samples.iter().map(|a| a.pose).collect(),
+        raw_steering: steering_curvatures(&raw, true).collect(),
+        raw,
         raw_kappa: given_samples.iter().map(|a| a.kappa).collect(),
         reverse: true,
         entry: turning_right,

@@ -57,7 +57,7 @@
 
 pub use kinopath_vehicle_model::SteeringReversals;
 use kinopath_vehicle_model::{
-    BicycleInput, Pose2, Real, VehicleParams, normalize_angle, simulate_step, steer_from_curvature,
+    BicycleInput, Pose2, Real, VehicleParams, arc_curvature, normalize_angle, simulate_step, steer_from_curvature,
 };
 use kinopath_velocity_profile::{Trajectory, TrajectoryPoint};
 
@@ -415,12 +415,8 @@ fn final_hooks(
     // The wheel angle of the arc from point `k` to the next, signed as the
     // profile's curvature is (per signed distance).
     let steer = |k: usize| {
-        let (a, b) = (pose(k), pose(k + 1));
-        let chord = a.distance_to(&b);
-        let turn = normalize_angle(b.theta() - a.theta());
-        let kappa = if chord > 0.0 { 2.0 * (0.5 * turn).sin() / chord } else { 0.0 };
         let sign = if pts[k + 1].reverse { -1.0 } else { 1.0 };
-        steer_from_curvature(vehicle.wheelbase_m(), sign * kappa)
+        steer_from_curvature(vehicle.wheelbase_m(), sign * arc_curvature(&pose(k), &pose(k + 1)))
     };
     let mut hooks: Vec<usize> = ((lo + 1)..hi)
         .rev()
@@ -571,8 +567,10 @@ pub fn track_from(
             let (i, frac, e, path_heading) = nearest_on_segment(trajectory, lo, hi, index, &measured);
             index = i;
             let (_, _, true_e, _) = nearest_on_segment(trajectory, lo, hi, index.saturating_sub(2).max(lo), &pose);
-            let remaining: Real =
-                (pts[hi].s_m - (pts[i].s_m + frac * (pts[(i + 1).min(hi)].s_m - pts[i].s_m))).max(0.0);
+            let next = (i + 1).min(hi);
+            // How far along the path the vehicle stands, m.
+            let s_here = pts[i].s_m + frac * (pts[next].s_m - pts[i].s_m);
+            let remaining: Real = (pts[hi].s_m - s_here).max(0.0);
             let to_stop = pose.distance_to(&stop);
             // Stopped at the end of the segment: on to the next one.
             if (remaining <= config.stop_tolerance_m || to_stop <= config.stop_tolerance_m) && speed.abs() < 1e-3 {
@@ -611,7 +609,7 @@ pub fn track_from(
             // segment's first point takes the segment's own (a cusp carries
             // the one of the motion into it).
             let kappa_at = |k: usize| pts[if k == lo { (lo + 1).min(hi) } else { k }].kappa;
-            let kappa_ref = kappa_at(i) + frac.clamp(0.0, 1.0) * (kappa_at((i + 1).min(hi)) - kappa_at(i));
+            let kappa_ref = kappa_at(i) + frac.clamp(0.0, 1.0) * (kappa_at(next) - kappa_at(i));
             // In the frame of travel the heading turns by `sign·κ` per metre.
             let travel_steer = match config.controller {
                 Controller::Pid => {
@@ -653,27 +651,21 @@ pub fn track_from(
             }
 
             // Longitudinal: follow the profile, creep to the stop point, brake at it.
-            let v_profile = pts[i].v_mps + frac * (pts[(i + 1).min(hi)].v_mps - pts[i].v_mps);
+            let v_profile = pts[i].v_mps + frac * (pts[next].v_mps - pts[i].v_mps);
             let top = if reverse { vehicle.max_reverse_speed_mps() } else { vehicle.max_forward_speed_mps() };
             // A braking curve at 70 % of the deceleration limit, leaving the rest
             // for the speed loop to catch up with.
             let decel = vehicle.max_decel_mps2();
             let braking = (2.0 * BRAKING * decel * remaining).sqrt();
             // The same curve towards each of the profile's slower points
-            // ahead (where the wheels swing at a kink), so that the vehicle is
-            // down to their speed as it reaches them: braking into a kink on
-            // the speed loop alone, it comes in fast, the wheels swing late
-            // and the heading lost has the feedback steer past the path's
-            // angle (to the lock) and back, a correction the path never asked
-            // for.
-            let next = (i + 1).min(hi);
+            // ahead ([`braking_ahead`]).
             let s_now = pts[i].s_m + frac.clamp(0.0, 1.0) * (pts[next].s_m - pts[i].s_m);
             let braking =
                 braking.min((ahead[next - lo].powi(2) + 2.0 * BRAKING * decel * (pts[next].s_m - s_now)).sqrt());
             // Creeping only to leave a stop and to reach one: in between the
             // profile's own low speeds (a steering-rate limit at a kink) hold,
             // above a floor that keeps the vehicle from stalling.
-            let progress = (pts[i].s_m + frac * (pts[(i + 1).min(hi)].s_m - pts[i].s_m) - pts[lo].s_m).max(0.0);
+            let progress = (s_here - pts[lo].s_m).max(0.0);
             let floor = if progress.min(remaining) < CREEP_ZONE_M {
                 config.creep_speed_mps
             } else {
@@ -703,7 +695,7 @@ pub fn track_from(
             // the vehicle are above creeping speed, or its braking could hold a
             // slow vehicle short of the stop point.
             let following = v_profile > config.creep_speed_mps && speed.abs() > config.creep_speed_mps;
-            let accel_ff = if following { pts[(i + 1).min(hi)].a_mps2 } else { 0.0 };
+            let accel_ff = if following { pts[next].a_mps2 } else { 0.0 };
             let mut accel = (accel_ff + config.speed_kp_per_s * err_v + config.speed_ki_per_s2 * speed_integral)
                 .clamp(-vehicle.max_decel_mps2(), vehicle.max_accel_mps2());
             // At the stop point: brake fully, and forget the speed loop's history.

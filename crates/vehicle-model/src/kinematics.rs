@@ -21,7 +21,7 @@ pub fn stretch_curvatures(poses: &[Pose2]) -> Vec<Real> {
     match poses.len() {
         0 => Vec::new(),
         1 => vec![0.0],
-        2 => vec![step_curvature(&poses[0], &poses[1]); 2],
+        2 => vec![arc_curvature(&poses[0], &poses[1]); 2],
         n => (0..n).map(|i| turn_curvature(poses, i.clamp(1, n - 2))).collect(),
     }
 }
@@ -42,11 +42,14 @@ fn turn_curvature(poses: &[Pose2], i: usize) -> Real {
     turn / (0.5 * (l1 + l2))
 }
 
-/// The curvature of a stretch of one step, in its frame of travel: three
-/// poses are not there to give it, but the headings are. The arc from `a`
-/// to `b` turns by `Δθ` over `chord · (Δθ/2) / sin(Δθ/2)`; a parking
-/// stroke of a few centimetres at full lock is no straight line.
-fn step_curvature(a: &Pose2, b: &Pose2) -> Real {
+/// The curvature of the arc from `a` to `b`, tangent to both headings,
+/// signed positive turning left as the poses run (negate it for a step
+/// driven in reverse to have the steering's sign): the arc turns by `Δθ`
+/// over `chord · (Δθ/2) / sin(Δθ/2)`. A stretch of one step has no three
+/// poses to give equation 6, but the headings are there; a parking stroke
+/// of a few centimetres at full lock is no straight line.
+#[must_use]
+pub fn arc_curvature(a: &Pose2, b: &Pose2) -> Real {
     let turn = crate::normalize_angle(b.theta() - a.theta());
     let chord = a.distance_to(b);
     if chord == 0.0 || turn == 0.0 {

@@ -33,8 +33,8 @@ mod pose;
 
 pub use footprint::{DiscCover, Footprint};
 pub use kinematics::{
-    BicycleInput, PlacedPose, SteeringReversals, arc_pose, curvature_from_steer, simulate_step, steer_from_curvature,
-    stretch_curvatures,
+    BicycleInput, PlacedPose, SteeringReversals, arc_curvature, arc_pose, curvature_from_steer, simulate_step,
+    steer_from_curvature, stretch_curvatures,
 };
 pub use params::{VehicleError, VehicleParams, VehicleSpec};
 pub use pose::{Pose2, normalize_angle};
