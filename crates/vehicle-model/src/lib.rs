@@ -26,9 +26,11 @@
 // Tests compare floats exactly where exactness is the property (round trips, determinism).
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
+pub mod check;
 mod footprint;
 mod kinematics;
 mod params;
+mod path;
 mod pose;
 
 pub use footprint::{DiscCover, Footprint};
@@ -37,6 +39,7 @@ pub use kinematics::{
     steer_from_curvature, stretch_curvatures,
 };
 pub use params::{VehicleError, VehicleParams, VehicleSpec};
+pub use path::{PathPose, cusps, driven_backwards};
 pub use pose::{Pose2, normalize_angle};
 
 /// The one scalar type of kinopath: metres, radians and seconds are all `f64`.

@@ -2,21 +2,16 @@
 //! validated [`VehicleParams`] the planner uses.
 
 use crate::Real;
+use crate::check::{Invalid, within};
 
 /// Why a vehicle specification was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum VehicleError {
-    /// A field is not finite or outside its allowed range.
-    #[error("vehicle field `{field}` = {value:?} is invalid: {requirement}")]
-    InvalidField {
-        /// The field's name as in [`VehicleSpec`].
-        field: &'static str,
-        /// The value given.
-        value: Real,
-        /// What the field must satisfy.
-        requirement: &'static str,
-    },
+    /// A field is not finite or outside its allowed range (named as in
+    /// [`VehicleSpec`]).
+    #[error("vehicle field {0}")]
+    InvalidField(#[from] Invalid),
     /// A preset name that does not exist.
     #[error("unknown vehicle preset `{0}`; known presets: {known}", known = VehicleParams::PRESETS.join(", "))]
     UnknownPreset(String),
@@ -133,10 +128,7 @@ impl VehicleParams {
     /// Like [`VehicleParams::new`], with a name kept for reports.
     pub fn named(name: impl Into<String>, spec: VehicleSpec) -> Result<Self, VehicleError> {
         for (range, value) in RANGES.iter().zip(spec.values()) {
-            // NaN fails both comparisons.
-            if !(value >= range.min && value <= range.max) {
-                return Err(VehicleError::InvalidField { field: range.field, value, requirement: range.requirement });
-            }
+            within(range.field, value, range.min, range.max, range.requirement)?;
         }
         Ok(Self { spec, name: name.into() })
     }
@@ -352,7 +344,7 @@ mod tests {
                 let mut spec = good.clone();
                 set(&mut spec, bad);
                 match VehicleParams::new(spec) {
-                    Err(VehicleError::InvalidField { field, .. }) => assert_eq!(field, name),
+                    Err(VehicleError::InvalidField(Invalid { field, .. })) => assert_eq!(field, name),
                     other => panic!("{name} = {bad}: expected an error, got {other:?}"),
                 }
             }
