@@ -5,8 +5,8 @@
 //!
 //! - [`reeds_shepp`] and [`dubins`]: exact shortest paths for a car that can
 //!   (or cannot) reverse, usable on their own.
-//! - [`collision`]: the vehicle's rectangle against the occupancy grid, exact
-//!   with respect to the grid, for poses and for whole motions.
+//! - The footprint test of poses and motions is `kinopath-collision`'s, shared
+//!   with the smoother.
 //! - [`obstacle_heuristic`]: the obstacle-aware, cost-aware 2-D heuristic of
 //!   the body's middle, grown on demand and kept per goal;
 //!   [`heuristic`]: plain grid distances.
@@ -36,7 +36,6 @@
 // Tests compare floats exactly where exactness is the property.
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
-pub mod collision;
 pub mod dubins;
 pub mod heuristic;
 pub mod obstacle_heuristic;
@@ -48,7 +47,7 @@ mod shot_pacing;
 #[cfg(test)]
 mod test_support;
 
+pub use kinopath_vehicle_model::{PathPose, cusps, driven_backwards};
 pub use search::{
-    FailureKind, Motion, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchFrom, SearchStats, cusps,
-    driven_backwards, plan, plan_cached,
+    End, FailureKind, Motion, Plan, PlanFailure, Problem, SearchConfig, SearchFrom, SearchStats, plan, plan_cached,
 };

@@ -19,42 +19,44 @@
 //! body motion is certainly free, so no point of the body ever comes nearer
 //! than `margin_m` to an obstacle along the way.
 
-use crate::collision::CollisionChecker;
 use crate::search::KeyHasher;
-use crate::search::PathPose;
+use kinopath_collision::CollisionChecker;
+use kinopath_vehicle_model::PathPose;
 use kinopath_vehicle_model::{Footprint, PlacedPose, Pose2, Real, VehicleParams, arc_pose};
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 use std::hash::BuildHasherDefault;
 
 /// Settings of the pocket check and of the escape search. Lengths in metres.
+/// What each setting trades is in `docs/tuning.md`.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct PocketConfig {
-    /// Whether a pocketed goal is escaped at all.
+    /// Whether a pocketed goal is escaped at all; default `true`.
     pub enabled: bool,
-    /// Length of the probing arcs from the goal: a goal none of whose probes is
-    /// free on the grid is in a pocket.
+    /// Length of the probing arcs from the goal, m (> 0): a goal none of whose
+    /// probes is free on the grid is in a pocket. Default 0.5.
     pub probe_m: Real,
-    /// Least exact clearance of the body along every stroke (> 0).
+    /// Least exact clearance of the body along every stroke, m (> 0); default 0.02.
     pub margin_m: Real,
-    /// Longest single stroke.
+    /// Longest single stroke, m (> 0); default 1.2.
     pub max_stroke_m: Real,
-    /// Shortest stroke worth taking.
+    /// Shortest stroke worth taking, m (> 0, at most `max_stroke_m`); default 0.04.
     pub min_stroke_m: Real,
-    /// Position step of the lattice that tells states apart.
+    /// Position step of the lattice that tells states apart, m (> 0); default 0.02.
     pub cell_m: Real,
-    /// Heading step of that lattice, rad.
+    /// Heading step of that lattice, rad (> 0); default 1°.
     pub heading_step_rad: Real,
-    /// Cost of each change of gear, m of driving.
+    /// Cost of each change of gear, m of driving (≥ 0); default 1.
     pub gear_change_penalty_m: Real,
-    /// Weight of the guidance: cost per metre of clearance still missing.
+    /// Weight of the guidance: cost per metre of clearance still missing (≥ 0);
+    /// default 20.
     pub guidance_weight: Real,
-    /// Exact clearance at which the car counts as out, when the grid also
-    /// lets it go (its probes are not all blocked).
+    /// Exact clearance at which the car counts as out, when the grid also lets it
+    /// go (its probes are not all blocked), m (> 0); default 0.3.
     pub exit_clearance_m: Real,
-    /// Largest number of states expanded before giving up.
+    /// Most states expanded before giving up (1 … 100 000); default 20 000.
     pub max_expansions: usize,
 }
 
@@ -79,7 +81,8 @@ impl Default for PocketConfig {
 impl PocketConfig {
     /// Checks every value; the error names the field (as `pocket.…`).
     pub fn validate(&self) -> Result<(), crate::FailureKind> {
-        use crate::search::{invalid, positive};
+        use crate::search::invalid;
+        use kinopath_vehicle_model::check::{non_negative, positive};
         for (field, v) in [
             ("pocket.probe_m", self.probe_m),
             ("pocket.margin_m", self.margin_m),
@@ -95,9 +98,7 @@ impl PocketConfig {
             ("pocket.gear_change_penalty_m", self.gear_change_penalty_m),
             ("pocket.guidance_weight", self.guidance_weight),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(invalid(field, v, "must be finite and >= 0"));
-            }
+            non_negative(field, v)?;
         }
         if self.min_stroke_m > self.max_stroke_m {
             return Err(invalid("pocket.min_stroke_m", self.min_stroke_m, "must be at most max_stroke_m"));
