@@ -1,10 +1,21 @@
 //! Properties of [`smooth`] on worlds built here: perturbed straight and
 //! curved paths, with and without cusps, among obstacles; and degenerate input.
 
-use super::*;
+use crate::config::{Method, SmoothError, SmootherConfig};
+use crate::curve::Sample;
+use crate::driver::{no_more_reversals, smooth};
+use crate::gauge::ClearanceGauge;
+use crate::problem::{Problem, Smoothed, SmoothedPose};
+use crate::safety::CURVATURE_ROUNDING;
+use crate::segment::{Segment, SegmentResult, split, steering_curvatures};
+use kinopath_collision::CollisionChecker;
+use kinopath_grid::OccupancyGrid;
 use kinopath_grid::{GridSpec, Outline};
+use kinopath_vehicle_model::check::Invalid;
+use kinopath_vehicle_model::{Footprint, PathPose, Point2, Pose2, Real, VehicleParams, cusps};
 use kinopath_vehicle_model::{SteeringReversals, arc_pose};
 use kinopath_voronoi_field::FieldConfig;
+use kinopath_voronoi_field::VoronoiField;
 use proptest::prelude::*;
 
 struct World {
@@ -452,7 +463,7 @@ fn invalid_config_names_the_field() {
     let bad = SmootherConfig { curvature_margin: 1.5, ..SmootherConfig::default() };
     assert!(matches!(
         smooth(&problem(&w, &path), &bad),
-        Err(SmoothError::InvalidConfig { field: "curvature_margin", .. })
+        Err(SmoothError::InvalidConfig(Invalid { field: "curvature_margin", .. }))
     ));
     for (bad, field) in [
         (SmootherConfig { time_budget_s: Some(-1.0), ..SmootherConfig::default() }, "time_budget_s"),
@@ -461,7 +472,7 @@ fn invalid_config_names_the_field() {
         (SmootherConfig { max_poses: usize::MAX, ..SmootherConfig::default() }, "max_poses"),
     ] {
         assert!(
-            matches!(smooth(&problem(&w, &path), &bad), Err(SmoothError::InvalidConfig { field: f, .. }) if f == field)
+            matches!(smooth(&problem(&w, &path), &bad), Err(SmoothError::InvalidConfig(Invalid { field: f, .. })) if f == field)
         );
     }
     // A field of the yard without its box is not this yard's.
