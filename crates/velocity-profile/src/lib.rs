@@ -43,6 +43,7 @@
 // Tests compare floats exactly where exactness is the property.
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
+use kinopath_vehicle_model::check;
 use kinopath_vehicle_model::{Pose2, Real, VehicleParams, stretch_curvatures};
 
 /// One point of the input path.
@@ -54,13 +55,13 @@ pub struct PathPoint {
     pub reverse: bool,
 }
 
-/// Settings of the profile.
+/// Settings of the profile. What each setting trades is in `docs/tuning.md`.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct ProfileConfig {
-    /// A global speed limit below the vehicle's own, m/s (> 0); `None` keeps
-    /// the vehicle's forward and reverse limits.
+    /// A global speed limit below the vehicle's own, m/s (0.01 … 100); `None`,
+    /// the default, keeps the vehicle's forward and reverse limits.
     pub speed_limit_mps: Option<Real>,
     /// Hold the speed so the steering never has to turn faster than the
     /// vehicle's `max_steer_rate_radps` (see the crate documentation).
@@ -71,12 +72,11 @@ pub struct ProfileConfig {
 impl ProfileConfig {
     /// Checks every value; the error names the bad field.
     pub fn validate(&self) -> Result<(), ProfileError> {
-        match self.speed_limit_mps {
-            // The vehicle's own speeds' range: a limit of 1e-300 m/s would
-            // never arrive.
-            Some(limit) if !(0.01..=100.0).contains(&limit) => Err(ProfileError::InvalidSpeedLimit(limit)),
-            _ => Ok(()),
+        // The vehicle's own speeds' range: a limit of 1e-300 m/s would never arrive.
+        if let Some(limit) = self.speed_limit_mps {
+            check::within("speed_limit_mps", limit, 0.01, 100.0, "must be finite and in [0.01, 100] m/s")?;
         }
+        Ok(())
     }
 }
 
@@ -90,9 +90,9 @@ impl Default for ProfileConfig {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ProfileError {
-    /// The speed limit is not finite and positive.
-    #[error("profile config `speed_limit_mps` = {0:?} is invalid: must be finite and in [0.01, 100] m/s")]
-    InvalidSpeedLimit(Real),
+    /// A configuration value out of range.
+    #[error("profile config {0}")]
+    InvalidConfig(#[from] check::Invalid),
     /// A path pose with a NaN or infinite component.
     #[error("path pose {index} ({x}, {y}, {theta}) is not finite")]
     NonFinitePose {

@@ -1,18 +1,20 @@
-//! The Voronoi field over a grid: building it in parallel, and querying it at
-//! any world point.
+//! The Voronoi field over a grid: building it in parallel, and the arrays it
+//! holds; the queries at any world point are in `query`.
 
 mod gvd;
+mod query;
 mod update;
 
 use gvd::mark_gvd;
 
+pub use query::Sample;
 pub use update::UpdateStats;
 
-use crate::edt::{MAX_SIDE, NONE, Sites, transform, transform_into};
+use crate::edt::{MAX_SIDE, Sites, transform, transform_into};
 use crate::labels::label;
 use crate::{FieldConfig, FieldError};
-use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
-use kinopath_vehicle_model::{Point2, Real, Vector2};
+use kinopath_grid::{GridSpec, OccupancyGrid};
+use kinopath_vehicle_model::Real;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
@@ -57,15 +59,6 @@ pub struct VoronoiField {
     kept: Option<Box<update::Kept>>,
 }
 
-/// A value and its gradient at a point, by bilinear interpolation.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sample {
-    /// The interpolated value.
-    pub value: Real,
-    /// Its gradient in world coordinates (per metre).
-    pub gradient: Vector2,
-}
-
 /// Grids longer than [`MAX_SIDE`] on a side are refused (their breakpoint
 /// arithmetic would overflow).
 pub(crate) fn check_size(grid: &OccupancyGrid) -> Result<(), FieldError> {
@@ -74,17 +67,6 @@ pub(crate) fn check_size(grid: &OccupancyGrid) -> Result<(), FieldError> {
         return Err(FieldError::GridTooLarge { width: spec.width(), height: spec.height(), max_side: MAX_SIDE });
     }
     Ok(())
-}
-
-/// The four cell indices about a point and its fractions between them.
-#[derive(Clone, Copy, Debug)]
-struct Stencil {
-    i00: usize,
-    i10: usize,
-    i01: usize,
-    i11: usize,
-    tx: Real,
-    ty: Real,
 }
 
 /// `n` zeros, written on the current rayon pool. `vec![0; n]` asks the
@@ -312,135 +294,6 @@ impl VoronoiField {
         &self.field
     }
 
-    /// Whether a cell lies on the generalized Voronoi diagram.
-    #[must_use]
-    pub fn is_gvd(&self, cell: Cell) -> bool {
-        self.spec.contains(cell) && self.gvd[cell.iy * self.gvd_words_per_row + cell.ix / 64] >> (cell.ix % 64) & 1 == 1
-    }
-
-    /// Number of GVD cells.
-    #[must_use]
-    pub fn gvd_count(&self) -> usize {
-        self.gvd.iter().map(|w| w.count_ones() as usize).sum()
-    }
-
-    /// The occupied cell nearest to `cell` (its feature), `None` off the grid
-    /// or when there is no obstacle.
-    #[must_use]
-    pub fn nearest_obstacle_cell(&self, cell: Cell) -> Option<Cell> {
-        let i = self.spec.index_of(cell)?;
-        let f = self.nearest_obstacle[i];
-        (f != NONE).then(|| self.spec.cell_at_index(f as usize)).flatten()
-    }
-
-    /// The centre of the occupied cell nearest to the cell containing `point`,
-    /// `None` off the grid or without obstacles.
-    #[must_use]
-    pub fn nearest_obstacle_point(&self, point_in_world: Point2) -> Option<Point2> {
-        let cell = self.spec.cell_of(point_in_world)?;
-        self.nearest_obstacle_cell(cell).map(|c| self.spec.cell_centre(c))
-    }
-
-    /// `d_O` at a cell, m (infinite off the grid's obstacles, 0 off the grid).
-    #[must_use]
-    #[inline]
-    pub fn obstacle_distance_at(&self, cell: Cell) -> Real {
-        self.spec.index_of(cell).map_or(0.0, |i| Real::from(self.obstacle_distance_m[i]))
-    }
-
-    /// A lower bound, from the distance map, on how near any point within
-    /// `radius_m` of one of `centres` comes to an occupied cell or to the
-    /// grid's edge, m: the least over the centres of their cell's `d_O` less a
-    /// cell diagonal (a centre is within half a diagonal of its cell's
-    /// centre, and an occupied cell's square within half a diagonal of its
-    /// own), capped by the centre's distance to the edge, less the radius; −∞
-    /// for a centre off the grid. It also bounds the interpolated `d_O` at
-    /// those points, which is within half a diagonal of the distance to the
-    /// nearest occupied cell centre.
-    #[must_use]
-    pub fn cover_bound_m(&self, centres: impl IntoIterator<Item = Point2>, radius_m: Real) -> Real {
-        let slack = std::f64::consts::SQRT_2 * self.spec.resolution_m();
-        let nearest = centres.into_iter().fold(Real::INFINITY, |m, c| {
-            let edge = self.spec.edge_distance_m(c);
-            let map = self.spec.cell_of(c).map_or(Real::NEG_INFINITY, |cell| self.obstacle_distance_at(cell) - slack);
-            m.min(map.min(edge))
-        });
-        nearest - radius_m
-    }
-
-    /// `ρ_V` at a cell (1 off the grid).
-    #[must_use]
-    pub fn field_at(&self, cell: Cell) -> Real {
-        self.spec.index_of(cell).map_or(1.0, |i| Real::from(self.field[i]))
-    }
-
-    /// The four cell centres about a world point and the point's place
-    /// between them, for bilinear interpolation; `None` off the grid. Within
-    /// the half cell along the border the nearest centres are used.
-    #[inline]
-    fn stencil(&self, point_in_world: Point2) -> Option<Stencil> {
-        let (u, v) = self.spec.world_to_cell_units(point_in_world);
-        let (w, h) = (self.spec.width(), self.spec.height());
-        // On the grid (NaN is not): as `GridSpec::cell_of`.
-        if !(u >= 0.0 && v >= 0.0 && u < w as Real && v < h as Real) {
-            return None;
-        }
-        let (u, v) = (u - 0.5, v - 0.5);
-        // The floor of a number in [−0.5, n): −1 below 0, else truncation.
-        let floor = |x: Real| if x < 0.0 { -1.0 } else { (x as usize) as Real };
-        let (fu, fv) = (floor(u), floor(v));
-        let clamp = |i: Real, n: usize| (i.max(0.0) as usize).min(n - 1);
-        let (x0, y0) = (clamp(fu, w), clamp(fv, h));
-        let (x1, y1) = (clamp(fu + 1.0, w), clamp(fv + 1.0, h));
-        Some(Stencil { i00: y0 * w + x0, i10: y0 * w + x1, i01: y1 * w + x0, i11: y1 * w + x1, tx: u - fu, ty: v - fv })
-    }
-
-    /// Bilinear interpolation of per-cell values over a stencil. An infinite
-    /// corner value makes the sample infinite with a zero gradient.
-    #[inline]
-    fn interpolate_at(&self, values: &[f32], s: &Stencil) -> Sample {
-        let (v00, v10, v01, v11) = (
-            Real::from(values[s.i00]),
-            Real::from(values[s.i10]),
-            Real::from(values[s.i01]),
-            Real::from(values[s.i11]),
-        );
-        // The values are never negative or NaN: the sum is finite when all are.
-        if !(v00 + v10 + v01 + v11).is_finite() {
-            return Sample { value: Real::INFINITY, gradient: Vector2::zeros() };
-        }
-        let (tx, ty) = (s.tx, s.ty);
-        let value = (1.0 - ty) * ((1.0 - tx) * v00 + tx * v10) + ty * ((1.0 - tx) * v01 + tx * v11);
-        // Along a clamped axis the two samples coincide and the slope is 0.
-        let du = (1.0 - ty) * (v10 - v00) + ty * (v11 - v01);
-        let dv = (1.0 - tx) * (v01 - v00) + tx * (v11 - v10);
-        Sample { value, gradient: Vector2::new(du * self.inverse_resolution, dv * self.inverse_resolution) }
-    }
-
-    /// Bilinear interpolation of per-cell values between cell centres; points
-    /// off the grid get `outside` with a zero gradient.
-    #[inline]
-    fn interpolate(&self, values: &[f32], point_in_world: Point2, outside: Real) -> Sample {
-        self.stencil(point_in_world)
-            .map_or(Sample { value: outside, gradient: Vector2::zeros() }, |s| self.interpolate_at(values, &s))
-    }
-
-    /// `d_O` and its gradient at any world point, m and m/m. Off the grid counts
-    /// as occupied: 0 with a zero gradient.
-    #[must_use]
-    #[inline]
-    pub fn obstacle_distance(&self, point_in_world: Point2) -> Sample {
-        self.interpolate(&self.obstacle_distance_m, point_in_world, 0.0)
-    }
-
-    /// `ρ_V` and its gradient at any world point, 1/m. Off the grid counts as
-    /// occupied: 1 with a zero gradient.
-    #[must_use]
-    #[inline]
-    pub fn voronoi_field(&self, point_in_world: Point2) -> Sample {
-        self.interpolate(&self.field, point_in_world, 1.0)
-    }
-
     /// Bytes the field keeps per cell: `d_O` and `ρ_V` as `f32`, the
     /// nearest obstacle cell as `u32`, one GVD bit and one bit of the grid
     /// it describes (for [`Self::update`]; `d_V` is computed again on
@@ -454,15 +307,17 @@ impl VoronoiField {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use kinopath_grid::Outline;
+    use crate::edt::NONE;
+    use kinopath_grid::{Cell, Outline};
+    use kinopath_vehicle_model::{Point2, Vector2};
     use proptest::prelude::*;
 
-    fn grid_from(w: usize, h: usize, res: f64, cells: &[bool]) -> OccupancyGrid {
+    pub(super) fn grid_from(w: usize, h: usize, res: f64, cells: &[bool]) -> OccupancyGrid {
         OccupancyGrid::from_cells(GridSpec::new(Point2::new(-1.0, 2.0), res, w, h).unwrap(), cells).unwrap()
     }
 
     /// Random grids of a few random rectangles, so there are several obstacles.
-    fn scene() -> impl Strategy<Value = (usize, usize, Vec<bool>)> {
+    pub(super) fn scene() -> impl Strategy<Value = (usize, usize, Vec<bool>)> {
         (
             // Up to three words of GVD bits a row.
             2..150_usize,
@@ -568,21 +423,9 @@ mod tests {
                 }
             }
         }
-
-        #[test]
-        fn interpolation_matches_cell_values_at_centres((w, h, cells) in scene(), ix in 0..64_usize, iy in 0..64_usize) {
-            let grid = grid_from(w, h, 0.5, &cells);
-            let f = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
-            let cell = Cell { ix: ix % w, iy: iy % h };
-            let p = f.spec().cell_centre(cell);
-            let d = f.obstacle_distance(p).value;
-            let expected = f.obstacle_distance_at(cell);
-            prop_assert!((d == expected) || (d - expected).abs() < 1e-9, "{d} vs {expected}");
-            prop_assert!((f.voronoi_field(p).value - f.field_at(cell)).abs() < 1e-9);
-        }
     }
 
-    fn two_walls(threads: usize) -> VoronoiField {
+    pub(super) fn two_walls(threads: usize) -> VoronoiField {
         let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 300, 101).unwrap());
         grid.fill_polygon(
             &[Point2::new(0.0, 0.0), Point2::new(30.0, 0.0), Point2::new(30.0, 0.5), Point2::new(0.0, 0.5)],
@@ -657,22 +500,6 @@ mod tests {
         assert_eq!(reused.gvd, fresh.gvd);
         assert_eq!(reused.spec(), fresh.spec());
         assert_eq!(reused.obstacle_count(), 2);
-    }
-
-    #[test]
-    fn gradients_point_away_from_obstacles() {
-        let f = two_walls(2);
-        let low = Point2::new(25.0, 2.0);
-        let d = f.obstacle_distance(low);
-        assert!((d.value - 1.5).abs() < 0.06, "{}", d.value);
-        assert!(d.gradient.y > 0.9 && d.gradient.x.abs() < 0.1, "{:?}", d.gradient);
-        let rho = f.voronoi_field(low);
-        assert!(rho.gradient.y < 0.0);
-        // Off the grid is occupied.
-        let off = f.voronoi_field(Point2::new(-1.0, 5.0));
-        assert_eq!((off.value, off.gradient), (1.0, Vector2::zeros()));
-        assert_eq!(f.obstacle_distance(Point2::new(40.0, 5.0)).value, 0.0);
-        assert_eq!(f.obstacle_distance(Point2::new(f64::NAN, 5.0)).value, 0.0);
     }
 
     #[test]

@@ -72,6 +72,7 @@ pub use field::{FieldTimings, Sample, UpdateStats, VoronoiField};
 use kinopath_grid::{Cell, OccupancyGrid};
 
 use kinopath_vehicle_model::Real;
+use kinopath_vehicle_model::check::{Invalid, positive};
 
 /// The exact Euclidean distance and feature transform of an occupancy grid on
 /// its own, for users who need only that (the [`VoronoiField`] computes it too).
@@ -113,14 +114,9 @@ impl DistanceMap {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum FieldError {
-    /// A configuration value out of range.
-    #[error("field config `{field}` = {value:?} is invalid: must be finite and > 0")]
-    InvalidConfig {
-        /// The field's name in [`FieldConfig`].
-        field: &'static str,
-        /// The value given.
-        value: Real,
-    },
+    /// A configuration value out of range (named as in [`FieldConfig`]).
+    #[error("field config {0}")]
+    InvalidConfig(#[from] Invalid),
     /// A grid too long on one side for the transform's exact arithmetic.
     #[error("grid of {width} x {height} cells is too long: each side may have at most {max_side} cells")]
     GridTooLarge {
@@ -139,16 +135,15 @@ pub enum FieldError {
     ThreadPool(String),
 }
 
-/// Parameters of Dolgov's Voronoi field.
+/// Parameters of Dolgov's Voronoi field (what they trade: `docs/tuning.md`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct FieldConfig {
-    /// Fall-off rate α, m (> 0): the field at distance `d` from an obstacle
-    /// scales with `α / (α + d)`, so a small α makes it drop quickly. Default 2 m.
+    /// Fall-off rate α of `α / (α + d_O)`, m (> 0); default 2 m.
     pub alpha_m: Real,
-    /// Range `d_O^max`, m (> 0): beyond this distance from every obstacle the
-    /// field is 0. Default 5 m, a little more than a bus's width either side.
+    /// Range `d_O^max`, m (> 0): the field is 0 farther from every obstacle;
+    /// default 5 m.
     pub d_o_max_m: Real,
 }
 
@@ -164,9 +159,8 @@ impl FieldConfig {
     /// Fall-off α per metre of range in [`FieldConfig::for_width`].
     pub const ALPHA_PER_RANGE: Real = 0.4;
 
-    /// The field for a vehicle `width_m` wide: a range of 2.5 widths (5.2 m
-    /// for a 2.07 m bus, 1.25 m for a 0.5 m robot) and α 0.4 of the range,
-    /// so the field keeps its shape whatever the vehicle's size.
+    /// The field for a vehicle `width_m` wide: a range of
+    /// [`Self::RANGE_PER_WIDTH`] widths and α [`Self::ALPHA_PER_RANGE`] of it.
     #[must_use]
     pub fn for_width(width_m: Real) -> Self {
         let d_o_max_m = Self::RANGE_PER_WIDTH * width_m;
@@ -175,11 +169,8 @@ impl FieldConfig {
 
     /// Checks that both parameters are finite and positive.
     pub fn validate(&self) -> Result<(), FieldError> {
-        for (field, value) in [("alpha_m", self.alpha_m), ("d_o_max_m", self.d_o_max_m)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(FieldError::InvalidConfig { field, value });
-            }
-        }
+        positive("alpha_m", self.alpha_m)?;
+        positive("d_o_max_m", self.d_o_max_m)?;
         Ok(())
     }
 

@@ -18,7 +18,7 @@ pub(crate) struct Span {
     pub reach: usize,
 }
 
-/// [`transform_rows`] of only the cells `spans` names, row by row (`None`
+/// [`transform_rows`](super::transform_rows) of only the cells `spans` names, row by row (`None`
 /// for a row with none), into `distance`, `feature` and `derived`, each
 /// `width × height`; the other cells keep their values. Each cell comes out
 /// as the whole transform computes it: a cell's nearest site is the leftmost

@@ -17,8 +17,8 @@
 //!   row's envelope over a window of columns checked to hold the nearest
 //!   sites of the span's cells, and widened where it did not.
 //! - Obstacle labels: looked at only about the changed cells (see
-//!   [`relabel_around`]); where an edit may split an obstacle, the grid is
-//!   labelled afresh and the whole GVD marked again.
+//!   [`crate::labels::relabel_around`]); where an edit may split an
+//!   obstacle, the grid is labelled afresh and the whole GVD marked again.
 //! - GVD: a cell's mark depends on its own and its 4-neighbours' distance
 //!   and nearest obstacle, so the cells next to those whose `d_O` or
 //!   nearest obstacle changed are marked again, and, where obstacles were
@@ -27,14 +27,15 @@
 //!   the tiles that hold a cell whose `ρ_V` reads `d_V` (free, with
 //!   `d_O ≤ d_O^max`), and wherever `d_O` changed.
 
-use super::gvd::{mark_gvd, mark_gvd_spans};
-use super::{VoronoiField, rho_of_rows};
+mod region;
+mod stages;
+
+use super::VoronoiField;
 use crate::FieldError;
-use crate::edt::{Edges, NONE, Sites, Span, transform_into, transform_spans};
-use crate::labels::{find, label, relabel_around};
-use crate::rect::Rect;
+use crate::edt::{Edges, NONE, Sites, transform_into};
+use crate::labels::label;
 use kinopath_grid::OccupancyGrid;
-use rayon::prelude::*;
+use region::{Changes, Tiles, differences};
 use std::time::{Duration, Instant};
 
 /// What [`VoronoiField::update`] keeps between updates.
@@ -83,207 +84,6 @@ pub struct UpdateStats {
     pub total: Duration,
 }
 
-/// The most boxes the changed cells are gathered in; more are merged into one.
-const MAX_BOXES: usize = 16;
-
-/// Side of the tiles by which changed cells are gathered into boxes.
-const TILE: usize = 32;
-
-/// The cells where two bit grids of one layout differ.
-struct Changes {
-    /// Per column, the lowest and highest changed row.
-    columns: Vec<Option<(usize, usize)>>,
-    /// Every changed cell, `(x, y)`.
-    cells: Vec<(usize, usize)>,
-    /// Boxes holding every changed cell: those of the groups of touching
-    /// tiles with changes, or one box about all.
-    boxes: Vec<Rect>,
-}
-
-impl Changes {
-    /// From the words that differ: `(row, word in the row, bits that differ)`.
-    fn of(words: impl Iterator<Item = (usize, usize, u64)>, w: usize) -> Self {
-        let mut columns = vec![None; w];
-        let mut cells = Vec::new();
-        for (y, word, mut diff) in words {
-            while diff != 0 {
-                let x = word * 64 + diff.trailing_zeros() as usize;
-                diff &= diff - 1;
-                cells.push((x, y));
-                let span: &mut Option<(usize, usize)> = &mut columns[x];
-                *span = Some(span.map_or((y, y), |(lo, hi)| (lo.min(y), hi.max(y))));
-            }
-        }
-        let boxes = Self::boxes(&cells);
-        Changes { columns, cells, boxes }
-    }
-
-    /// Boxes about the changed cells of each 8-connected group of tiles.
-    fn boxes(cells: &[(usize, usize)]) -> Vec<Rect> {
-        let mut tiles: Vec<((usize, usize), Rect)> =
-            cells.iter().map(|&(x, y)| ((y / TILE, x / TILE), Rect::cell(x, y))).collect();
-        tiles.sort_unstable_by_key(|t| t.0);
-        tiles.dedup_by(|b, a| {
-            let same = a.0 == b.0;
-            if same {
-                a.1 = a.1.union(b.1);
-            }
-            same
-        });
-        // Groups by a union–find over tiles that touch, found in the sorted list.
-        let mut parent: Vec<u32> = (0..tiles.len() as u32).collect();
-        for (i, &((ty, tx), _)) in tiles.iter().enumerate() {
-            for (ny, nx) in [(ty, tx + 1), (ty + 1, tx.wrapping_sub(1)), (ty + 1, tx), (ty + 1, tx + 1)] {
-                if let Ok(j) = tiles.binary_search_by_key(&(ny, nx), |t| t.0) {
-                    let (a, b) = (find(&mut parent, i as u32), find(&mut parent, j as u32));
-                    parent[a.max(b) as usize] = a.min(b);
-                }
-            }
-        }
-        let mut boxes: Vec<Option<Rect>> = vec![None; tiles.len()];
-        for (i, &(_, tile)) in tiles.iter().enumerate() {
-            let r = find(&mut parent, i as u32) as usize;
-            boxes[r] = Some(boxes[r].map_or(tile, |b| b.union(tile)));
-        }
-        let boxes: Vec<Rect> = boxes.into_iter().flatten().collect();
-        if boxes.len() > MAX_BOXES {
-            vec![boxes.iter().copied().reduce(Rect::union).expect("more than one box")]
-        } else {
-            boxes
-        }
-    }
-}
-
-/// The words where two bit grids of one layout differ: `(row, word, bits)`.
-fn differences<'a>(
-    old: &'a [u64],
-    new: &'a [u64],
-    words_per_row: usize,
-) -> impl Iterator<Item = (usize, usize, u64)> + 'a {
-    old.iter()
-        .zip(new)
-        .enumerate()
-        .filter(|(_, (a, b))| a != b)
-        .map(move |(i, (a, b))| (i / words_per_row, i % words_per_row, a ^ b))
-}
-
-/// A distance of the field (m, `f32`) in cells, rounded up past any error of
-/// its rounding to `f32` (a few parts in 10⁷).
-fn cells_at_least(distance_m: f32, inverse_resolution: f64) -> f64 {
-    f64::from(distance_m) * inverse_resolution * (1.0 + 1e-5) + 1e-3
-}
-
-/// The span `lo..=hi` of a row with its reach: the larger old distance of
-/// its end cells, in whole cells, and one more (the whole row where one is
-/// infinite). Were only sites added, that is as far as the nearest sites of
-/// its cells lie: a cell's distance is 1-Lipschitz, so `x − D(x)` and
-/// `x + D(x)` grow with `x`, and the end cells reach farthest.
-fn with_reach(lo: usize, hi: usize, row: &[f32], inverse_resolution: f64) -> Span {
-    let far = row[lo].max(row[hi]);
-    let reach = cells_at_least(far, inverse_resolution).ceil();
-    let reach = if reach < row.len() as f64 { reach as usize + 1 } else { row.len() };
-    Span { lo, hi, reach }
-}
-
-/// The least and largest of a per-cell distance over each tile of
-/// `TILE × TILE` cells, so that the cells within their distance of a box are
-/// found by tiles, without reading the cells.
-#[derive(Clone, Debug)]
-struct Tiles {
-    across: usize,
-    least: Vec<f32>,
-    most: Vec<f32>,
-}
-
-impl Tiles {
-    fn of(values: &[f32], w: usize) -> Self {
-        let across = w.div_ceil(TILE);
-        let (least, most): (Vec<f32>, Vec<f32>) = values
-            .par_chunks(TILE * w)
-            .flat_map_iter(|band| {
-                let mut range = vec![(f32::INFINITY, 0f32); across];
-                for row in band.chunks(w) {
-                    for (r, tile) in range.iter_mut().zip(row.chunks(TILE)) {
-                        *r = tile.iter().fold(*r, |(lo, hi), &v| (lo.min(v), hi.max(v)));
-                    }
-                }
-                range
-            })
-            .unzip();
-        Tiles { across, least, most }
-    }
-
-    /// The rectangle of tile `t` in a grid `w × h`.
-    fn rect(&self, t: usize, w: usize, h: usize) -> Rect {
-        let (tx, ty) = (t % self.across, t / self.across);
-        Rect { x0: tx * TILE, y0: ty * TILE, x1: ((tx + 1) * TILE).min(w) - 1, y1: ((ty + 1) * TILE).min(h) - 1 }
-    }
-
-    /// Brings the tiles that `spans` touch up to date with `values`.
-    fn refresh(&mut self, values: &[f32], w: usize, spans: &[Option<Span>]) {
-        let h = spans.len();
-        let across = self.across;
-        let mut touched: Vec<usize> = spans
-            .iter()
-            .enumerate()
-            .filter_map(|(y, s)| s.map(|s| (y / TILE * across + s.lo / TILE)..=(y / TILE * across + s.hi / TILE)))
-            .flatten()
-            .collect();
-        touched.sort_unstable();
-        touched.dedup();
-        for t in touched {
-            let r = self.rect(t, w, h);
-            (self.least[t], self.most[t]) = (r.y0..=r.y1)
-                .flat_map(|y| &values[y * w + r.x0..=y * w + r.x1])
-                .fold((f32::INFINITY, 0f32), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-        }
-    }
-}
-
-/// Per row, the cells that may be no farther from some box than from their
-/// old nearest site: every cell whose nearest site can change when sites in
-/// the boxes change lies among them. They are found by tiles: a tile is
-/// passed over when it is farther from every box than the largest old
-/// distance in it (`old`, m, its tiles `tiles`), or, when `read` is given
-/// (`d_O`'s tiles and `d_O^max`), when none of its cells is one whose `d_V`
-/// the field reads (free, `d_O ≤ d_O^max`). A row's span runs from its
-/// first tile kept to its last.
-fn spans_near(
-    boxes: &[Rect],
-    old: &[f32],
-    tiles: &Tiles,
-    read: Option<(&Tiles, f64)>,
-    w: usize,
-    inverse_resolution: f64,
-) -> Vec<Option<Span>> {
-    let h = old.len() / w;
-    let across = tiles.across;
-    let kept: Vec<bool> = (0..tiles.most.len())
-        .map(|t| {
-            let gap = boxes.iter().fold(f64::INFINITY, |m, b| m.min(b.gap(tiles.rect(t, w, h))));
-            let reads = read.is_none_or(|(d_o, d_o_max_m)| d_o.most[t] > 0.0 && f64::from(d_o.least[t]) <= d_o_max_m);
-            reads && gap <= cells_at_least(tiles.most[t], inverse_resolution)
-        })
-        .collect();
-    let tile_rows: Vec<Option<(usize, usize)>> = kept
-        .chunks(across)
-        .map(|row| {
-            let first = row.iter().position(|&k| k)?;
-            let last = row.iter().rposition(|&k| k)?;
-            Some((first * TILE, ((last + 1) * TILE).min(w) - 1))
-        })
-        .collect();
-    old.chunks(w)
-        .enumerate()
-        .map(|(y, row)| tile_rows[y / TILE].map(|(lo, hi)| with_reach(lo, hi, row, inverse_resolution)))
-        .collect()
-}
-
-/// The cells of some spans.
-fn cell_count(spans: &[Option<Span>]) -> usize {
-    spans.iter().flatten().map(|s| s.hi - s.lo + 1).sum()
-}
-
 impl VoronoiField {
     /// Brings the field up to date with `grid`, the grid it was built from
     /// with some cells changed (an obstacle that appeared or went, a costmap
@@ -327,142 +127,6 @@ impl VoronoiField {
         self.grid.clone_from(grid);
         stats.total = start.elapsed();
         Ok(stats)
-    }
-
-    /// `d_O` and the nearest obstacles, about the changed cells. Returns, per
-    /// row, the first and last cell whose values changed.
-    fn update_obstacle_distance(
-        &mut self,
-        kept: &mut Kept,
-        grid: &OccupancyGrid,
-        changes: &Changes,
-        stats: &mut UpdateStats,
-    ) -> Vec<Option<(usize, usize)>> {
-        let w = self.spec.width();
-        let sites = Sites::of_grid(grid);
-        for (x, &(lo, hi)) in changes.columns.iter().enumerate().filter_map(|(x, c)| c.as_ref().map(|c| (x, c))) {
-            kept.obstacle_edges.refresh_rows(sites, x, lo, hi);
-        }
-        let (d_o, tiles) = (&self.obstacle_distance_m, &kept.obstacle_tiles);
-        let spans = spans_near(&changes.boxes, d_o, tiles, None, w, self.inverse_resolution);
-        stats.obstacle_cells = cell_count(&spans);
-        let moved = transform_spans(
-            sites,
-            self.spec.resolution_m(),
-            &kept.obstacle_edges,
-            &spans,
-            &mut self.obstacle_distance_m,
-            Some(&mut self.nearest_obstacle),
-            None,
-        );
-        kept.obstacle_tiles.refresh(&self.obstacle_distance_m, w, &spans);
-        moved
-    }
-
-    /// The obstacle labels, about the changed cells where that settles them
-    /// (returns the labels of obstacles joined into one), else afresh
-    /// (`None`).
-    fn update_labels(&mut self, kept: &mut Kept, grid: &OccupancyGrid, changes: &Changes) -> Option<Vec<u32>> {
-        let old = Sites::of_grid(&self.grid);
-        let local =
-            relabel_around(old, Sites::of_grid(grid), &changes.cells, &mut kept.cell_labels, &mut kept.next_label);
-        if let Some((delta, joined)) = local {
-            self.obstacle_count =
-                self.obstacle_count.checked_add_signed(delta).expect("no more obstacles go than there were");
-            Some(joined)
-        } else {
-            let labels = label(grid);
-            labels.fill_cells(self.spec.width(), &mut kept.cell_labels);
-            kept.next_label = labels.count as u32;
-            self.obstacle_count = labels.count;
-            None
-        }
-    }
-
-    /// The GVD: about the cells whose `d_O` or nearest obstacle changed
-    /// (`moved`), and on the old GVD cells nearest an obstacle that was
-    /// joined to another (`joined`: a join only takes GVD cells away, where
-    /// two obstacles became one), or everywhere when the obstacles were
-    /// labelled afresh. Returns the GVD cells that changed.
-    fn update_gvd(
-        &mut self,
-        kept: &mut Kept,
-        moved: &[Option<(usize, usize)>],
-        joined: &[u32],
-        stats: &mut UpdateStats,
-    ) -> Changes {
-        let (w, h) = (self.spec.width(), self.spec.height());
-        let (d_o, features) = (&self.obstacle_distance_m, &self.nearest_obstacle);
-        if stats.obstacles_regrouped {
-            let old_gvd = self.gvd.clone();
-            mark_gvd(d_o, features, &kept.cell_labels, w, None, &mut self.gvd);
-            stats.gvd_cells = w * h;
-            return Changes::of(differences(&old_gvd, &self.gvd, self.gvd_words_per_row), w);
-        }
-        let mut near: Vec<Option<(usize, usize)>> = vec![None; h];
-        for (y, &(lo, hi)) in moved.iter().enumerate().filter_map(|(y, m)| m.as_ref().map(|m| (y, m))) {
-            for slot in &mut near[y.saturating_sub(1)..(y + 2).min(h)] {
-                let (lo, hi) = (lo.saturating_sub(1), (hi + 1).min(w - 1));
-                *slot = Some(slot.map_or((lo, hi), |(a, b)| (a.min(lo), b.max(hi))));
-            }
-        }
-        if !joined.is_empty() {
-            let wpr = self.gvd_words_per_row;
-            for (i, &word) in self.gvd.iter().enumerate().filter(|(_, w)| **w != 0) {
-                let y = i / wpr;
-                for x in kinopath_grid::set_bits(&[word]).map(|b| (i % wpr) * 64 + b) {
-                    let nearest = features[y * w + x] as usize;
-                    if joined.binary_search(&kept.cell_labels[nearest]).is_ok() {
-                        let slot = &mut near[y];
-                        *slot = Some(slot.map_or((x, x), |(a, b)| (a.min(x), b.max(x))));
-                    }
-                }
-            }
-        }
-        stats.gvd_cells = near.iter().flatten().map(|(lo, hi)| hi - lo + 1).sum();
-        let flipped = mark_gvd_spans(d_o, features, &kept.cell_labels, w, &near, &mut self.gvd);
-        Changes::of(flipped.into_iter(), w)
-    }
-
-    /// `d_V` and `ρ_V`, about the GVD cells that changed and wherever `d_O` did.
-    fn update_voronoi_distance(
-        &mut self,
-        kept: &mut Kept,
-        gvd_changes: &Changes,
-        moved: &[Option<(usize, usize)>],
-        stats: &mut UpdateStats,
-    ) {
-        let (w, h) = (self.spec.width(), self.spec.height());
-        let gvd_sites = Sites { width: w, height: h, words_per_row: self.gvd_words_per_row, bits: &self.gvd };
-        for (x, &(lo, hi)) in gvd_changes.columns.iter().enumerate().filter_map(|(x, c)| c.as_ref().map(|c| (x, c))) {
-            kept.gvd_edges.refresh_rows(gvd_sites, x, lo, hi);
-        }
-        let mut spans = if gvd_changes.cells.is_empty() {
-            vec![None; h]
-        } else {
-            let read = Some((&kept.obstacle_tiles, self.config.d_o_max_m));
-            spans_near(&gvd_changes.boxes, &kept.gvd_distance, &kept.gvd_tiles, read, w, self.inverse_resolution)
-        };
-        for (y, (span, moved)) in spans.iter_mut().zip(moved).enumerate() {
-            let row = &kept.gvd_distance[y * w..(y + 1) * w];
-            *span = match (*span, *moved) {
-                (span, None) => span,
-                (None, Some((lo, hi))) => Some(with_reach(lo, hi, row, self.inverse_resolution)),
-                (Some(s), Some((lo, hi))) => Some(with_reach(s.lo.min(lo), s.hi.max(hi), row, self.inverse_resolution)),
-            };
-        }
-        stats.field_cells = cell_count(&spans);
-        let rho_row = rho_of_rows(&self.obstacle_distance_m, w, &self.config);
-        transform_spans(
-            gvd_sites,
-            self.spec.resolution_m(),
-            &kept.gvd_edges,
-            &spans,
-            &mut kept.gvd_distance,
-            None,
-            Some((&mut self.field, &rho_row)),
-        );
-        kept.gvd_tiles.refresh(&kept.gvd_distance, w, &spans);
     }
 
     /// The state [`Self::update`] keeps, for the grid the field describes.
