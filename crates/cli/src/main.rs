@@ -4,7 +4,8 @@
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 use kinopath::npy;
-use kinopath::pipeline;
+use kinopath::pipeline::{self, Found};
+use kinopath::report::PlanJson;
 use kinopath::vehicle_model::Pose2;
 use kinopath::voronoi_field::VoronoiField;
 use kinopath::{LoadOptions, PlannerPreset, Scene, VehicleChoice};
@@ -301,7 +302,7 @@ fn plan(scenario: &ScenarioArgs, out: &Path) -> Result<Ended> {
     let world = kinopath::load_world(&scenario.source, &scenario.options()?)?;
     let outcome = pipeline::run(&world).with_context(|| scenario.source.clone())?;
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the folder", out.display()))?;
-    let report = pipeline::PlanJson::new(&world, &outcome);
+    let report = PlanJson::new(&world, &outcome);
     let json = serde_json::to_string_pretty(&report).context("encoding plan.json")?;
     let mut outputs = Outputs::default();
     outputs.write(&out.join("plan.json"), json.as_bytes())?;
@@ -321,7 +322,7 @@ fn plan(scenario: &ScenarioArgs, out: &Path) -> Result<Ended> {
 }
 
 /// The terminal summary: one short table.
-fn summary(world: &kinopath::World, outcome: &pipeline::Outcome, report: &pipeline::PlanJson) -> String {
+fn summary(world: &kinopath::World, outcome: &pipeline::Outcome, report: &PlanJson) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
     let _ = writeln!(s, "{}: {}", world.scenario.name, report.message);
@@ -329,7 +330,7 @@ fn summary(world: &kinopath::World, outcome: &pipeline::Outcome, report: &pipeli
         let _ = writeln!(s, "  {key:<22} {value}");
     };
     row(&mut s, "status", report.status.to_owned());
-    if let (Ok(p), Some(sm)) = (&outcome.result, &outcome.smoothed) {
+    if let Some(Found { plan: p, smoothed: sm, .. }) = outcome.found() {
         let (b, a) = (&sm.stats.before, &sm.stats.after);
         row(&mut s, "length", format!("{:8.2} m   (raw {:.2} m)", a.length_m, p.length_m));
         row(&mut s, "cusps", format!("{:8}", p.cusps.len()));
@@ -360,8 +361,8 @@ fn summary(world: &kinopath::World, outcome: &pipeline::Outcome, report: &pipeli
     ] {
         row(&mut s, &format!("time: {name}"), ms(Duration::from_secs_f64(secs)));
     }
-    for (name, driven) in [("drive", &outcome.driven), ("drive, raw polyline", &outcome.polyline_driven)] {
-        if let Some(d) = driven {
+    if let Some(found) = outcome.found() {
+        for (name, d) in [("drive", &found.driven), ("drive, raw polyline", &found.polyline_driven)] {
             let m = &d.drive.metrics;
             row(
                 &mut s,

@@ -9,8 +9,8 @@
 //! patches inside. Written as `map_server` trinary maps (254 free, 0
 //! occupied, 205 unknown) at 5 cm.
 
+use crate::formats::rosmap::{MapYaml, Pgm};
 use crate::generate::SplitMix64;
-use crate::load::rosmap::{MapYaml, Pgm};
 use kinopath_vehicle_model::Real;
 use std::path::PathBuf;
 
@@ -249,9 +249,9 @@ mod tests {
         // Mostly free, walls a few per cent, unknown outside.
         assert!(count(FREE) > cells / 2 && count(OCCUPIED) > cells / 100 && count(UNKNOWN) > cells / 50);
         // It reads back through the ROS loader.
-        let parsed = crate::load::rosmap::parse_pgm(std::path::Path::new("b.pgm"), &a.image.to_p5()).unwrap();
+        let parsed = crate::formats::rosmap::parse_pgm(std::path::Path::new("b.pgm"), &a.image.to_p5()).unwrap();
         assert_eq!(parsed, a.image);
-        let yaml = crate::load::rosmap::parse_yaml(std::path::Path::new("b.yaml"), &a.yaml.to_text()).unwrap();
+        let yaml = crate::formats::rosmap::parse_yaml(std::path::Path::new("b.yaml"), &a.yaml.to_text()).unwrap();
         assert_eq!(yaml, a.yaml);
     }
 }

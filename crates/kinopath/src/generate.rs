@@ -4,7 +4,7 @@
 //! conversion only, with values rounded to millimetres, so every platform
 //! produces the same scenario, bit for bit.
 
-use crate::load::LoadError;
+use crate::error::LoadError;
 use crate::preset::{PARKING_RESOLUTION_M, PlannerPreset};
 use crate::scenario::{Bounds, MapSource, Obstacle, PlannerSettings, Scenario, VehicleChoice};
 use kinopath_vehicle_model::{Pose2, Real, VehicleParams};

@@ -18,6 +18,7 @@
 // Tests compare floats exactly where exactness is the property (round trips, determinism).
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
+pub use kinopath_collision as collision;
 pub use kinopath_grid as grid;
 pub use kinopath_hybrid_astar as hybrid_astar;
 pub use kinopath_smoother as smoother;
@@ -27,6 +28,8 @@ pub use kinopath_velocity_profile as velocity_profile;
 pub use kinopath_voronoi_field as voronoi_field;
 
 pub mod building;
+pub mod error;
+pub mod formats;
 pub mod frame;
 pub mod generate;
 pub mod geometry;
@@ -36,6 +39,8 @@ pub mod pipeline;
 pub mod preset;
 pub mod queries;
 pub mod render;
+pub mod report;
+mod resolve;
 pub mod scenario;
 pub mod soak;
 

@@ -1,122 +1,15 @@
 //! Loading scenarios from files and built-in names: RON scenarios, TPCAP case
 //! CSVs and ROS `map_server` maps (YAML + PGM).
 
-pub mod movingai;
-pub mod ronfile;
-pub mod rosmap;
-pub mod tpcap;
+pub use crate::error::LoadError;
+pub use crate::formats::{movingai, ronfile, rosmap, tpcap};
 
+use crate::formats::{SCENARIO_LIMIT, read_text};
 use crate::generate;
 use crate::preset::PlannerPreset;
 use crate::scenario::{Map, MapSource, PlannerSettings, Scenario, ScenarioError, VehicleChoice, World};
 use kinopath_vehicle_model::{Pose2, Real};
 use std::path::{Path, PathBuf};
-
-/// Why a scenario could not be loaded. Every message names the file, the line
-/// where the format has lines, and the bad value.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum LoadError {
-    /// The file could not be read.
-    #[error("{}: cannot read: {source}", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
-    },
-    /// A RON scenario that does not parse.
-    #[error("{}:{line}:{col}: {message}", path.display())]
-    Ron {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        col: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// A TPCAP case CSV that does not parse.
-    #[error("{}:{line}: value {position} ({what}): {message}", path.display())]
-    Tpcap {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line (the format has one line).
-        line: usize,
-        /// 1-based index of the value in the flat vector (0 when the whole file is at fault).
-        position: usize,
-        /// What the value should be.
-        what: String,
-        /// What is wrong.
-        message: String,
-    },
-    /// A ROS map YAML that does not parse or has a bad value.
-    #[error("{}{}: {message}", path.display(), at_line(*line))]
-    Yaml {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line (0 when a required key is missing).
-        line: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// A Moving AI `.map` or `.scen` file that does not parse.
-    #[error("{}{}: {message}", path.display(), at_line(*line))]
-    MovingAi {
-        /// The file.
-        path: PathBuf,
-        /// 1-based line (0 when the file ends early).
-        line: usize,
-        /// What is wrong.
-        message: String,
-    },
-    /// A PGM image that does not parse.
-    #[error("{}: {message}", path.display())]
-    Pgm {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
-    /// A scenario that parses but has invalid values.
-    #[error("{}: {source}", path.display())]
-    Scenario {
-        /// The file (or built-in name).
-        path: PathBuf,
-        /// What is invalid.
-        source: ScenarioError,
-    },
-    /// A path whose extension is not a known format, and not a built-in name.
-    #[error("{}: unknown scenario format; expected a .ron, .csv (TPCAP), .yaml (ROS map), .map or .scen (Moving AI) file, or a built-in name ({})", path.display(), generate::BUILTIN_NAMES)]
-    UnknownFormat {
-        /// The path given.
-        path: PathBuf,
-    },
-    /// A built-in name with a bad argument.
-    #[error("built-in scenario `{name}`: {message}")]
-    Builtin {
-        /// The name given.
-        name: String,
-        /// What is wrong.
-        message: String,
-    },
-    /// A map file (ROS or Moving AI), which has no start, goal or vehicle,
-    /// without that override.
-    #[error("{}: a map file (ROS or Moving AI) has no {which} of its own; give one with --{which}", path.display())]
-    MissingField {
-        /// The file.
-        path: PathBuf,
-        /// `start`, `goal` or `vehicle`.
-        which: &'static str,
-    },
-}
-
-/// `:LINE` after a file's name, or nothing for line 0 (the whole file: a
-/// missing key, an early end).
-fn at_line(line: usize) -> String {
-    if line == 0 { String::new() } else { format!(":{line}") }
-}
 
 /// Overrides applied on top of whatever the source says (the CLI's `--start`,
 /// `--goal`, `--vehicle` and `--preset`). A ROS map has no poses or vehicle of
@@ -170,81 +63,6 @@ impl Loaded {
             .map_err(|source| LoadError::Scenario { path: self.source.clone(), source })
     }
 }
-
-/// The most bytes a text file of each format is read to: a ROS map's YAML
-/// is a few lines; a scenario or a TPCAP case lists obstacles; a Moving AI
-/// map holds one character a cell, of at most 2¹⁵ × 2¹⁵ cells.
-pub(crate) const YAML_LIMIT: u64 = 1 << 20;
-pub(crate) const SCENARIO_LIMIT: u64 = 256 << 20;
-pub(crate) const MOVINGAI_LIMIT: u64 = (1 << 30) + (1 << 20);
-
-/// An I/O error on `path` of `kind` saying `message`.
-fn io_error(path: &Path, kind: std::io::ErrorKind, message: String) -> LoadError {
-    LoadError::Io { path: path.to_owned(), source: std::io::Error::new(kind, message) }
-}
-
-/// Opens `path` for reading if it is a regular file of at most `limit`
-/// bytes, checked before it is opened: a FIFO would block the read, a
-/// device (`/dev/zero`) never end it. Returns the file and its length.
-pub(crate) fn open_bounded(path: &Path, limit: u64) -> Result<(std::fs::File, u64), LoadError> {
-    let io = |source| LoadError::Io { path: path.to_owned(), source };
-    let meta = std::fs::metadata(path).map_err(io)?;
-    if !meta.is_file() {
-        return Err(io_error(path, std::io::ErrorKind::InvalidInput, "not a regular file".into()));
-    }
-    if meta.len() > limit {
-        return Err(io_error(
-            path,
-            std::io::ErrorKind::InvalidData,
-            format!("{} bytes, more than the {limit} this format is read to", meta.len()),
-        ));
-    }
-    let file = std::fs::File::open(path).map_err(io)?;
-    Ok((file, meta.len()))
-}
-
-/// Reads a regular file of at most `limit` bytes ([`open_bounded`]); a file
-/// that grows while it is read is cut at the limit and refused.
-pub(crate) fn read_bounded(path: &Path, limit: u64) -> Result<Vec<u8>, LoadError> {
-    use std::io::Read;
-    let (file, len) = open_bounded(path, limit)?;
-    let mut bytes = Vec::with_capacity(usize::try_from(len).unwrap_or(0));
-    file.take(limit + 1).read_to_end(&mut bytes).map_err(|source| LoadError::Io { path: path.to_owned(), source })?;
-    if bytes.len() as u64 > limit {
-        return Err(io_error(path, std::io::ErrorKind::InvalidData, format!("grew past {limit} bytes while read")));
-    }
-    Ok(bytes)
-}
-
-/// [`read_bounded`] as UTF-8 text.
-pub(crate) fn read_text(path: &Path, limit: u64) -> Result<String, LoadError> {
-    let bytes = read_bounded(path, limit)?;
-    String::from_utf8(bytes).map_err(|e| {
-        io_error(
-            path,
-            std::io::ErrorKind::InvalidData,
-            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
-        )
-    })
-}
-
-/// Text from a file as an error quotes it: at most [`EXCERPT_CHARS`]
-/// characters, then `…`, with control characters, quotes and backslashes
-/// escaped, so that no message carries more than a glimpse of the file.
-pub(crate) fn excerpt(text: &str) -> String {
-    let mut out: String = text.chars().take(EXCERPT_CHARS).flat_map(char::escape_debug).collect();
-    if text.chars().nth(EXCERPT_CHARS).is_some() {
-        out.push('…');
-    }
-    out
-}
-
-/// The longest path a file may name (an image, a map), in characters: a
-/// path longer than this cannot be opened, and an error would print it.
-pub(crate) const PATH_CHARS: usize = 1024;
-
-/// How many characters of a file an error quotes.
-pub(crate) const EXCERPT_CHARS: usize = 40;
 
 /// Loads a scenario from a `.ron`, `.csv` (TPCAP) or `.yaml`/`.yml` (ROS map)
 /// file, or a built-in name (`parking`, `parking:BAY`, `random-100`,

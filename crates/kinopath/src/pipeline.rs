@@ -1,7 +1,7 @@
 //! The pipeline over a [`World`]: Voronoi field, Hybrid A*, smoothing, the
 //! speed profile and a simulated drive of the smoothed path and of the raw
-//! polyline, with the wall time of each stage; and the report `kinopath plan`
-//! writes as `plan.json` (its schema is `docs/plan-format.md`).
+//! polyline, with the wall time of each stage. The report `kinopath plan`
+//! writes as `plan.json` is [`crate::report`]'s.
 //!
 //! [`run`] does it all once. A [`Planner`] keeps the field of its world, so
 //! planning again on the same map to another start or goal redoes only the
@@ -9,24 +9,23 @@
 //! `tracing` span at debug level (`RUST_LOG=kinopath=debug kinopath plan …`).
 //!
 //! An [`Outcome`] is in the world's working frame (`world.map.frame`, the
-//! input's own unless the map lies far from the origin); [`PlanJson`] is in
-//! the input's.
+//! input's own unless the map lies far from the origin); the report
+//! (`report::PlanJson`) is in the input's.
 
-use crate::frame::LocalFrame;
 use crate::geometry::ExactObstacles;
 use crate::scenario::MapSource;
 use crate::scenario::World;
+use kinopath_collision::CollisionChecker;
 use kinopath_grid::{GridSpec, OccupancyGrid};
-use kinopath_hybrid_astar::collision::CollisionChecker;
 use kinopath_hybrid_astar::obstacle_heuristic::HeuristicCache;
 use kinopath_hybrid_astar::pocket::{self, Escape};
 use kinopath_hybrid_astar::{
     FailureKind, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchStats, driven_backwards, plan_cached,
 };
-use kinopath_smoother::{Method, PathMetrics, SmoothError, Smoothed, SmootherConfig, smooth};
-use kinopath_tracker::{Drive, DrivenState, Metrics, TrackError, TrackerConfig, track};
-use kinopath_vehicle_model::{Footprint, PlacedPose, Pose2, Real, VehicleSpec};
-use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, TrajectoryPoint, profile};
+use kinopath_smoother::{SmoothError, Smoothed, SmootherConfig, smooth};
+use kinopath_tracker::{Drive, TrackError, TrackerConfig, track};
+use kinopath_vehicle_model::{Footprint, PlacedPose, Pose2, Real};
+use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, profile};
 use kinopath_voronoi_field::{FieldError, UpdateStats, VoronoiField};
 use serde::Serialize;
 use std::sync::Arc;
@@ -43,24 +42,55 @@ pub struct Outcome {
     /// The goal.
     pub goal: Pose2,
     /// The way out of the goal's pocket, when the goal was in one: the search
-    /// planned to its exit, and `result`'s path ends with its strokes.
+    /// planned to its exit, and the found path ends with its strokes.
     pub escape: Option<Escape>,
     /// The way out of the start's pocket, when the start was in one, as
     /// [`pocket::escape`] gives it (driven from its exit into the start): the
-    /// search planned from its exit, and `result`'s path begins with its
+    /// search planned from its exit, and the found path begins with its
     /// strokes driven outwards, each in the other gear.
     pub start_escape: Option<Escape>,
-    /// The path, or why there is none.
-    pub result: Result<Plan, PlanFailure>,
-    /// The smoothed path, when a path was found.
-    pub smoothed: Option<Smoothed>,
-    /// The smoothed path profiled and driven, when a path was found.
-    pub driven: Option<Driven>,
-    /// The search's raw polyline profiled and driven (the paper's Table 2
-    /// compares the two), when a path was found.
-    pub polyline_driven: Option<Driven>,
+    /// The path with what followed it, or why there is none.
+    pub result: Result<Found, PlanFailure>,
     /// Wall time of each stage.
     pub timings: Timings,
+}
+
+/// A path found, smoothed, profiled and driven.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Found {
+    /// The search's path, pocket strokes joined.
+    pub plan: Plan,
+    /// The smoothed path.
+    pub smoothed: Smoothed,
+    /// The smoothed path profiled and driven.
+    pub driven: Driven,
+    /// The search's raw polyline profiled and driven (the paper's Table 2
+    /// compares the two).
+    pub polyline_driven: Driven,
+}
+
+impl Outcome {
+    /// The path and what followed it, when one was found.
+    #[must_use]
+    pub fn found(&self) -> Option<&Found> {
+        self.result.as_ref().ok()
+    }
+
+    /// The search statistics, found or not.
+    #[must_use]
+    pub fn stats(&self) -> &SearchStats {
+        match &self.result {
+            Ok(found) => &found.plan.stats,
+            Err(failure) => &failure.stats,
+        }
+    }
+
+    /// A short machine-readable name for how the search ended: `found`, or
+    /// why no path was (`no_path`, `time_limit`, …).
+    #[must_use]
+    pub fn status(&self) -> &'static str {
+        status_of(&self.result)
+    }
 }
 
 /// Why the pipeline could not run (as opposed to finding no path).
@@ -257,19 +287,22 @@ impl<'w> Planner<'w> {
         // The goal's strokes are joined after the path, then the start's before it.
         let switch_m = settings.search.switch_penalty_for(&world.vehicle);
         for (escape, join) in [(&escape, join_escape as Join), (&start_escape, join_start_escape)] {
-            if let (Ok(found), Some(escape)) = (&mut result, escape)
-                && let Err(kind) = join(found, escape, &settings.search, switch_m)
+            if let (Ok(plan), Some(escape)) = (&mut result, escape)
+                && let Err(kind) = join(plan, escape, &settings.search, switch_m)
             {
-                let stats = found.stats.clone();
+                let stats = plan.stats.clone();
                 result = Err(PlanFailure { kind, stats });
             }
         }
-        let stats = stats_of(&result);
+        let stats = match &result {
+            Ok(plan) => &plan.stats,
+            Err(failure) => &failure.stats,
+        };
         debug!(
             heuristic_ms = stats.heuristic_time.as_secs_f64() * 1e3,
             search_ms = stats.search_time.as_secs_f64() * 1e3,
             expanded = stats.expanded,
-            status = status_name(&result),
+            status = status_of(&result),
             "searched"
         );
         let mut timings = Timings {
@@ -278,46 +311,40 @@ impl<'w> Planner<'w> {
             search: stats.search_time.as_secs_f64(),
             ..Timings::default()
         };
-        let (mut smoothed, mut driven, mut polyline_driven) = (None, None, None);
-        if let Ok(found) = &result {
-            let done = {
-                let _span = debug_span!("smoothing").entered();
-                let left = (budget - t.elapsed().as_secs_f64()).max(0.0);
-                let smoother = SmootherConfig {
-                    time_budget_s: Some(settings.smoother.time_budget_s.map_or(left, |own| own.min(left))),
-                    ..settings.smoother.clone()
-                };
-                let problem = kinopath_smoother::Problem {
-                    grid: self.grid(),
-                    ..smoothing_problem(world, &self.field, &found.poses)
-                };
-                smooth(&problem, &smoother)?
-            };
-            timings.smoothing = done.stats.time.as_secs_f64();
-            debug!(ms = timings.smoothing * 1e3, iterations = done.stats.iterations, "smoothed");
-            let paths = [smoothed_points(&done), polyline_points(found)];
-            let [a, b] = paths.map(|path| drive_timed(world, &path, &settings.profile, &settings.tracker));
-            let (a, b) = (a?, b?);
-            timings.profile = a.1 + b.1;
-            timings.tracking = a.2 + b.2;
-            debug!(profile_ms = timings.profile * 1e3, tracking_ms = timings.tracking * 1e3, "profiled and driven");
-            smoothed = Some(done);
-            driven = Some(a.0);
-            polyline_driven = Some(b.0);
-        }
+        let result = match result {
+            Ok(plan) => Ok(self.finish(plan, t, &mut timings)?),
+            Err(failure) => Err(failure),
+        };
         timings.total = t.elapsed().as_secs_f64();
-        Ok(Outcome {
-            field: Arc::clone(&self.field),
-            start,
-            goal,
-            escape,
-            start_escape,
-            result,
-            smoothed,
-            driven,
-            polyline_driven,
-            timings,
-        })
+        Ok(Outcome { field: Arc::clone(&self.field), start, goal, escape, start_escape, result, timings })
+    }
+
+    /// Smooths, profiles and drives the path `plan` of a query begun at `t`,
+    /// timing the stages in `timings`.
+    fn finish(&self, plan: Plan, t: Instant, timings: &mut Timings) -> Result<Found, PipelineError> {
+        let world = self.world;
+        let settings = &world.scenario.planner;
+        let budget = settings.query_budget_s;
+        let smoothed = {
+            let _span = debug_span!("smoothing").entered();
+            let left = (budget - t.elapsed().as_secs_f64()).max(0.0);
+            let smoother = SmootherConfig {
+                time_budget_s: Some(settings.smoother.time_budget_s.map_or(left, |own| own.min(left))),
+                ..settings.smoother.clone()
+            };
+            let problem =
+                kinopath_smoother::Problem { grid: self.grid(), ..smoothing_problem(world, &self.field, &plan.poses) };
+            smooth(&problem, &smoother)?
+        };
+        timings.smoothing = smoothed.stats.time.as_secs_f64();
+        debug!(ms = timings.smoothing * 1e3, iterations = smoothed.stats.iterations, "smoothed");
+        let paths = [smoothed_points(&smoothed), polyline_points(&plan)];
+        let [a, b] = paths.map(|path| drive_timed(world, &path, &settings.profile, &settings.tracker));
+        let (a, b) = (a?, b?);
+        timings.profile = a.1 + b.1;
+        timings.tracking = a.2 + b.2;
+        debug!(profile_ms = timings.profile * 1e3, tracking_ms = timings.tracking * 1e3, "profiled and driven");
+        Ok(Found { plan, smoothed, driven: a.0, polyline_driven: b.0 })
     }
 
     /// Whether `goal` (or a start: any pose) is in a pocket (and the
@@ -471,22 +498,8 @@ fn drive_timed(
     Ok((Driven { trajectory, drive }, profiled, t.elapsed().as_secs_f64()))
 }
 
-/// The search statistics of a result, found or not.
-#[must_use]
-pub fn stats_of(result: &Result<Plan, PlanFailure>) -> &SearchStats {
-    match result {
-        Ok(p) => &p.stats,
-        Err(f) => &f.stats,
-    }
-}
-
-/// `plan.json`'s status when a path was found but the simulated drive
-/// along it gave up before the goal (`planner.tracker.max_time_s`).
-pub const DRIVE_MISSED_GOAL: &str = "drive_missed_goal";
-
-/// A short machine-readable name for an outcome.
-#[must_use]
-pub fn status_name(result: &Result<Plan, PlanFailure>) -> &'static str {
+/// A short machine-readable name for how a search ended, found or not.
+fn status_of<T>(result: &Result<T, PlanFailure>) -> &'static str {
     match result {
         Ok(_) => "found",
         Err(f) => match f.kind {
@@ -502,329 +515,5 @@ pub fn status_name(result: &Result<Plan, PlanFailure>) -> &'static str {
             FailureKind::FieldOfAnotherGrid => "field_of_another_grid",
             _ => "failed",
         },
-    }
-}
-
-/// One pose of `path` in `plan.json`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct JsonPose {
-    /// Rear-axle x, m, in the input's frame.
-    pub x: Real,
-    /// Rear-axle y, m.
-    pub y: Real,
-    /// Heading, rad, in (−π, π].
-    pub theta: Real,
-    /// Driving in reverse on the way to this pose.
-    pub reverse: bool,
-}
-
-/// One pose of `smoothed` in `plan.json`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct JsonSmoothedPose {
-    /// Rear-axle x, m, in the input's frame.
-    pub x: Real,
-    /// Rear-axle y, m.
-    pub y: Real,
-    /// Heading, rad, in (−π, π].
-    pub theta: Real,
-    /// Driving in reverse on the way to this pose.
-    pub reverse: bool,
-    /// Signed curvature, 1/m (positive: steering left, either direction).
-    pub kappa: Real,
-}
-
-/// Smoothing statistics in `plan.json`.
-#[derive(Clone, Debug, Serialize)]
-pub struct JsonSmoothing {
-    /// `GradientDescent` or `LevenbergMarquardt`.
-    pub method: Method,
-    /// Iterations, summed over segments.
-    pub iterations: usize,
-    /// The objective (paper eq. 4) at the input and at the output.
-    pub objective_before: Real,
-    /// The objective at the output.
-    pub objective_after: Real,
-    /// Vertices the safety check pinned back to the input.
-    pub pulled_back_vertices: usize,
-    /// Segments between cusps returned as given.
-    pub unchanged_segments: usize,
-    /// Length, largest |curvature| and least footprint clearance of the raw path.
-    pub before: PathMetrics,
-    /// The same of the smoothed path.
-    pub after: PathMetrics,
-    /// Indices into `smoothed` where the direction changes.
-    pub cusps: Vec<usize>,
-}
-
-/// The vehicle in `plan.json`.
-#[derive(Clone, Debug, Serialize)]
-pub struct JsonVehicle {
-    /// Preset name or `custom`.
-    pub name: String,
-    /// Every parameter.
-    #[serde(flatten)]
-    pub spec: VehicleSpec,
-    /// Minimum turning radius, m.
-    pub min_turning_radius_m: Real,
-}
-
-/// Search statistics in `plan.json`.
-#[derive(Clone, Debug, Serialize)]
-pub struct JsonSearch {
-    /// Nodes expanded.
-    pub expanded: usize,
-    /// Successors generated.
-    pub generated: usize,
-    /// Analytic expansions tried.
-    pub analytic_attempts: usize,
-    /// Which end the search that gave these counts started from: `start` or
-    /// `goal` (with `search_from: Both`, the one of fewer expansions).
-    pub from: &'static str,
-    /// Expansions of the other search of `search_from: Both`, up to where it
-    /// could no longer win (0 when one search ran).
-    pub other_expanded: usize,
-    /// Path cost under the paper's equation (2), when found.
-    pub cost: Option<Real>,
-    /// Path length, m, when found.
-    pub length_m: Option<Real>,
-    /// Indices into `path` where the direction changes.
-    pub cusps: Vec<usize>,
-}
-
-/// The way out of a goal's (or a start's) pocket in `plan.json`.
-#[derive(Clone, Debug, Serialize)]
-pub struct JsonPocket {
-    /// Where the strokes out of the pocket end: the search planned to here
-    /// (from here, for the start's).
-    pub exit: JsonPose,
-    /// Strokes between the exit and the goal (or the start).
-    pub strokes: usize,
-    /// Their length, m.
-    pub length_m: Real,
-    /// States the pocket search expanded.
-    pub expanded: usize,
-}
-
-impl JsonPose {
-    /// `pose` of the working frame, in the input's.
-    fn of(frame: &LocalFrame, pose: Pose2, reverse: bool) -> Self {
-        let p = frame.to_input(pose);
-        Self { x: p.x(), y: p.y(), theta: p.theta(), reverse }
-    }
-}
-
-impl JsonPocket {
-    /// The record of `escape`, with `reverse` the gear given at its exit.
-    fn of(frame: &LocalFrame, escape: &Escape, reverse: bool) -> Self {
-        Self {
-            exit: JsonPose::of(frame, escape.exit, reverse),
-            strokes: escape.strokes.len(),
-            length_m: escape.length_m,
-            expanded: escape.expanded,
-        }
-    }
-}
-
-/// One point of `trajectory` in `plan.json`: the speed profile of the smoothed path.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct JsonTrajectoryPoint {
-    /// Time from the start, s.
-    pub t: Real,
-    /// Distance driven from the start, m.
-    pub s: Real,
-    /// Rear-axle x, m.
-    pub x: Real,
-    /// Rear-axle y, m.
-    pub y: Real,
-    /// Heading, rad.
-    pub theta: Real,
-    /// Signed curvature from the path's geometry, 1/m.
-    pub kappa: Real,
-    /// Speed, m/s (a magnitude).
-    pub v: Real,
-    /// Driving in reverse on the way to this point.
-    pub reverse: bool,
-}
-
-impl JsonTrajectoryPoint {
-    /// `p`, of the working frame, in the input's.
-    fn of(frame: &LocalFrame, p: &TrajectoryPoint) -> Self {
-        let [x, y] = frame.xy_to_input([p.x, p.y]);
-        Self { t: p.t_s, s: p.s_m, x, y, theta: p.theta, kappa: p.kappa, v: p.v_mps, reverse: p.reverse }
-    }
-}
-
-/// One recorded state of a simulated drive in `plan.json`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct JsonDrivenState {
-    /// Time, s.
-    pub t: Real,
-    /// True rear-axle x, m.
-    pub x: Real,
-    /// True rear-axle y, m.
-    pub y: Real,
-    /// Heading, rad.
-    pub theta: Real,
-    /// Signed speed, m/s (negative in reverse).
-    pub v: Real,
-    /// Front-wheel angle, rad (positive: left).
-    pub steer: Real,
-    /// Signed cross-track error, m (positive: left of the direction of travel).
-    pub cross_track: Real,
-}
-
-impl JsonDrivenState {
-    /// `d`, of the working frame, in the input's.
-    fn of(frame: &LocalFrame, d: &DrivenState) -> Self {
-        let pose = frame.to_input(d.pose);
-        Self {
-            t: d.t_s,
-            x: pose.x(),
-            y: pose.y(),
-            theta: pose.theta(),
-            v: d.speed_mps,
-            steer: d.steer_rad,
-            cross_track: d.cross_track_m,
-        }
-    }
-}
-
-/// A simulated drive in `plan.json`: its metrics and the driven states.
-#[derive(Clone, Debug, Serialize)]
-pub struct JsonTracking {
-    /// Accuracy, time, speed and direction corrections.
-    pub metrics: Metrics,
-    /// The states, every `planner.tracker.record_every` steps.
-    pub driven: Vec<JsonDrivenState>,
-}
-
-impl JsonTracking {
-    /// The drive `d`, of the working frame, in the input's.
-    fn of(frame: &LocalFrame, d: &Driven) -> Self {
-        Self {
-            metrics: d.drive.metrics.clone(),
-            driven: d.drive.states.iter().map(|s| JsonDrivenState::of(frame, s)).collect(),
-        }
-    }
-}
-
-/// The whole `plan.json` document; every coordinate in it is in the input's
-/// frame.
-#[derive(Clone, Debug, Serialize)]
-pub struct PlanJson {
-    /// Scenario name.
-    pub scenario: String,
-    /// The vehicle.
-    pub vehicle: JsonVehicle,
-    /// `found`, `no_path`, `start_in_collision`, … (see `docs/plan-format.md`).
-    pub status: &'static str,
-    /// A sentence for people.
-    pub message: String,
-    /// Wall time of each stage, s.
-    pub timings_s: Timings,
-    /// Search statistics.
-    pub search: JsonSearch,
-    /// The way out of the goal's pocket, when the goal was in one.
-    pub pocket: Option<JsonPocket>,
-    /// The way out of the start's pocket, when the start was in one.
-    pub start_pocket: Option<JsonPocket>,
-    /// The planned path; empty when none was found.
-    pub path: Vec<JsonPose>,
-    /// Smoothing statistics, when a path was found.
-    pub smoothing: Option<JsonSmoothing>,
-    /// The smoothed path, every 0.1 m (the smoother's output spacing); empty
-    /// when no path was found.
-    pub smoothed: Vec<JsonSmoothedPose>,
-    /// The speed profile of the smoothed path; empty when no path was found.
-    pub trajectory: Vec<JsonTrajectoryPoint>,
-    /// The simulated drive along the smoothed path, when a path was found.
-    pub tracking: Option<JsonTracking>,
-    /// The simulated drive along the raw polyline, for comparison.
-    pub polyline_tracking: Option<JsonTracking>,
-}
-
-impl PlanJson {
-    /// The report of one run.
-    #[must_use]
-    pub fn new(world: &World, outcome: &Outcome) -> Self {
-        let frame = &world.map.frame;
-        let stats = stats_of(&outcome.result);
-        let (path, cost, length_m, cusps, mut message) = match &outcome.result {
-            Ok(p) => (
-                p.poses.iter().map(|q| JsonPose::of(frame, q.pose, q.reverse)).collect(),
-                Some(p.cost),
-                Some(p.length_m),
-                p.cusps.clone(),
-                format!("path found: {:.1} m, {} direction changes", p.length_m, p.cusps.len()),
-            ),
-            Err(f) => (Vec::new(), None, None, Vec::new(), f.kind.to_string()),
-        };
-        let mut status = status_name(&outcome.result);
-        if let Some(missed) = outcome.driven.as_ref().filter(|d| !d.drive.metrics.reached_goal) {
-            let m = &missed.drive.metrics;
-            status = DRIVE_MISSED_GOAL;
-            message = format!(
-                "{message}, but the simulated drive stopped {:.3} m from the goal at {:.1} s \
-                 (planner.tracker.max_time_s = {})",
-                m.goal_position_error_m, m.travel_time_s, world.scenario.planner.tracker.max_time_s
-            );
-        }
-        Self {
-            scenario: world.scenario.name.clone(),
-            vehicle: JsonVehicle {
-                name: world.vehicle.name().to_owned(),
-                spec: world.vehicle.spec().clone(),
-                min_turning_radius_m: world.vehicle.min_turning_radius_m(),
-            },
-            status,
-            message,
-            timings_s: outcome.timings,
-            search: JsonSearch {
-                expanded: stats.expanded,
-                generated: stats.generated,
-                analytic_attempts: stats.analytic_attempts,
-                from: if stats.from_goal { "goal" } else { "start" },
-                other_expanded: stats.other_expanded,
-                cost,
-                length_m,
-                cusps,
-            },
-            pocket: outcome
-                .escape
-                .as_ref()
-                .map(|e| JsonPocket::of(frame, e, e.poses.first().is_some_and(|p| p.reverse))),
-            // Driven outwards, the last stroke into the exit is the first
-            // stroke of the escape, in the other gear.
-            start_pocket: outcome
-                .start_escape
-                .as_ref()
-                .map(|e| JsonPocket::of(frame, e, e.strokes.first().is_some_and(|s| !s.reverse))),
-            path,
-            smoothing: outcome.smoothed.as_ref().map(|s| JsonSmoothing {
-                method: world.scenario.planner.smoother.method,
-                iterations: s.stats.iterations,
-                objective_before: s.stats.objective_before,
-                objective_after: s.stats.objective_after,
-                pulled_back_vertices: s.stats.pulled_back_vertices,
-                unchanged_segments: s.stats.unchanged_segments,
-                before: s.stats.before,
-                after: s.stats.after,
-                cusps: s.cusps.clone(),
-            }),
-            smoothed: outcome.smoothed.as_ref().map_or_else(Vec::new, |s| {
-                s.poses
-                    .iter()
-                    .map(|q| {
-                        let JsonPose { x, y, theta, reverse } = JsonPose::of(frame, q.pose, q.reverse);
-                        JsonSmoothedPose { x, y, theta, reverse, kappa: q.kappa }
-                    })
-                    .collect()
-            }),
-            trajectory: outcome.driven.as_ref().map_or_else(Vec::new, |d| {
-                d.trajectory.points.iter().map(|p| JsonTrajectoryPoint::of(frame, p)).collect()
-            }),
-            tracking: outcome.driven.as_ref().map(|d| JsonTracking::of(frame, d)),
-            polyline_tracking: outcome.polyline_driven.as_ref().map(|d| JsonTracking::of(frame, d)),
-        }
     }
 }

@@ -60,8 +60,8 @@ pub fn check_timed(scenario: &Scenario) -> (SoakOutcome, Option<f64>) {
 /// The checks on one outcome.
 fn judge(world: &crate::scenario::World, outcome: &pipeline::Outcome) -> SoakOutcome {
     let name = &world.scenario.name;
-    let Ok(plan) = &outcome.result else {
-        return SoakOutcome::NoPath(pipeline::status_name(&outcome.result));
+    let Some(found) = outcome.found() else {
+        return SoakOutcome::NoPath(outcome.status());
     };
     let fp = Footprint::of(&world.vehicle);
     let (start, goal) = (world.start, world.goal);
@@ -80,9 +80,8 @@ fn judge(world: &crate::scenario::World, outcome: &pipeline::Outcome) -> SoakOut
         }
         Ok(())
     };
-    let raw: Vec<Pose2> = plan.poses.iter().map(|p| p.pose).collect();
-    let smoothed: Vec<Pose2> =
-        outcome.smoothed.as_ref().map(|s| s.poses.iter().map(|p| p.pose).collect()).unwrap_or_default();
+    let raw: Vec<Pose2> = found.plan.poses.iter().map(|p| p.pose).collect();
+    let smoothed: Vec<Pose2> = found.smoothed.poses.iter().map(|p| p.pose).collect();
     match check_path("raw", &raw).and_then(|()| check_path("smoothed", &smoothed)) {
         Ok(()) => SoakOutcome::Found,
         Err(message) => SoakOutcome::Violation(message),

@@ -6,7 +6,7 @@
 //! y the row from the top-left, 8-connected, diagonals √2, no corner cutting).
 
 use super::LoadError;
-use super::excerpt;
+use crate::error::excerpt;
 use crate::scenario::{MapSource, PlannerSettings, Scenario, VehicleChoice};
 use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
 use kinopath_vehicle_model::{Point2, Pose2, Real};

@@ -9,8 +9,10 @@
 //! `allow_unknown`).
 //! Image row 0 is the top of the map, which is grid row `height − 1`.
 
-use super::{LoadError, YAML_LIMIT, excerpt, read_text};
+use super::{YAML_LIMIT, read_text};
+use crate::error::{LoadError, excerpt};
 use crate::frame::LocalFrame;
+pub use crate::scenario::UnknownSpace;
 use crate::scenario::{COORDINATE_LIMIT_M, MAX_GRID_CELLS, MapSource, PlannerSettings, Scenario, VehicleChoice};
 use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
 use kinopath_vehicle_model::{Point2, Pose2, Real};
@@ -31,18 +33,6 @@ pub struct MapYaml {
     pub occupied_thresh: Real,
     /// Below this probability a pixel is free.
     pub free_thresh: Real,
-}
-
-/// What a map's unknown pixels (between `free_thresh` and
-/// `occupied_thresh`) are planned as.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum UnknownSpace {
-    /// Occupied: nothing is planned through space the map has not seen.
-    #[default]
-    Blocked,
-    /// Free, as Nav2's `allow_unknown`: only pixels above `occupied_thresh`
-    /// block.
-    Free,
 }
 
 impl MapYaml {
@@ -437,7 +427,7 @@ fn parse_pgm_header(path: &Path, bytes: &[u8]) -> Result<PgmHeader, LoadError> {
 }
 
 /// Reads a PGM image: the header first, then no more than it says the
-/// pixels take ([`PgmHeader::file_limit`]), from a regular file only.
+/// pixels take (the header's `file_limit`), from a regular file only.
 pub fn read_pgm(path: &Path) -> Result<Pgm, LoadError> {
     use std::io::Read;
     let io = |source| LoadError::Io { path: path.to_owned(), source };

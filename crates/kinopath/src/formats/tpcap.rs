@@ -45,9 +45,9 @@ pub fn parse(path: &Path, text: &str) -> Result<Scenario, LoadError> {
         let token = token.trim();
         let v: Real = token
             .parse()
-            .map_err(|_| err(i + 1, "a number", format!("`{}` is not a number", super::excerpt(token))))?;
+            .map_err(|_| err(i + 1, "a number", format!("`{}` is not a number", crate::error::excerpt(token))))?;
         if !v.is_finite() {
-            return Err(err(i + 1, "a number", format!("`{}` is not finite", super::excerpt(token))));
+            return Err(err(i + 1, "a number", format!("`{}` is not finite", crate::error::excerpt(token))));
         }
         // Every value is a coordinate or a count: none is this large.
         if v.abs() > COORDINATE_LIMIT_M {

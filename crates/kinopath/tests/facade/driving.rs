@@ -43,8 +43,9 @@ fn asked_reversals(trajectory: &Trajectory, wheelbase_m: f64, dead_band_rad: f64
 fn drive_both(source: &str) -> Table {
     let world = load::load_world(source, &LoadOptions::default()).unwrap();
     let outcome = pipeline::run(&world).unwrap();
-    let smoothed = pipeline::smoothed_points(outcome.smoothed.as_ref().unwrap());
-    let polyline = pipeline::polyline_points(outcome.result.as_ref().unwrap());
+    let found = outcome.found().unwrap();
+    let smoothed = pipeline::smoothed_points(&found.smoothed);
+    let polyline = pipeline::polyline_points(&found.plan);
     let clean = TrackerConfig::for_vehicle(&world.vehicle);
     let noisy = TrackerConfig { disturbance: Some(Disturbance::default_noise(1)), ..clean.clone() };
     let profile = ProfileConfig::default();

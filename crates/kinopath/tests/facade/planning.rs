@@ -14,7 +14,7 @@ fn plan_and_check(source: &str) -> usize {
     let world = load::load_world(source, &LoadOptions::default()).unwrap();
     let outcome = pipeline::run(&world).unwrap();
     let plan = match &outcome.result {
-        Ok(p) => p,
+        Ok(found) => &found.plan,
         Err(f) => panic!("{source}: {} after {} expansions", f.kind, f.stats.expanded),
     };
     let fp = Footprint::of(&world.vehicle);
@@ -39,8 +39,8 @@ fn plan_and_check(source: &str) -> usize {
 /// the ends and every cusp exactly where the search put them, no curvature
 /// beyond the vehicle's, and the objective not raised.
 fn check_smoothed(source: &str, world: &kinopath::World, outcome: &pipeline::Outcome) {
-    let plan = outcome.result.as_ref().unwrap();
-    let smoothed = outcome.smoothed.as_ref().expect("a found path is smoothed");
+    let found = outcome.found().expect("a path was found");
+    let (plan, smoothed) = (&found.plan, &found.smoothed);
     let fp = Footprint::of(&world.vehicle);
     for (i, p) in smoothed.poses.iter().enumerate() {
         let c = clearance(&world.map.obstacles, &fp, &p.pose);
@@ -73,7 +73,7 @@ fn smoothing_moves_random_scenes_away_from_obstacles() {
     // and bends less than the search's chain of arcs.
     let world = load::load_world("random-100:1", &LoadOptions::default()).unwrap();
     let outcome = pipeline::run(&world).unwrap();
-    let stats = &outcome.smoothed.as_ref().unwrap().stats;
+    let stats = &outcome.found().unwrap().smoothed.stats;
     assert!(stats.after.min_clearance_m > 2.0 * stats.before.min_clearance_m, "{stats:?}");
     assert!(stats.after.max_curvature < 0.8 * stats.before.max_curvature, "{stats:?}");
     assert!(stats.objective_after < 0.1 * stats.objective_before, "{stats:?}");
@@ -83,7 +83,7 @@ fn smoothing_moves_random_scenes_away_from_obstacles() {
 fn parking_is_entered_in_reverse() {
     let world = load::load_world("parking", &LoadOptions::default()).unwrap();
     let outcome = pipeline::run(&world).unwrap();
-    let plan = outcome.result.as_ref().unwrap();
+    let plan = &outcome.found().unwrap().plan;
     // The last stretch into the bay is driven in reverse.
     assert!(plan.poses.last().unwrap().reverse, "the bus must back into the bay");
     assert!(!plan.cusps.is_empty());
@@ -107,11 +107,11 @@ fn replanning_reuses_the_field_and_plans_the_same() {
     let again = planner.plan(world.start, goal).unwrap();
     let options = LoadOptions { goal: Some(goal), ..LoadOptions::default() };
     let fresh = pipeline::run(&load::load_world("parking", &options).unwrap()).unwrap();
-    let (a, b) = (again.result.as_ref().unwrap(), fresh.result.as_ref().unwrap());
-    assert_eq!(a.poses, b.poses);
-    assert_eq!(again.smoothed.as_ref().unwrap().poses, fresh.smoothed.as_ref().unwrap().poses);
-    assert!(a.poses.last().unwrap().pose.distance_to(&goal) < 1e-9);
-    assert!(again.driven.as_ref().unwrap().drive.metrics.reached_goal);
+    let (a, b) = (again.found().unwrap(), fresh.found().unwrap());
+    assert_eq!(a.plan.poses, b.plan.poses);
+    assert_eq!(a.smoothed.poses, b.smoothed.poses);
+    assert!(a.plan.poses.last().unwrap().pose.distance_to(&goal) < 1e-9);
+    assert!(a.driven.drive.metrics.reached_goal);
 }
 
 #[test]
@@ -122,8 +122,8 @@ fn the_query_budget_bounds_the_search_below_its_own() {
     let outcome = pipeline::run(&world).unwrap();
     let failure = outcome.result.as_ref().unwrap_err();
     assert_eq!(failure.kind, kinopath::hybrid_astar::FailureKind::TimeLimit(1e-6));
-    assert_eq!(pipeline::status_name(&outcome.result), "time_limit");
-    assert!(outcome.smoothed.is_none() && outcome.timings.smoothing == 0.0);
+    assert_eq!(outcome.status(), "time_limit");
+    assert!(outcome.found().is_none() && outcome.timings.smoothing == 0.0);
     world.scenario.planner.query_budget_s = 0.0;
     let refused = world.scenario.validate().unwrap_err().to_string();
     assert!(refused.contains("planner.query_budget_s") && refused.contains('0'), "{refused}");
@@ -177,7 +177,7 @@ fn every_bay_of_the_depot_is_backed_into() {
         assert!(cusps >= 1, "{source}: no change of gear");
         let world = load::load_world(&source, &LoadOptions::default()).unwrap();
         let outcome = pipeline::run(&world).unwrap();
-        assert!(outcome.result.as_ref().unwrap().poses.last().unwrap().reverse, "{source}: a bay entered nose first");
+        assert!(outcome.found().unwrap().plan.poses.last().unwrap().reverse, "{source}: a bay entered nose first");
         let goal = world.goal;
         let facing = if bay < 12 { 1.0 } else { -1.0 };
         assert!((goal.theta() - facing * std::f64::consts::FRAC_PI_2).abs() < 1e-12, "{source}");
@@ -199,12 +199,12 @@ fn tpcap_cases_turned_and_mirrored_are_planned_as_well() {
             &load::load_world(&super::fixture(&format!("tpcap/Case{case}.csv")), &LoadOptions::default()).unwrap(),
         )
         .unwrap();
-        let own_m = own.result.as_ref().unwrap().length_m;
+        let own_m = own.found().unwrap().plan.length_m;
         for (degrees, mirror) in [(30.0, false), (135.0, true)] {
             let source = turned_case(case, degrees, mirror);
             plan_and_check(&source);
             let world = load::load_world(&source, &LoadOptions::default()).unwrap();
-            let length = pipeline::run(&world).unwrap().result.unwrap().length_m;
+            let length = pipeline::run(&world).unwrap().result.unwrap().plan.length_m;
             assert!(
                 (length - own_m).abs() <= 0.1 * own_m,
                 "case {case} at {degrees}° (mirrored {mirror}): {length} m against {own_m} m"
@@ -227,7 +227,7 @@ fn a_start_in_a_tight_parallel_slot_is_left_by_strokes_out_of_it() {
     let outcome = pipeline::run(&world).unwrap();
     assert!(outcome.escape.is_none());
     let escape = outcome.start_escape.as_ref().expect("the start is in a pocket");
-    let plan = outcome.result.as_ref().unwrap();
+    let plan = &outcome.found().unwrap().plan;
     assert_eq!(plan.poses[0].pose, world.start);
     let end = plan.poses.last().unwrap().pose;
     assert!(end.distance_to(&world.goal) < 1e-6 && end.heading_error_to(&world.goal) < 1e-6);
@@ -246,7 +246,7 @@ fn a_start_in_a_tight_parallel_slot_is_left_by_strokes_out_of_it() {
     let first_out = escape.strokes.last().unwrap();
     assert_eq!(plan.poses[1].reverse, !first_out.reverse);
     check_smoothed(&source, &world, &outcome);
-    let json = serde_json::to_value(pipeline::PlanJson::new(&world, &outcome)).unwrap();
+    let json = serde_json::to_value(kinopath::report::PlanJson::new(&world, &outcome)).unwrap();
     assert_eq!(json["start_pocket"]["strokes"], escape.strokes.len());
     assert!(json["pocket"].is_null());
 }
@@ -262,7 +262,7 @@ fn a_goal_in_a_tight_parallel_slot_is_reached_by_strokes_out_of_it() {
     let world = load::load_world(&source, &LoadOptions::default()).unwrap();
     let outcome = pipeline::run(&world).unwrap();
     let escape = outcome.escape.as_ref().expect("the goal is in a pocket");
-    let plan = outcome.result.as_ref().unwrap();
+    let plan = &outcome.found().unwrap().plan;
     let fp = Footprint::of(&world.vehicle);
     let margin = world.scenario.planner.pocket.margin_m;
     for p in &escape.poses {
@@ -286,7 +286,7 @@ fn goals_the_pocket_search_must_not_take() {
     use kinopath::vehicle_model::Pose2;
     let status = |world: &kinopath::World| {
         let outcome = pipeline::run(world).unwrap();
-        (pipeline::status_name(&outcome.result), outcome.escape.is_some())
+        (outcome.status(), outcome.escape.is_some())
     };
     // An occupancy image has no exact measure: a goal on a shelf of the ROS
     // map stays in collision rather than being shuffled out of by strokes.
@@ -322,15 +322,11 @@ fn plans_are_bit_identical_on_one_and_two_threads_and_across_runs() {
         };
         let (one, two, again) = (on(1), on(2), on(2));
         for other in [&two, &again] {
-            assert_eq!(one.result.as_ref().unwrap().poses, other.result.as_ref().unwrap().poses, "{source}: path");
-            assert_eq!(
-                one.smoothed.as_ref().unwrap().poses,
-                other.smoothed.as_ref().unwrap().poses,
-                "{source}: smoothed"
-            );
-            let (a, b) = (one.driven.as_ref().unwrap(), other.driven.as_ref().unwrap());
-            assert_eq!(a.trajectory, b.trajectory, "{source}: profile");
-            assert_eq!(a.drive, b.drive, "{source}: drive");
+            let (a, b) = (one.found().unwrap(), other.found().unwrap());
+            assert_eq!(a.plan.poses, b.plan.poses, "{source}: path");
+            assert_eq!(a.smoothed.poses, b.smoothed.poses, "{source}: smoothed");
+            assert_eq!(a.driven.trajectory, b.driven.trajectory, "{source}: profile");
+            assert_eq!(a.driven.drive, b.driven.drive, "{source}: drive");
             assert_eq!(one.field.obstacle_distances(), other.field.obstacle_distances(), "{source}: field");
         }
     }
@@ -380,7 +376,8 @@ fn a_map_far_from_the_origin_plans_as_it_does_at_the_origin() {
     let ((near, _), (far, far_frame)) = (run(&super::fixture("ros/warehouse.yaml"), 0.0, 0.0), run(&far, east, north));
     // The far map is worked on near the origin.
     assert!(!far_frame.is_input());
-    let (a, b) = (near.smoothed.as_ref().unwrap(), far.smoothed.as_ref().unwrap());
+    let (near, far) = (near.found().unwrap(), far.found().unwrap());
+    let (a, b) = (&near.smoothed, &far.smoothed);
     assert_eq!(a.poses.len(), b.poses.len());
     assert_eq!(a.stats.pulled_back_vertices, b.stats.pulled_back_vertices);
     for (p, q) in a.poses.iter().zip(&b.poses) {
@@ -389,7 +386,7 @@ fn a_map_far_from_the_origin_plans_as_it_does_at_the_origin() {
         assert!(p.pose.distance_to(&moved) < 1e-6, "{:?} vs {:?}", p.pose, moved);
         assert!((p.kappa - q.kappa).abs() < 1e-6, "{} vs {}", p.kappa, q.kappa);
     }
-    let (a, b) = (&near.driven.unwrap().drive.metrics, &far.driven.unwrap().drive.metrics);
+    let (a, b) = (&near.driven.drive.metrics, &far.driven.drive.metrics);
     assert_eq!(a.direction_corrections, b.direction_corrections);
     assert!((a.max_cross_track_m - b.max_cross_track_m).abs() < 1e-3, "{a:?} vs {b:?}");
 }
@@ -402,9 +399,9 @@ fn patience_spares_random_100_its_reversing() {
     // drive forwards only, at a lower cost.
     for seed in [1, 4] {
         let mut world = load::load_world(&format!("random-100:{seed}"), &LoadOptions::default()).unwrap();
-        let patient = pipeline::run(&world).unwrap().result.unwrap();
+        let patient = pipeline::run(&world).unwrap().result.unwrap().plan;
         world.scenario.planner.search.shot_patience = 0.0;
-        let hasty = pipeline::run(&world).unwrap().result.unwrap();
+        let hasty = pipeline::run(&world).unwrap().result.unwrap().plan;
         let reversed = |p: &kinopath::hybrid_astar::Plan| -> f64 {
             p.poses.windows(2).filter(|w| w[1].reverse).map(|w| w[0].pose.distance_to(&w[1].pose)).sum()
         };
@@ -427,7 +424,7 @@ fn an_obstacle_dropped_on_the_path_is_driven_around_after_updating_the_field() {
     let world = load::load_world("random-100:1", &LoadOptions::default()).unwrap();
     let mut planner = pipeline::Planner::new(&world).unwrap();
     let first = planner.plan(world.start, world.goal).unwrap();
-    let poses = &first.result.as_ref().unwrap().poses;
+    let poses = &first.found().unwrap().plan.poses;
     let middle = poses[poses.len() / 2].pose;
     let (cx, cy, half) = (middle.x(), middle.y(), 1.5);
     let mut grid = planner.grid().clone();
@@ -452,10 +449,8 @@ fn an_obstacle_dropped_on_the_path_is_driven_around_after_updating_the_field() {
     // The new plan keeps clear of the pallet, and is the plan of a planner
     // made afresh on the edited map.
     let second = planner.plan(world.start, world.goal).unwrap();
-    let Ok(found) = &second.result else {
-        panic!("no path around the crate: {}", pipeline::status_name(&second.result))
-    };
-    let path = &found.poses;
+    let Some(found) = second.found() else { panic!("no path around the crate: {}", second.status()) };
+    let path = &found.plan.poses;
     let pallet = Obstacle::Rectangle { centre: [cx, cy], length_m: 2.0 * half, width_m: 2.0 * half, heading_rad: 0.0 };
     let fp = Footprint::of(&world.vehicle);
     for p in path {
@@ -464,7 +459,7 @@ fn an_obstacle_dropped_on_the_path_is_driven_around_after_updating_the_field() {
     let mut edited = world.clone();
     edited.map.grid = grid;
     let again = pipeline::Planner::new(&edited).unwrap().plan(world.start, world.goal).unwrap();
-    assert_eq!(again.result.as_ref().map(|p| &p.poses).ok(), Some(path));
+    assert_eq!(again.found().map(|f| &f.plan.poses), Some(path));
     // A grid of another size is refused, by name.
     let other = kinopath::grid::OccupancyGrid::new_free(
         kinopath::grid::GridSpec::new(spec.origin(), spec.resolution_m(), spec.width() + 1, spec.height()).unwrap(),

@@ -32,8 +32,8 @@ fn plan_pairs(yaml: &Path, vehicle: &str, pairs: usize) {
     for (i, &(start, goal)) in drawn.iter().enumerate() {
         let outcome = planner.plan(start, goal).unwrap();
         let what = format!("{} {vehicle} pair {i}: {start:?} -> {goal:?}", yaml.display());
-        let plan = outcome.result.as_ref().unwrap_or_else(|f| panic!("{what}: {}", f.kind));
-        let smoothed = outcome.smoothed.as_ref().unwrap();
+        let found = outcome.result.as_ref().unwrap_or_else(|f| panic!("{what}: {}", f.kind));
+        let (plan, smoothed) = (&found.plan, &found.smoothed);
         for pose in plan.poses.iter().map(|p| p.pose).chain(smoothed.poses.iter().map(|p| p.pose)) {
             assert!(
                 !world.map.grid.convex_polygon_hits(&footprint.corners_at(&pose)),
