@@ -7,6 +7,7 @@
 //! wall-clock medians and 90th percentiles over repeated runs of the whole
 //! pipeline; the machine is shared, so compare figures from one run.
 
+use crate::report::quantile;
 use anyhow::{Context, Result, bail};
 use kinopath::pipeline::{self, Outcome, Planner, Timings};
 use kinopath::scenario::MapSource;
@@ -91,14 +92,6 @@ impl Settings {
     }
 }
 
-/// The `q` quantile (nearest rank) of values already sorted; NaN when there are none.
-pub(crate) fn quantile(sorted: &[f64], q: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    sorted[((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1]
-}
-
 /// Median and 90th percentile (nearest rank) of `values`.
 fn median_p90(values: &[f64]) -> (f64, f64) {
     let mut v = values.to_vec();
@@ -148,7 +141,7 @@ fn table_1(settings: &Settings, out: &mut String, report: &mut serde_json::Value
         let world = kinopath::load_world(&format!("random-100:{seed}"), &LoadOptions::default())?;
         let (outcome, times) = repeat_runs(&world, settings.repeats)?;
         let medians: Vec<f64> = (0..5).map(|k| median_p90(&column(&times, k)).0).collect();
-        let expanded = pipeline::stats_of(&outcome.result).expanded;
+        let expanded = outcome.stats().expanded;
         let _ = writeln!(
             out,
             "{seed:4}  {}   {}   {}   {}   {}  {expanded:8}",
@@ -210,9 +203,9 @@ fn table_2(out: &mut String, report: &mut serde_json::Value) -> Result<()> {
     for (source, paper_smoothed, paper_polyline, accuracy) in paper {
         let world = kinopath::load_world(source, &LoadOptions::default())?;
         let outcome = pipeline::run(&world)?;
-        let plan = outcome.result.as_ref().map_err(|f| anyhow::anyhow!("{source}: no path ({})", f.kind))?;
-        let smoothed = pipeline::smoothed_points(outcome.smoothed.as_ref().context("no smoothed path")?);
-        let polyline = pipeline::polyline_points(plan);
+        let found = outcome.result.as_ref().map_err(|f| anyhow::anyhow!("{source}: no path ({})", f.kind))?;
+        let smoothed = pipeline::smoothed_points(&found.smoothed);
+        let polyline = pipeline::polyline_points(&found.plan);
         let settings = &world.scenario.planner;
         let noisy = kinopath::tracker::TrackerConfig {
             disturbance: Some(Disturbance::default_noise(1)),
@@ -424,7 +417,7 @@ pub fn run(settings: &Settings) -> Result<()> {
         let section = format!(
             "## The paper's tables\n\n`cargo xtask bench`: the paper's Tables 1 and 2 on this machine beside the paper's own figures, the field's time against grid size on 1 and 2 threads, updating the field after an edit, and re-planning on a kept field.\n\n```text\n{out}```\n"
         );
-        crate::realmaps::write_section(Path::new("docs/benchmarks.md"), "bench", &section)?;
+        crate::report::write_section(Path::new("docs/benchmarks.md"), "bench", &section)?;
         println!("wrote the tables into docs/benchmarks.md");
     }
     std::fs::create_dir_all("target/bench").context("creating target/bench")?;

@@ -14,7 +14,7 @@
 
 use anyhow::{Context, Result, bail};
 use kinopath::generate;
-use kinopath::pipeline;
+use kinopath::pipeline::{self, Found};
 use kinopath::scenario::Scenario;
 use kinopath::tracker::{Controller, Disturbance, Metrics, SteeringReversals, TrackerConfig};
 use serde_json::json;
@@ -99,9 +99,8 @@ fn drive_scene(scenario: &Scenario, controller: Controller) -> Result<Row> {
     scenario.planner.tracker.controller = controller;
     let world = scenario.resolve(Path::new("")).with_context(|| scenario.name.clone())?;
     let outcome = pipeline::run(&world)?;
-    let (Some(smoothed), Some(driven), Some(polyline)) = (&outcome.smoothed, &outcome.driven, &outcome.polyline_driven)
-    else {
-        bail!("{}: no path ({})", scenario.name, pipeline::status_name(&outcome.result));
+    let Some(Found { smoothed, driven, polyline_driven: polyline, .. }) = outcome.found() else {
+        bail!("{}: no path ({})", scenario.name, outcome.status());
     };
     let settings = &world.scenario.planner;
     let noisy_tracker = TrackerConfig { disturbance: Some(Disturbance::default_noise(1)), ..settings.tracker.clone() };
@@ -214,7 +213,7 @@ pub fn run(settings: &Settings) -> Result<()> {
         1e3 * CROSS_TRACK_M
     );
     if variants && settings.controller == Controller::Pid {
-        crate::realmaps::write_section(Path::new("docs/benchmarks.md"), "drive", &section)?;
+        crate::report::write_section(Path::new("docs/benchmarks.md"), "drive", &section)?;
         println!("wrote the drive table into docs/benchmarks.md");
     }
     std::fs::create_dir_all("target/bench").context("creating target/bench")?;

@@ -1,8 +1,9 @@
 //! Project automation, run as `cargo xtask <command>`.
 //!
 //! - `cargo xtask layers`: checks that every kinopath crate depends only on
-//!   crates below it in the pipeline (the layering invariant of
-//!   `docs/ARCHITECTURE.md`).
+//!   crates below it in the pipeline, and that inside each crate no module
+//!   imports one that imports it back (the layering invariants of
+//!   `docs/ARCHITECTURE.md`; see [`modules`]).
 //! - `cargo xtask sweep [FIRST LAST]`: plans `random-100:SEED` for every seed
 //!   from FIRST to LAST (default 0 to 99) and prints one line per seed and a
 //!   summary: how many were solved, the expansions, and why any failed.
@@ -30,7 +31,9 @@
 
 mod bench;
 mod drive;
+mod modules;
 mod realmaps;
+mod report;
 mod tpcap;
 
 use anyhow::{Context, Result, bail};
@@ -48,10 +51,11 @@ const USAGE: &str = "usage:
 
 /// The pipeline from the bottom up. A crate may depend only on crates earlier
 /// in this list.
-const LAYERS: [&str; 9] = [
+const LAYERS: [&str; 10] = [
     "kinopath-vehicle-model",
     "kinopath-grid",
     "kinopath-voronoi-field",
+    "kinopath-collision",
     "kinopath-hybrid-astar",
     "kinopath-smoother",
     "kinopath-velocity-profile",
@@ -108,9 +112,13 @@ fn layering_violations(edges: &[(String, String)]) -> Vec<String> {
 }
 
 fn layers() -> Result<()> {
-    let problems = layering_violations(&internal_edges()?);
+    let mut problems = layering_violations(&internal_edges()?);
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    problems.extend(modules::workspace_circles(&root)?.into_iter().map(|c| format!("module circle in {c}")));
     if problems.is_empty() {
-        println!("layering ok: every crate depends only on crates below it");
+        println!(
+            "layering ok: every crate depends only on crates below it, and no module imports one that imports it back"
+        );
         Ok(())
     } else {
         bail!("layering broken:\n  {}", problems.join("\n  "))
@@ -124,7 +132,7 @@ fn sweep(first: u64, last: u64) -> Result<()> {
     for seed in first..=last {
         let world = kinopath::load_world(&format!("random-100:{seed}"), &kinopath::LoadOptions::default())?;
         let outcome = kinopath::pipeline::run(&world)?;
-        let report = kinopath::pipeline::PlanJson::new(&world, &outcome);
+        let report = kinopath::report::PlanJson::new(&world, &outcome);
         let t = outcome.timings;
         println!(
             "{seed:4}  {:16}  {:8}  {:8.1}  {:8.2}  {:7.2}  {:9.2}",
@@ -211,8 +219,8 @@ fn soak(cases: u64) -> Result<()> {
         let over_a_tenth = ratios.iter().filter(|&&r| r > 1.1).count();
         println!(
             "  query budget: median {:.1} % used, p99 {:.1} %, {over} queries over it, {over_a_tenth} by more than 10 %, worst {:.1} % (soak:{seed})",
-            100.0 * bench::quantile(&ratios, 0.5),
-            100.0 * bench::quantile(&ratios, 0.99),
+            100.0 * report::quantile(&ratios, 0.5),
+            100.0 * report::quantile(&ratios, 0.99),
             100.0 * worst
         );
     }

@@ -7,7 +7,7 @@
 //! ends against the query. Writes `target/bench/realmaps.json`.
 
 use anyhow::{Context, Result, bail};
-use kinopath::pipeline::{Outcome, Planner};
+use kinopath::pipeline::{Found, Outcome, Planner};
 use kinopath::queries::{DiscRoutes, MIN_DISTANCE_M};
 use kinopath::scenario::{MapSource, PlannerSettings, Scenario, VehicleChoice};
 use kinopath::vehicle_model::{Footprint, Pose2, VehicleParams};
@@ -140,7 +140,7 @@ struct Query {
 
 /// The checks of a found plan against the map's own pixels and the query.
 fn check(world: &kinopath::World, outcome: &Outcome, start: &Pose2, goal: &Pose2) -> Option<String> {
-    let (Ok(plan), Some(smoothed)) = (&outcome.result, &outcome.smoothed) else { return None };
+    let Found { plan, smoothed, .. } = outcome.found()?;
     let footprint = Footprint::of(&world.vehicle);
     let raw = plan.poses.iter().map(|p| p.pose);
     let smooth = smoothed.poses.iter().map(|p| p.pose);
@@ -176,18 +176,18 @@ fn check(world: &kinopath::World, outcome: &Outcome, start: &Pose2, goal: &Pose2
 fn query(planner: &Planner<'_>, world: &kinopath::World, start: Pose2, goal: Pose2) -> Result<Query> {
     let outcome = planner.plan(start, goal)?;
     let t = outcome.timings;
-    let stats = kinopath::pipeline::stats_of(&outcome.result);
-    let (length_ratio, clearance_m) = match (&outcome.result, &outcome.smoothed) {
-        (Ok(_), Some(s)) => {
+    let stats = outcome.stats();
+    let (length_ratio, clearance_m) = match outcome.found() {
+        Some(Found { smoothed: s, .. }) => {
             let radius = world.vehicle.min_turning_radius_m();
             let bound = kinopath::hybrid_astar::reeds_shepp::distance_m(&start, &goal, radius).unwrap_or(f64::NAN);
             (s.stats.after.length_m / bound, s.stats.after.min_clearance_m)
         }
-        _ => (f64::NAN, f64::NAN),
+        None => (f64::NAN, f64::NAN),
     };
     Ok(Query {
         found: outcome.result.is_ok(),
-        status: kinopath::pipeline::status_name(&outcome.result),
+        status: outcome.status(),
         planning_s: t.pocket + t.heuristic + t.search + t.smoothing,
         expanded: stats.expanded,
         generated: stats.generated,
@@ -203,7 +203,7 @@ fn query(planner: &Planner<'_>, world: &kinopath::World, start: Pose2, goal: Pos
 fn quantile(values: &[f64], q: f64) -> f64 {
     let mut sorted: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
     sorted.sort_by(f64::total_cmp);
-    if sorted.is_empty() { f64::NAN } else { crate::bench::quantile(&sorted, q) }
+    if sorted.is_empty() { f64::NAN } else { crate::report::quantile(&sorted, q) }
 }
 
 /// The table's heading.
@@ -337,7 +337,11 @@ pub fn run(settings: &Settings) -> Result<()> {
     let machine = machine();
     // Only a run over every map and vehicle stands for the table.
     if settings.only.is_none() && settings.vehicle.is_none() && settings.maps_given.is_none() {
-        write_section(Path::new("docs/benchmarks.md"), "realmaps", &markdown(settings, &machine, &rows))?;
+        crate::report::write_section(
+            Path::new("docs/benchmarks.md"),
+            "realmaps",
+            &markdown(settings, &machine, &rows),
+        )?;
         println!("wrote the real-map table into docs/benchmarks.md");
     }
     let report = json!({
@@ -420,36 +424,4 @@ fn markdown(settings: &Settings, machine: &serde_json::Value, rows: &[serde_json
         );
     }
     out
-}
-
-/// Writes `text` as the section `name` of the Markdown file at `path`: between
-/// `<!-- name -->` and `<!-- /name -->`, added at the end when it is not there.
-pub(crate) fn write_section(path: &Path, name: &str, text: &str) -> Result<()> {
-    let (open, close) = (format!("<!-- {name} -->"), format!("<!-- /{name} -->"));
-    let old = std::fs::read_to_string(path).unwrap_or_else(|_| {
-        "# Benchmarks\n\nMeasured tables, each written by the `cargo xtask` command that measures it; do not edit them by hand.\n".to_owned()
-    });
-    let section = format!("{open}\n{text}{close}\n");
-    let new = match (old.find(&open), old.find(&close)) {
-        (Some(a), Some(b)) if b > a => {
-            format!("{}{section}{}", &old[..a], old[b + close.len()..].trim_start_matches('\n'))
-        }
-        _ => format!("{}\n\n{section}", old.trim_end()),
-    };
-    std::fs::write(path, new).with_context(|| format!("writing {}", path.display()))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_section_is_replaced_in_place_and_added_when_missing() {
-        let path = std::env::temp_dir().join(format!("kinopath-xtask-{}-bench.md", std::process::id()));
-        std::fs::write(&path, "# B\n\n<!-- a -->\nold\n<!-- /a -->\ntail\n").unwrap();
-        write_section(&path, "a", "new\n").unwrap();
-        write_section(&path, "b", "other\n").unwrap();
-        let text = std::fs::read_to_string(&path).unwrap();
-        assert_eq!(text, "# B\n\n<!-- a -->\nnew\n<!-- /a -->\ntail\n\n<!-- b -->\nother\n<!-- /b -->\n");
-    }
 }

@@ -7,7 +7,7 @@
 use anyhow::{Context, Result};
 use kinopath::LoadOptions;
 use kinopath::geometry::footprint_clearance_m;
-use kinopath::pipeline;
+use kinopath::pipeline::{self, Found};
 use kinopath::tracker::{Disturbance, DrivenState, TrackerConfig};
 use kinopath::vehicle_model::{Footprint, VehicleParams};
 use serde_json::json;
@@ -82,7 +82,7 @@ fn plan_repeatedly(
     let outcome = last.context("no runs")?;
     let median_of = |mut v: Vec<f64>| {
         v.sort_by(f64::total_cmp);
-        crate::bench::quantile(&v, 0.5)
+        crate::report::quantile(&v, 0.5)
     };
     let worst = times.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     Ok((outcome, Timed { median: median_of(times), worst, stages: stages.map(median_of) }))
@@ -120,7 +120,7 @@ fn write_table(table: &str) -> Result<()> {
     let section = format!(
         "## TPCAP\n\n`cargo xtask tpcap`: the 20 cases with the `tpcap` vehicle and the `parking` preset, median of {DEFAULT_REPEATS} plans each on a rayon pool of 2 threads; every smoothed pose judged against the obstacle polygons exactly, the drive with and without the default disturbances, and the competition's cost terms.\n\n```text\n{table}```\n"
     );
-    crate::realmaps::write_section(Path::new("docs/benchmarks.md"), "tpcap", &section)?;
+    crate::report::write_section(Path::new("docs/benchmarks.md"), "tpcap", &section)?;
     println!("wrote the TPCAP table into docs/benchmarks.md");
     Ok(())
 }
@@ -149,10 +149,10 @@ pub fn run(repeats: u64) -> Result<()> {
         world.scenario.planner.tracker = TrackerConfig { record_every: 1, ..world.scenario.planner.tracker.clone() };
         let (outcome, Timed { median, worst, stages: [field, search, smoothing] }) =
             plan_repeatedly(&pool, &world, repeats)?;
-        let expanded = pipeline::stats_of(&outcome.result).expanded;
-        let status = pipeline::status_name(&outcome.result);
+        let expanded = outcome.stats().expanded;
+        let status = outcome.status();
         let bound = bounds.get(case - 1).copied().unwrap_or(f64::NAN);
-        let (Ok(plan), Some(smoothed), Some(driven)) = (&outcome.result, &outcome.smoothed, &outcome.driven) else {
+        let Some(Found { plan, smoothed, driven, .. }) = outcome.found() else {
             let _ = writeln!(
                 out,
                 "{case:4}  {status:<10}  {:8.1} {:8.1}{:>141}  {:6.1}  {:6.1}  {:9.1}  {expanded:8}",
