@@ -1,5 +1,6 @@
-//! Exact collision checks of a vehicle's footprint, at a pose and along an
-//! arc, against an occupancy grid: the test the search and the smoother share.
+#![doc = include_str!("../README.md")]
+//!
+//! # How the checks work
 //!
 //! A pose is free when no occupied cell (and no point off the grid) meets the
 //! footprint rectangle: exact with respect to the grid
@@ -26,27 +27,6 @@
 //! inward-curving edge, by about 2 cm for a car at full lock (a hull of the
 //! whole body would by 10 cm). A full-lock step of the search is three pieces
 //! where it was twenty grown rectangles.
-//!
-//! ```
-//! use kinopath_collision::CollisionChecker;
-//! use kinopath_grid::{GridSpec, OccupancyGrid, Outline};
-//! use kinopath_vehicle_model::{Point2, Pose2, VehicleParams};
-//! use kinopath_voronoi_field::{FieldConfig, VoronoiField};
-//!
-//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
-//! // A 30 m × 20 m yard with a wall across it at x = 15 m.
-//! let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 300, 200)?);
-//! grid.draw_segment(Point2::new(15.0, 0.0), Point2::new(15.0, 20.0), Outline::Conservative)?;
-//! let field = VoronoiField::build(&grid, &FieldConfig::default())?;
-//! let checker = CollisionChecker::new(&VehicleParams::tpcap(), &grid, &field);
-//! assert!(checker.pose_is_free(&Pose2::new(5.0, 10.0, 0.0)));
-//! assert!(!checker.pose_is_free(&Pose2::new(14.0, 10.0, 0.0)));
-//! // Driving 5 m straight ahead from x = 5 m stays clear; 12 m reaches the wall.
-//! assert!(checker.arc_is_free(&Pose2::new(5.0, 10.0, 0.0), 0.0, 5.0));
-//! assert!(!checker.arc_is_free(&Pose2::new(5.0, 10.0, 0.0), 0.0, 12.0));
-//! # Ok(())
-//! # }
-//! ```
 
 // Tests compare floats exactly where exactness is the property.
 #![cfg_attr(test, allow(clippy::float_cmp))]

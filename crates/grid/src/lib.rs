@@ -1,26 +1,14 @@
-//! Occupancy grids for kinopath: a [`GridSpec`] mapping world metres to cells, a
-//! compact bit-packed [`OccupancyGrid`], and rasterisation of obstacles
-//! (polygons, segments, circles) with outlines traced by Bresenham's algorithm or
-//! conservatively, and interiors filled by scanline.
+#![doc = include_str!("../README.md")]
+//!
+//! # Contents
+//!
+//! A [`GridSpec`] maps world metres to [`Cell`]s; an [`OccupancyGrid`] holds one
+//! bit per cell and rasterises polygons, segments and circles with an
+//! [`Outline`]; [`CoarseOccupancy`] summarises it in 8 × 8 blocks for fast
+//! scans; [`bresenham_line`] walks the cells of a segment.
 //!
 //! Cell `(0, 0)` has its lower-left corner at the grid origin; `ix` grows with x
 //! and `iy` (the row) grows with y. Out-of-range queries return `None`.
-//!
-//! ```
-//! use kinopath_grid::{GridSpec, OccupancyGrid, Outline};
-//! use kinopath_vehicle_model::Point2;
-//!
-//! # fn main() -> Result<(), kinopath_grid::GridError> {
-//! let spec = GridSpec::new(Point2::new(0.0, 0.0), 0.5, 20, 20)?;
-//! let mut grid = OccupancyGrid::new_free(spec);
-//! let square = [Point2::new(2.0, 2.0), Point2::new(4.0, 2.0), Point2::new(4.0, 4.0), Point2::new(2.0, 4.0)];
-//! grid.fill_polygon(&square, Outline::Conservative)?;
-//! let centre = spec.cell_of(Point2::new(3.0, 3.0)).expect("inside the grid");
-//! assert!(grid.is_occupied(centre));
-//! assert!(!grid.is_occupied(spec.cell_of(Point2::new(8.0, 8.0)).expect("inside the grid")));
-//! # Ok(())
-//! # }
-//! ```
 
 // Tests compare floats exactly where exactness is the property (round trips, determinism).
 #![cfg_attr(test, allow(clippy::float_cmp))]

@@ -1,5 +1,6 @@
 //! What the Reeds–Shepp and Dubins tests share: the OMPL reference table
-//! (`fixtures/reeds-shepp/ompl_reference.csv`) and proptest strategies.
+//! (`tests/data/ompl_reference.csv`, which ships with the crate) and
+//! proptest strategies.
 
 use kinopath_vehicle_model::{Pose2, Real};
 use proptest::prelude::*;
@@ -24,7 +25,7 @@ pub(crate) fn nearby(start: Pose2) -> impl Strategy<Value = Pose2> {
     })
 }
 
-const REFERENCE_CSV: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/reeds-shepp/ompl_reference.csv");
+const REFERENCE_CSV: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/ompl_reference.csv");
 
 /// One row of the table.
 pub(crate) struct Reference {

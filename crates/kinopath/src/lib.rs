@@ -1,19 +1,13 @@
-//! kinopath: global motion planning for car-like vehicles among obstacles, after
-//! Sinodkin et al. 2021 and Dolgov et al. 2008.
+#![doc = include_str!("../README.md")]
 //!
-//! This facade re-exports each layer of the pipeline as a module and adds what
-//! composes them: scenarios, their loaders and generators, and pictures.
+//! # Layers
 //!
-//! ```
-//! # fn main() -> Result<(), kinopath::LoadError> {
-//! let world = kinopath::load::load_world("parking", &kinopath::LoadOptions::default())?;
-//! assert_eq!(world.map.grid.spec().width(), 1200);
-//! assert!(world.map.grid.occupied_count() > 0);
-//! let svg = kinopath::render::render_world(&world);
-//! assert!(svg.starts_with("<svg"));
-//! # Ok(())
-//! # }
-//! ```
+//! Each crate of the pipeline, re-exported as a module, bottom first:
+//! [`vehicle_model`], [`grid`], [`voronoi_field`], [`collision`],
+//! [`hybrid_astar`], [`smoother`], [`velocity_profile`] and [`tracker`].
+//! [`load`] reads scenarios and maps into a [`World`], [`pipeline`] plans,
+//! smooths, profiles and drives it, and [`render`] and [`report`] show the
+//! result.
 
 // Tests compare floats exactly where exactness is the property (round trips, determinism).
 #![cfg_attr(test, allow(clippy::float_cmp))]

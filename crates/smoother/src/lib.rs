@@ -1,6 +1,8 @@
-//! Smoothing of Hybrid A* paths (Dolgov et al. 2008, eq. 2; Sinodkin et al.
-//! 2021, eq. 4).
+#![doc = include_str!("../README.md")]
 //!
+//! # Overview
+//!
+//! After Dolgov et al. 2008, eq. 2, and Sinodkin et al. 2021, eq. 4.
 //! A Hybrid A* path is a chain of short arcs with curvature jumps wherever the
 //! search changed its steering. [`smooth`] moves the path's vertices to lower
 //! a four-term objective — the Voronoi field, an obstacle term within

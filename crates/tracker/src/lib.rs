@@ -1,8 +1,6 @@
-//! Closed-loop tracking of a timed trajectory by a simulated car: the
-//! kinematic bicycle of `kinopath-vehicle-model` at a fixed step, a steering
-//! actuator limited in angle and rate, the paper's PID on the cross-track
-//! error (equation 5) with a curvature feed-forward (or, chosen in
-//! [`TrackerConfig::controller`], rear-wheel feedback), and a PI speed loop.
+#![doc = include_str!("../README.md")]
+//!
+//! # Control
 //!
 //! **Lateral control.** The error `e` is the signed distance of the rear-axle
 //! centre from the reference path, positive to the left of the direction of
@@ -36,21 +34,6 @@
 //! as at a cusp (when [`TrackerConfig::align_at_rest_rad`] is set, as by
 //! default); the wheels are set at rest to the one angle that turns the
 //! heading onto the hook's end over its length, and held there to its end.
-//!
-//! ```
-//! use kinopath_tracker::{TrackerConfig, track};
-//! use kinopath_velocity_profile::{PathPoint, ProfileConfig, profile};
-//! use kinopath_vehicle_model::{Pose2, VehicleParams};
-//!
-//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
-//! let car = VehicleParams::tpcap();
-//! let path: Vec<PathPoint> = (0..=300).map(|i| PathPoint { pose: Pose2::new(0.1 * f64::from(i), 0.0, 0.0), reverse: false }).collect();
-//! let trajectory = profile(&path, &car, &ProfileConfig::default())?;
-//! let drive = track(&trajectory, &car, &TrackerConfig::for_vehicle(&car))?;
-//! assert!(drive.metrics.goal_position_error_m < 0.05);
-//! # Ok(())
-//! # }
-//! ```
 
 // Tests compare floats exactly where exactness is the property.
 #![cfg_attr(test, allow(clippy::float_cmp))]

@@ -1,27 +1,12 @@
-//! The vehicle at the bottom of the kinopath pipeline: poses, validated vehicle
-//! parameters with named presets, the footprint rectangle (exact, as a parry shape,
-//! and as a conservative cover of discs) and the kinematic bicycle model.
+#![doc = include_str!("../README.md")]
 //!
-//! Every other kinopath crate takes its `Real`, its geometry aliases and its
-//! vehicle from here, so nalgebra and parry types agree across the workspace.
+//! # Contents
 //!
-//! ```
-//! use kinopath_vehicle_model::{Pose2, VehicleParams, arc_pose};
-//!
-//! # fn main() -> Result<(), kinopath_vehicle_model::VehicleError> {
-//! let bus = VehicleParams::gaz_a65r32();
-//! let start = Pose2::new(0.0, 0.0, 0.0);
-//! // Drive 10 m forward at full left steer, then the same distance in reverse.
-//! let there = arc_pose(start, bus.kappa_max(), 10.0);
-//! let back = arc_pose(there, bus.kappa_max(), -10.0);
-//! assert!((back.x() - start.x()).abs() < 1e-9 && (back.y() - start.y()).abs() < 1e-9);
-//! // A hand-made vehicle is validated field by field.
-//! let mut spec = bus.spec().clone();
-//! spec.wheelbase_m = -1.0;
-//! assert!(VehicleParams::new(spec).is_err());
-//! # Ok(())
-//! # }
-//! ```
+//! - [`Pose2`]: a rear-axle pose; [`PathPose`] adds the direction driven.
+//! - [`VehicleParams`]: validated parameters, from a [`VehicleSpec`] or a named
+//!   preset ([`VehicleParams::PRESETS`]).
+//! - [`Footprint`] and [`DiscCover`]: the body's rectangle and its cover of discs.
+//! - [`arc_pose`]: the kinematic bicycle model's motion along an arc.
 
 // Tests compare floats exactly where exactness is the property (round trips, determinism).
 #![cfg_attr(test, allow(clippy::float_cmp))]

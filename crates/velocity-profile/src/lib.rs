@@ -1,5 +1,6 @@
-//! Speeds along a path (the paper's step 5, equations 6 and 7) and the time
-//! parameterisation that follows from them.
+#![doc = include_str!("../README.md")]
+//!
+//! # The limits
 //!
 //! The path is split into segments at cusps (where the direction of travel
 //! changes); the vehicle is at rest at the start, at every cusp and at the goal.
@@ -24,21 +25,6 @@
 //!   its steering while at rest there.
 //!
 //! Between points the acceleration is constant, which gives each point's time.
-//!
-//! ```
-//! use kinopath_velocity_profile::{PathPoint, ProfileConfig, profile};
-//! use kinopath_vehicle_model::{Pose2, VehicleParams};
-//!
-//! # fn main() -> Result<(), kinopath_velocity_profile::ProfileError> {
-//! let car = VehicleParams::tpcap();
-//! let path: Vec<PathPoint> = (0..=100).map(|i| PathPoint { pose: Pose2::new(0.1 * f64::from(i), 0.0, 0.0), reverse: false }).collect();
-//! let trajectory = profile(&path, &car, &ProfileConfig::default())?;
-//! let top = trajectory.points.iter().map(|p| p.v_mps).fold(0.0, f64::max);
-//! assert!(top <= car.max_forward_speed_mps() + 1e-12);
-//! assert_eq!(trajectory.points.last().map(|p| p.v_mps), Some(0.0));
-//! # Ok(())
-//! # }
-//! ```
 
 // Tests compare floats exactly where exactness is the property.
 #![cfg_attr(test, allow(clippy::float_cmp))]

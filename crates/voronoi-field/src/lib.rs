@@ -1,6 +1,6 @@
-//! The obstacle distance map, generalized Voronoi diagram (GVD) and Voronoi
-//! field of Dolgov et al. 2008 over a [`kinopath_grid::OccupancyGrid`], built in
-//! linear time and in parallel with rayon.
+#![doc = include_str!("../README.md")]
+//!
+//! # Definitions
 //!
 //! - `d_O`: the exact Euclidean distance from each cell centre to the nearest
 //!   occupied cell centre (Felzenszwalb–Huttenlocher), with the feature
@@ -36,28 +36,6 @@
 //! (not capped) and `ρ_V` is 0 everywhere; on a grid with one obstacle there is
 //! no GVD, `d_V` is infinite and its factor is taken as 1; a fully occupied
 //! grid has `d_O = 0` and `ρ_V` = 1 everywhere. Empty and 1 × N grids work.
-//!
-//! ```
-//! use kinopath_grid::{GridSpec, OccupancyGrid, Outline};
-//! use kinopath_vehicle_model::Point2;
-//! use kinopath_voronoi_field::{FieldConfig, VoronoiField};
-//!
-//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
-//! // A corridor between two walls, 10 m apart.
-//! let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.1, 200, 100)?);
-//! grid.draw_segment(Point2::new(0.0, 0.0), Point2::new(20.0, 0.0), Outline::Conservative)?;
-//! grid.draw_segment(Point2::new(0.0, 9.95), Point2::new(20.0, 9.95), Outline::Conservative)?;
-//! let field = VoronoiField::build(&grid, &FieldConfig::default())?;
-//! assert_eq!(field.obstacle_count(), 2);
-//! // The field vanishes on the centre line and grows toward the walls.
-//! let centre = field.voronoi_field(Point2::new(10.0, 5.0));
-//! let near_wall = field.voronoi_field(Point2::new(10.0, 1.0));
-//! assert!(centre.value < 0.02 && near_wall.value > 0.3);
-//! // Its gradient points toward the nearer wall.
-//! assert!(near_wall.gradient.y < 0.0);
-//! # Ok(())
-//! # }
-//! ```
 
 // Tests compare floats exactly where exactness is the property (brute-force equality, determinism).
 #![cfg_attr(test, allow(clippy::float_cmp))]
