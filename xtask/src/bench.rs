@@ -136,7 +136,7 @@ fn table_1(settings: &Settings, out: &mut String, report: &mut serde_json::Value
     let mut all_random = Vec::new();
     let mut per_seed = Vec::new();
     let _ = writeln!(out, "\n## Table 1, per seed: random-100, median of {} runs each, ms", settings.repeats);
-    let _ = writeln!(out, "seed      field  heuristic     search  smoothing      total  expanded");
+    let _ = writeln!(out, "{}", SECTION.headers[0]);
     for seed in settings.seeds.0..=settings.seeds.1 {
         let world = kinopath::load_world(&format!("random-100:{seed}"), &LoadOptions::default())?;
         let (outcome, times) = repeat_runs(&world, settings.repeats)?;
@@ -159,10 +159,7 @@ fn table_1(settings: &Settings, out: &mut String, report: &mut serde_json::Value
         "\n## Table 1: planning time per stage ({THREADS} threads; random-100 over seeds {}–{}, {} runs each; parking {} runs)",
         settings.seeds.0, settings.seeds.1, settings.repeats, settings.repeats
     );
-    let _ = writeln!(
-        out,
-        "stage        random-100: median    p90   paper   paper/ours |  parking: median    p90   paper   paper/ours"
-    );
+    let _ = writeln!(out, "{}", SECTION.headers[1]);
     let mut rows = Vec::new();
     for (k, (name, paper_random, paper_parking)) in PAPER_TABLE_1.iter().enumerate() {
         let (rm, rp) = median_p90(&column(&all_random, k));
@@ -195,10 +192,7 @@ fn table_2(out: &mut String, report: &mut serde_json::Value) -> Result<()> {
         ("parking", [22.0, 8.0, 3.0], [24.0, 7.0, 12.0], "50–105"),
     ];
     let _ = writeln!(out, "\n## Table 2: driving the smoothed path and the raw polyline of the same plan");
-    let _ = writeln!(
-        out,
-        "scene         path      disturbances   time s  (paper  paper/ours)   km/h (paper)   corrections (paper)   max error mm   goal mm / °"
-    );
+    let _ = writeln!(out, "{}", SECTION.headers[2]);
     let mut rows = Vec::new();
     for (source, paper_smoothed, paper_polyline, accuracy) in paper {
         let world = kinopath::load_world(source, &LoadOptions::default())?;
@@ -258,11 +252,7 @@ fn field_scaling(settings: &Settings, out: &mut String, report: &mut serde_json:
         "\n## The whole field against grid size: random-100 (200 m × 200 m), median of {} builds",
         settings.repeats.min(5)
     );
-    let _ = writeln!(
-        out,
-        "     cells   1 thread ms  2 threads ms  speed-up   ns per cell (2 threads)   (the field keeps {} bytes a cell)",
-        VoronoiField::BYTES_PER_CELL
-    );
+    let _ = writeln!(out, "{}   (the field keeps {} bytes a cell)", SECTION.headers[3], VoronoiField::BYTES_PER_CELL);
     let mut rows = Vec::new();
     for &side in &settings.sides {
         let world = at_side(&base, side)?;
@@ -314,7 +304,7 @@ fn field_updates(settings: &Settings, out: &mut String, report: &mut serde_json:
         "\n## Updating the field after an edit: random-100 at {side}², a square set down at {} random places, medians",
         2 * settings.repeats
     );
-    let _ = writeln!(out, "edit cells   update ms   cells of d_O / of ρ_V recomputed   build ms   update / build");
+    let _ = writeln!(out, "{}", SECTION.headers[4]);
     let mut rng = kinopath::generate::SplitMix64::new(1);
     let mut next = |n: usize| (rng.next_u64() % n as u64) as usize;
     let mut rows = Vec::new();
@@ -374,7 +364,7 @@ fn replanning(settings: &Settings, out: &mut String, report: &mut serde_json::Va
         "\n## Re-planning on the same map: a kept field against a fresh run, median of {} runs",
         settings.repeats
     );
-    let _ = writeln!(out, "scene           fresh run ms   re-plan ms   saved");
+    let _ = writeln!(out, "{}", SECTION.headers[5]);
     let mut rows = Vec::new();
     // A second goal on each map: the far end of the aisle, or the scene's own.
     for (source, goal) in [("random-100:1", None), ("parking", Some(Pose2::new(50.0, 20.0, 0.0)))] {
@@ -397,9 +387,24 @@ fn replanning(settings: &Settings, out: &mut String, report: &mut serde_json::Va
     Ok(())
 }
 
+/// The section of `docs/benchmarks.md` this command writes.
+pub(crate) const SECTION: crate::report::Section = crate::report::Section {
+    name: "bench",
+    title: "## The paper's tables",
+    headers: &[
+        "seed      field  heuristic     search  smoothing      total  expanded",
+        "stage        random-100: median    p90   paper   paper/ours |  parking: median    p90   paper   paper/ours",
+        "scene         path      disturbances   time s  (paper  paper/ours)   km/h (paper)   corrections (paper)   max error mm   goal mm / °",
+        "     cells   1 thread ms  2 threads ms  speed-up   ns per cell (2 threads)",
+        "edit cells   update ms   cells of d_O / of ρ_V recomputed   build ms   update / build",
+        "scene           fresh run ms   re-plan ms   saved",
+    ],
+};
+
 /// Runs every table and writes `target/bench/bench.json` (and, with the
-/// default settings, the tables into `docs/benchmarks.md`).
-pub fn run(settings: &Settings) -> Result<()> {
+/// with `--write-docs` at the default settings, the tables into
+/// `docs/benchmarks.md`).
+pub fn run(settings: &Settings, write_docs: bool) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(THREADS).build().context("building the rayon pool")?;
     let started = Instant::now();
     let mut out = String::new();
@@ -413,13 +418,12 @@ pub fn run(settings: &Settings) -> Result<()> {
     })?;
     let _ = writeln!(out, "\n(all in {:.0} s, rayon pool of {THREADS} threads)", started.elapsed().as_secs_f64());
     print!("{out}");
-    if *settings == Settings::default() {
-        let section = format!(
-            "## The paper's tables\n\n`cargo xtask bench`: the paper's Tables 1 and 2 on this machine beside the paper's own figures, the field's time against grid size on 1 and 2 threads, updating the field after an edit, and re-planning on a kept field.\n\n```text\n{out}```\n"
-        );
-        crate::report::write_section(Path::new("docs/benchmarks.md"), "bench", &section)?;
-        println!("wrote the tables into docs/benchmarks.md");
-    }
+    let section = format!(
+        "{}\n\n{}: the paper's Tables 1 and 2 on this machine beside the paper's own figures, the field's time against grid size on 1 and 2 threads, updating the field after an edit, and re-planning on a kept field.\n\n```text\n{out}```\n",
+        SECTION.title,
+        SECTION.head(THREADS)
+    );
+    SECTION.write(write_docs, *settings == Settings::default(), &section)?;
     std::fs::create_dir_all("target/bench").context("creating target/bench")?;
     std::fs::write("target/bench/bench.json", serde_json::to_string_pretty(&report)?)
         .context("writing target/bench/bench.json")?;

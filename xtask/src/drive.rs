@@ -154,18 +154,24 @@ impl Settings {
     }
 }
 
+/// The section of `docs/benchmarks.md` this command writes.
+pub(crate) const SECTION: crate::report::Section = crate::report::Section {
+    name: "drive",
+    title: "## Driving to the goal",
+    headers: &[
+        "| scene | goal mm / ° | with noise mm / ° | worst cusp stop mm / ° | max cross-track mm | corrections: smoothed / polyline | asked by the path from straight wheels: smoothed / polyline |",
+    ],
+};
+
 /// Drives every scene and prints the table.
-pub fn run(settings: &Settings) -> Result<()> {
+pub fn run(settings: &Settings, write_docs: bool) -> Result<()> {
     let variants = settings.variants;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().context("building the rayon pool")?;
     let scenes = scenes(variants)?;
     let rows: Vec<Row> =
         pool.install(|| scenes.iter().map(|s| drive_scene(s, settings.controller)).collect::<Result<_>>())?;
     let mut out = String::new();
-    let _ = writeln!(
-        out,
-        "| scene | goal mm / ° | with noise mm / ° | worst cusp stop mm / ° | max cross-track mm | corrections: smoothed / polyline | asked by the path from straight wheels: smoothed / polyline |"
-    );
+    let _ = writeln!(out, "{}", SECTION.headers[0]);
     let _ = writeln!(out, "|---|---|---|---|---|---|---|");
     let mut misses = Vec::new();
     for r in &rows {
@@ -205,17 +211,15 @@ pub fn run(settings: &Settings) -> Result<()> {
         println!("  missed: {m}");
     }
     let section = format!(
-        "## Driving to the goal\n\n`cargo xtask drive{}`: each scene planned once with its own settings, the smoothed path driven without and with the default disturbances (2 cm and 0.5° of measurement noise, a 50 ms steering delay) and the raw polyline without, on a rayon pool of 2 threads. Targets: the goal within {:.0} mm and {:.1}° ({:.0} mm with noise), cross-track within {:.0} mm, no more direction corrections than the polyline's.\n\n{summary}.\n\n{out}",
-        if variants { "" } else { " --no-variants" },
+        "{}\n\n{}: each scene planned once with its own settings, the smoothed path driven without and with the default disturbances (2 cm and 0.5° of measurement noise, a 50 ms steering delay) and the raw polyline without. Targets: the goal within {:.0} mm and {:.1}° ({:.0} mm with noise), cross-track within {:.0} mm, no more direction corrections than the polyline's.\n\n{summary}.\n\n{out}",
+        SECTION.title,
+        SECTION.head(2),
         1e3 * GOAL_M,
         GOAL_DEG,
         1e3 * NOISY_GOAL_M,
         1e3 * CROSS_TRACK_M
     );
-    if variants && settings.controller == Controller::Pid {
-        crate::report::write_section(Path::new("docs/benchmarks.md"), "drive", &section)?;
-        println!("wrote the drive table into docs/benchmarks.md");
-    }
+    SECTION.write(write_docs, variants && settings.controller == Controller::Pid, &section)?;
     std::fs::create_dir_all("target/bench").context("creating target/bench")?;
     let report: Vec<_> = rows
         .iter()

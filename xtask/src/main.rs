@@ -10,7 +10,7 @@
 //! - `cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…]`: the
 //!   paper's Tables 1 and 2 on this machine beside the paper's figures, the
 //!   field's time against grid size on 1 and 2 threads, and re-planning on a
-//!   warm field; writes `target/bench/bench.json` (see [`bench`]).
+//!   warm field; writes `target/bench/bench.json` (see [`bench`](mod@bench)).
 
 //! - `cargo xtask tpcap [--repeats N]`: plans the 20 TPCAP parking cases and
 //!   judges them as the competition does (see [`tpcap`]); writes
@@ -19,12 +19,18 @@
 //! - `cargo xtask realmaps [--pairs N] [--seed S] [--maps DIR,…]`: plans
 //!   certainly solvable pairs on real SLAM maps and Nav2's benchmark maps
 //!   for three vehicles (see [`realmaps`]); writes `target/bench/realmaps.json`
-//!   and, run over every map and vehicle, the table in `docs/benchmarks.md`.
+//!   and, run over every map and vehicle with `--write-docs`, the table in
+//!   `docs/benchmarks.md`.
 
 //! - `cargo xtask drive [--no-variants] [--controller C]`: how exactly the simulated drive
 //!   ends on the goal, on TPCAP's cases and their turned and mirrored
 //!   variants, `parking` and the depot's other 23 bays, and `random-100`
 //!   (see [`drive`]).
+
+//! - `--write-docs` after `bench`, `tpcap`, `realmaps` or `drive` also
+//!   writes its tables into their section of `docs/benchmarks.md`, with the
+//!   command, revision, machine and threads at its head (default settings
+//!   only); a test holds the committed tables to each command's format.
 
 //! - `cargo xtask soak [--cases N]`: plans N random soak worlds (default
 //!   2000) and counts found / no path / errors, listing any violation.
@@ -43,10 +49,11 @@ use std::process::Command;
 const USAGE: &str = "usage:
   cargo xtask layers
   cargo xtask sweep [FIRST LAST]
-  cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…]
-  cargo xtask tpcap [--repeats N]
-  cargo xtask drive [--no-variants] [--controller pid|rear-wheel-feedback]
-  cargo xtask realmaps [--pairs N] [--seed S] [--maps DIR_OR_YAML,…] [--buildings A-B] [--only NAME] [--vehicle PRESET]
+  cargo xtask bench [--repeats N] [--seeds A-B] [--sides A,B,…] [--write-docs]
+  cargo xtask tpcap [--repeats N] [--write-docs]
+  cargo xtask drive [--no-variants] [--controller pid|rear-wheel-feedback] [--write-docs]
+  cargo xtask realmaps [--pairs N] [--seed S] [--maps DIR_OR_YAML,…] [--buildings A-B] [--only NAME] [--vehicle PRESET] [--write-docs]
+  (--write-docs: also write the tables into docs/benchmarks.md; default settings only)
   cargo xtask soak [--cases N]";
 
 /// The pipeline from the bottom up. A crate may depend only on crates earlier
@@ -236,6 +243,9 @@ fn main() -> Result<()> {
         println!("{USAGE}");
         return Ok(());
     }
+    // The measured tables go into docs/benchmarks.md only when asked.
+    let write_docs = args.iter().any(|a| a == "--write-docs");
+    let args: Vec<String> = args.into_iter().filter(|a| a != "--write-docs").collect();
     match args.first().map(String::as_str) {
         Some("layers") => layers(),
         Some("sweep") => {
@@ -245,13 +255,13 @@ fn main() -> Result<()> {
             };
             sweep(num(1, 0)?, num(2, 99)?)
         }
-        Some("bench") => bench::run(&bench::Settings::parse(&args[1..])?),
+        Some("bench") => bench::run(&bench::Settings::parse(&args[1..])?, write_docs),
         Some("soak") => soak(count_option(&args, "soak", "--cases", 2000)?),
-        Some("drive") => drive::run(&drive::Settings::parse(&args[1..])?),
-        Some("realmaps") => realmaps::run(&realmaps::Settings::parse(&args[1..])?),
+        Some("drive") => drive::run(&drive::Settings::parse(&args[1..])?, write_docs),
+        Some("realmaps") => realmaps::run(&realmaps::Settings::parse(&args[1..])?, write_docs),
         Some("tpcap") => {
             let repeats = count_option(&args, "tpcap", "--repeats", tpcap::DEFAULT_REPEATS)?;
-            tpcap::run(repeats)
+            tpcap::run(repeats, write_docs)
         }
         _ => bail!("{USAGE}"),
     }
@@ -270,6 +280,20 @@ mod tests {
         );
         let problems = layering_violations(&edges);
         assert!(problems.is_empty(), "{problems:#?}");
+    }
+
+    /// Each package ships the licence (crates.io packages hold only what is in
+    /// their folder): a copy of the workspace's, byte for byte.
+    #[test]
+    fn every_package_ships_the_workspace_licence() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let licence = std::fs::read(root.join("LICENSE")).unwrap();
+        for entry in std::fs::read_dir(root.join("crates")).unwrap() {
+            let dir = entry.unwrap().path();
+            let copy = std::fs::read(dir.join("LICENSE"))
+                .unwrap_or_else(|_| panic!("{} has no LICENSE; copy the workspace's", dir.display()));
+            assert!(copy == licence, "{}/LICENSE differs from the workspace's LICENSE", dir.display());
+        }
     }
 
     #[test]

@@ -207,6 +207,15 @@ fn quantile(values: &[f64], q: f64) -> f64 {
 }
 
 /// The table's heading.
+/// The section of `docs/benchmarks.md` this command writes.
+pub(crate) const SECTION: crate::report::Section = crate::report::Section {
+    name: "realmaps",
+    title: "## Real maps",
+    headers: &[
+        "| map | cells | vehicle | found | planning ms: median / p95 / worst | field ms | cold ms: median / worst | expansions (median) | expansions/s | length / Reeds–Shepp | least clearance m |",
+    ],
+};
+
 const HEADING: &str = "map                   vehicle         pairs found  plan ms: median    p95  worst | field ms | cold median  worst | expanded  exp/s  | length/RS  least clearance m";
 
 /// Plans the pairs of one map and vehicle: a line of the table and a row of
@@ -309,7 +318,7 @@ fn plan_pairs(
 }
 
 /// Plans every map and vehicle, prints the table and writes the report.
-pub fn run(settings: &Settings) -> Result<()> {
+pub fn run(settings: &Settings, write_docs: bool) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(THREADS).build().context("building the rayon pool")?;
     let started = Instant::now();
     let mut out = format!("{HEADING}\n");
@@ -334,16 +343,10 @@ pub fn run(settings: &Settings) -> Result<()> {
         println!("  {p}");
     }
     std::fs::create_dir_all("target/bench").context("creating target/bench")?;
-    let machine = machine();
+    let machine = crate::report::machine();
     // Only a run over every map and vehicle stands for the table.
-    if settings.only.is_none() && settings.vehicle.is_none() && settings.maps_given.is_none() {
-        crate::report::write_section(
-            Path::new("docs/benchmarks.md"),
-            "realmaps",
-            &markdown(settings, &machine, &rows),
-        )?;
-        println!("wrote the real-map table into docs/benchmarks.md");
-    }
+    let whole = settings.only.is_none() && settings.vehicle.is_none() && settings.maps_given.is_none();
+    SECTION.write(write_docs, whole, &markdown(settings, &rows))?;
     let report = json!({
         "threads": THREADS, "seed": settings.seed, "pairs": settings.pairs, "machine": machine,
         "rows": rows, "problems": problems,
@@ -354,42 +357,18 @@ pub fn run(settings: &Settings) -> Result<()> {
     Ok(())
 }
 
-/// What the numbers were measured on: git revision, rustc, CPU.
-fn machine() -> serde_json::Value {
-    let run = |cmd: &str, args: &[&str]| {
-        std::process::Command::new(cmd)
-            .args(args)
-            .output()
-            .ok()
-            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
-            .unwrap_or_default()
-    };
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|t| {
-            t.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_owned())
-        })
-        .unwrap_or_default();
-    json!({ "git": run("git", &["describe", "--always", "--dirty"]), "rustc": run("rustc", &["--version"]), "cpu": cpu })
-}
-
 /// The table of `rows` as Markdown, with how it was made at its head.
-fn markdown(settings: &Settings, machine: &serde_json::Value, rows: &[serde_json::Value]) -> String {
+fn markdown(settings: &Settings, rows: &[serde_json::Value]) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "## Real maps\n");
+    let _ = writeln!(out, "{}\n", SECTION.title);
     let _ = writeln!(
         out,
-        "`cargo xtask realmaps` at {} ({}, {}), a rayon pool of {THREADS} threads, default settings, {} pairs per map and vehicle (seed {}), drawn by Nav2's protocol and kept only where a disc holding the whole footprint fits all along some route (`kinopath::queries`). Planning is the pocket search, heuristic, search and smoothing with the map's field kept; cold adds the field's build. Every found plan is checked pose by pose against the map's pixels. Nav2's maps are its `depot` and `warehouse` SLAM maps and its 2000 × 2000 planner-benchmark maps; `ros/warehouse` is the project's own; `buildings/building-N` are synthetic office floors (`kinopath::building`).\n",
-        machine["git"].as_str().unwrap_or("?"),
-        machine["rustc"].as_str().unwrap_or("?"),
-        machine["cpu"].as_str().unwrap_or("?"),
+        "{}, default settings, {} pairs per map and vehicle (seed {}), drawn by Nav2's protocol and kept only where a disc holding the whole footprint fits all along some route (`kinopath::queries`). Planning is the pocket search, heuristic, search and smoothing with the map's field kept; cold adds the field's build. Every found plan is checked pose by pose against the map's pixels. Nav2's maps are its `depot` and `warehouse` SLAM maps and its 2000 × 2000 planner-benchmark maps; `ros/warehouse` is the project's own; `buildings/building-N` are synthetic office floors (`kinopath::building`).\n",
+        SECTION.head(THREADS),
         settings.pairs,
         settings.seed
     );
-    let _ = writeln!(
-        out,
-        "| map | cells | vehicle | found | planning ms: median / p95 / worst | field ms | cold ms: median / worst | expansions (median) | expansions/s | length / Reeds–Shepp | least clearance m |"
-    );
+    let _ = writeln!(out, "{}", SECTION.headers[0]);
     let _ = writeln!(out, "|---|---|---|---|---|---|---|---|---|---|---|");
     let ms = |v: &serde_json::Value| v.as_f64().map_or_else(|| "–".to_owned(), |s| format!("{:.1}", s * 1e3));
     for r in rows {

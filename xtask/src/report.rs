@@ -1,8 +1,74 @@
 //! What the benchmark commands share: quantiles of measurements, and writing
 //! a measured table into its section of `docs/benchmarks.md`.
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
+use serde_json::json;
 use std::path::Path;
+
+/// Where the measured tables go.
+pub(crate) const DOCS: &str = "docs/benchmarks.md";
+
+/// A section of [`DOCS`] and the format its command writes: the heading
+/// and the header line of each of its tables. The committed file is held
+/// to them by a test, so a table whose layout changed is regenerated
+/// rather than left to disagree with its command.
+pub(crate) struct Section {
+    /// The `cargo xtask` command, and the section's marker in the file.
+    pub name: &'static str,
+    /// The section's Markdown heading.
+    pub title: &'static str,
+    /// Each table's header line (or its start), in order.
+    pub headers: &'static [&'static str],
+}
+
+impl Section {
+    /// How the section was made, for its first line: the command, the
+    /// revision, the compiler, the CPU and the threads.
+    pub(crate) fn head(&self, threads: usize) -> String {
+        let m = machine();
+        let field = |k: &str| m[k].as_str().unwrap_or("?").to_owned();
+        format!(
+            "`cargo xtask {} --write-docs` at {} ({}, {}), a rayon pool of {threads} threads",
+            self.name,
+            field("git"),
+            field("rustc"),
+            field("cpu")
+        )
+    }
+
+    /// Writes `text` as this section of [`DOCS`], when `write_docs`; a run
+    /// with other than the default settings does not stand for the table.
+    pub(crate) fn write(&self, write_docs: bool, default_settings: bool, text: &str) -> Result<()> {
+        if !write_docs {
+            return Ok(());
+        }
+        if !default_settings {
+            bail!("--write-docs: the `{}` tables stand for the default settings; drop the other options", self.name);
+        }
+        write_section(Path::new(DOCS), self.name, text)?;
+        println!("wrote the `{}` section of {DOCS}", self.name);
+        Ok(())
+    }
+}
+
+/// The revision, the compiler and the CPU a measurement was made with.
+pub(crate) fn machine() -> serde_json::Value {
+    let run = |cmd: &str, args: &[&str]| {
+        std::process::Command::new(cmd)
+            .args(args)
+            .output()
+            .ok()
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
+            .unwrap_or_default()
+    };
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_owned())
+        })
+        .unwrap_or_default();
+    json!({ "git": run("git", &["describe", "--always", "--dirty"]), "rustc": run("rustc", &["--version"]), "cpu": cpu })
+}
 
 /// The `q` quantile (nearest rank) of values already sorted; NaN when there are none.
 pub(crate) fn quantile(sorted: &[f64], q: f64) -> f64 {
@@ -32,6 +98,39 @@ pub(crate) fn write_section(path: &Path, name: &str, text: &str) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The text between a section's markers in the committed file.
+    fn committed(name: &str) -> String {
+        let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(DOCS)).unwrap();
+        let (open, close) = (format!("<!-- {name} -->"), format!("<!-- /{name} -->"));
+        let a = text.find(&open).unwrap_or_else(|| panic!("{DOCS} has no `{name}` section"));
+        let b = text.find(&close).unwrap_or_else(|| panic!("{DOCS}'s `{name}` section is not closed"));
+        text[a + open.len()..b].to_owned()
+    }
+
+    #[test]
+    fn the_committed_tables_are_in_their_commands_format() {
+        for section in
+            [&crate::realmaps::SECTION, &crate::drive::SECTION, &crate::tpcap::SECTION, &crate::bench::SECTION]
+        {
+            let text = committed(section.name);
+            let regenerate = format!("regenerate it with `cargo xtask {} --write-docs`", section.name);
+            assert!(text.trim_start().starts_with(section.title), "`{}`: heading changed; {regenerate}", section.name);
+            let head = format!("`cargo xtask {} --write-docs` at ", section.name);
+            assert!(
+                text.contains(&head) && text.contains("threads"),
+                "`{}`: the command, machine and threads are missing from its head; {regenerate}",
+                section.name
+            );
+            let mut from = 0;
+            for header in section.headers {
+                let at = text[from..].find(header).unwrap_or_else(|| {
+                    panic!("`{}`: the table header `{header}` is not in the committed file; {regenerate}", section.name)
+                });
+                from += at + header.len();
+            }
+        }
+    }
 
     #[test]
     fn a_section_is_replaced_in_place_and_added_when_missing() {

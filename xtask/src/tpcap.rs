@@ -115,14 +115,22 @@ fn summary(mut plan_times: Vec<f64>) -> String {
     }
 }
 
-/// Writes the printed table into `docs/benchmarks.md`.
-fn write_table(table: &str) -> Result<()> {
-    let section = format!(
-        "## TPCAP\n\n`cargo xtask tpcap`: the 20 cases with the `tpcap` vehicle and the `parking` preset, median of {DEFAULT_REPEATS} plans each on a rayon pool of 2 threads; every smoothed pose judged against the obstacle polygons exactly, the drive with and without the default disturbances, and the competition's cost terms.\n\n```text\n{table}```\n"
-    );
-    crate::report::write_section(Path::new("docs/benchmarks.md"), "tpcap", &section)?;
-    println!("wrote the TPCAP table into docs/benchmarks.md");
-    Ok(())
+/// The section of `docs/benchmarks.md` this command writes.
+pub(crate) const SECTION: crate::report::Section = crate::report::Section {
+    name: "tpcap",
+    title: "## TPCAP",
+    headers: &[
+        "case  status      plan ms (median, max)  length m  / RS bound  gears  clearance m  goal mm / °    drive: goal mm / °  noisy mm / °  time s   10∫(a²+(vω)²)  10∫φ²   5·gears  100·t_f   field  search  smooth ms  expanded",
+    ],
+};
+
+/// The printed table as the section of `docs/benchmarks.md`.
+fn section_text(table: &str) -> String {
+    format!(
+        "{}\n\n{}: the 20 cases with the `tpcap` vehicle and the `parking` preset, median of {DEFAULT_REPEATS} plans each; every smoothed pose judged against the obstacle polygons exactly, the drive with and without the default disturbances, and the competition's cost terms.\n\n```text\n{table}```\n",
+        SECTION.title,
+        SECTION.head(2)
+    )
 }
 
 /// Plans per case when `--repeats` is not given; only such a run writes
@@ -132,15 +140,12 @@ pub const DEFAULT_REPEATS: u64 = 5;
 /// Plans every case `repeats` times, prints the table and writes
 /// `target/bench/tpcap.json` (and, at the default repeats, the table into
 /// `docs/benchmarks.md`).
-pub fn run(repeats: u64) -> Result<()> {
+pub fn run(repeats: u64, write_docs: bool) -> Result<()> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/tpcap");
     let bounds = rs_lower_bounds(&dir)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().context("building the rayon pool")?;
     let mut out = String::new();
-    let _ = writeln!(
-        out,
-        "case  status      plan ms (median, max)  length m  / RS bound  gears  clearance m  goal mm / °    drive: goal mm / °  noisy mm / °  time s   10∫(a²+(vω)²)  10∫φ²   5·gears  100·t_f   field  search  smooth ms  expanded"
-    );
+    let _ = writeln!(out, "{}", SECTION.headers[0]);
     let mut rows = Vec::new();
     let mut plan_times = Vec::new();
     for case in 1..=20 {
@@ -216,9 +221,7 @@ pub fn run(repeats: u64) -> Result<()> {
     }
     out.push_str(&summary(plan_times));
     print!("{out}");
-    if repeats == DEFAULT_REPEATS {
-        write_table(&out)?;
-    }
+    SECTION.write(write_docs, repeats == DEFAULT_REPEATS, &section_text(&out))?;
     std::fs::create_dir_all("target/bench").context("creating target/bench")?;
     std::fs::write(
         "target/bench/tpcap.json",
