@@ -271,6 +271,39 @@ fn main() -> Result<()> {
 mod tests {
     use super::*;
 
+    /// The text between a section's markers in the committed file.
+    fn committed(name: &str) -> String {
+        let text =
+            std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(report::DOCS))
+                .unwrap();
+        let (open, close) = (format!("<!-- {name} -->"), format!("<!-- /{name} -->"));
+        let a = text.find(&open).unwrap_or_else(|| panic!("{} has no `{name}` section", report::DOCS));
+        let b = text.find(&close).unwrap_or_else(|| panic!("{}'s `{name}` section is not closed", report::DOCS));
+        text[a + open.len()..b].to_owned()
+    }
+
+    #[test]
+    fn the_committed_tables_are_in_their_commands_format() {
+        for section in [&realmaps::SECTION, &drive::SECTION, &tpcap::SECTION, &bench::SECTION] {
+            let text = committed(section.name);
+            let regenerate = format!("regenerate it with `cargo xtask {} --write-docs`", section.name);
+            assert!(text.trim_start().starts_with(section.title), "`{}`: heading changed; {regenerate}", section.name);
+            let head = format!("`cargo xtask {} --write-docs` at ", section.name);
+            assert!(
+                text.contains(&head) && text.contains("threads"),
+                "`{}`: the command, machine and threads are missing from its head; {regenerate}",
+                section.name
+            );
+            let mut from = 0;
+            for header in section.headers {
+                let at = text[from..].find(header).unwrap_or_else(|| {
+                    panic!("`{}`: the table header `{header}` is not in the committed file; {regenerate}", section.name)
+                });
+                from += at + header.len();
+            }
+        }
+    }
+
     #[test]
     fn workspace_respects_the_layering() {
         let edges = internal_edges().unwrap();

@@ -67,7 +67,10 @@ pub(crate) fn machine() -> serde_json::Value {
             t.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_owned())
         })
         .unwrap_or_default();
-    json!({ "git": run("git", &["describe", "--always", "--dirty"]), "rustc": run("rustc", &["--version"]), "cpu": cpu })
+    // Dirty by changes other than the tables being written.
+    let changed = run("git", &["status", "--porcelain", "--untracked-files=no", "--", ".", &format!(":!{DOCS}")]);
+    let git = run("git", &["describe", "--always"]) + if changed.is_empty() { "" } else { "-dirty" };
+    json!({ "git": git, "rustc": run("rustc", &["--version"]), "cpu": cpu })
 }
 
 /// The `q` quantile (nearest rank) of values already sorted; NaN when there are none.
@@ -98,39 +101,6 @@ pub(crate) fn write_section(path: &Path, name: &str, text: &str) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The text between a section's markers in the committed file.
-    fn committed(name: &str) -> String {
-        let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(DOCS)).unwrap();
-        let (open, close) = (format!("<!-- {name} -->"), format!("<!-- /{name} -->"));
-        let a = text.find(&open).unwrap_or_else(|| panic!("{DOCS} has no `{name}` section"));
-        let b = text.find(&close).unwrap_or_else(|| panic!("{DOCS}'s `{name}` section is not closed"));
-        text[a + open.len()..b].to_owned()
-    }
-
-    #[test]
-    fn the_committed_tables_are_in_their_commands_format() {
-        for section in
-            [&crate::realmaps::SECTION, &crate::drive::SECTION, &crate::tpcap::SECTION, &crate::bench::SECTION]
-        {
-            let text = committed(section.name);
-            let regenerate = format!("regenerate it with `cargo xtask {} --write-docs`", section.name);
-            assert!(text.trim_start().starts_with(section.title), "`{}`: heading changed; {regenerate}", section.name);
-            let head = format!("`cargo xtask {} --write-docs` at ", section.name);
-            assert!(
-                text.contains(&head) && text.contains("threads"),
-                "`{}`: the command, machine and threads are missing from its head; {regenerate}",
-                section.name
-            );
-            let mut from = 0;
-            for header in section.headers {
-                let at = text[from..].find(header).unwrap_or_else(|| {
-                    panic!("`{}`: the table header `{header}` is not in the committed file; {regenerate}", section.name)
-                });
-                from += at + header.len();
-            }
-        }
-    }
 
     #[test]
     fn a_section_is_replaced_in_place_and_added_when_missing() {
