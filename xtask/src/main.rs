@@ -315,6 +315,24 @@ mod tests {
         assert!(problems.is_empty(), "{problems:#?}");
     }
 
+    /// The README's library example is the facade's front-page example,
+    /// which its doc tests compile and run.
+    #[test]
+    fn the_readme_example_is_the_facades_doc_test() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let read = |p: &str| std::fs::read_to_string(root.join(p)).unwrap();
+        let rust_block = |text: &str| {
+            let a = text.find("```rust\n").expect("a ```rust block");
+            let b = a + text[a..].find("\n```\n").expect("its end");
+            text[a..b].to_owned()
+        };
+        assert_eq!(
+            rust_block(&read("README.md")),
+            rust_block(&read("crates/kinopath/README.md")),
+            "README.md's library example must be crates/kinopath/README.md's, word for word"
+        );
+    }
+
     /// Each package ships the licence (crates.io packages hold only what is in
     /// their folder): a copy of the workspace's, byte for byte.
     #[test]

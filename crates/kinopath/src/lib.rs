@@ -44,10 +44,3 @@ pub use preset::PlannerPreset;
 pub use scenario::{
     Bounds, FieldSettings, Map, MapSource, Obstacle, PlannerSettings, Scenario, ScenarioError, VehicleChoice, World,
 };
-
-/// The workspace README's library example, compiled with the facade's doc
-/// tests so that it keeps up with the API (not run: it reads the workspace's
-/// fixtures from the workspace root).
-#[cfg(doctest)]
-#[doc = include_str!("../../../README.md")]
-pub struct WorkspaceReadme;
