@@ -31,9 +31,8 @@
 // Tests compare floats exactly where exactness is the property.
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
-use kinopath_grid::{CoarseOccupancy, OccupancyGrid};
-use kinopath_vehicle_model::{DiscCover, Footprint, PlacedPose, Point2, Pose2, Real, VehicleParams};
-use kinopath_voronoi_field::VoronoiField;
+use kinopath_grid::CoarseOccupancy;
+use kinopath_vehicle_model::DiscCover;
 use std::cell::OnceCell;
 use std::num::NonZeroUsize;
 
@@ -44,6 +43,16 @@ mod sweep;
 mod tests;
 
 pub use coarse_pass::FanOut;
+
+// Types this crate's API takes, re-exported so that one dependency is enough.
+#[doc(no_inline)]
+pub use kinopath_grid::{Cell, GridError, GridSpec, OccupancyGrid, Outline};
+#[doc(no_inline)]
+pub use kinopath_vehicle_model::{
+    Footprint, PlacedPose, Point2, Pose2, Real, VehicleError, VehicleParams, VehicleSpec,
+};
+#[doc(no_inline)]
+pub use kinopath_voronoi_field::{FieldConfig, FieldError, VoronoiField};
 
 /// A motion from `start` along an arc of curvature `kappa` (1/m) for
 /// `distance_m` (negative in reverse), as [`CollisionChecker::arc_is_free`]

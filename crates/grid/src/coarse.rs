@@ -12,7 +12,7 @@
 //! tests them.
 
 use crate::raster::{CellPolygon, ceil_above_minus_one, floor_nonnegative};
-use crate::{OccupancyGrid, Row};
+use crate::{Cell, OccupancyGrid, Row};
 use kinopath_vehicle_model::{Point2, Real};
 use std::num::NonZeroUsize;
 
@@ -89,11 +89,12 @@ impl<'a> CoarseOccupancy<'a> {
         (self.width, self.height)
     }
 
-    /// Whether coarse cell `(cx, cy)` stands for at least one occupied cell
-    /// (`false` past the layer's edge).
+    /// Whether a coarse cell (`ix` and `iy` counted in coarse cells, as
+    /// [`CoarseOccupancy::dimensions`] counts them) stands for at least one
+    /// occupied cell (`false` past the layer's edge).
     #[must_use]
-    pub fn is_occupied(&self, cx: usize, cy: usize) -> bool {
-        cy < self.height && self.row(cy).is_occupied(cx)
+    pub fn is_occupied(&self, coarse_cell: Cell) -> bool {
+        coarse_cell.iy < self.height && self.row(coarse_cell.iy).is_occupied(coarse_cell.ix)
     }
 
     fn row(&self, cy: usize) -> Row<'_> {
@@ -135,7 +136,7 @@ impl<'a> CoarseOccupancy<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Cell, GridSpec};
+    use crate::GridSpec;
     use proptest::prelude::*;
 
     fn factor(f: usize) -> NonZeroUsize {
@@ -149,11 +150,13 @@ mod tests {
         g.set(Cell { ix: 4, iy: 0 }, true);
         let c = CoarseOccupancy::new(&g, factor(4));
         assert_eq!(c.dimensions(), (3, 2));
-        let occupied: Vec<(usize, usize)> =
-            (0..2).flat_map(|cy| (0..3).map(move |cx| (cx, cy))).filter(|&(cx, cy)| c.is_occupied(cx, cy)).collect();
+        let occupied: Vec<(usize, usize)> = (0..2)
+            .flat_map(|cy| (0..3).map(move |cx| (cx, cy)))
+            .filter(|&(cx, cy)| c.is_occupied(Cell { ix: cx, iy: cy }))
+            .collect();
         // (9, 6) is in the partial coarse cell (2, 1); (4, 0) in (1, 0).
         assert_eq!(occupied, vec![(1, 0), (2, 1)]);
-        assert!(!c.is_occupied(3, 0) && !c.is_occupied(0, 2));
+        assert!(!c.is_occupied(Cell { ix: 3, iy: 0 }) && !c.is_occupied(Cell { ix: 0, iy: 2 }));
     }
 
     proptest! {

@@ -3,12 +3,20 @@
 //! # Contents
 //!
 //! A [`GridSpec`] maps world metres to [`Cell`]s; an [`OccupancyGrid`] holds one
-//! bit per cell and rasterises polygons, segments and circles with an
+//! bit per cell and rasterises polygons, rectangles, segments and circles with an
 //! [`Outline`]; [`CoarseOccupancy`] summarises it in 8 × 8 blocks for fast
 //! scans; [`bresenham_line`] walks the cells of a segment.
 //!
 //! Cell `(0, 0)` has its lower-left corner at the grid origin; `ix` grows with x
 //! and `iy` (the row) grows with y. Out-of-range queries return `None`.
+//!
+//! **Naming.** A method that takes a cell takes a [`Cell`] (`usize` indices),
+//! and one that takes signed `i64` indices, for arithmetic that may step off
+//! the grid, says so with `_signed` ([`GridSpec::cell_signed`],
+//! [`OccupancyGrid::get_signed`], [`OccupancyGrid::fill_span_signed`]); world
+//! points are [`Point2`]s in metres, mapped to their cell by
+//! [`GridSpec::cell_of`], and row-major indices by [`GridSpec::index_of`] and
+//! [`GridSpec::cell_at_index`]; every length is a [`Real`] in metres.
 
 // Tests compare floats exactly where exactness is the property (round trips, determinism).
 #![cfg_attr(test, allow(clippy::float_cmp))]
@@ -25,7 +33,8 @@ pub use occupancy::{OccupancyGrid, Row, set_bits};
 pub use raster::Outline;
 pub use spec::{Cell, GridSpec};
 
-use kinopath_vehicle_model::Real;
+/// The geometry types this crate's API takes, from `kinopath-vehicle-model`.
+pub use kinopath_vehicle_model::{Point2, Real};
 
 /// Why a grid could not be made or an obstacle could not be drawn.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

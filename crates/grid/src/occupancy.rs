@@ -2,6 +2,7 @@
 //! row is a contiguous slice and spans are filled a word at a time.
 
 use crate::{Cell, GridError, GridSpec};
+use kinopath_vehicle_model::Real;
 
 /// The indices of the set bits of `words` (64 per word, least significant bit
 /// first), in increasing order.
@@ -129,10 +130,18 @@ impl OccupancyGrid {
         self.bits[cell.iy * self.words_per_row + cell.ix / 64] >> (cell.ix % 64) & 1 == 1
     }
 
-    /// The occupancy of the cell at signed indices, or `None` outside the grid.
+    /// The occupancy of a cell, or `None` outside the grid (where
+    /// [`OccupancyGrid::is_occupied`] answers `true`).
     #[must_use]
-    pub fn get(&self, ix: i64, iy: i64) -> Option<bool> {
-        self.spec.cell_at(ix, iy).map(|c| self.is_occupied(c))
+    pub fn get(&self, cell: Cell) -> Option<bool> {
+        self.spec.contains(cell).then(|| self.is_occupied(cell))
+    }
+
+    /// The occupancy of the cell at signed indices, or `None` outside the
+    /// grid: [`OccupancyGrid::get`] for index arithmetic that may step off it.
+    #[must_use]
+    pub fn get_signed(&self, ix: i64, iy: i64) -> Option<bool> {
+        self.spec.cell_signed(ix, iy).map(|c| self.is_occupied(c))
     }
 
     /// Marks a cell occupied or free; cells outside the grid are ignored.
@@ -150,14 +159,16 @@ impl OccupancyGrid {
     }
 
     /// Marks the cell at signed indices occupied when it is in the grid.
-    pub(crate) fn occupy(&mut self, ix: i64, iy: i64) {
-        if let Some(c) = self.spec.cell_at(ix, iy) {
+    pub(crate) fn occupy_signed(&mut self, ix: i64, iy: i64) {
+        if let Some(c) = self.spec.cell_signed(ix, iy) {
             self.set(c, true);
         }
     }
 
-    /// Marks columns `ix0..=ix1` of row `iy` occupied, clipped to the grid.
-    pub fn fill_span(&mut self, iy: i64, ix0: i64, ix1: i64) {
+    /// Marks columns `ix0..=ix1` of row `iy` occupied, clipped to the grid:
+    /// signed, since a span a rasteriser computes may begin or end off the
+    /// grid (a row off the grid marks nothing).
+    pub fn fill_span_signed(&mut self, iy: i64, ix0: i64, ix1: i64) {
         if iy < 0 || iy as usize >= self.spec.height() || self.spec.width() == 0 {
             return;
         }
@@ -263,7 +274,7 @@ impl OccupancyGrid {
     /// occupied when its centre lies within `margin_m + √2·resolution` of an
     /// occupied cell's centre, which covers the worst case of both points sitting
     /// in opposite corners of their cells. A margin of 0 changes nothing.
-    pub fn dilate(&mut self, margin_m: f64) -> Result<(), GridError> {
+    pub fn dilate(&mut self, margin_m: Real) -> Result<(), GridError> {
         if !(margin_m.is_finite() && margin_m >= 0.0) {
             return Err(GridError::InvalidMargin(margin_m));
         }
@@ -275,10 +286,10 @@ impl OccupancyGrid {
         // past that fills the grid (when anything is occupied), and is not
         // walked row by row.
         let radius_cells = margin_m / self.spec.resolution_m() + std::f64::consts::SQRT_2;
-        if radius_cells >= (w + h) as f64 {
+        if radius_cells >= (w + h) as Real {
             if self.occupied_count() > 0 {
                 for iy in 0..h {
-                    self.fill_span(iy as i64, 0, w as i64 - 1);
+                    self.fill_span_signed(iy as i64, 0, w as i64 - 1);
                 }
             }
             return Ok(());
@@ -286,7 +297,7 @@ impl OccupancyGrid {
         let reach = radius_cells.floor() as i64;
         let half_widths: Vec<i64> = (-reach..=reach)
             .map(|dy| {
-                let dy = dy as f64;
+                let dy = dy as Real;
                 (radius_cells * radius_cells - dy * dy).max(0.0).sqrt().floor() as i64
             })
             .collect();
@@ -295,7 +306,7 @@ impl OccupancyGrid {
             for (start, end) in row.occupied_runs() {
                 for (k, dx) in half_widths.iter().enumerate() {
                     let ty = iy as i64 + k as i64 - reach;
-                    self.fill_span(ty, start as i64 - dx, end as i64 + dx);
+                    self.fill_span_signed(ty, start as i64 - dx, end as i64 + dx);
                 }
             }
         }
@@ -317,10 +328,10 @@ mod tests {
         #[test]
         fn fill_span_matches_cell_by_cell(w in 1..200_usize, a in -10..210_i64, b in -10..210_i64) {
             let mut fast = OccupancyGrid::new_free(spec(w, 1));
-            fast.fill_span(0, a, b);
+            fast.fill_span_signed(0, a, b);
             let mut slow = OccupancyGrid::new_free(spec(w, 1));
             for ix in a..=b {
-                slow.occupy(ix, 0);
+                slow.occupy_signed(ix, 0);
             }
             prop_assert_eq!(&fast, &slow);
             let expected = (a.max(0)..=b.min(w as i64 - 1)).count();
@@ -345,7 +356,7 @@ mod tests {
             let s = spec(30, 30);
             let mut g = OccupancyGrid::new_free(s);
             for &(x, y) in &cells {
-                g.occupy(x, y);
+                g.occupy_signed(x, y);
             }
             let original = g.clone();
             g.dilate(margin).unwrap();
@@ -353,8 +364,8 @@ mod tests {
             for y in 0..30_i64 {
                 for x in 0..30_i64 {
                     let near = cells.iter().any(|&(cx, cy)| (((cx - x).pow(2) + (cy - y).pow(2)) as f64).sqrt() <= r);
-                    let expect = if margin == 0.0 { original.get(x, y).unwrap() } else { near };
-                    prop_assert_eq!(g.get(x, y).unwrap(), expect, "cell ({}, {})", x, y);
+                    let expect = if margin == 0.0 { original.get_signed(x, y).unwrap() } else { near };
+                    prop_assert_eq!(g.get_signed(x, y).unwrap(), expect, "cell ({}, {})", x, y);
                 }
             }
         }
@@ -365,7 +376,7 @@ mod tests {
         let mut g = OccupancyGrid::new_free(spec(70, 3));
         let mut seen = vec![g.fingerprint()];
         for (x, y) in [(0, 0), (69, 0), (63, 1), (64, 1), (5, 2)] {
-            g.occupy(x, y);
+            g.occupy_signed(x, y);
             seen.push(g.fingerprint());
         }
         let shifted = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.5, 0.0), 1.0, 70, 3).unwrap());
@@ -383,7 +394,9 @@ mod tests {
     fn outside_counts_as_occupied_and_edges_are_safe() {
         let mut g = OccupancyGrid::new_free(spec(3, 2));
         assert!(g.is_occupied(Cell { ix: 3, iy: 0 }));
-        assert_eq!(g.get(-1, 0), None);
+        assert_eq!(g.get_signed(-1, 0), None);
+        assert_eq!(g.get(Cell { ix: 3, iy: 0 }), None);
+        assert_eq!(g.get(Cell { ix: 2, iy: 1 }), Some(false));
         g.set(Cell { ix: 99, iy: 99 }, true);
         assert_eq!(g.occupied_count(), 0);
         assert_eq!(g.free_count(), 6);
@@ -392,7 +405,7 @@ mod tests {
         // Margins past the grid's extent fill it at once, however large.
         for margin in [40.0, 1e7, 1e300, f64::MAX] {
             let mut one = OccupancyGrid::new_free(spec(20, 10));
-            one.occupy(3, 4);
+            one.occupy_signed(3, 4);
             one.dilate(margin).unwrap();
             assert_eq!(one.free_count(), 0, "margin {margin}");
             let mut none = OccupancyGrid::new_free(spec(20, 10));
@@ -400,7 +413,7 @@ mod tests {
             assert_eq!(none.occupied_count(), 0, "margin {margin}");
         }
         let mut empty = OccupancyGrid::new_free(spec(0, 0));
-        empty.fill_span(0, 0, 10);
+        empty.fill_span_signed(0, 0, 10);
         empty.dilate(1.0).unwrap();
         assert_eq!(empty.occupied_count(), 0);
         assert!(OccupancyGrid::from_cells(spec(2, 2), &[true]).is_err());
@@ -409,9 +422,9 @@ mod tests {
     #[test]
     fn runs_are_maximal() {
         let mut g = OccupancyGrid::new_free(spec(130, 1));
-        g.fill_span(0, 3, 70);
-        g.fill_span(0, 72, 72);
-        g.fill_span(0, 127, 129);
+        g.fill_span_signed(0, 3, 70);
+        g.fill_span_signed(0, 72, 72);
+        g.fill_span_signed(0, 127, 129);
         assert_eq!(g.row(0).unwrap().occupied_runs(), vec![(3, 70), (72, 72), (127, 129)]);
     }
 }

@@ -63,6 +63,19 @@ impl OccupancyGrid {
         Ok(())
     }
 
+    /// Marks an axis-aligned rectangle, from its lower-left corner `min` to
+    /// its upper-right corner `max`, and its interior as occupied: the same
+    /// cells as [`OccupancyGrid::fill_polygon`] of its four corners. A
+    /// rectangle of zero width or height marks the segment (or point) it is.
+    pub fn fill_rect(&mut self, min: Point2, max: Point2, outline: Outline) -> Result<(), GridError> {
+        check_point(min)?;
+        check_point(max)?;
+        if min.x > max.x || min.y > max.y {
+            return Err(GridError::InvalidBounds { min_x: min.x, min_y: min.y, max_x: max.x, max_y: max.y });
+        }
+        self.fill_polygon(&[min, Point2::new(max.x, min.y), max, Point2::new(min.x, max.y)], outline)
+    }
+
     /// Marks the cells of a line segment as occupied.
     pub fn draw_segment(&mut self, a_in_world: Point2, b_in_world: Point2, outline: Outline) -> Result<(), GridError> {
         check_point(a_in_world)?;
@@ -97,7 +110,7 @@ impl OccupancyGrid {
             let half = (r * r - dy * dy).sqrt();
             let c0 = clamp_cells((cu - half).ceil() - 1.0, spec.width()) as i64;
             let c1 = clamp_cells((cu + half).floor(), spec.width()) as i64;
-            self.fill_span(iy, c0, c1);
+            self.fill_span_signed(iy, c0, c1);
         }
         Ok(())
     }
@@ -115,7 +128,7 @@ impl OccupancyGrid {
                 };
                 let cell = |u: Real, v: Real| (u.floor() as i64, v.floor() as i64);
                 for (ix, iy) in bresenham_line(cell(au, av), cell(bu, bv)) {
-                    self.occupy(ix, iy);
+                    self.occupy_signed(ix, iy);
                 }
             }
             Outline::Conservative => self.supercover((au, av), (bu, bv)),
@@ -146,7 +159,7 @@ impl OccupancyGrid {
             };
             let c0 = clamp_cells(u_lo, w).ceil() as i64 - 1;
             let c1 = clamp_cells(u_hi, w).floor() as i64;
-            self.fill_span(iy, c0, c1);
+            self.fill_span_signed(iy, c0, c1);
         }
     }
 
@@ -174,7 +187,7 @@ impl OccupancyGrid {
             for pair in crossings.chunks_exact(2) {
                 let c0 = clamp_cells(pair[0] - 0.5, spec.width()).ceil() as i64;
                 let c1 = clamp_cells(pair[1] - 0.5, spec.width()).floor() as i64;
-                self.fill_span(iy, c0, c1);
+                self.fill_span_signed(iy, c0, c1);
             }
         }
     }
@@ -315,7 +328,7 @@ mod tests {
             let i = edge % poly.len();
             let p = poly[i] + (poly[(i + 1) % poly.len()] - poly[i]) * t;
             let (u, v) = spec.world_to_cell_units(p);
-            let touching = (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy))).filter_map(|(dx, dy)| spec.cell_at(u.floor() as i64 + dx, v.floor() as i64 + dy)).filter(|&c| distance_point_to_cell(&spec, c, p) == 0.0);
+            let touching = (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy))).filter_map(|(dx, dy)| spec.cell_signed(u.floor() as i64 + dx, v.floor() as i64 + dy)).filter(|&c| distance_point_to_cell(&spec, c, p) == 0.0);
             for c in touching {
                 prop_assert!(g.is_occupied(c), "cell {c:?} touches boundary point {p:?} but is free");
             }
@@ -385,12 +398,68 @@ mod tests {
         assert!(g.occupied_count() >= 2 * N && g.occupied_count() <= 4 * N, "{}", g.occupied_count());
     }
 
+    /// Whole eighths of a metre: exact in binary, so cell edges are hit exactly.
+    fn eighths() -> impl Strategy<Value = f64> {
+        (-40..220_i32).prop_map(|k| f64::from(k) / 8.0)
+    }
+
+    proptest! {
+        #[test]
+        fn rect_is_its_polygon_and_touches_exactly_its_cells(
+            (x0, x1) in (eighths(), eighths()).prop_map(|(a, b)| (a.min(b), a.max(b))),
+            (y0, y1) in (eighths(), eighths()).prop_map(|(a, b)| (a.min(b), a.max(b))),
+            bresenham in any::<bool>(),
+        ) {
+            let outline = if bresenham { Outline::Bresenham } else { Outline::Conservative };
+            let (min, max) = (Point2::new(x0, y0), Point2::new(x1, y1));
+            let mut rect = grid();
+            rect.fill_rect(min, max, outline).unwrap();
+            let mut polygon = grid();
+            polygon.fill_polygon(&[min, Point2::new(x1, y0), max, Point2::new(x0, y1)], outline).unwrap();
+            prop_assert_eq!(&rect, &polygon);
+            if !bresenham {
+                // Conservative: exactly the cells whose closed square meets the closed rectangle.
+                let spec = *rect.spec();
+                for iy in 0..N {
+                    for ix in 0..N {
+                        let c = Cell { ix, iy };
+                        let o = spec.cell_centre(c);
+                        let h = RES / 2.0;
+                        let meets = o.x - h <= x1 && o.x + h >= x0 && o.y - h <= y1 && o.y + h >= y0;
+                        prop_assert_eq!(rect.is_occupied(c), meets, "cell {:?}", c);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rect_fills_its_cells_and_refuses_bad_corners() {
+        // 0.5 m cells from (-2, -1): the rectangle [0, 2] x [0, 1] m covers
+        // columns 4..8 and rows 2..4 inside, and touches one more on each side.
+        let mut g = grid();
+        g.fill_rect(Point2::new(0.0, 0.0), Point2::new(2.0, 1.0), Outline::Conservative).unwrap();
+        assert_eq!(g.occupied_count(), 6 * 4);
+        assert!(g.is_occupied(Cell { ix: 3, iy: 1 }) && g.is_occupied(Cell { ix: 8, iy: 4 }));
+        assert!(!g.is_occupied(Cell { ix: 9, iy: 4 }) && !g.is_occupied(Cell { ix: 8, iy: 5 }));
+        let before = g.clone();
+        assert!(matches!(
+            g.fill_rect(Point2::new(1.0, 0.0), Point2::new(0.0, 1.0), Outline::Conservative),
+            Err(GridError::InvalidBounds { .. })
+        ));
+        assert!(matches!(
+            g.fill_rect(Point2::new(0.0, f64::NAN), Point2::new(1.0, 1.0), Outline::Bresenham),
+            Err(GridError::NonFiniteCoordinate(_))
+        ));
+        assert_eq!(g, before);
+    }
+
     #[test]
     fn segment_on_a_cell_boundary_marks_both_sides() {
         let mut g = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 1.0, 10, 10).unwrap());
         g.draw_segment(Point2::new(2.5, 4.0), Point2::new(6.5, 4.0), Outline::Conservative).unwrap();
         for ix in 2..=6 {
-            assert!(g.get(ix, 3).unwrap() && g.get(ix, 4).unwrap());
+            assert!(g.get_signed(ix, 3).unwrap() && g.get_signed(ix, 4).unwrap());
         }
         assert_eq!(g.occupied_count(), 10);
     }

@@ -145,9 +145,10 @@ impl GridSpec {
         }
     }
 
-    /// The cell at signed indices, or `None` outside the grid.
+    /// The cell at signed indices, or `None` outside the grid: for index
+    /// arithmetic that may step off the grid (a neighbour of an edge cell).
     #[must_use]
-    pub fn cell_at(&self, ix: i64, iy: i64) -> Option<Cell> {
+    pub fn cell_signed(&self, ix: i64, iy: i64) -> Option<Cell> {
         (ix >= 0 && iy >= 0 && (ix as usize) < self.width && (iy as usize) < self.height)
             .then_some(Cell { ix: ix as usize, iy: iy as usize })
     }
@@ -209,7 +210,9 @@ mod tests {
         assert_eq!(g.cell_of(Point2::new(0.0, 3.5)), None);
         assert_eq!(g.cell_of(Point2::new(-1.01, 2.1)), None);
         assert_eq!(g.cell_of(Point2::new(f64::NAN, 2.1)), None);
-        assert_eq!(g.cell_at(-1, 0), None);
+        assert_eq!(g.cell_signed(-1, 0), None);
+        assert_eq!(g.cell_signed(3, 2), Some(Cell { ix: 3, iy: 2 }));
+        assert_eq!(g.cell_signed(4, 2), None);
         assert_eq!(g.index_of(Cell { ix: 4, iy: 0 }), None);
         assert_eq!(g.cell_at_index(12), None);
         let empty = GridSpec::new(Point2::new(0.0, 0.0), 1.0, 0, 5).unwrap();

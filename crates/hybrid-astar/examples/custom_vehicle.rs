@@ -13,10 +13,11 @@
 //! (at once when the gap is shut to the van's middle, else when the search's
 //! budget of 50 000 expansions a round runs out).
 
-use kinopath_grid::{GridSpec, OccupancyGrid, Outline};
-use kinopath_hybrid_astar::{End, Problem, SearchConfig, plan};
-use kinopath_vehicle_model::{Point2, Pose2, VehicleParams, VehicleSpec};
-use kinopath_voronoi_field::{FieldConfig, VoronoiField};
+// Everything comes from the one crate: the grid, field and vehicle types are re-exported.
+use kinopath_hybrid_astar::{
+    End, FieldConfig, GridSpec, OccupancyGrid, Outline, Point2, Pose2, Problem, SearchConfig, VehicleParams,
+    VehicleSpec, VoronoiField, plan,
+};
 use std::error::Error;
 use std::f64::consts::FRAC_PI_2;
 use std::process::ExitCode;

@@ -31,3 +31,13 @@ pub use kinopath_vehicle_model::{PathPose, cusps, driven_backwards};
 pub use search::{
     End, FailureKind, Motion, Plan, PlanFailure, Problem, SearchConfig, SearchFrom, SearchStats, plan, plan_cached,
 };
+
+// Types this crate's API takes, re-exported so that one dependency is enough.
+#[doc(no_inline)]
+pub use kinopath_collision::CollisionChecker;
+#[doc(no_inline)]
+pub use kinopath_grid::{Cell, GridError, GridSpec, OccupancyGrid, Outline};
+#[doc(no_inline)]
+pub use kinopath_vehicle_model::{PlacedPose, Point2, Pose2, Real, VehicleError, VehicleParams, VehicleSpec};
+#[doc(no_inline)]
+pub use kinopath_voronoi_field::{FieldConfig, FieldError, VoronoiField};

@@ -453,8 +453,8 @@ mod tests {
         wall(&mut grid, 0.0, 4.0);
         wall(&mut grid, 4.3, 8.0);
         wall(&mut grid, 8.8, 10.0);
-        let distances = kinopath_voronoi_field::DistanceMap::of_grid(&grid).unwrap();
-        let d = distances.distances_m();
+        let distances = kinopath_voronoi_field::DistanceMap::build(&grid).unwrap();
+        let d = distances.obstacle_distances();
         let (goal, start) = (Point2::new(12.0, 4.15), Point2::new(8.0, 4.15));
         // A 0.5 m robot: the scan gap is shut, the door is not.
         let factor = ObstacleHeuristicParams::wall_keeping_factor(0.5, 0.05);

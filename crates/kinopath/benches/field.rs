@@ -20,7 +20,7 @@ fn field(c: &mut Criterion) {
         for threads in [1, 2] {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a thread pool");
             c.bench_function(&format!("distance_transform/{name}/{threads}t"), |b| {
-                b.iter(|| pool.install(|| black_box(DistanceMap::of_grid(&world.map.grid).expect("grid fits"))));
+                b.iter(|| pool.install(|| black_box(DistanceMap::build(&world.map.grid).expect("grid fits"))));
             });
             c.bench_function(&format!("voronoi_field/{name}/{threads}t"), |b| {
                 b.iter(|| {

@@ -16,7 +16,7 @@ use crate::geometry::ExactObstacles;
 use crate::scenario::MapSource;
 use crate::scenario::World;
 use kinopath_collision::CollisionChecker;
-use kinopath_grid::{GridSpec, OccupancyGrid};
+use kinopath_grid::{GridError, GridSpec, OccupancyGrid};
 use kinopath_hybrid_astar::obstacle_heuristic::HeuristicCache;
 use kinopath_hybrid_astar::pocket::{self, Escape};
 use kinopath_hybrid_astar::{
@@ -24,7 +24,7 @@ use kinopath_hybrid_astar::{
 };
 use kinopath_smoother::{SmoothError, Smoothed, SmootherConfig, smooth};
 use kinopath_tracker::{Drive, TrackError, TrackerConfig, track};
-use kinopath_vehicle_model::{Footprint, PlacedPose, Pose2, Real};
+use kinopath_vehicle_model::{Footprint, PlacedPose, Pose2, Real, VehicleError};
 use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, profile};
 use kinopath_voronoi_field::{FieldError, UpdateStats, VoronoiField};
 use serde::Serialize;
@@ -94,12 +94,29 @@ impl Outcome {
 }
 
 /// Why the pipeline could not run (as opposed to finding no path).
+///
+/// Every lower crate's error converts into it (`From`), so `?` works in code
+/// that runs the stages itself: [`VehicleError`], [`GridError`],
+/// [`FieldError`], [`PlanFailure`] (and a bare [`FailureKind`], as
+/// `SearchConfig::validate` gives it), [`SmoothError`], [`ProfileError`] and
+/// [`TrackError`]. [`run`] and [`Planner`] give no `Vehicle`, `Grid` or
+/// `Search` error themselves: a [`World`] has a valid vehicle and grid, and
+/// a search that finds no path is an [`Outcome`], not an error.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum PipelineError {
+    /// The vehicle's specification is invalid.
+    #[error("vehicle: {0}")]
+    Vehicle(#[from] VehicleError),
+    /// The grid cannot be made or drawn on.
+    #[error("grid: {0}")]
+    Grid(#[from] GridError),
     /// The Voronoi field could not be built.
     #[error("voronoi field: {0}")]
     Field(#[from] FieldError),
+    /// The search found no path, or refused its problem or settings.
+    #[error("search: {0}")]
+    Search(#[from] PlanFailure),
     /// The smoother refused the search's path.
     #[error("smoother: {0}")]
     Smoothing(#[from] SmoothError),
@@ -124,16 +141,27 @@ pub enum PipelineError {
     },
 }
 
+/// A search refused before it ran, with empty statistics.
+impl From<FailureKind> for PipelineError {
+    fn from(kind: FailureKind) -> Self {
+        PipelineError::Search(PlanFailure::from(kind))
+    }
+}
+
 impl PipelineError {
     /// Whether the error is a property of the input, not a fault of the
-    /// planner: a grid too large for the field, or a smoothed path longer
-    /// than the settings allow. The command line exits with 2 on these (bad
+    /// planner: a grid too large for the field, a smoothed path longer
+    /// than the settings allow, an invalid vehicle or grid, or a search
+    /// that found no path. The command line exits with 2 on these (bad
     /// input) and with 3 on the others.
     #[must_use]
     pub fn is_bad_input(&self) -> bool {
         matches!(
             self,
-            PipelineError::Field(FieldError::GridTooLarge { .. })
+            PipelineError::Vehicle(_)
+                | PipelineError::Grid(_)
+                | PipelineError::Search(_)
+                | PipelineError::Field(FieldError::GridTooLarge { .. })
                 | PipelineError::Smoothing(SmoothError::TooManyPoses { .. })
                 | PipelineError::OtherGrid { .. }
         )
@@ -281,7 +309,7 @@ impl<'w> Planner<'w> {
                 plan_cached(&problem, &search, &self.heuristics)
             } else {
                 // The pocket search spent the whole budget.
-                Err(PlanFailure { kind: FailureKind::TimeLimit(budget), stats: SearchStats::default() })
+                Err(PlanFailure::from(FailureKind::TimeLimit(budget)))
             }
         };
         // The goal's strokes are joined after the path, then the start's before it.
@@ -290,8 +318,7 @@ impl<'w> Planner<'w> {
             if let (Ok(plan), Some(escape)) = (&mut result, escape)
                 && let Err(kind) = join(plan, escape, &settings.search, switch_m)
             {
-                let stats = plan.stats.clone();
-                result = Err(PlanFailure { kind, stats });
+                result = Err(PlanFailure::new(kind, plan.stats.clone()));
             }
         }
         let stats = match &result {

@@ -48,8 +48,8 @@ impl DiscRoutes {
         let radius = footprint.circumscribed_radius_m();
         let res = spec.resolution_m();
         let need = radius + res * (std::f64::consts::SQRT_2 + 0.5);
-        let distances = DistanceMap::of_grid(&map.grid)?;
-        let d = distances.distances_m();
+        let distances = DistanceMap::build(&map.grid)?;
+        let d = distances.obstacle_distances();
         let (w, h) = (spec.width(), spec.height());
         let fits = |ix: usize, iy: usize| {
             let centre = spec.cell_centre(Cell { ix, iy });

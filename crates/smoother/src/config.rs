@@ -4,12 +4,14 @@ use kinopath_vehicle_model::Real;
 use kinopath_vehicle_model::check::{self, Invalid};
 
 /// Which minimiser the smoother runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Method {
     /// Gradient descent with a backtracking line search, as in the paper.
     GradientDescent,
-    /// Levenberg–Marquardt over banded normal equations (faer sparse Cholesky).
+    /// Levenberg–Marquardt over banded normal equations (faer sparse
+    /// Cholesky); the default.
+    #[default]
     LevenbergMarquardt,
 }
 

@@ -224,7 +224,7 @@ impl<'a> ClearanceGauge<'a> {
         }
         while let Some((lo, hi)) = open.pop() {
             let k = lo + (hi - lo) / 2;
-            let d = self.field.obstacle_distance(to_world(self.outline[k])).value;
+            let d = self.field.obstacle_distance_at_point(to_world(self.outline[k])).value;
             if d < best {
                 best = d;
                 if first {

@@ -109,3 +109,13 @@ pub use config::{Method, SmoothError, SmootherConfig};
 pub use driver::smooth;
 pub use problem::{PathMetrics, Problem, SmoothStats, Smoothed, SmoothedPose};
 pub use safety::CURVATURE_ROUNDING;
+
+// Types this crate's API takes, re-exported so that one dependency is enough.
+#[doc(no_inline)]
+pub use kinopath_grid::{Cell, GridError, GridSpec, OccupancyGrid, Outline};
+#[doc(no_inline)]
+pub use kinopath_vehicle_model::check::Invalid;
+#[doc(no_inline)]
+pub use kinopath_vehicle_model::{PathPose, Point2, Pose2, Real, VehicleError, VehicleParams, VehicleSpec};
+#[doc(no_inline)]
+pub use kinopath_voronoi_field::{FieldConfig, FieldError, VoronoiField};

@@ -293,7 +293,7 @@ impl Objective<'_> {
             for &a in group {
                 let point = at(a);
                 if !far(point, 0.0) {
-                    let d = self.field.obstacle_distance(point);
+                    let d = self.field.obstacle_distance_at_point(point);
                     total += self.body_residual(d, heading * a, u, lv, p, len, jac, sink);
                 }
             }
@@ -422,7 +422,7 @@ impl Objective<'_> {
             }
             let i = 2 * (p - 2);
             if t.voronoi > 0.0 {
-                let rho = self.field.voronoi_field(Point2::new(pts[p][0], pts[p][1]));
+                let rho = self.field.field_at_point(Point2::new(pts[p][0], pts[p][1]));
                 total += t.voronoi * rho.value;
                 let (gx, gy) = (rho.gradient.x, rho.gradient.y);
                 if let Some(g) = sink.gradient.as_deref_mut() {

@@ -540,7 +540,7 @@ fn outline_min_by_brute_force(gauge: &ClearanceGauge<'_>, pose: &Pose2) -> Real 
     gauge
         .outline
         .iter()
-        .map(|&q| gauge.field.obstacle_distance(pose.transform_point(q)).value)
+        .map(|&q| gauge.field.obstacle_distance_at_point(pose.transform_point(q)).value)
         .fold(Real::INFINITY, Real::min)
 }
 

@@ -51,8 +51,16 @@ pub use config::{Controller, Disturbance, TrackError, TrackerConfig};
 pub use kinopath_vehicle_model::SteeringReversals;
 pub use metrics::{Drive, DrivenState, Metrics, StopError};
 
-use kinopath_vehicle_model::{Pose2, VehicleParams};
-use kinopath_velocity_profile::Trajectory;
+// Types this crate's API takes, re-exported so that one dependency is enough.
+// The trajectory a drive follows is a speed profile's: `profile` and its
+// path and settings come with it.
+#[doc(no_inline)]
+pub use kinopath_vehicle_model::check::Invalid;
+#[doc(no_inline)]
+pub use kinopath_vehicle_model::{Pose2, Real, VehicleError, VehicleParams, VehicleSpec};
+#[doc(no_inline)]
+pub use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, TrajectoryPoint, profile};
+
 use simulation::Simulation;
 
 /// Simulates the vehicle driving `trajectory` from its first pose.

@@ -29,8 +29,13 @@
 // Tests compare floats exactly where exactness is the property.
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
-use kinopath_vehicle_model::check;
-use kinopath_vehicle_model::{Pose2, Real, VehicleParams, stretch_curvatures};
+use kinopath_vehicle_model::{check, stretch_curvatures};
+
+// Types this crate's API takes, re-exported so that one dependency is enough.
+#[doc(no_inline)]
+pub use kinopath_vehicle_model::check::Invalid;
+#[doc(no_inline)]
+pub use kinopath_vehicle_model::{Pose2, Real, VehicleError, VehicleParams, VehicleSpec};
 
 /// One point of the input path.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -19,9 +19,7 @@
 //! as in kinopath's own ROS loader). `--out` writes `255 · (1 − ρ_V)`: black on
 //! obstacles, white on the GVD and far from everything.
 
-use kinopath_grid::{Cell, GridSpec, OccupancyGrid};
-use kinopath_vehicle_model::Point2;
-use kinopath_voronoi_field::{FieldConfig, VoronoiField};
+use kinopath_voronoi_field::{Cell, FieldConfig, GridSpec, OccupancyGrid, Point2, VoronoiField};
 use std::error::Error;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -322,7 +320,7 @@ fn run() -> Result<()> {
     points.extend(freest.map(|p| ("farthest", p)));
     println!("{:<12} {:>8} {:>8} {:>9} {:>7}", "point", "x m", "y m", "d_O m", "ρ_V");
     for (name, p) in points {
-        let (d_o, rho) = (field.obstacle_distance(p).value, field.voronoi_field(p).value);
+        let (d_o, rho) = (field.obstacle_distance_at_point(p).value, field.field_at_point(p).value);
         println!("{name:<12} {:>8.2} {:>8.2} {d_o:>9.3} {rho:>7.3}", p.x, p.y);
     }
 

@@ -508,13 +508,13 @@ mod tests {
         // Empty.
         let empty = VoronoiField::build(&grid_from(0, 0, 1.0, &[]), &config).unwrap();
         assert_eq!(empty.field_values().len(), 0);
-        assert_eq!(empty.voronoi_field(Point2::new(0.0, 0.0)).value, 1.0);
+        assert_eq!(empty.field_at_point(Point2::new(0.0, 0.0)).value, 1.0);
         // No obstacles: infinite distances, zero field.
         let free = VoronoiField::build(&grid_from(7, 5, 1.0, &[false; 35]), &config).unwrap();
         assert!(free.obstacle_distances().iter().all(|d| d.is_infinite()));
         assert!(free.field_values().iter().all(|&r| r == 0.0));
         assert_eq!(free.gvd_count(), 0);
-        let s = free.obstacle_distance(Point2::new(1.0, 4.0));
+        let s = free.obstacle_distance_at_point(Point2::new(1.0, 4.0));
         assert!(s.value.is_infinite() && s.gradient == Vector2::zeros());
         // Fully occupied.
         let full = VoronoiField::build(&grid_from(4, 3, 1.0, &[true; 12]), &config).unwrap();
@@ -563,11 +563,25 @@ mod distance_map_tests {
         for (x, y) in [(3, 4), (100, 60), (64, 1), (65, 69)] {
             grid.set(Cell { ix: x, iy: y }, true);
         }
-        let map = DistanceMap::of_grid(&grid).unwrap();
+        let map = DistanceMap::build(&grid).unwrap();
         let field = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
-        assert_eq!(map.distances_m(), field.obstacle_distances());
-        assert_eq!(map.nearest(Cell { ix: 4, iy: 4 }), Some(Cell { ix: 3, iy: 4 }));
-        assert_eq!(map.nearest(Cell { ix: 130, iy: 0 }), None);
-        assert_eq!(map.nearest(Cell { ix: 0, iy: 70 }), None);
+        assert_eq!(map.spec(), field.spec());
+        assert_eq!(map.obstacle_distances(), field.obstacle_distances());
+        for iy in 0..=70 {
+            for ix in 0..=130 {
+                let cell = Cell { ix, iy };
+                assert_eq!(map.obstacle_distance_at(cell).to_bits(), field.obstacle_distance_at(cell).to_bits());
+                assert_eq!(map.nearest_obstacle_cell(cell), field.nearest_obstacle_cell(cell));
+            }
+        }
+        assert_eq!(map.nearest_obstacle_cell(Cell { ix: 4, iy: 4 }), Some(Cell { ix: 3, iy: 4 }));
+        assert!((map.obstacle_distance_at(Cell { ix: 5, iy: 4 }) - 0.6).abs() < 1e-6);
+        // Off the grid: no nearest obstacle, and at distance 0 (off counts as occupied).
+        assert_eq!(map.nearest_obstacle_cell(Cell { ix: 130, iy: 0 }), None);
+        assert_eq!(map.nearest_obstacle_cell(Cell { ix: 0, iy: 70 }), None);
+        assert_eq!(map.obstacle_distance_at(Cell { ix: 0, iy: 70 }), 0.0);
+        let free = DistanceMap::build(&OccupancyGrid::new_free(*grid.spec())).unwrap();
+        assert!(free.obstacle_distance_at(Cell { ix: 1, iy: 1 }).is_infinite());
+        assert_eq!(free.nearest_obstacle_cell(Cell { ix: 1, iy: 1 }), None);
     }
 }

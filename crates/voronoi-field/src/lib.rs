@@ -14,6 +14,22 @@
 //!
 //! The result is the same bit for bit on any number of threads.
 //!
+//! **Naming.** A structure computed from a grid is made by `build(grid)`
+//! ([`DistanceMap::build`], [`VoronoiField::build`]), and a quantity has one
+//! name on both: [`VoronoiField::obstacle_distances`] and
+//! [`DistanceMap::obstacle_distances`] are the same `d_O`. A method ending
+//! in `_at` takes a [`Cell`] and reads that cell's value; one ending in
+//! `_at_point` takes a world [`Point2`] and interpolates (a [`Sample`]: the
+//! value and its gradient); [`VoronoiField::nearest_obstacle_cell`] and
+//! [`VoronoiField::nearest_obstacle_point`] are named for what they return,
+//! and take the same kind.
+//!
+//! **Float types.** The per-cell arrays ([`VoronoiField::obstacle_distances`],
+//! [`VoronoiField::field_values`], [`VoronoiField::voronoi_distances`],
+//! [`DistanceMap::obstacle_distances`]) hold `f32`, for memory; every scalar
+//! query (`*_at`, `*_at_point`, [`VoronoiField::cover_bound_m`]) returns
+//! [`Real`] (`f64`), the cell's `f32` value widened exactly.
+//!
 //! **Memory.** The finished field keeps 12.25 bytes per cell
 //! ([`VoronoiField::BYTES_PER_CELL`]): `d_O` and `ρ_V` as `f32`, the nearest
 //! obstacle cell as `u32`, a GVD bit and a bit of the grid it describes;
@@ -47,44 +63,62 @@ mod rect;
 
 pub use field::{FieldTimings, Sample, UpdateStats, VoronoiField};
 
-use kinopath_grid::{Cell, OccupancyGrid};
+/// The grid types this crate's API takes, from `kinopath-grid`, so that a
+/// grid can be made and drawn on with this crate alone.
+pub use kinopath_grid::{Cell, GridError, GridSpec, OccupancyGrid, Outline};
+/// The geometry types this crate's API takes, from `kinopath-vehicle-model`.
+pub use kinopath_vehicle_model::{Point2, Real, Vector2};
 
-use kinopath_vehicle_model::Real;
 use kinopath_vehicle_model::check::{Invalid, positive};
 
 /// The exact Euclidean distance and feature transform of an occupancy grid on
-/// its own, for users who need only that (the [`VoronoiField`] computes it too).
+/// its own, for users who need only that (the [`VoronoiField`] computes it
+/// too, with the same values and the same accessors).
 #[derive(Clone, Debug)]
 pub struct DistanceMap {
-    width: usize,
-    distance_m: Vec<f32>,
-    nearest: Vec<u32>,
+    spec: GridSpec,
+    obstacle_distance_m: Vec<f32>,
+    nearest_obstacle: Vec<u32>,
 }
 
 impl DistanceMap {
     /// Distances from every cell centre to the nearest occupied cell centre, on
     /// the current rayon pool, in linear time.
-    pub fn of_grid(grid: &OccupancyGrid) -> Result<Self, FieldError> {
+    pub fn build(grid: &OccupancyGrid) -> Result<Self, FieldError> {
         field::check_size(grid)?;
-        let spec = grid.spec();
+        let spec = *grid.spec();
         let t = edt::transform(edt::Sites::of_grid(grid), spec.resolution_m(), true);
-        Ok(Self { width: spec.width(), distance_m: t.distance, nearest: t.feature })
+        Ok(Self { spec, obstacle_distance_m: t.distance, nearest_obstacle: t.feature })
     }
 
-    /// Distances in metres, row-major; 0 on occupied cells, infinite without obstacles.
+    /// The grid geometry the map was built on.
     #[must_use]
-    pub fn distances_m(&self) -> &[f32] {
-        &self.distance_m
+    pub fn spec(&self) -> &GridSpec {
+        &self.spec
     }
 
-    /// The nearest occupied cell to `cell`, `None` off the grid or without obstacles.
+    /// Distance from each cell centre to the nearest occupied cell centre, m,
+    /// row-major (`iy * width + ix`); 0 on occupied cells, `f32::INFINITY` on
+    /// a grid without obstacles. As [`VoronoiField::obstacle_distances`].
     #[must_use]
-    pub fn nearest(&self, cell: Cell) -> Option<Cell> {
-        if cell.ix >= self.width {
-            return None;
-        }
-        let f = *self.nearest.get(cell.iy * self.width + cell.ix)?;
-        (f != edt::NONE).then(|| Cell { ix: f as usize % self.width, iy: f as usize / self.width })
+    pub fn obstacle_distances(&self) -> &[f32] {
+        &self.obstacle_distance_m
+    }
+
+    /// `d_O` at a cell, m (infinite on a grid without obstacles, 0 off the
+    /// grid). As [`VoronoiField::obstacle_distance_at`].
+    #[must_use]
+    #[inline]
+    pub fn obstacle_distance_at(&self, cell: Cell) -> Real {
+        self.spec.index_of(cell).map_or(0.0, |i| Real::from(self.obstacle_distance_m[i]))
+    }
+
+    /// The occupied cell nearest to `cell` (its feature), `None` off the grid
+    /// or when there is no obstacle. As [`VoronoiField::nearest_obstacle_cell`].
+    #[must_use]
+    pub fn nearest_obstacle_cell(&self, cell: Cell) -> Option<Cell> {
+        let f = self.nearest_obstacle[self.spec.index_of(cell)?];
+        (f != edt::NONE).then(|| self.spec.cell_at_index(f as usize)).flatten()
     }
 }
 
@@ -152,7 +186,9 @@ impl FieldConfig {
         Ok(())
     }
 
-    /// `ρ_V` from `d_O` and `d_V` (m), Dolgov's equation 1, as `f32`.
+    /// `ρ_V` from `d_O` and `d_V` (m), Dolgov's equation 1: in the per-cell
+    /// arrays' `f32`, since this is what fills [`VoronoiField::field_values`]
+    /// (computed in `f64`, rounded once).
     #[must_use]
     #[inline]
     pub fn rho(&self, occupied: bool, d_o_m: f32, d_v_m: f32) -> f32 {

@@ -5,10 +5,11 @@ use kinopath_vehicle_model::check::{self, Invalid};
 use kinopath_vehicle_model::{Real, VehicleParams, curvature_from_steer, steer_from_curvature};
 
 /// Which ways the vehicle may drive.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Motion {
-    /// Forwards and in reverse: Reeds–Shepp curves.
+    /// Forwards and in reverse: Reeds–Shepp curves (the default).
+    #[default]
     ForwardAndReverse,
     /// Forwards only: Dubins curves.
     ForwardOnly,

@@ -25,7 +25,7 @@ impl Search<'_> {
     /// `ρ_V` where the vehicle is: at the middle of its body.
     pub(super) fn field_at(&self, pose: &PlacedPose) -> Real {
         let centre = pose.to_world(Point2::new(self.checker.footprint().centre_offset_m(), 0.0));
-        self.problem.field.voronoi_field(centre).value
+        self.problem.field.field_at_point(centre).value
     }
 
     /// The analytic heuristic: the obstacle-free Reeds–Shepp (or Dubins)

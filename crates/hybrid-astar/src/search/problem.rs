@@ -145,11 +145,31 @@ pub enum FailureKind {
 }
 
 /// A failed search: why, and what it did before giving up.
+///
+/// The statistics are boxed, so that the error stays small (the kind and a
+/// pointer) and `clippy::result_large_err` has nothing to say about code
+/// that returns a `Result<_, PlanFailure>`.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{kind}")]
 pub struct PlanFailure {
     /// Why.
     pub kind: FailureKind,
     /// What the search did.
-    pub stats: SearchStats,
+    pub stats: Box<SearchStats>,
+}
+
+impl PlanFailure {
+    /// A failure of `kind` after a search that did what `stats` counts.
+    #[must_use]
+    pub fn new(kind: FailureKind, stats: SearchStats) -> Self {
+        Self { kind, stats: Box::new(stats) }
+    }
+}
+
+/// A failure before any search ran (empty statistics), such as
+/// [`SearchConfig::validate`](super::SearchConfig::validate)'s refusal.
+impl From<FailureKind> for PlanFailure {
+    fn from(kind: FailureKind) -> Self {
+        Self::new(kind, SearchStats::default())
+    }
 }

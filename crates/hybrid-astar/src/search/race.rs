@@ -19,8 +19,6 @@ use std::time::Instant;
 /// again, a pass linear in the map's cells (about 146 M instructions on a
 /// 2000 × 2000 map, as much as a typical query's search there): to plan several
 /// queries on one map, keep a [`HeuristicCache`] and call [`plan_cached`].
-// A failure carries its statistics by design; it is returned once per query.
-#[allow(clippy::result_large_err)]
 pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFailure> {
     plan_cached(problem, config, &HeuristicCache::new())
 }
@@ -34,9 +32,8 @@ pub fn plan(problem: &Problem<'_>, config: &SearchConfig) -> Result<Plan, PlanFa
 ///
 /// Refused with [`FailureKind::FieldOfAnotherGrid`] when `problem.field` was
 /// not built from `problem.grid` as it is now.
-#[allow(clippy::result_large_err)]
 pub fn plan_cached(problem: &Problem<'_>, config: &SearchConfig, cache: &HeuristicCache) -> Result<Plan, PlanFailure> {
-    let fail = |kind, stats| PlanFailure { kind, stats };
+    let fail = PlanFailure::new;
     config.validate().map_err(|k| fail(k, SearchStats::default()))?;
     if !problem.field.is_of(problem.grid) {
         return Err(fail(FailureKind::FieldOfAnotherGrid, SearchStats::default()));
@@ -82,16 +79,17 @@ pub fn plan_cached(problem: &Problem<'_>, config: &SearchConfig, cache: &Heurist
         Err((Halt::Failed(kind), mut stats)) => {
             stats.other_expanded = other_expanded;
             stats.heuristic_time += cells_time;
-            Err(fail(kind, stats))
+            Err(PlanFailure { kind, stats })
         }
         // Only a search that lost to a found path is outrun, and then the
         // found path is the outcome.
-        Err((Halt::Outrun, stats)) => Err(fail(FailureKind::Exhausted, stats)),
+        Err((Halt::Outrun, stats)) => Err(PlanFailure { kind: FailureKind::Exhausted, stats }),
     }
 }
 
-/// One search's outcome: its path, or why it stopped and what it had done.
-pub(super) type Outcome = Result<Plan, (Halt, SearchStats)>;
+/// One search's outcome: its path, or why it stopped and what it had done
+/// (boxed, as in [`PlanFailure`]).
+pub(super) type Outcome = Result<Plan, (Halt, Box<SearchStats>)>;
 
 /// The outcome of [`SearchFrom::Both`] and the expansions of the other search:
 /// the path of fewer expansions (the one from the start on a tie), else the
@@ -114,8 +112,6 @@ pub(super) fn race_winner(race: &Race, forward: Outcome, backward: Outcome) -> (
 
 /// The search from one end, refinements included; a path found from the goal
 /// is returned turned round, from the start.
-// The failure carries its statistics, as `plan`'s does.
-#[allow(clippy::result_large_err)]
 pub(super) fn search_one(
     problem: &Problem<'_>,
     config: &SearchConfig,
@@ -168,7 +164,7 @@ pub(super) fn search_one(
                 if poses > config.max_path_poses {
                     heuristics.cache.put(search.heuristic);
                     let kind = FailureKind::PathTooLong { poses, limit: config.max_path_poses };
-                    return Err((Halt::Failed(kind), stats));
+                    return Err((Halt::Failed(kind), Box::new(stats)));
                 }
                 let found = search.assemble(node, &shot, stats);
                 heuristics.cache.put(search.heuristic);
@@ -186,7 +182,7 @@ pub(super) fn search_one(
             }
             Err(halt) => {
                 heuristics.cache.put(search.heuristic);
-                return Err((halt, stats));
+                return Err((halt, Box::new(stats)));
             }
         }
     }

@@ -26,7 +26,6 @@ fn yard(closed: bool) -> OccupancyGrid {
     grid
 }
 
-#[allow(clippy::result_large_err)] // as `plan` itself
 fn solve(grid: &OccupancyGrid, start: Pose2, goal: Pose2, config: &SearchConfig) -> Result<Plan, PlanFailure> {
     let field = VoronoiField::build(grid, &FieldConfig::default()).unwrap();
     let car = VehicleParams::tpcap();
@@ -495,7 +494,6 @@ fn the_default_expansion_limit_scales_with_the_free_area_and_the_cells() {
 }
 
 #[test]
-#[allow(clippy::result_large_err)] // as `plan` itself
 fn a_cache_handed_another_grid_builds_its_cells_anew() {
     // The open yard, then the same yard with its gap closed, on one
     // cache: the second query must not route by the first's cells.
@@ -532,11 +530,20 @@ fn a_field_of_another_grid_is_refused() {
     assert_eq!(refused.kind, FailureKind::FieldOfAnotherGrid);
     // Nor a field of the grid before one cell changed.
     let mut edited = empty.clone();
-    edited.fill_span(20, 20, 20);
+    edited.fill_span_signed(20, 20, 20);
     let refused = plan(&Problem { vehicle: &car, grid: &edited, field: &stale, start, goal }, &config).unwrap_err();
     assert_eq!(refused.kind, FailureKind::FieldOfAnotherGrid);
     // The field of the walled grid itself is taken: the wall is closed.
     let own = VoronoiField::build(&walled, &FieldConfig::default()).unwrap();
     let closed = plan(&Problem { vehicle: &car, grid: &walled, field: &own, start, goal }, &config);
     assert!(!matches!(closed, Err(PlanFailure { kind: FailureKind::FieldOfAnotherGrid, .. })));
+}
+
+#[test]
+fn a_failure_is_small_enough_to_return() {
+    // Under clippy's `result_large_err` threshold of 128 bytes, whatever the
+    // statistics hold: they are boxed.
+    assert!(std::mem::size_of::<PlanFailure>() <= 128, "{} bytes", std::mem::size_of::<PlanFailure>());
+    let failure = PlanFailure::from(FailureKind::Exhausted);
+    assert_eq!((failure.kind, *failure.stats), (FailureKind::Exhausted, SearchStats::default()));
 }

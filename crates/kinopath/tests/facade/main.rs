@@ -1,8 +1,10 @@
 //! The facade's integration tests, one binary: loaders and fixtures,
 //! planning checked by an independent exact geometry test, planning on real
-//! SLAM maps checked against their pixels, and driving.
+//! SLAM maps checked against their pixels, driving, and the errors `?`
+//! converts.
 
 mod driving;
+mod errors;
 mod field_hashes;
 mod fuzz_regressions;
 mod loaders;

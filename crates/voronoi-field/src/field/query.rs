@@ -57,7 +57,7 @@ impl VoronoiField {
         self.nearest_obstacle_cell(cell).map(|c| self.spec.cell_centre(c))
     }
 
-    /// `d_O` at a cell, m (infinite off the grid's obstacles, 0 off the grid).
+    /// `d_O` at a cell, m (infinite on a grid without obstacles, 0 off the grid).
     #[must_use]
     #[inline]
     pub fn obstacle_distance_at(&self, cell: Cell) -> Real {
@@ -141,19 +141,21 @@ impl VoronoiField {
             .map_or(Sample { value: outside, gradient: Vector2::zeros() }, |s| self.interpolate_at(values, &s))
     }
 
-    /// `d_O` and its gradient at any world point, m and m/m. Off the grid counts
-    /// as occupied: 0 with a zero gradient.
+    /// `d_O` and its gradient at any world point, m and m/m, interpolated
+    /// between cell centres ([`Self::obstacle_distance_at`] reads one cell).
+    /// Off the grid counts as occupied: 0 with a zero gradient.
     #[must_use]
     #[inline]
-    pub fn obstacle_distance(&self, point_in_world: Point2) -> Sample {
+    pub fn obstacle_distance_at_point(&self, point_in_world: Point2) -> Sample {
         self.interpolate(&self.obstacle_distance_m, point_in_world, 0.0)
     }
 
-    /// `ρ_V` and its gradient at any world point, 1/m. Off the grid counts as
-    /// occupied: 1 with a zero gradient.
+    /// `ρ_V` and its gradient at any world point, 1/m, interpolated between
+    /// cell centres ([`Self::field_at`] reads one cell). Off the grid counts
+    /// as occupied: 1 with a zero gradient.
     #[must_use]
     #[inline]
-    pub fn voronoi_field(&self, point_in_world: Point2) -> Sample {
+    pub fn field_at_point(&self, point_in_world: Point2) -> Sample {
         self.interpolate(&self.field, point_in_world, 1.0)
     }
 }
@@ -173,10 +175,10 @@ mod tests {
             let f = VoronoiField::build(&grid, &FieldConfig::default()).unwrap();
             let cell = Cell { ix: ix % w, iy: iy % h };
             let p = f.spec().cell_centre(cell);
-            let d = f.obstacle_distance(p).value;
+            let d = f.obstacle_distance_at_point(p).value;
             let expected = f.obstacle_distance_at(cell);
             prop_assert!((d == expected) || (d - expected).abs() < 1e-9, "{d} vs {expected}");
-            prop_assert!((f.voronoi_field(p).value - f.field_at(cell)).abs() < 1e-9);
+            prop_assert!((f.field_at_point(p).value - f.field_at(cell)).abs() < 1e-9);
         }
     }
 
@@ -184,15 +186,15 @@ mod tests {
     fn gradients_point_away_from_obstacles() {
         let f = two_walls(2);
         let low = Point2::new(25.0, 2.0);
-        let d = f.obstacle_distance(low);
+        let d = f.obstacle_distance_at_point(low);
         assert!((d.value - 1.5).abs() < 0.06, "{}", d.value);
         assert!(d.gradient.y > 0.9 && d.gradient.x.abs() < 0.1, "{:?}", d.gradient);
-        let rho = f.voronoi_field(low);
+        let rho = f.field_at_point(low);
         assert!(rho.gradient.y < 0.0);
         // Off the grid is occupied.
-        let off = f.voronoi_field(Point2::new(-1.0, 5.0));
+        let off = f.field_at_point(Point2::new(-1.0, 5.0));
         assert_eq!((off.value, off.gradient), (1.0, Vector2::zeros()));
-        assert_eq!(f.obstacle_distance(Point2::new(40.0, 5.0)).value, 0.0);
-        assert_eq!(f.obstacle_distance(Point2::new(f64::NAN, 5.0)).value, 0.0);
+        assert_eq!(f.obstacle_distance_at_point(Point2::new(40.0, 5.0)).value, 0.0);
+        assert_eq!(f.obstacle_distance_at_point(Point2::new(f64::NAN, 5.0)).value, 0.0);
     }
 }
