@@ -264,7 +264,8 @@ pub fn small_world(data: &[u8]) -> Scenario {
     let (start, goal) = (pose(&mut b), pose(&mut b));
     // Bounded by expansions and iterations, never by the clock, so that a
     // crash reproduces on any machine and under any sanitizer.
-    let mut planner = PlannerSettings { query_budget_s: 1e6, ..PlannerSettings::default() };
+    let mut planner = PlannerSettings::default();
+    planner.query_budget_s = 1e6;
     planner.search.time_budget_s = 1e6;
     planner.search.max_expansions = Some(5_000);
     Scenario {

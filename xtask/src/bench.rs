@@ -201,10 +201,8 @@ fn table_2(out: &mut String, report: &mut serde_json::Value) -> Result<()> {
         let smoothed = pipeline::smoothed_points(&found.smoothed);
         let polyline = pipeline::polyline_points(&found.plan);
         let settings = &world.scenario.planner;
-        let noisy = kinopath::tracker::TrackerConfig {
-            disturbance: Some(Disturbance::default_noise(1)),
-            ..settings.tracker.clone()
-        };
+        let mut noisy = settings.tracker.clone();
+        noisy.disturbance = Some(Disturbance::default_noise(1));
         for (name, path, paper_row) in
             [("smoothed", &smoothed, paper_smoothed), ("polyline", &polyline, paper_polyline)]
         {
@@ -371,7 +369,9 @@ fn replanning(settings: &Settings, out: &mut String, report: &mut serde_json::Va
         let world = kinopath::load_world(source, &LoadOptions::default())?;
         let goal = goal.unwrap_or(world.goal);
         // From scratch: the same scene with that goal.
-        let scratch = kinopath::load_world(source, &LoadOptions { goal: Some(goal), ..LoadOptions::default() })?;
+        let mut options = LoadOptions::default();
+        options.goal = Some(goal);
+        let scratch = kinopath::load_world(source, &options)?;
         let fresh: Vec<f64> = (0..settings.repeats)
             .map(|_| pipeline::run(&scratch).map(|o| o.timings.total))
             .collect::<Result<_, _>>()?;

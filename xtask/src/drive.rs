@@ -16,7 +16,7 @@ use anyhow::{Context, Result, bail};
 use kinopath::generate;
 use kinopath::pipeline::{self, Found};
 use kinopath::scenario::Scenario;
-use kinopath::tracker::{Controller, Disturbance, Metrics, SteeringReversals, TrackerConfig};
+use kinopath::tracker::{Controller, Disturbance, Metrics, SteeringReversals};
 use serde_json::json;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -103,7 +103,8 @@ fn drive_scene(scenario: &Scenario, controller: Controller) -> Result<Row> {
         bail!("{}: no path ({})", scenario.name, outcome.status());
     };
     let settings = &world.scenario.planner;
-    let noisy_tracker = TrackerConfig { disturbance: Some(Disturbance::default_noise(1)), ..settings.tracker.clone() };
+    let mut noisy_tracker = settings.tracker.clone();
+    noisy_tracker.disturbance = Some(Disturbance::default_noise(1));
     let noisy = pipeline::drive(&world, &pipeline::smoothed_points(smoothed), &settings.profile, &noisy_tracker)?;
     let asked = [driven, polyline].map(|d| {
         let kappas = d.trajectory.points.iter().map(|p| p.kappa);

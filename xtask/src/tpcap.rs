@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use kinopath::LoadOptions;
 use kinopath::geometry::footprint_clearance_m;
 use kinopath::pipeline::{self, Found};
-use kinopath::tracker::{Disturbance, DrivenState, TrackerConfig};
+use kinopath::tracker::{Disturbance, DrivenState};
 use kinopath::vehicle_model::{Footprint, VehicleParams};
 use serde_json::json;
 use std::fmt::Write as _;
@@ -95,7 +95,8 @@ fn noisy_drive(
     smoothed: &kinopath::smoother::Smoothed,
 ) -> Result<kinopath::tracker::Metrics> {
     let settings = &world.scenario.planner;
-    let tracker = TrackerConfig { disturbance: Some(Disturbance::default_noise(1)), ..settings.tracker.clone() };
+    let mut tracker = settings.tracker.clone();
+    tracker.disturbance = Some(Disturbance::default_noise(1));
     let path = pipeline::smoothed_points(smoothed);
     Ok(pool.install(|| pipeline::drive(world, &path, &settings.profile, &tracker))?.drive.metrics)
 }
@@ -151,7 +152,7 @@ pub fn run(repeats: u64, write_docs: bool) -> Result<()> {
     for case in 1..=20 {
         let file = dir.join(format!("Case{case}.csv"));
         let mut world = kinopath::load_world(&file.to_string_lossy(), &LoadOptions::default())?;
-        world.scenario.planner.tracker = TrackerConfig { record_every: 1, ..world.scenario.planner.tracker.clone() };
+        world.scenario.planner.tracker.record_every = 1;
         let (outcome, Timed { median, worst, stages: [field, search, smoothing] }) =
             plan_repeatedly(&pool, &world, repeats)?;
         let expanded = outcome.stats().expanded;

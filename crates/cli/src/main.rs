@@ -151,22 +151,22 @@ fn parse_pose(flag: &str, text: &str) -> Result<Pose2> {
 
 impl ScenarioArgs {
     fn options(&self) -> Result<LoadOptions> {
-        Ok(LoadOptions {
-            start: self.start.as_deref().map(|s| parse_pose("start", s)).transpose()?,
-            goal: self.goal.as_deref().map(|s| parse_pose("goal", s)).transpose()?,
-            vehicle: self.vehicle.clone().map(VehicleChoice::Preset),
-            preset: self
-                .preset
-                .as_deref()
-                .map(|name| {
-                    PlannerPreset::from_name(name).with_context(|| {
-                        format!("--preset `{name}`: no such preset; expected one of {}", PlannerPreset::names())
-                    })
+        let mut options = LoadOptions::default();
+        options.start = self.start.as_deref().map(|s| parse_pose("start", s)).transpose()?;
+        options.goal = self.goal.as_deref().map(|s| parse_pose("goal", s)).transpose()?;
+        options.vehicle = self.vehicle.clone().map(VehicleChoice::Preset);
+        options.preset = self
+            .preset
+            .as_deref()
+            .map(|name| {
+                PlannerPreset::from_name(name).with_context(|| {
+                    format!("--preset `{name}`: no such preset; expected one of {}", PlannerPreset::names())
                 })
-                .transpose()?,
-            movingai_cell_m: self.cell_m,
-            movingai_query: self.query,
-        })
+            })
+            .transpose()?;
+        options.movingai_cell_m = self.cell_m;
+        options.movingai_query = self.query;
+        Ok(options)
     }
 }
 

@@ -132,7 +132,8 @@ fn run() -> Result<(), Box<dyn Error>> {
     };
     // The default settings, with a smaller expansion budget (a round) than the default
     // 300 000, so that a hopeless gap fails in a second or two.
-    let config = SearchConfig { max_expansions: Some(50_000), ..SearchConfig::default() };
+    let mut config = SearchConfig::default();
+    config.max_expansions = Some(50_000);
     let path = plan(&problem, &config).map_err(|failure| {
         format!("no path through a gap of {gap_m} m: {failure} (after {} expansions)", failure.stats.expanded)
     })?;

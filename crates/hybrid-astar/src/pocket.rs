@@ -32,6 +32,7 @@ use std::hash::BuildHasherDefault;
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+#[non_exhaustive]
 pub struct PocketConfig {
     /// Whether a pocketed goal is escaped at all; default `true`.
     pub enabled: bool,

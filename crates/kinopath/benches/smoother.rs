@@ -6,7 +6,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kinopath::hybrid_astar::plan;
-use kinopath::smoother::{Method, SmootherConfig, smooth};
+use kinopath::smoother::{Method, smooth};
 use kinopath::{generate, pipeline};
 use std::hint::black_box;
 use std::path::Path;
@@ -23,7 +23,8 @@ fn smoother(c: &mut Criterion) {
         for (label, method) in
             [("levenberg-marquardt", Method::LevenbergMarquardt), ("gradient-descent", Method::GradientDescent)]
         {
-            let config = SmootherConfig { method, ..world.scenario.planner.smoother.clone() };
+            let mut config = world.scenario.planner.smoother.clone();
+            config.method = method;
             let once = smooth(&problem, &config).expect("valid settings");
             // The iteration counts go with the times in the report.
             eprintln!(

@@ -92,12 +92,10 @@ fn write(dir: &Path, name: &str, bytes: &[u8]) -> Result<()> {
 fn run() -> Result<()> {
     let args = parse_args()?;
     // A ROS map has no poses or vehicle of its own: the options give them.
-    let options = LoadOptions {
-        start: Some(args.start),
-        goal: Some(args.goal),
-        vehicle: Some(VehicleChoice::Preset(args.vehicle)),
-        ..LoadOptions::default()
-    };
+    let options = LoadOptions::default()
+        .with_start(args.start)
+        .with_goal(args.goal)
+        .with_vehicle(VehicleChoice::Preset(args.vehicle));
     let world = kinopath::load_world(&args.map, &options)?;
     let spec = world.map.grid.spec();
     println!(

@@ -15,6 +15,7 @@ use std::path::{Path, PathBuf};
 /// `--goal`, `--vehicle` and `--preset`). A ROS map has no poses or vehicle of
 /// its own, so it needs the first three.
 #[derive(Clone, Debug, Default, PartialEq)]
+#[non_exhaustive]
 pub struct LoadOptions {
     /// Replaces the start pose.
     pub start: Option<Pose2>,
@@ -48,6 +49,48 @@ pub struct Loaded {
 }
 
 impl LoadOptions {
+    /// These options with the start pose replaced.
+    #[must_use]
+    pub fn with_start(mut self, start: Pose2) -> Self {
+        self.start = Some(start);
+        self
+    }
+
+    /// These options with the goal pose replaced.
+    #[must_use]
+    pub fn with_goal(mut self, goal: Pose2) -> Self {
+        self.goal = Some(goal);
+        self
+    }
+
+    /// These options with the vehicle replaced.
+    #[must_use]
+    pub fn with_vehicle(mut self, vehicle: VehicleChoice) -> Self {
+        self.vehicle = Some(vehicle);
+        self
+    }
+
+    /// These options with a preset's settings applied.
+    #[must_use]
+    pub fn with_preset(mut self, preset: PlannerPreset) -> Self {
+        self.preset = Some(preset);
+        self
+    }
+
+    /// These options with a Moving AI map's cell side, m.
+    #[must_use]
+    pub fn with_movingai_cell_m(mut self, cell_m: Real) -> Self {
+        self.movingai_cell_m = Some(cell_m);
+        self
+    }
+
+    /// These options with a Moving AI `.scen` query chosen (0-based).
+    #[must_use]
+    pub fn with_movingai_query(mut self, query: usize) -> Self {
+        self.movingai_query = Some(query);
+        self
+    }
+
     /// The side of a Moving AI map's cells, m.
     #[must_use]
     pub fn movingai_cell(&self) -> Real {

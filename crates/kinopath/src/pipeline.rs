@@ -22,7 +22,7 @@ use kinopath_hybrid_astar::pocket::{self, Escape};
 use kinopath_hybrid_astar::{
     FailureKind, PathPose, Plan, PlanFailure, Problem, SearchConfig, SearchStats, driven_backwards, plan_cached,
 };
-use kinopath_smoother::{SmoothError, Smoothed, SmootherConfig, smooth};
+use kinopath_smoother::{SmoothError, Smoothed, smooth};
 use kinopath_tracker::{Drive, TrackError, TrackerConfig, track};
 use kinopath_vehicle_model::{Footprint, PlacedPose, Pose2, Real, VehicleError};
 use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, profile};
@@ -301,10 +301,8 @@ impl<'w> Planner<'w> {
             Problem { start: search_start, goal: search_goal, grid: self.grid(), ..problem(world, &self.field) };
         let mut result = {
             let _span = debug_span!("search").entered();
-            let search = SearchConfig {
-                time_budget_s: settings.search.time_budget_s.min(budget_left),
-                ..settings.search.clone()
-            };
+            let mut search = settings.search.clone();
+            search.time_budget_s = search.time_budget_s.min(budget_left);
             if budget_left > 0.0 {
                 plan_cached(&problem, &search, &self.heuristics)
             } else {
@@ -355,10 +353,8 @@ impl<'w> Planner<'w> {
         let smoothed = {
             let _span = debug_span!("smoothing").entered();
             let left = (budget - t.elapsed().as_secs_f64()).max(0.0);
-            let smoother = SmootherConfig {
-                time_budget_s: Some(settings.smoother.time_budget_s.map_or(left, |own| own.min(left))),
-                ..settings.smoother.clone()
-            };
+            let mut smoother = settings.smoother.clone();
+            smoother.time_budget_s = Some(smoother.time_budget_s.map_or(left, |own| own.min(left)));
             let problem =
                 kinopath_smoother::Problem { grid: self.grid(), ..smoothing_problem(world, &self.field, &plan.poses) };
             smooth(&problem, &smoother)?

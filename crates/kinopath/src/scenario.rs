@@ -141,6 +141,7 @@ pub enum VehicleChoice {
 /// setting trades is in `docs/tuning.md`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+#[non_exhaustive]
 pub struct PlannerSettings {
     /// Extra padding around every obstacle, m (≥ 0); default 0.
     pub margin_m: Real,
@@ -208,6 +209,7 @@ pub enum UnknownSpace {
 /// range), or for a map alone is [`FieldConfig::default`]'s.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+#[non_exhaustive]
 pub struct FieldSettings {
     /// Fall-off rate α, m (> 0); `None`, the default, means 0.4 of the range.
     pub alpha_m: Option<Real>,
@@ -221,10 +223,7 @@ impl FieldSettings {
     #[must_use]
     pub fn resolve(&self, width_m: Option<Real>) -> FieldConfig {
         let scaled = width_m.map_or_else(FieldConfig::default, FieldConfig::for_width);
-        FieldConfig {
-            alpha_m: self.alpha_m.unwrap_or(scaled.alpha_m),
-            d_o_max_m: self.d_o_max_m.unwrap_or(scaled.d_o_max_m),
-        }
+        FieldConfig::new(self.alpha_m.unwrap_or(scaled.alpha_m), self.d_o_max_m.unwrap_or(scaled.d_o_max_m))
     }
 }
 

@@ -21,6 +21,7 @@ pub enum Method {
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+#[non_exhaustive]
 pub struct SmootherConfig {
     /// The minimiser; default [`Method::LevenbergMarquardt`].
     pub method: Method,

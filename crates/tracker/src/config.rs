@@ -18,6 +18,7 @@ pub(crate) const SWING_RAD: Real = 0.05;
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+#[non_exhaustive]
 pub struct Disturbance {
     /// Seed of the noise; [`Disturbance::default_noise`] takes it as given.
     pub seed: u64,
@@ -59,6 +60,7 @@ pub enum Controller {
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+#[non_exhaustive]
 pub struct TrackerConfig {
     /// Simulation step, s (0.0001 … 1); 0.01 by default.
     pub dt_s: Real,

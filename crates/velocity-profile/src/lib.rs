@@ -50,6 +50,7 @@ pub struct PathPoint {
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+#[non_exhaustive]
 pub struct ProfileConfig {
     /// A global speed limit below the vehicle's own, m/s (0.01 … 100); `None`,
     /// the default, keeps the vehicle's forward and reverse limits.

@@ -151,6 +151,7 @@ pub enum FieldError {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+#[non_exhaustive]
 pub struct FieldConfig {
     /// Fall-off rate α of `α / (α + d_O)`, m (> 0); default 2 m.
     pub alpha_m: Real,
@@ -170,6 +171,13 @@ impl FieldConfig {
     pub const RANGE_PER_WIDTH: Real = 2.5;
     /// Fall-off α per metre of range in [`FieldConfig::for_width`].
     pub const ALPHA_PER_RANGE: Real = 0.4;
+
+    /// A field of fall-off `alpha_m` and range `d_o_max_m` (checked when a
+    /// field is built).
+    #[must_use]
+    pub const fn new(alpha_m: Real, d_o_max_m: Real) -> Self {
+        Self { alpha_m, d_o_max_m }
+    }
 
     /// The field for a vehicle `width_m` wide: a range of
     /// [`Self::RANGE_PER_WIDTH`] widths and α [`Self::ALPHA_PER_RANGE`] of it.

@@ -36,6 +36,7 @@ pub enum SearchFrom {
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+#[non_exhaustive]
 pub struct SearchConfig {
     /// Side of a closed-set cell, m (0.001 … 100); `None`, the default, means a
     /// third of the vehicle's width.

@@ -47,9 +47,11 @@ fn drive_both(source: &str) -> Table {
     let smoothed = pipeline::smoothed_points(&found.smoothed);
     let polyline = pipeline::polyline_points(&found.plan);
     let clean = TrackerConfig::for_vehicle(&world.vehicle);
-    let noisy = TrackerConfig { disturbance: Some(Disturbance::default_noise(1)), ..clean.clone() };
+    let mut noisy = clean.clone();
+    noisy.disturbance = Some(Disturbance::default_noise(1));
     let profile = ProfileConfig::default();
-    let paper = ProfileConfig { limit_steering_rate: false, ..ProfileConfig::default() };
+    let mut paper = ProfileConfig::default();
+    paper.limit_steering_rate = false;
     let both = |profile: &ProfileConfig, tracker: &TrackerConfig| {
         [&smoothed, &polyline].map(|path| pipeline::drive(&world, path, profile, tracker).unwrap())
     };

@@ -124,26 +124,25 @@ fn presets_replace_the_planner_settings_and_grid_an_obstacle_map_finer() {
     let path = scratch("preset", "own.ron", own.to_ron().as_bytes());
     let as_given = load::load(&path, &LoadOptions::default()).unwrap().scenario;
     assert_eq!((as_given.planner.search.heading_bins, resolution(&as_given)), (36, Some(0.2)));
-    let options = LoadOptions { preset: Some(PlannerPreset::Parking), ..LoadOptions::default() };
+    let options = LoadOptions::default().with_preset(PlannerPreset::Parking);
     let parked = load::load(&path, &options).unwrap().scenario;
     assert_eq!(parked.planner, PlannerPreset::Parking.settings());
     assert_eq!(resolution(&parked), Some(0.05));
     assert_eq!((parked.start, parked.goal, &parked.vehicle), (own.start, own.goal, &own.vehicle));
-    let options = LoadOptions { preset: Some(PlannerPreset::Default), ..LoadOptions::default() };
+    let options = LoadOptions::default().with_preset(PlannerPreset::Default);
     let reset = load::load(&path, &options).unwrap().scenario;
     assert_eq!((reset.planner.search.heading_bins, resolution(&reset)), (72, Some(0.2)));
     // An image map keeps its cells.
-    let options = LoadOptions {
-        start: Some(Pose2::new(2.5, 7.0, 1.0)),
-        goal: Some(Pose2::new(21.5, 7.0, 0.0)),
-        vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
-        preset: Some(PlannerPreset::Parking),
-        movingai_cell_m: None,
-        movingai_query: None,
-    };
+    let options = LoadOptions::default()
+        .with_start(Pose2::new(2.5, 7.0, 1.0))
+        .with_goal(Pose2::new(21.5, 7.0, 0.0))
+        .with_vehicle(kinopath::VehicleChoice::Preset("tpcap".into()))
+        .with_preset(PlannerPreset::Parking);
     let ros = load::load_world(&fixture("ros/warehouse.yaml"), &options).unwrap();
     assert_eq!(ros.scenario.planner, PlannerPreset::Parking.settings());
-    let plain = load::load_world(&fixture("ros/warehouse.yaml"), &LoadOptions { preset: None, ..options }).unwrap();
+    let mut without_preset = options.clone();
+    without_preset.preset = None;
+    let plain = load::load_world(&fixture("ros/warehouse.yaml"), &without_preset).unwrap();
     assert_eq!(ros.map.grid, plain.map.grid);
 }
 
@@ -162,14 +161,10 @@ fn ros_map_loads_with_the_image_upside_down() {
     let yaml = fixture("ros/warehouse.yaml");
     let err = load::load(&yaml, &LoadOptions::default()).unwrap_err();
     assert!(matches!(err, LoadError::MissingField { which: "start", .. }), "{err}");
-    let options = LoadOptions {
-        start: Some(Pose2::new(2.5, 7.0, 1.0)),
-        goal: Some(Pose2::new(21.5, 7.0, 0.0)),
-        vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
-        preset: None,
-        movingai_cell_m: None,
-        movingai_query: None,
-    };
+    let options = LoadOptions::default()
+        .with_start(Pose2::new(2.5, 7.0, 1.0))
+        .with_goal(Pose2::new(21.5, 7.0, 0.0))
+        .with_vehicle(kinopath::VehicleChoice::Preset("tpcap".into()));
     let bare = load::load_world(&yaml, &options).unwrap();
     assert_eq!(bare.map.grid, world.map.grid);
 }
@@ -331,14 +326,10 @@ fn malformed_ros_maps_give_the_documented_errors() {
 fn plain_pgm_maps_rows_top_down() {
     let y = scratch("plain", "tiny.yaml", b"image: \"tiny.pgm\"\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n");
     scratch("plain", "tiny.pgm", b"P2\n# a comment\n3 2\n255\n0 254 254\n254 254 0\n");
-    let options = LoadOptions {
-        start: Some(Pose2::new(0.0, 0.0, 0.0)),
-        goal: Some(Pose2::new(0.0, 0.0, 0.0)),
-        vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
-        preset: None,
-        movingai_cell_m: None,
-        movingai_query: None,
-    };
+    let options = LoadOptions::default()
+        .with_start(Pose2::new(0.0, 0.0, 0.0))
+        .with_goal(Pose2::new(0.0, 0.0, 0.0))
+        .with_vehicle(kinopath::VehicleChoice::Preset("tpcap".into()));
     let world = load::load_world(&y, &options).unwrap();
     // Image row 0 (top) is grid row 1.
     assert_eq!(world.map.grid.to_cells(), vec![false, false, true, true, false, false]);
@@ -424,7 +415,8 @@ fn unknown_space_blocks_unless_allowed_and_negate_flips_the_image() {
         let path = scratch(t, name, yaml(image, negate).as_bytes());
         let source = MapSource::RosMap { yaml: path.into() };
         let cells = |unknown_space| {
-            let settings = PlannerSettings { unknown_space, ..PlannerSettings::default() };
+            let mut settings = PlannerSettings::default();
+            settings.unknown_space = unknown_space;
             let map = source.resolve("row", &settings, Path::new("")).unwrap();
             map.grid.to_cells()
         };

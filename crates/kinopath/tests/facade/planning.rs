@@ -105,7 +105,7 @@ fn replanning_reuses_the_field_and_plans_the_same() {
     let planner = pipeline::Planner::new(&world).unwrap();
     let goal = kinopath::vehicle_model::Pose2::new(50.0, 20.0, 0.0);
     let again = planner.plan(world.start, goal).unwrap();
-    let options = LoadOptions { goal: Some(goal), ..LoadOptions::default() };
+    let options = LoadOptions::default().with_goal(goal);
     let fresh = pipeline::run(&load::load_world("parking", &options).unwrap()).unwrap();
     let (a, b) = (again.found().unwrap(), fresh.found().unwrap());
     assert_eq!(a.plan.poses, b.plan.poses);
@@ -221,8 +221,7 @@ fn a_start_in_a_tight_parallel_slot_is_left_by_strokes_out_of_it() {
     // outwards first.
     let source = super::fixture("tpcap/Case7.csv");
     let case = load::load_world(&source, &LoadOptions::default()).unwrap();
-    let options =
-        LoadOptions { start: Some(case.scenario.goal), goal: Some(case.scenario.start), ..LoadOptions::default() };
+    let options = LoadOptions::default().with_start(case.scenario.goal).with_goal(case.scenario.start);
     let world = load::load_world(&source, &options).unwrap();
     let outcome = pipeline::run(&world).unwrap();
     assert!(outcome.escape.is_none());
@@ -290,14 +289,10 @@ fn goals_the_pocket_search_must_not_take() {
     };
     // An occupancy image has no exact measure: a goal on a shelf of the ROS
     // map stays in collision rather than being shuffled out of by strokes.
-    let options = LoadOptions {
-        start: Some(Pose2::new(12.5, 13.5, 0.0)),
-        goal: Some(Pose2::new(2.8, 6.8, 0.0)),
-        vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
-        preset: None,
-        movingai_cell_m: None,
-        movingai_query: None,
-    };
+    let options = LoadOptions::default()
+        .with_start(Pose2::new(12.5, 13.5, 0.0))
+        .with_goal(Pose2::new(2.8, 6.8, 0.0))
+        .with_vehicle(kinopath::VehicleChoice::Preset("tpcap".into()));
     let world = load::load_world(&super::fixture("ros/warehouse.yaml"), &options).unwrap();
     assert_eq!(status(&world), ("goal_in_collision", false));
     // A goal hanging off the map stays off it.
@@ -362,14 +357,10 @@ fn a_map_far_from_the_origin_plans_as_it_does_at_the_origin() {
     super::scratch("far", "warehouse.pgm", &pgm);
     let far = super::scratch("far", "warehouse.yaml", moved.as_bytes());
     let run = |source: &str, dx: f64, dy: f64| {
-        let options = LoadOptions {
-            start: Some(Pose2::new(dx + 2.5, dy + 7.0, 1.57)),
-            goal: Some(Pose2::new(dx + 21.5, dy + 7.0, -1.57)),
-            vehicle: Some(kinopath::VehicleChoice::Preset("tpcap".into())),
-            preset: None,
-            movingai_cell_m: None,
-            movingai_query: None,
-        };
+        let options = LoadOptions::default()
+            .with_start(Pose2::new(dx + 2.5, dy + 7.0, 1.57))
+            .with_goal(Pose2::new(dx + 21.5, dy + 7.0, -1.57))
+            .with_vehicle(kinopath::VehicleChoice::Preset("tpcap".into()));
         let world = load::load_world(source, &options).unwrap();
         (pipeline::run(&world).unwrap(), world.map.frame)
     };
