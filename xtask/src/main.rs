@@ -333,6 +333,29 @@ mod tests {
         );
     }
 
+    /// Every figure in the README's results table is in docs/benchmarks.md:
+    /// a table regenerated there is copied into the README too.
+    #[test]
+    fn the_readme_figures_are_the_measured_ones() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+        let measured = std::fs::read_to_string(root.join(report::DOCS)).unwrap();
+        let results = &readme[readme.find("## Results").expect("a Results section")..];
+        let results = &results[..results[3..].find("\n## ").map_or(results.len(), |i| i + 3)];
+        let rows: Vec<&str> =
+            results.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| benchmark")).collect();
+        assert!(rows.len() >= 4, "the README's results table has {} rows", rows.len());
+        for row in rows {
+            let figure = row.split('|').nth(2).unwrap_or_default();
+            let numbers = figure
+                .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+                .filter(|t| t.chars().any(|c| c.is_ascii_digit()));
+            for n in numbers.map(|t| t.trim_matches('.')) {
+                assert!(measured.contains(n), "README figure {n} ({row}) is not in {}; copy the new one", report::DOCS);
+            }
+        }
+    }
+
     /// Each package ships the licence (crates.io packages hold only what is in
     /// their folder): a copy of the workspace's, byte for byte.
     #[test]
