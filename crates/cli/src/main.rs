@@ -349,16 +349,7 @@ fn summary(world: &kinopath::World, outcome: &pipeline::Outcome, report: &PlanJs
         row(&mut s, "goal pocket", format!("{:8} strokes, {:.2} m, {} states", p.strokes, p.length_m, p.expanded));
     }
     let t = outcome.timings;
-    for (name, secs) in [
-        ("field", t.field),
-        ("pocket", t.pocket),
-        ("heuristic", t.heuristic),
-        ("search", t.search),
-        ("smoothing", t.smoothing),
-        ("profile", t.profile),
-        ("tracking", t.tracking),
-        ("total", t.total),
-    ] {
+    for (name, secs) in t.stages().into_iter().chain([("total", t.total)]) {
         row(&mut s, &format!("time: {name}"), ms(Duration::from_secs_f64(secs)));
     }
     if let Some(found) = outcome.found() {

@@ -139,16 +139,7 @@ fn run() -> Result<()> {
         );
     }
     let t = &outcome.timings;
-    let stages = [
-        ("field", t.field),
-        ("pocket", t.pocket),
-        ("heuristic", t.heuristic),
-        ("search", t.search),
-        ("smoothing", t.smoothing),
-        ("profile", t.profile),
-        ("tracking", t.tracking),
-    ];
-    let stages: Vec<String> = stages.iter().map(|(name, s)| format!("{name} {:.1}", s * 1e3)).collect();
+    let stages: Vec<String> = t.stages().iter().map(|(name, s)| format!("{name} {:.1}", s * 1e3)).collect();
     println!("time       {:.1} ms in all: {} ms", t.total * 1e3, stages.join(", "));
     println!("wrote      {}/plan.json, plan.svg", args.out.display());
     if report.status != "found" {

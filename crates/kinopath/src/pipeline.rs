@@ -191,6 +191,23 @@ pub struct Timings {
     pub total: Real,
 }
 
+impl Timings {
+    /// Each stage's name and time, s, in the order the pipeline runs them
+    /// (without the total), for reports that list them.
+    #[must_use]
+    pub fn stages(&self) -> [(&'static str, Real); 7] {
+        [
+            ("field", self.field),
+            ("pocket", self.pocket),
+            ("heuristic", self.heuristic),
+            ("search", self.search),
+            ("smoothing", self.smoothing),
+            ("profile", self.profile),
+            ("tracking", self.tracking),
+        ]
+    }
+}
+
 /// The search problem of `world` over its Voronoi field.
 #[must_use]
 pub fn problem<'a>(world: &'a World, field: &'a VoronoiField) -> Problem<'a> {
