@@ -2,7 +2,7 @@
 //! row is a contiguous slice and spans are filled a word at a time.
 
 use crate::{Cell, GridError, GridSpec};
-use kinopath_vehicle_model::Real;
+use kinopath_vehicle_model::{Point2, Real};
 
 /// The indices of the set bits of `words` (64 per word, least significant bit
 /// first), in increasing order.
@@ -112,6 +112,15 @@ impl OccupancyGrid {
             grid.set(Cell { ix: i % spec.width(), iy: i / spec.width() }, true);
         }
         Ok(grid)
+    }
+
+    /// The same cells with the lower-left corner of cell (0, 0) at
+    /// `origin_in_world`: the grid seen from another frame, moved by a
+    /// translation.
+    pub fn with_origin(mut self, origin_in_world: Point2) -> Result<Self, GridError> {
+        let spec = &self.spec;
+        self.spec = GridSpec::new(origin_in_world, spec.resolution_m(), spec.width(), spec.height())?;
+        Ok(self)
     }
 
     /// The grid's geometry.
@@ -322,6 +331,17 @@ mod tests {
 
     fn spec(w: usize, h: usize) -> GridSpec {
         GridSpec::new(Point2::new(0.0, 0.0), 1.0, w, h).unwrap()
+    }
+
+    #[test]
+    fn with_origin_moves_the_grid_and_keeps_its_cells() {
+        let mut grid = OccupancyGrid::new_free(GridSpec::new(Point2::new(0.0, 0.0), 0.5, 70, 3).unwrap());
+        grid.set(Cell { ix: 65, iy: 2 }, true);
+        let moved = grid.clone().with_origin(Point2::new(-10.0, 4.0)).unwrap();
+        assert_eq!(moved.to_cells(), grid.to_cells());
+        assert_eq!(moved.spec().origin(), Point2::new(-10.0, 4.0));
+        assert_eq!(moved.spec().cell_of(Point2::new(-10.0 + 65.2 * 0.5, 5.1)), Some(Cell { ix: 65, iy: 2 }));
+        assert!(matches!(grid.with_origin(Point2::new(f64::NAN, 0.0)), Err(GridError::InvalidOrigin { .. })));
     }
 
     proptest! {

@@ -28,6 +28,7 @@ use kinopath_vehicle_model::{Footprint, PlacedPose, Pose2, Real, VehicleError};
 use kinopath_velocity_profile::{PathPoint, ProfileConfig, ProfileError, Trajectory, profile};
 use kinopath_voronoi_field::{FieldError, UpdateStats, VoronoiField};
 use serde::Serialize;
+use std::borrow::Cow;
 use std::sync::Arc;
 use std::time::Instant;
 use tracing::{debug, debug_span};
@@ -238,7 +239,8 @@ pub fn run(world: &World) -> Result<Outcome, PipelineError> {
 /// A world with its field built once, for planning repeatedly on one map.
 #[derive(Debug)]
 pub struct Planner<'w> {
-    world: &'w World,
+    /// Borrowed ([`Planner::new`]) or owned ([`Planner::owned`]).
+    world: Cow<'w, World>,
     /// Whether [`Planner::update_grid`] has changed the map.
     edited: bool,
     field: Arc<VoronoiField>,
@@ -250,12 +252,34 @@ pub struct Planner<'w> {
 impl<'w> Planner<'w> {
     /// Builds the Voronoi field of `world`.
     pub fn new(world: &'w World) -> Result<Self, PipelineError> {
+        Self::over(Cow::Borrowed(world))
+    }
+
+    /// Builds the Voronoi field of `world` and keeps the world: a planner
+    /// that borrows nothing, to store or hand to another thread.
+    pub fn owned(world: World) -> Result<Planner<'static>, PipelineError> {
+        Planner::over(Cow::Owned(world))
+    }
+
+    fn over(world: Cow<'w, World>) -> Result<Self, PipelineError> {
         let _span = debug_span!("field").entered();
         let t = Instant::now();
         let field = Arc::new(world.voronoi_field()?);
         let field_time_s = t.elapsed().as_secs_f64();
         debug!(ms = field_time_s * 1e3, obstacles = field.obstacle_count(), "field built");
         Ok(Self { world, edited: false, field, field_time_s, heuristics: HeuristicCache::new() })
+    }
+
+    /// The world planned in.
+    #[must_use]
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// Seconds the field took to build.
+    #[must_use]
+    pub fn field_time_s(&self) -> Real {
+        self.field_time_s
     }
 
     /// The field, shared with every outcome.
@@ -294,7 +318,7 @@ impl<'w> Planner<'w> {
     /// world's working frame: `world.map.frame.to_working` moves a pose of
     /// the input's there) on the kept field; `timings.field` is 0.
     pub fn plan(&self, start: Pose2, goal: Pose2) -> Result<Outcome, PipelineError> {
-        let world = self.world;
+        let world = &*self.world;
         let settings = &world.scenario.planner;
         let t = Instant::now();
         let budget = settings.query_budget_s;
@@ -364,7 +388,7 @@ impl<'w> Planner<'w> {
     /// Smooths, profiles and drives the path `plan` of a query begun at `t`,
     /// timing the stages in `timings`.
     fn finish(&self, plan: Plan, t: Instant, timings: &mut Timings) -> Result<Found, PipelineError> {
-        let world = self.world;
+        let world = &*self.world;
         let settings = &world.scenario.planner;
         let budget = settings.query_budget_s;
         let smoothed = {
@@ -395,7 +419,7 @@ impl<'w> Planner<'w> {
     /// exactly ([`CollisionChecker::grid_clearance_m`]); a start or goal
     /// nearer an obstacle than the search's sweep margin is always in one.
     fn escape(&self, checker: &CollisionChecker<'_>, goal: &Pose2) -> (bool, Option<Escape>) {
-        let (world, settings) = (self.world, &self.world.scenario.planner);
+        let (world, settings) = (&*self.world, &self.world.scenario.planner);
         let pocket = &settings.pocket;
         if !pocket.enabled
             || !checker.footprint_on_grid(goal)

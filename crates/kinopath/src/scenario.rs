@@ -21,6 +21,7 @@ use kinopath_velocity_profile::ProfileConfig;
 use kinopath_voronoi_field::{FieldConfig, FieldError, VoronoiField};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
+pub use validate::check_pose;
 
 /// The default for [`PlannerSettings::max_grid_cells`], cells: 10⁸; also the
 /// ceiling on a ROS map's image, checked before it is read.
@@ -76,6 +77,21 @@ pub enum MapSource {
         map: PathBuf,
         /// Side of a cell, m (0.0001 … 1000).
         cell_m: Real,
+    },
+    /// An occupancy grid handed over in memory ([`World::from_grid`]: a
+    /// library caller's grid, the Python bindings' array), `width × height`
+    /// cells of `resolution_m` with the lower-left corner of cell (0, 0) at
+    /// `origin`. The cells are kept in the world's map, not here, so a
+    /// scenario file cannot name one.
+    Grid {
+        /// Lower-left corner of the grid, m.
+        origin: [Real; 2],
+        /// Side of a cell, m (> 0).
+        resolution_m: Real,
+        /// Cells along x.
+        width: usize,
+        /// Cells along y.
+        height: usize,
     },
 }
 

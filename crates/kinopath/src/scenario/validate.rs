@@ -9,7 +9,7 @@ use super::{
 use crate::error::excerpt;
 use kinopath_hybrid_astar::FailureKind;
 use kinopath_vehicle_model::check::{self, Invalid};
-use kinopath_vehicle_model::{Real, VehicleParams};
+use kinopath_vehicle_model::{Pose2, Real, VehicleParams};
 use kinopath_voronoi_field::VoronoiField;
 
 pub(crate) fn invalid(field: impl Into<String>, value: &dyn std::fmt::Display, requirement: &str) -> ScenarioError {
@@ -38,6 +38,15 @@ pub(crate) fn finite_point(field: &str, p: [Real; 2]) -> Result<(), ScenarioErro
 
 pub(crate) fn positive(field: &str, v: Real) -> Result<(), ScenarioError> {
     named(field, check::positive("", v))
+}
+
+/// Checks a pose named `field` (`start`, `goal`, a query's): finite, its
+/// position within ±1e10 m of 0; the error names `field.x`, `field.y` or
+/// `field.theta`.
+pub fn check_pose(field: &str, pose: &Pose2) -> Result<(), ScenarioError> {
+    coordinate(&format!("{field}.x"), pose.x())?;
+    coordinate(&format!("{field}.y"), pose.y())?;
+    finite(&format!("{field}.theta"), pose.theta())
 }
 
 impl Obstacle {
@@ -110,6 +119,31 @@ impl MapSource {
         {
             return Err(invalid("map.cell_m", &format!("{cell_m:?}"), "must be finite and in [0.0001, 1000] m"));
         }
+        if let MapSource::Grid { origin, resolution_m, width, height } = *self {
+            finite_point("map.origin", origin)?;
+            positive("map.resolution_m", resolution_m)?;
+            for (name, side) in [("map.width", width), ("map.height", height)] {
+                if !(1..=VoronoiField::MAX_SIDE).contains(&side) {
+                    return Err(invalid(name, &side, &format!("must be in 1..={} cells", VoronoiField::MAX_SIDE)));
+                }
+            }
+            let cells = width * height;
+            if cells > max_grid_cells {
+                return Err(invalid(
+                    "map",
+                    &format!("{width} × {height} cells"),
+                    &format!("has {cells} cells, more than planner.max_grid_cells = {max_grid_cells}"),
+                ));
+            }
+            for (name, far) in [
+                ("map.width", origin[0] + width as Real * resolution_m),
+                ("map.height", origin[1] + height as Real * resolution_m),
+            ] {
+                coordinate(name, far)
+                    .map_err(|_| invalid(name, &far, "reaches past ±1e10 m from 0 with the origin and resolution"))?;
+            }
+            return Ok(());
+        }
         let MapSource::Obstacles { bounds, resolution_m, obstacles } = self else { return Ok(()) };
         positive("map.resolution_m", *resolution_m)?;
         for (name, v) in
@@ -181,11 +215,8 @@ impl Scenario {
         if self.name.chars().any(char::is_control) {
             return Err(invalid("name", &format!("{:?}", excerpt(&self.name)), "must not contain control characters"));
         }
-        for (field, pose) in [("start", &self.start), ("goal", &self.goal)] {
-            coordinate(&format!("{field}.x"), pose.x())?;
-            coordinate(&format!("{field}.y"), pose.y())?;
-            finite(&format!("{field}.theta"), pose.theta())?;
-        }
+        check_pose("start", &self.start)?;
+        check_pose("goal", &self.goal)?;
         self.planner.validate()?;
         self.map.validate(self.planner.max_grid_cells)?;
         Ok(self.vehicle.params()?)

@@ -110,7 +110,7 @@ fn presets_replace_the_planner_settings_and_grid_an_obstacle_map_finer() {
     use kinopath::PlannerPreset;
     let resolution = |s: &Scenario| match &s.map {
         MapSource::Obstacles { resolution_m, .. } => Some(*resolution_m),
-        MapSource::RosMap { .. } | MapSource::MovingAi { .. } => None,
+        MapSource::RosMap { .. } | MapSource::MovingAi { .. } | MapSource::Grid { .. } => None,
     };
     // TPCAP cases and the built-in `parking` come with the parking preset.
     let case = load::load(&fixture("tpcap/Case3.csv"), &LoadOptions::default()).unwrap().scenario;

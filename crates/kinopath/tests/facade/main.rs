@@ -7,6 +7,7 @@ mod driving;
 mod errors;
 mod field_hashes;
 mod fuzz_regressions;
+mod in_memory;
 mod loaders;
 mod movingai;
 mod planning;
