@@ -27,7 +27,11 @@
 //!   variants, `parking` and the depot's other 23 bays, and `random-100`
 //!   (see [`drive`]).
 
-//! - `--write-docs` after `bench`, `tpcap`, `realmaps` or `drive` also
+//! - `cargo xtask python [--python PATH]`: the Python bindings' overhead
+//!   planning `parking`, against the pipeline run natively (see [`python`]);
+//!   needs the bindings installed in that Python.
+
+//! - `--write-docs` after `bench`, `tpcap`, `realmaps`, `drive` or `python` also
 //!   writes its tables into their section of `docs/benchmarks.md`, with the
 //!   command, revision, machine and threads at its head (default settings
 //!   only); a test holds the committed tables to each command's format.
@@ -38,6 +42,7 @@
 mod bench;
 mod drive;
 mod modules;
+mod python;
 mod realmaps;
 mod report;
 mod tpcap;
@@ -54,6 +59,7 @@ const USAGE: &str = "usage:
   cargo xtask drive [--no-variants] [--controller pid|rear-wheel-feedback] [--write-docs]
   cargo xtask realmaps [--pairs N] [--seed S] [--maps DIR_OR_YAML,…] [--buildings A-B] [--only NAME] [--vehicle PRESET] [--write-docs]
   (--write-docs: also write the tables into docs/benchmarks.md; default settings only)
+  cargo xtask python [--python PATH] [--write-docs]
   cargo xtask soak [--cases N]";
 
 /// The pipeline from the bottom up. A crate may depend only on crates earlier
@@ -258,6 +264,7 @@ fn main() -> Result<()> {
         Some("bench") => bench::run(&bench::Settings::parse(&args[1..])?, write_docs),
         Some("soak") => soak(count_option(&args, "soak", "--cases", 2000)?),
         Some("drive") => drive::run(&drive::Settings::parse(&args[1..])?, write_docs),
+        Some("python") => python::run(&python::Settings::parse(&args[1..])?, write_docs),
         Some("realmaps") => realmaps::run(&realmaps::Settings::parse(&args[1..])?, write_docs),
         Some("tpcap") => {
             let repeats = count_option(&args, "tpcap", "--repeats", tpcap::DEFAULT_REPEATS)?;
@@ -284,7 +291,7 @@ mod tests {
 
     #[test]
     fn the_committed_tables_are_in_their_commands_format() {
-        for section in [&realmaps::SECTION, &drive::SECTION, &tpcap::SECTION, &bench::SECTION] {
+        for section in [&realmaps::SECTION, &drive::SECTION, &tpcap::SECTION, &bench::SECTION, &python::SECTION] {
             let text = committed(section.name);
             let regenerate = format!("regenerate it with `cargo xtask {} --write-docs`", section.name);
             assert!(text.trim_start().starts_with(section.title), "`{}`: heading changed; {regenerate}", section.name);

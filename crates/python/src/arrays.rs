@@ -1,0 +1,186 @@
+//! NumPy in and out: occupancy arrays to grids (read in place, never
+//! copied or changed), poses from any sequence of three numbers, and the
+//! per-cell and per-pose arrays handed back.
+
+use crate::errors::{invalid, scenario_error};
+use kinopath::grid::{Cell, GridSpec, OccupancyGrid};
+use kinopath::scenario::check_pose;
+use kinopath::vehicle_model::{Point2, Pose2, Real};
+use numpy::ndarray::{Array2, ArrayView2};
+use numpy::{IntoPyArray, PyArray2, PyUntypedArray, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+
+/// A pose from `(x, y, theta)`: any sequence of three numbers, checked as
+/// the facade checks a scenario's poses (the error names `field.x`, …).
+pub(crate) fn pose(field: &str, value: &Bound<'_, PyAny>) -> PyResult<Pose2> {
+    let numbers: Vec<Real> = value.extract().map_err(|_| {
+        invalid(field, &short_repr(value), "must be a sequence of three numbers (x, y, theta), m and rad")
+    })?;
+    let [x, y, theta] = numbers[..] else {
+        return Err(invalid(
+            field,
+            &short_repr(value),
+            &format!("must have three numbers (x, y, theta), not {}", numbers.len()),
+        ));
+    };
+    let pose = Pose2::new(x, y, theta);
+    check_pose(field, &pose).map_err(|e| scenario_error(&e))?;
+    Ok(pose)
+}
+
+/// A pose as Python's `(x, y, theta)`.
+pub(crate) fn pose_tuple(pose: &Pose2) -> (Real, Real, Real) {
+    (pose.x(), pose.y(), pose.theta())
+}
+
+/// A point from `(x, y)`, finite.
+pub(crate) fn point(field: &str, value: &Bound<'_, PyAny>) -> PyResult<Point2> {
+    let numbers: Vec<Real> = value
+        .extract()
+        .map_err(|_| invalid(field, &short_repr(value), "must be a sequence of two numbers (x, y), m"))?;
+    match numbers[..] {
+        [x, y] if x.is_finite() && y.is_finite() => Ok(Point2::new(x, y)),
+        [_, _] => Err(invalid(field, &format!("({}, {})", numbers[0], numbers[1]), "must be finite")),
+        _ => Err(invalid(field, &short_repr(value), &format!("must have two numbers (x, y), not {}", numbers.len()))),
+    }
+}
+
+/// A resolution: finite and positive.
+pub(crate) fn resolution(value: Real) -> PyResult<Real> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(invalid("resolution", &format!("{value:?}"), "must be finite and > 0 (m per cell)"))
+    }
+}
+
+fn short_repr(value: &Bound<'_, PyAny>) -> String {
+    let text = value.repr().map_or_else(|_| "<unprintable>".to_owned(), |r| r.to_string());
+    if text.chars().count() > 60 { format!("{}…", text.chars().take(60).collect::<String>()) } else { text }
+}
+
+/// An occupancy array, read where it lies: 2-D, `bool` or `uint8`,
+/// nonzero occupied.
+pub(crate) enum Occupancy<'py> {
+    Bool(numpy::PyReadonlyArray2<'py, bool>),
+    Byte(numpy::PyReadonlyArray2<'py, u8>),
+}
+
+impl<'py> Occupancy<'py> {
+    /// Checks `value`'s type, dimensions and dtype; the error names
+    /// `occupancy` and what it got.
+    pub(crate) fn extract(value: &Bound<'py, PyAny>) -> PyResult<Self> {
+        let Ok(array) = value.cast::<PyUntypedArray>() else {
+            let type_name = value.get_type().name().map_or_else(|_| "?".to_owned(), |n| n.to_string());
+            return Err(invalid(
+                "occupancy",
+                &format!("a {type_name}"),
+                "must be a 2-D numpy array of bool or uint8 (np.asarray(x, dtype=bool) makes one)",
+            ));
+        };
+        if array.ndim() != 2 {
+            return Err(invalid(
+                "occupancy",
+                &format!("an array of shape {:?}", array.shape()),
+                "must be 2-D, indexed [row, column] with row 0 at the origin",
+            ));
+        }
+        let dtype = array.dtype();
+        let (rows, columns) = (array.shape()[0], array.shape()[1]);
+        if rows == 0 || columns == 0 {
+            return Err(invalid(
+                "occupancy",
+                &format!("an array of shape ({rows}, {columns})"),
+                "must have at least one cell",
+            ));
+        }
+        if let Ok(a) = value.extract::<numpy::PyReadonlyArray2<'py, bool>>() {
+            return Ok(Occupancy::Bool(a));
+        }
+        if let Ok(a) = value.extract::<numpy::PyReadonlyArray2<'py, u8>>() {
+            return Ok(Occupancy::Byte(a));
+        }
+        let name = dtype.str().map_or_else(|_| "?".to_owned(), |s| s.to_string());
+        Err(invalid(
+            "occupancy",
+            &format!("an array of dtype {name}"),
+            "must be of dtype bool or uint8 (nonzero is occupied); convert with .astype(np.uint8) or a comparison",
+        ))
+    }
+
+    /// `(rows, columns)`.
+    pub(crate) fn shape(&self) -> (usize, usize) {
+        let shape = match self {
+            Occupancy::Bool(a) => a.shape().to_vec(),
+            Occupancy::Byte(a) => a.shape().to_vec(),
+        };
+        (shape[0], shape[1])
+    }
+
+    /// The grid of the array's cells over `spec`, built with the GIL
+    /// released.
+    pub(crate) fn to_grid(&self, py: Python<'_>, spec: GridSpec) -> OccupancyGrid {
+        match self {
+            Occupancy::Bool(a) => {
+                let view = a.as_array();
+                py.detach(|| rasterise(&view, spec, |&b| b))
+            }
+            Occupancy::Byte(a) => {
+                let view = a.as_array();
+                py.detach(|| rasterise(&view, spec, |&b| b != 0))
+            }
+        }
+    }
+}
+
+/// The grid with `occupied(view[iy, ix])` set, row spans at a time.
+fn rasterise<T>(view: &ArrayView2<'_, T>, spec: GridSpec, occupied: impl Fn(&T) -> bool) -> OccupancyGrid {
+    let mut grid = OccupancyGrid::new_free(spec);
+    for (iy, row) in view.rows().into_iter().enumerate() {
+        let mut run: Option<usize> = None;
+        for (ix, value) in row.iter().enumerate() {
+            match (occupied(value), run) {
+                (true, None) => run = Some(ix),
+                (false, Some(start)) => {
+                    grid.fill_span_signed(iy as i64, start as i64, ix as i64 - 1);
+                    run = None;
+                }
+                _ => {}
+            }
+        }
+        if let Some(start) = run {
+            grid.fill_span_signed(iy as i64, start as i64, row.len() as i64 - 1);
+        }
+    }
+    grid
+}
+
+/// The grid as an H × W bool array, `[iy, ix]`.
+pub(crate) fn grid_array<'py>(py: Python<'py>, grid: &OccupancyGrid) -> Bound<'py, PyArray2<bool>> {
+    let spec = grid.spec();
+    let cells = Array2::from_shape_fn((spec.height(), spec.width()), |(iy, ix)| grid.is_occupied(Cell { ix, iy }));
+    cells.into_pyarray(py)
+}
+
+/// A row-major per-cell slice as an H × W array.
+pub(crate) fn cell_array<'py, T: numpy::Element + Copy>(
+    py: Python<'py>,
+    spec: &GridSpec,
+    values: &[T],
+) -> Bound<'py, PyArray2<T>> {
+    Array2::from_shape_vec((spec.height(), spec.width()), values.to_vec())
+        .expect("a per-cell array has one value a cell")
+        .into_pyarray(py)
+}
+
+/// Rows of `columns` numbers as an N × `columns` float array.
+pub(crate) fn rows_array(
+    py: Python<'_>,
+    columns: usize,
+    rows: impl Iterator<Item = Vec<Real>>,
+) -> Bound<'_, PyArray2<Real>> {
+    let flat: Vec<Real> = rows.flatten().collect();
+    Array2::from_shape_vec((flat.len() / columns, columns), flat)
+        .expect("every row has the same columns")
+        .into_pyarray(py)
+}
