@@ -3,6 +3,7 @@
 //! per-cell and per-pose arrays handed back.
 
 use crate::errors::{invalid, scenario_error};
+use kinopath::formats::rosmap::{UnknownSpace, message_cell_blocks};
 use kinopath::grid::{Cell, GridSpec, OccupancyGrid};
 use kinopath::scenario::check_pose;
 use kinopath::vehicle_model::{Point2, Pose2, Real};
@@ -59,11 +60,13 @@ fn short_repr(value: &Bound<'_, PyAny>) -> String {
     if text.chars().count() > 60 { format!("{}…", text.chars().take(60).collect::<String>()) } else { text }
 }
 
-/// An occupancy array, read where it lies: 2-D, `bool` or `uint8`,
-/// nonzero occupied.
+/// An occupancy array, read where it lies: 2-D, `bool` or `uint8`
+/// (nonzero occupied), or `int8` as a ROS `nav_msgs/OccupancyGrid`'s data
+/// (percent, -1 unknown).
 pub(crate) enum Occupancy<'py> {
     Bool(numpy::PyReadonlyArray2<'py, bool>),
     Byte(numpy::PyReadonlyArray2<'py, u8>),
+    Ros(numpy::PyReadonlyArray2<'py, i8>),
 }
 
 impl<'py> Occupancy<'py> {
@@ -100,11 +103,15 @@ impl<'py> Occupancy<'py> {
         if let Ok(a) = value.extract::<numpy::PyReadonlyArray2<'py, u8>>() {
             return Ok(Occupancy::Byte(a));
         }
+        if let Ok(a) = value.extract::<numpy::PyReadonlyArray2<'py, i8>>() {
+            return Ok(Occupancy::Ros(a));
+        }
         let name = dtype.str().map_or_else(|_| "?".to_owned(), |s| s.to_string());
         Err(invalid(
             "occupancy",
             &format!("an array of dtype {name}"),
-            "must be of dtype bool or uint8 (nonzero is occupied); convert with .astype(np.uint8) or a comparison",
+            "must be of dtype bool or uint8 (nonzero is occupied), or int8 (a ROS OccupancyGrid's percent, -1 unknown); \
+             convert with a comparison such as `array > 0`",
         ))
     }
 
@@ -113,13 +120,14 @@ impl<'py> Occupancy<'py> {
         let shape = match self {
             Occupancy::Bool(a) => a.shape().to_vec(),
             Occupancy::Byte(a) => a.shape().to_vec(),
+            Occupancy::Ros(a) => a.shape().to_vec(),
         };
         (shape[0], shape[1])
     }
 
     /// The grid of the array's cells over `spec`, built with the GIL
-    /// released.
-    pub(crate) fn to_grid(&self, py: Python<'_>, spec: GridSpec) -> OccupancyGrid {
+    /// released; `unknown` says what a ROS array's unknown cells are.
+    pub(crate) fn to_grid(&self, py: Python<'_>, spec: GridSpec, unknown: UnknownSpace) -> OccupancyGrid {
         match self {
             Occupancy::Bool(a) => {
                 let view = a.as_array();
@@ -128,6 +136,10 @@ impl<'py> Occupancy<'py> {
             Occupancy::Byte(a) => {
                 let view = a.as_array();
                 py.detach(|| rasterise(&view, spec, |&b| b != 0))
+            }
+            Occupancy::Ros(a) => {
+                let view = a.as_array();
+                py.detach(|| rasterise(&view, spec, |&v| message_cell_blocks(v, unknown)))
             }
         }
     }

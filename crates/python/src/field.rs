@@ -3,6 +3,7 @@
 
 use crate::arrays::{Occupancy, cell_array, point, resolution};
 use crate::errors::invalid;
+use kinopath::formats::rosmap::UnknownSpace;
 use kinopath::grid::{Cell, GridSpec};
 use kinopath::vehicle_model::{Point2, Real};
 use kinopath::voronoi_field::{FieldConfig, VoronoiField};
@@ -49,7 +50,10 @@ impl Field {
         });
         Self {
             obstacle_distance: cell_array(py, &spec, field.obstacle_distances()).unbind(),
-            voronoi_distance: cell_array(py, &spec, &voronoi).unbind(),
+            voronoi_distance: Array2::from_shape_vec((spec.height(), spec.width()), voronoi)
+                .expect("a per-cell array has one value a cell")
+                .into_pyarray(py)
+                .unbind(),
             gvd: gvd.into_pyarray(py).unbind(),
             values: cell_array(py, &spec, field.field_values()).unbind(),
             resolution: spec.resolution_m(),
@@ -82,7 +86,7 @@ impl Field {
 /// The field of an occupancy array (nonzero occupied, `[iy, ix]`, row 0 at
 /// `origin`); unset parameters are a map alone's defaults.
 #[pyfunction]
-#[pyo3(signature = (occupancy, resolution, origin = None, *, alpha_m = None, d_o_max_m = None))]
+#[pyo3(signature = (occupancy, resolution, origin = None, *, alpha_m = None, d_o_max_m = None, unknown_space = "Blocked"))]
 pub(crate) fn field(
     py: Python<'_>,
     occupancy: &Bound<'_, PyAny>,
@@ -90,6 +94,7 @@ pub(crate) fn field(
     origin: Option<&Bound<'_, PyAny>>,
     alpha_m: Option<Real>,
     d_o_max_m: Option<Real>,
+    unknown_space: &str,
 ) -> PyResult<Field> {
     let occupancy = Occupancy::extract(occupancy)?;
     let resolution = self::resolution(resolution)?;
@@ -100,7 +105,12 @@ pub(crate) fn field(
     let (rows, columns) = occupancy.shape();
     let spec = GridSpec::new(origin, resolution, columns, rows)
         .map_err(|e| invalid("occupancy", &format!("{rows} x {columns} cells"), &e.to_string()))?;
-    let grid = occupancy.to_grid(py, spec);
+    let unknown = match unknown_space {
+        "Blocked" => UnknownSpace::Blocked,
+        "Free" => UnknownSpace::Free,
+        other => return Err(invalid("unknown_space", &format!("{other:?}"), "must be \"Blocked\" or \"Free\"")),
+    };
+    let grid = occupancy.to_grid(py, spec, unknown);
     let built = py
         .detach(|| VoronoiField::build(&grid, &config))
         .map_err(|e| crate::errors::ScenarioError::new_err(format!("field: {e}")))?;

@@ -68,7 +68,7 @@ impl Planner {
                 &format!("has more than planner.max_grid_cells = {}", settings.max_grid_cells),
             ));
         }
-        let grid = occupancy.to_grid(py, spec);
+        let grid = occupancy.to_grid(py, spec, settings.unknown_space);
         // The world's own poses are not planned: each query brings its own.
         let here = Pose2::new(origin.x, origin.y, 0.0);
         let world =
@@ -113,7 +113,10 @@ impl Planner {
             }
             let spec = GridSpec::new(Self::origin_point(&planner), map.resolution_m(), columns, rows)
                 .expect("the map's own geometry");
-            planner.world().working_grid(occupancy.to_grid(py, spec)).map_err(|e| scenario_error(&e))?
+            planner
+                .world()
+                .working_grid(occupancy.to_grid(py, spec, planner.world().scenario.planner.unknown_space))
+                .map_err(|e| scenario_error(&e))?
         };
         let stats = py
             .detach(|| {

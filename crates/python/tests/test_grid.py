@@ -197,3 +197,31 @@ def test_nested_setting(robot: kinopath.Vehicle) -> None:
     a, b = by_keyword.plan(START, GOAL), by_dict.plan(START, GOAL)
     assert a.status == "found"
     np.testing.assert_array_equal(a.path, b.path)
+
+
+def _ros_message(rng: np.random.Generator) -> np.ndarray:
+    """A ROS `nav_msgs/OccupancyGrid`'s data as int8: percent occupied, -1 unknown."""
+    return rng.choice(np.array([-1, 0, 10, 19, 20, 50, 65, 66, 100], dtype=np.int8), size=(30, 40))
+
+
+def test_int8_is_a_ros_occupancy_grid() -> None:
+    data = _ros_message(np.random.default_rng(3))
+    # As map_server reads a pixel: free below 0.196, occupied above 0.65, unknown between or at -1.
+    blocked = kinopath.field(data, 0.1)
+    np.testing.assert_array_equal(blocked.obstacle_distance, kinopath.field((data < 0) | (data >= 20), 0.1).obstacle_distance)
+    free = kinopath.field(data, 0.1, unknown_space="Free")
+    np.testing.assert_array_equal(free.obstacle_distance, kinopath.field(data > 65, 0.1).obstacle_distance)
+    with pytest.raises(kinopath.ScenarioError, match="unknown_space"):
+        kinopath.field(data, 0.1, unknown_space="Maybe")
+
+
+def test_a_planner_plans_through_unknown_space_only_when_told(robot: kinopath.Vehicle) -> None:
+    occ = _room().astype(np.int8) * 100
+    gap = occ[:, 148:152] == 0
+    unknown = occ.copy()
+    unknown[:, 148:152][gap] = -1  # the gap not seen yet
+    assert not kinopath.Planner(unknown, RES, vehicle=robot).plan(START, GOAL).found
+    through = kinopath.Planner(unknown, RES, vehicle=robot, unknown_space="Free").plan(START, GOAL)
+    seen = kinopath.Planner(occ, RES, vehicle=robot).plan(START, GOAL)
+    assert through.found and seen.found
+    np.testing.assert_array_equal(through.path, seen.path)

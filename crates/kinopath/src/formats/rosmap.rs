@@ -35,6 +35,25 @@ pub struct MapYaml {
     pub free_thresh: Real,
 }
 
+/// `map_server`'s `occupied_thresh` when a map's YAML gives none.
+pub const DEFAULT_OCCUPIED_THRESH: Real = 0.65;
+/// `map_server`'s `free_thresh` when a map's YAML gives none.
+pub const DEFAULT_FREE_THRESH: Real = 0.196;
+
+/// Whether a cell of a ROS `nav_msgs/OccupancyGrid` message blocks: `value`
+/// is its occupancy in percent (0 … 100), or -1 when unknown. It is judged
+/// as a map file's pixel of that probability with the default thresholds:
+/// occupied above [`DEFAULT_OCCUPIED_THRESH`], free below
+/// [`DEFAULT_FREE_THRESH`], unknown in between or at -1.
+#[must_use]
+pub fn message_cell_blocks(value: i8, unknown: UnknownSpace) -> bool {
+    let p = Real::from(value) / 100.0;
+    match unknown {
+        UnknownSpace::Blocked => value < 0 || p >= DEFAULT_FREE_THRESH,
+        UnknownSpace::Free => p > DEFAULT_OCCUPIED_THRESH,
+    }
+}
+
 impl MapYaml {
     /// Whether a pixel of value `sample` (of `maxval`) blocks: an occupied
     /// pixel (probability above `occupied_thresh`) always does; an unknown
@@ -148,8 +167,8 @@ pub fn parse_yaml(path: &Path, text: &str) -> Result<MapYaml, LoadError> {
     let mut resolution = None;
     let mut origin = None;
     let mut negate = false;
-    let mut occupied_thresh = 0.65;
-    let mut free_thresh = 0.196;
+    let mut occupied_thresh = DEFAULT_OCCUPIED_THRESH;
+    let mut free_thresh = DEFAULT_FREE_THRESH;
     let mut seen: Vec<(&str, usize)> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let line_no = i + 1;
@@ -499,4 +518,32 @@ pub fn parse_pgm(path: &Path, bytes: &[u8]) -> Result<Pgm, LoadError> {
         return Err(err(format!("sample {bad} exceeds maxval {maxval}")));
     }
     Ok(Pgm { width, height, maxval, samples })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_message_cell_blocks_as_a_pixel_of_its_probability() {
+        let yaml = MapYaml {
+            image: PathBuf::new(),
+            resolution_m: 0.05,
+            origin: [0.0; 3],
+            negate: false,
+            occupied_thresh: DEFAULT_OCCUPIED_THRESH,
+            free_thresh: DEFAULT_FREE_THRESH,
+        };
+        for unknown in [UnknownSpace::Blocked, UnknownSpace::Free] {
+            for v in 0..=100_i8 {
+                // A pixel of value 100 - v in an image whose white is 100 is v % occupied.
+                let pixel = yaml.blocks(100 - v as u16, 100, unknown);
+                assert_eq!(message_cell_blocks(v, unknown), pixel, "{v} % with unknown space {unknown:?}");
+            }
+        }
+        assert!(message_cell_blocks(-1, UnknownSpace::Blocked));
+        assert!(!message_cell_blocks(-1, UnknownSpace::Free));
+        let free: Vec<i8> = (0..=100).filter(|&v| !message_cell_blocks(v, UnknownSpace::Blocked)).collect();
+        assert_eq!((free.first(), free.last()), (Some(&0), Some(&19)));
+    }
 }

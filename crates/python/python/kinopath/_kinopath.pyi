@@ -6,7 +6,11 @@ An occupancy array is indexed `[row, column]` with row 0 at the map's origin
 (its lowest y) and column 0 at its lowest x: `occupancy[iy, ix]` is the cell
 whose lower-left corner is `origin + (ix, iy) * resolution`. That is the
 ROS map's own layout flipped upside down from the image: flip an image with
-`np.flipud` first.
+`np.flipud` first. An occupancy array is `bool` or `uint8` (nonzero is
+occupied), or `int8` as a ROS `nav_msgs/OccupancyGrid`'s data, whose rows are
+already in this order: percent occupied, -1 unknown, judged as `map_server`
+judges a pixel (occupied above 65 %, free below 19.6 %, unknown between), the
+unknown cells blocked unless the planner's `unknown_space` is `"Free"`.
 """
 
 import os
@@ -177,9 +181,11 @@ def field(
     *,
     alpha_m: float | None = None,
     d_o_max_m: float | None = None,
+    unknown_space: str = "Blocked",
 ) -> Field:
-    """The field of a bool or uint8 occupancy array (nonzero is occupied), row 0 at `origin`
-    (default (0, 0)); unset parameters are a map alone's defaults, alpha 2 m and range 5 m."""
+    """The field of a bool, uint8 or int8 (ROS) occupancy array, row 0 at `origin` (default
+    (0, 0)); unset parameters are a map alone's defaults, alpha 2 m and range 5 m;
+    `unknown_space="Free"` plans an int8 array's unknown cells as free."""
 
 @final
 class Drive:
@@ -258,8 +264,8 @@ class Planner:
         name: str = "grid",
         **planner: Any,
     ) -> Planner:
-        """`occupancy` is a 2-D bool or uint8 array (nonzero is occupied), `[iy, ix]` with
-        row 0 at `origin` (default (0, 0)), read in place and never changed. `vehicle` is a
+        """`occupancy` is a 2-D bool, uint8 or int8 (ROS) array, `[iy, ix]` with row 0 at
+        `origin` (default (0, 0)), read in place and never changed. `vehicle` is a
         preset's name or a `Vehicle`; a map has none of its own. `settings` and
         the keyword arguments are the RON `planner` section's keys (`margin_m`, `search`,
         `smoother`, ...); a keyword wins over the dict. `name` names the map in reports."""
