@@ -5,8 +5,8 @@
 use crate::frame::LocalFrame;
 use crate::pipeline::{Driven, Found, Outcome, Timings};
 use crate::scenario::World;
-use kinopath_hybrid_astar::End;
 use kinopath_hybrid_astar::pocket::Escape;
+use kinopath_hybrid_astar::{End, FailureKind};
 use kinopath_smoother::{Method, PathMetrics};
 use kinopath_tracker::{DrivenState, Metrics};
 use kinopath_vehicle_model::{Pose2, Real, VehicleSpec};
@@ -270,7 +270,7 @@ impl PlanJson {
                 p.cusps.clone(),
                 format!("path found: {:.1} m, {} direction changes", p.length_m, p.cusps.len()),
             ),
-            Err(f) => (Vec::new(), None, None, Vec::new(), f.kind.to_string()),
+            Err(f) => (Vec::new(), None, None, Vec::new(), failure_message(frame, &f.kind)),
         };
         let mut status = outcome.status();
         if let Some(missed) = found.map(|f| &f.driven).filter(|d| !d.drive.metrics.reached_goal) {
@@ -343,4 +343,33 @@ impl PlanJson {
             polyline_tracking: found.map(|f| JsonTracking::of(frame, &f.polyline_driven)),
         }
     }
+}
+
+/// What a failure says, its coordinates in the input's frame (the search
+/// states them in the working frame).
+fn failure_message(frame: &LocalFrame, kind: &FailureKind) -> String {
+    let to_input = |x: Real, y: Real| {
+        let [x, y] = frame.xy_to_input([x, y]);
+        (x, y)
+    };
+    let moved = match *kind {
+        FailureKind::StartOutsideMap { x, y } => {
+            let (x, y) = to_input(x, y);
+            FailureKind::StartOutsideMap { x, y }
+        }
+        FailureKind::GoalOutsideMap { x, y } => {
+            let (x, y) = to_input(x, y);
+            FailureKind::GoalOutsideMap { x, y }
+        }
+        FailureKind::StartInCollision { x, y } => {
+            let (x, y) = to_input(x, y);
+            FailureKind::StartInCollision { x, y }
+        }
+        FailureKind::GoalInCollision { x, y } => {
+            let (x, y) = to_input(x, y);
+            FailureKind::GoalInCollision { x, y }
+        }
+        _ => return kind.to_string(),
+    };
+    moved.to_string()
 }

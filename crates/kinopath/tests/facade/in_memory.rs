@@ -121,3 +121,19 @@ fn a_grid_in_memory_is_validated_as_a_scenario() {
     let e = World::from_grid("", grid, vehicle(), start(), goal(), PlannerSettings::default()).unwrap_err();
     assert!(e.to_string().contains("`name`"), "{e}");
 }
+
+#[test]
+fn a_failure_far_out_is_told_in_the_maps_own_frame() {
+    let (file, grid) = warehouse();
+    let offset = [4.0e5, -2.5e5];
+    let far = grid.with_origin(Point2::new(offset[0], offset[1])).unwrap();
+    // The start on the shelf at (7, 7) of the map's own coordinates.
+    let inside = Pose2::new(offset[0] + 6.5, offset[1] + 7.0, 0.0);
+    let goal = Pose2::new(goal().x() + offset[0], goal().y() + offset[1], goal().theta());
+    let world =
+        World::from_grid("far", far, file.scenario.vehicle.clone(), inside, goal, PlannerSettings::default()).unwrap();
+    let outcome = pipeline::run(&world).unwrap();
+    let report = PlanJson::new(&world, &outcome);
+    assert_eq!(report.status, "start_in_collision");
+    assert!(report.message.contains("(400006.5, -249993)"), "{}", report.message);
+}
