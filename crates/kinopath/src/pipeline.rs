@@ -288,6 +288,13 @@ impl<'w> Planner<'w> {
         &self.field
     }
 
+    /// The field, shared: kept as it is by its holder when
+    /// [`Planner::update_grid`] later changes the planner's.
+    #[must_use]
+    pub fn shared_field(&self) -> Arc<VoronoiField> {
+        Arc::clone(&self.field)
+    }
+
     /// The map planned on: the world's, or the last grid given to
     /// [`Planner::update_grid`] (the one the field describes).
     #[must_use]

@@ -5,16 +5,19 @@
 use crate::errors::{invalid, scenario_error};
 use kinopath::formats::rosmap::{UnknownSpace, message_cell_blocks};
 use kinopath::grid::{Cell, GridSpec, OccupancyGrid};
+use kinopath::scenario::COORDINATE_LIMIT_M;
 use kinopath::scenario::check_pose;
 use kinopath::vehicle_model::{Point2, Pose2, Real};
+use kinopath::voronoi_field::VoronoiField;
 use numpy::ndarray::{Array2, ArrayView2};
 use numpy::{IntoPyArray, PyArray2, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyString};
 
 /// A pose from `(x, y, theta)`: any sequence of three numbers, checked as
 /// the facade checks a scenario's poses (the error names `field.x`, …).
 pub(crate) fn pose(field: &str, value: &Bound<'_, PyAny>) -> PyResult<Pose2> {
-    let numbers: Vec<Real> = value.extract().map_err(|_| {
+    let numbers: Vec<Real> = numbers(value).map_err(|_| {
         invalid(field, &short_repr(value), "must be a sequence of three numbers (x, y, theta), m and rad")
     })?;
     let [x, y, theta] = numbers[..] else {
@@ -29,6 +32,15 @@ pub(crate) fn pose(field: &str, value: &Bound<'_, PyAny>) -> PyResult<Pose2> {
     Ok(pose)
 }
 
+/// The numbers of a sequence (a tuple, a list, a 1-D array); a string or
+/// bytes, which are sequences too, is not one.
+fn numbers(value: &Bound<'_, PyAny>) -> PyResult<Vec<Real>> {
+    if value.is_instance_of::<PyString>() || value.is_instance_of::<PyBytes>() {
+        return Err(pyo3::exceptions::PyTypeError::new_err("a string is not a sequence of numbers"));
+    }
+    value.extract()
+}
+
 /// A pose as Python's `(x, y, theta)`.
 pub(crate) fn pose_tuple(pose: &Pose2) -> (Real, Real, Real) {
     (pose.x(), pose.y(), pose.theta())
@@ -36,23 +48,41 @@ pub(crate) fn pose_tuple(pose: &Pose2) -> (Real, Real, Real) {
 
 /// A point from `(x, y)`, finite.
 pub(crate) fn point(field: &str, value: &Bound<'_, PyAny>) -> PyResult<Point2> {
-    let numbers: Vec<Real> = value
-        .extract()
+    let numbers: Vec<Real> = numbers(value)
         .map_err(|_| invalid(field, &short_repr(value), "must be a sequence of two numbers (x, y), m"))?;
+    let near = |v: Real| v.abs() <= COORDINATE_LIMIT_M;
     match numbers[..] {
-        [x, y] if x.is_finite() && y.is_finite() => Ok(Point2::new(x, y)),
-        [_, _] => Err(invalid(field, &format!("({}, {})", numbers[0], numbers[1]), "must be finite")),
+        [x, y] if near(x) && near(y) => Ok(Point2::new(x, y)),
+        [x, y] => Err(invalid(field, &format!("({x:?}, {y:?})"), "must be finite and within ±1e10 m")),
         _ => Err(invalid(field, &short_repr(value), &format!("must have two numbers (x, y), not {}", numbers.len()))),
     }
 }
 
-/// A resolution: finite and positive.
+/// A resolution: finite and in [0.0001, 1000] m, as a map file's must be.
 pub(crate) fn resolution(value: Real) -> PyResult<Real> {
-    if value.is_finite() && value > 0.0 {
+    if (1e-4..=1e3).contains(&value) {
         Ok(value)
     } else {
-        Err(invalid("resolution", &format!("{value:?}"), "must be finite and > 0 (m per cell)"))
+        Err(invalid("resolution", &format!("{value:?}"), "must be finite and in [0.0001, 1000] m per cell"))
     }
+}
+
+/// Checks that a `rows × columns` map fits the field (each side at most
+/// `VoronoiField::MAX_SIDE`) and `max_cells`, before any cell is allocated.
+pub(crate) fn check_size(rows: usize, columns: usize, max_cells: usize) -> PyResult<()> {
+    let side = VoronoiField::MAX_SIDE;
+    let shape = format!("an array of shape ({rows}, {columns})");
+    if rows > side || columns > side {
+        return Err(invalid("occupancy", &shape, &format!("must be at most {side} cells a side")));
+    }
+    if rows * columns > max_cells {
+        return Err(invalid(
+            "occupancy",
+            &shape,
+            &format!("has {} cells, more than planner.max_grid_cells = {max_cells}", rows * columns),
+        ));
+    }
+    Ok(())
 }
 
 fn short_repr(value: &Bound<'_, PyAny>) -> String {
@@ -64,7 +94,6 @@ fn short_repr(value: &Bound<'_, PyAny>) -> String {
 /// (nonzero occupied), or `int8` as a ROS `nav_msgs/OccupancyGrid`'s data
 /// (percent, -1 unknown).
 pub(crate) enum Occupancy<'py> {
-    Bool(numpy::PyReadonlyArray2<'py, bool>),
     Byte(numpy::PyReadonlyArray2<'py, u8>),
     Ros(numpy::PyReadonlyArray2<'py, i8>),
 }
@@ -73,14 +102,18 @@ impl<'py> Occupancy<'py> {
     /// Checks `value`'s type, dimensions and dtype; the error names
     /// `occupancy` and what it got.
     pub(crate) fn extract(value: &Bound<'py, PyAny>) -> PyResult<Self> {
-        let Ok(array) = value.cast::<PyUntypedArray>() else {
+        // A list of rows becomes an array (a copy); an array is read in place.
+        let converted;
+        let value = if value.cast::<PyUntypedArray>().is_ok() {
+            value
+        } else {
             let type_name = value.get_type().name().map_or_else(|_| "?".to_owned(), |n| n.to_string());
-            return Err(invalid(
-                "occupancy",
-                &format!("a {type_name}"),
-                "must be a 2-D numpy array of bool or uint8 (np.asarray(x, dtype=bool) makes one)",
-            ));
+            converted = value.py().import("numpy")?.call_method1("asarray", (value,)).map_err(|_| {
+                invalid("occupancy", &format!("a {type_name}"), "must be a 2-D array of bool, uint8 or int8")
+            })?;
+            &converted
         };
+        let array = value.cast::<PyUntypedArray>()?;
         if array.ndim() != 2 {
             return Err(invalid(
                 "occupancy",
@@ -97,8 +130,11 @@ impl<'py> Occupancy<'py> {
                 "must have at least one cell",
             ));
         }
-        if let Ok(a) = value.extract::<numpy::PyReadonlyArray2<'py, bool>>() {
-            return Ok(Occupancy::Bool(a));
+        if value.extract::<numpy::PyReadonlyArray2<'py, bool>>().is_ok() {
+            // Read as bytes, nonzero occupied: a numpy bool may hold any
+            // byte (`array.view(np.bool_)`), which a Rust `bool` may not.
+            let bytes = value.call_method1("view", ("u1",))?;
+            return Ok(Occupancy::Byte(bytes.extract()?));
         }
         if let Ok(a) = value.extract::<numpy::PyReadonlyArray2<'py, u8>>() {
             return Ok(Occupancy::Byte(a));
@@ -118,7 +154,6 @@ impl<'py> Occupancy<'py> {
     /// `(rows, columns)`.
     pub(crate) fn shape(&self) -> (usize, usize) {
         let shape = match self {
-            Occupancy::Bool(a) => a.shape().to_vec(),
             Occupancy::Byte(a) => a.shape().to_vec(),
             Occupancy::Ros(a) => a.shape().to_vec(),
         };
@@ -129,10 +164,6 @@ impl<'py> Occupancy<'py> {
     /// released; `unknown` says what a ROS array's unknown cells are.
     pub(crate) fn to_grid(&self, py: Python<'_>, spec: GridSpec, unknown: UnknownSpace) -> OccupancyGrid {
         match self {
-            Occupancy::Bool(a) => {
-                let view = a.as_array();
-                py.detach(|| rasterise(&view, spec, |&b| b))
-            }
             Occupancy::Byte(a) => {
                 let view = a.as_array();
                 py.detach(|| rasterise(&view, spec, |&b| b != 0))

@@ -41,6 +41,11 @@ pub(crate) fn load_error(e: &RustLoadError) -> PyErr {
         // A file that reads but holds a bad value is a bad field, as a
         // scenario built in Python would be.
         RustLoadError::Scenario { .. } => ScenarioError::new_err(e.to_string()),
+        // The command line's words name its option; here it is an argument.
+        RustLoadError::MissingField { path, which } => LoadError::new_err(format!(
+            "{}: a map file (ROS or Moving AI) has no {which} of its own; give one with {which}=",
+            path.display()
+        )),
         _ => LoadError::new_err(e.to_string()),
     }
 }

@@ -1,10 +1,11 @@
 //! `Field` and `field()`: the distance map, GVD and Voronoi field of an
 //! array, as arrays.
 
-use crate::arrays::{Occupancy, cell_array, point, resolution};
+use crate::arrays::{Occupancy, cell_array, check_size, point, resolution};
 use crate::errors::invalid;
 use kinopath::formats::rosmap::UnknownSpace;
 use kinopath::grid::{Cell, GridSpec};
+use kinopath::scenario::MAX_GRID_CELLS;
 use kinopath::vehicle_model::{Point2, Real};
 use kinopath::voronoi_field::{FieldConfig, VoronoiField};
 use numpy::ndarray::Array2;
@@ -103,6 +104,7 @@ pub(crate) fn field(
     let config = FieldConfig::new(alpha_m.unwrap_or(defaults.alpha_m), d_o_max_m.unwrap_or(defaults.d_o_max_m));
     config.validate().map_err(|e| crate::errors::ScenarioError::new_err(format!("field: {e}")))?;
     let (rows, columns) = occupancy.shape();
+    check_size(rows, columns, MAX_GRID_CELLS)?;
     let spec = GridSpec::new(origin, resolution, columns, rows)
         .map_err(|e| invalid("occupancy", &format!("{rows} x {columns} cells"), &e.to_string()))?;
     let unknown = match unknown_space {

@@ -1,44 +1,63 @@
 //! `Planner`: a map of the caller's array with its field built once.
+//!
+//! The planner sits behind a lock that queries share and `update` takes
+//! alone. The lock is taken only with the GIL released and let go before
+//! the GIL is taken again, so a thread waiting for it never holds the GIL
+//! that the holder needs; what never changes (the map's geometry, the
+//! vehicle, the settings) is kept beside it, read without the lock.
 
-use crate::arrays::{Occupancy, point, pose};
-use crate::errors::{invalid, pipeline_error, scenario_error};
+use crate::arrays::{Occupancy, check_size, point, pose};
+use crate::errors::{PlanningError, invalid, pipeline_error, scenario_error};
 use crate::field::Field;
 use crate::plan::Plan;
 use crate::scenario::Scenario;
 use crate::settings::{planner_settings, to_py};
 use crate::vehicle::Vehicle;
-use kinopath::World;
 use kinopath::grid::GridSpec;
-use kinopath::pipeline;
-use kinopath::vehicle_model::{Pose2, Real};
+use kinopath::vehicle_model::{Point2, Pose2, Real};
+use kinopath::{MapSource, PlannerSettings, World, pipeline};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use std::sync::RwLock;
+use std::sync::{PoisonError, RwLock};
 
 /// A map with its Voronoi field, planned on many times.
 #[pyclass(frozen, module = "kinopath")]
 pub(crate) struct Planner {
     /// Queries read it together; `update` writes it.
     inner: RwLock<pipeline::Planner<'static>>,
+    /// The map's geometry, with its origin in the caller's frame.
+    spec: GridSpec,
+    vehicle: Vehicle,
+    settings: PlannerSettings,
+    field_time_s: Real,
+}
+
+/// Why `update` failed, told once the GIL is back.
+enum UpdateError {
+    Scenario(kinopath::ScenarioError),
+    Pipeline(pipeline::PipelineError),
 }
 
 impl Planner {
     fn build(py: Python<'_>, world: World) -> PyResult<Self> {
+        let grid = *world.map.grid.spec();
+        let origin = match world.scenario.map {
+            MapSource::Grid { origin, .. } => Point2::new(origin[0], origin[1]),
+            _ => world.map.frame.point_to_input(grid.origin()),
+        };
+        let spec = GridSpec::new(origin, grid.resolution_m(), grid.width(), grid.height())
+            .map_err(|e| PlanningError::new_err(format!("the map's geometry: {e}")))?;
+        let (vehicle, settings) = (Vehicle::of(&world.vehicle), world.scenario.planner.clone());
         let planner = py.detach(|| pipeline::Planner::owned(world)).map_err(|e| pipeline_error(&e))?;
-        Ok(Self { inner: RwLock::new(planner) })
-    }
-
-    fn read(&self) -> std::sync::RwLockReadGuard<'_, pipeline::Planner<'static>> {
-        // A panic inside a query cannot leave the planner half-changed: only
-        // `update` writes, and the field update is all or nothing.
-        self.inner.read().unwrap_or_else(std::sync::PoisonError::into_inner)
+        let field_time_s = planner.field_time_s();
+        Ok(Self { inner: RwLock::new(planner), spec, vehicle, settings, field_time_s })
     }
 }
 
 #[pymethods]
 impl Planner {
-    /// A planner over `occupancy` (2-D, bool or uint8, nonzero occupied,
-    /// `[iy, ix]` with row 0 at `origin`) of cells `resolution` m on a side.
+    /// A planner over `occupancy` (2-D, bool, uint8 or int8, `[iy, ix]`
+    /// with row 0 at `origin`) of cells `resolution` m on a side.
     #[new]
     #[allow(clippy::too_many_arguments)] // Python's signature: keywords with defaults
     #[pyo3(signature = (occupancy, resolution, origin = None, *, vehicle, settings = None, name = "grid", **planner))]
@@ -58,16 +77,9 @@ impl Planner {
         let vehicle = Vehicle::from_arg(vehicle)?;
         let settings = planner_settings(settings, planner)?;
         let (rows, columns) = occupancy.shape();
+        check_size(rows, columns, settings.max_grid_cells)?;
         let spec = GridSpec::new(origin, resolution, columns, rows)
             .map_err(|e| invalid("occupancy", &format!("{rows} x {columns} cells"), &e.to_string()))?;
-        let cells = rows.saturating_mul(columns);
-        if cells > settings.max_grid_cells {
-            return Err(invalid(
-                "occupancy",
-                &format!("{rows} x {columns} cells"),
-                &format!("has more than planner.max_grid_cells = {}", settings.max_grid_cells),
-            ));
-        }
         let grid = occupancy.to_grid(py, spec, settings.unknown_space);
         // The world's own poses are not planned: each query brings its own.
         let here = Pose2::new(origin.x, origin.y, 0.0);
@@ -87,7 +99,7 @@ impl Planner {
     fn plan(&self, py: Python<'_>, start: &Bound<'_, PyAny>, goal: &Bound<'_, PyAny>) -> PyResult<Plan> {
         let (start, goal) = (pose("start", start)?, pose("goal", goal)?);
         py.detach(|| {
-            let planner = self.read();
+            let planner = self.inner.read().unwrap_or_else(PoisonError::into_inner);
             let world = planner.world();
             let frame = &world.map.frame;
             let outcome = planner.plan(frame.to_working(start), frame.to_working(goal))?;
@@ -100,98 +112,77 @@ impl Planner {
     /// shape); returns how many changed.
     fn update(&self, py: Python<'_>, occupancy: &Bound<'_, PyAny>) -> PyResult<usize> {
         let occupancy = Occupancy::extract(occupancy)?;
-        let grid = {
-            let planner = self.read();
-            let map = planner.grid().spec();
-            let (rows, columns) = occupancy.shape();
-            if (rows, columns) != (map.height(), map.width()) {
-                return Err(invalid(
-                    "occupancy",
-                    &format!("an array of shape ({rows}, {columns})"),
-                    &format!("must have the map's shape ({}, {})", map.height(), map.width()),
-                ));
-            }
-            let spec = GridSpec::new(Self::origin_point(&planner), map.resolution_m(), columns, rows)
-                .expect("the map's own geometry");
-            planner
-                .world()
-                .working_grid(occupancy.to_grid(py, spec, planner.world().scenario.planner.unknown_space))
-                .map_err(|e| scenario_error(&e))?
-        };
-        let stats = py
-            .detach(|| {
-                let mut planner = self.inner.write().unwrap_or_else(std::sync::PoisonError::into_inner);
-                planner.update_grid(&grid)
-            })
-            .map_err(|e| pipeline_error(&e))?;
-        Ok(stats.changed_cells)
+        let (rows, columns) = occupancy.shape();
+        if (rows, columns) != (self.spec.height(), self.spec.width()) {
+            return Err(invalid(
+                "occupancy",
+                &format!("an array of shape ({rows}, {columns})"),
+                &format!("must have the map's shape ({}, {})", self.spec.height(), self.spec.width()),
+            ));
+        }
+        let grid = occupancy.to_grid(py, self.spec, self.settings.unknown_space);
+        let updated = py.detach(|| {
+            let working = {
+                let planner = self.inner.read().unwrap_or_else(PoisonError::into_inner);
+                planner.world().working_grid(grid).map_err(UpdateError::Scenario)?
+            };
+            let mut planner = self.inner.write().unwrap_or_else(PoisonError::into_inner);
+            planner.update_grid(&working).map_err(UpdateError::Pipeline)
+        });
+        match updated {
+            Ok(stats) => Ok(stats.changed_cells),
+            Err(UpdateError::Scenario(e)) => Err(scenario_error(&e)),
+            Err(UpdateError::Pipeline(e)) => Err(pipeline_error(&e)),
+        }
     }
 
     /// The map's distance map, GVD and Voronoi field.
     fn field(&self, py: Python<'_>) -> Field {
-        let planner = self.read();
-        let origin = Self::origin_point(&planner);
-        Field::of(py, planner.field(), origin)
+        let field = py.detach(|| self.inner.read().unwrap_or_else(PoisonError::into_inner).shared_field());
+        Field::of(py, &field, self.spec.origin())
     }
 
     #[getter]
     fn vehicle(&self) -> Vehicle {
-        Vehicle::of(&self.read().world().vehicle)
+        self.vehicle.clone()
     }
 
     #[getter]
     fn resolution(&self) -> Real {
-        self.read().grid().spec().resolution_m()
+        self.spec.resolution_m()
     }
 
     /// Lower-left corner of cell (0, 0), in the caller's frame.
     #[getter]
     fn origin(&self) -> (Real, Real) {
-        let o = Self::origin_point(&self.read());
-        (o.x, o.y)
+        (self.spec.origin().x, self.spec.origin().y)
     }
 
     /// `(rows, columns)`.
     #[getter]
     fn shape(&self) -> (usize, usize) {
-        let planner = self.read();
-        let spec = planner.grid().spec();
-        (spec.height(), spec.width())
+        (self.spec.height(), self.spec.width())
     }
 
     /// The planner settings, as the RON `planner` section holds them.
     #[getter]
     fn settings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        to_py(py, &self.read().world().scenario.planner)
+        to_py(py, &self.settings)
     }
 
     /// Seconds the field took to build.
     #[getter]
     fn field_time_s(&self) -> Real {
-        self.read().field_time_s()
+        self.field_time_s
     }
 
     fn __repr__(&self) -> String {
-        let planner = self.read();
-        let spec = planner.grid().spec();
         format!(
             "Planner({} x {} cells of {} m, vehicle {:?})",
-            spec.height(),
-            spec.width(),
-            spec.resolution_m(),
-            planner.world().vehicle.name()
+            self.spec.height(),
+            self.spec.width(),
+            self.spec.resolution_m(),
+            self.vehicle.params.name()
         )
-    }
-}
-
-impl Planner {
-    /// The map's origin in the caller's frame: as given for an array, else
-    /// the working origin moved back.
-    fn origin_point(planner: &pipeline::Planner<'static>) -> kinopath::vehicle_model::Point2 {
-        let world = planner.world();
-        match world.scenario.map {
-            kinopath::MapSource::Grid { origin, .. } => kinopath::vehicle_model::Point2::new(origin[0], origin[1]),
-            _ => world.map.frame.point_to_input(world.map.grid.spec().origin()),
-        }
     }
 }

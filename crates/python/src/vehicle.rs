@@ -1,12 +1,14 @@
 //! `Vehicle`: a preset or a custom specification, validated by
 //! vehicle-model.
 
-use crate::errors::{ScenarioError, invalid};
+use crate::errors::{ScenarioError, invalid, scenario_error};
 use crate::settings::{from_py, to_py};
 use kinopath::VehicleChoice;
+use kinopath::scenario::check_pose;
 use kinopath::vehicle_model::{Footprint, Pose2, Real, VehicleParams, VehicleSpec};
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray2, PyArray3, PyReadonlyArray2};
+use pyo3::exceptions::PyMemoryError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -136,14 +138,19 @@ impl Vehicle {
         if poses.ncols() < 3 {
             return Err(shape_error());
         }
+        // 64 bytes of corners a pose: refused past what fits in memory
+        // rather than aborting on the allocation.
+        let mut corners = Vec::new();
+        corners.try_reserve_exact(poses.nrows().saturating_mul(8)).map_err(|_| {
+            PyMemoryError::new_err(format!("poses: {} poses need more memory than there is", poses.nrows()))
+        })?;
         let footprint = Footprint::of(&self.params);
-        let mut out = Array3::zeros((poses.nrows(), 4, 2));
         for (i, row) in poses.rows().into_iter().enumerate() {
-            for (k, c) in footprint.corners_at(&Pose2::new(row[0], row[1], row[2])).iter().enumerate() {
-                out[[i, k, 0]] = c.x;
-                out[[i, k, 1]] = c.y;
-            }
+            let pose = Pose2::new(row[0], row[1], row[2]);
+            check_pose(&format!("poses[{i}]"), &pose).map_err(|e| scenario_error(&e))?;
+            corners.extend(footprint.corners_at(&pose).iter().flat_map(|c| [c.x, c.y]));
         }
+        let out = Array3::from_shape_vec((poses.nrows(), 4, 2), corners).expect("four corners of two numbers a pose");
         Ok(out.into_pyarray(py))
     }
 

@@ -121,7 +121,13 @@ impl MapSource {
         }
         if let MapSource::Grid { origin, resolution_m, width, height } = *self {
             finite_point("map.origin", origin)?;
-            positive("map.resolution_m", resolution_m)?;
+            if !(1e-4..=1e3).contains(&resolution_m) {
+                return Err(invalid(
+                    "map.resolution_m",
+                    &format!("{resolution_m:?}"),
+                    "must be finite and in [0.0001, 1000] m",
+                ));
+            }
             for (name, side) in [("map.width", width), ("map.height", height)] {
                 if !(1..=VoronoiField::MAX_SIDE).contains(&side) {
                     return Err(invalid(name, &side, &format!("must be in 1..={} cells", VoronoiField::MAX_SIDE)));

@@ -60,7 +60,8 @@ DRIVE_COLUMNS: tuple[str, ...]
 """Columns of `Drive.states`: `t`, `x`, `y`, `theta`, `v`, `steer` (rad), `cross_track` (m)."""
 
 class InputError(ValueError):
-    """Bad input: the message is the Rust error's and names the field and value."""
+    """A bad value: the message is the Rust error's and names the field and value. (An
+    argument of the wrong type, a string for a number, raises `TypeError` as usual.)"""
 
 class LoadError(InputError):
     """A source that cannot be read or parsed (a missing file, a bad RON, CSV or YAML)."""
@@ -116,7 +117,8 @@ class Scenario:
     def vehicle(self) -> Vehicle: ...
     @property
     def occupancy(self) -> NDArray[np.bool_]:
-        """The rasterised grid the planner plans on (after `margin_m`), `[iy, ix]`, row 0 at `origin`."""
+        """The rasterised grid the planner plans on, after `margin_m` has grown its obstacles,
+        `[iy, ix]`, row 0 at `origin`."""
     @property
     def resolution(self) -> float: ...
     @property
@@ -275,7 +277,9 @@ class Planner:
         """Plans from `start` to `goal` on the kept field. The GIL is released meanwhile,
         so threads plan in parallel."""
     def update(self, occupancy: ArrayLike) -> int:
-        """Brings the field up to date after cells changed; returns how many did."""
+        """Brings the field up to date after cells changed; returns how many did. The array
+        is the map as the constructor takes it, before `margin_m` (a `Scenario.occupancy`
+        is after it). Queries already running finish on the field they began with."""
     def field(self) -> Field: ...
     @property
     def vehicle(self) -> Vehicle: ...
@@ -308,9 +312,11 @@ class ReedsSheppPath:
     def radius_m(self) -> float: ...
     @property
     def poses(self) -> NDArray[np.float64]:
-        """Poses along the path, N × 4 (`x`, `y`, `theta`, `reverse`), from start to goal."""
+        """Poses along the path, N × 4 (`x`, `y`, `theta`, `reverse`), from start to goal,
+        every at most `step_m` (the one `reeds_shepp` was given)."""
     def sample(self, step_m: float) -> NDArray[np.float64]:
-        """Poses every at most `step_m` metres, N × 4."""
+        """Poses every at most `step_m` metres, N × 4; a segment is cut into at most 2**18
+        pieces, so a smaller step is widened to that."""
 
 def reeds_shepp(start: ArrayLike, goal: ArrayLike, radius: float, step_m: float = 0.1) -> ReedsSheppPath:
     """The shortest Reeds–Shepp path for turning radius `radius` (m), sampled every `step_m`."""
