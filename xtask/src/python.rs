@@ -17,9 +17,9 @@ use std::process::Command;
 use std::time::Instant;
 
 /// Blocks of each kind, taken in turn.
-const BLOCKS: usize = 3;
+const BLOCKS: usize = 6;
 /// Runs in each block.
-const RUNS: usize = 7;
+const RUNS: usize = 11;
 /// Threads of the rayon pool, as the Python module's (the machine's 2 cores).
 const THREADS: usize = 2;
 
