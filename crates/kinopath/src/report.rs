@@ -348,28 +348,13 @@ impl PlanJson {
 /// What a failure says, its coordinates in the input's frame (the search
 /// states them in the working frame).
 fn failure_message(frame: &LocalFrame, kind: &FailureKind) -> String {
-    let to_input = |x: Real, y: Real| {
-        let [x, y] = frame.xy_to_input([x, y]);
-        (x, y)
-    };
-    let moved = match *kind {
-        FailureKind::StartOutsideMap { x, y } => {
-            let (x, y) = to_input(x, y);
-            FailureKind::StartOutsideMap { x, y }
-        }
-        FailureKind::GoalOutsideMap { x, y } => {
-            let (x, y) = to_input(x, y);
-            FailureKind::GoalOutsideMap { x, y }
-        }
-        FailureKind::StartInCollision { x, y } => {
-            let (x, y) = to_input(x, y);
-            FailureKind::StartInCollision { x, y }
-        }
-        FailureKind::GoalInCollision { x, y } => {
-            let (x, y) = to_input(x, y);
-            FailureKind::GoalInCollision { x, y }
-        }
-        _ => return kind.to_string(),
-    };
+    let mut moved = kind.clone();
+    if let FailureKind::StartOutsideMap { x, y }
+    | FailureKind::GoalOutsideMap { x, y }
+    | FailureKind::StartInCollision { x, y }
+    | FailureKind::GoalInCollision { x, y } = &mut moved
+    {
+        [*x, *y] = frame.xy_to_input([*x, *y]);
+    }
     moved.to_string()
 }

@@ -96,6 +96,16 @@ impl World {
         Ok(World { scenario, vehicle, start, goal, map })
     }
 
+    /// The lower-left corner of the map's grid in the input's frame: as
+    /// given for a grid in memory, else moved back from the working frame.
+    #[must_use]
+    pub fn input_origin(&self) -> Point2 {
+        match self.scenario.map {
+            MapSource::Grid { origin, .. } => Point2::new(origin[0], origin[1]),
+            _ => self.map.frame.point_to_input(self.map.grid.spec().origin()),
+        }
+    }
+
     /// `grid`, an edit of the grid given to [`World::from_grid`] (the same
     /// geometry, in the input's frame), as the world's map holds it: in the
     /// working frame, grown by the margin; for
@@ -103,10 +113,7 @@ impl World {
     pub fn working_grid(&self, grid: OccupancyGrid) -> Result<OccupancyGrid, ScenarioError> {
         let map = self.map.grid.spec();
         let given = grid.spec();
-        let origin = match self.scenario.map {
-            MapSource::Grid { origin, .. } => Point2::new(origin[0], origin[1]),
-            _ => self.map.frame.point_to_input(map.origin()),
-        };
+        let origin = self.input_origin();
         if (given.width(), given.height(), given.resolution_m()) != (map.width(), map.height(), map.resolution_m())
             || given.origin() != origin
         {

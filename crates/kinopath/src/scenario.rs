@@ -21,7 +21,7 @@ use kinopath_velocity_profile::ProfileConfig;
 use kinopath_voronoi_field::{FieldConfig, FieldError, VoronoiField};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
-pub use validate::check_pose;
+pub use validate::{check_cell_side, check_pose};
 
 /// The default for [`PlannerSettings::max_grid_cells`], cells: 10⁸; also the
 /// ceiling on a ROS map's image, checked before it is read.

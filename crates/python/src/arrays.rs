@@ -6,7 +6,7 @@ use crate::errors::{invalid, scenario_error};
 use kinopath::formats::rosmap::{UnknownSpace, message_cell_blocks};
 use kinopath::grid::{Cell, GridSpec, OccupancyGrid};
 use kinopath::scenario::COORDINATE_LIMIT_M;
-use kinopath::scenario::check_pose;
+use kinopath::scenario::{check_cell_side, check_pose};
 use kinopath::vehicle_model::{Point2, Pose2, Real};
 use kinopath::voronoi_field::VoronoiField;
 use numpy::ndarray::{Array2, ArrayView2};
@@ -58,13 +58,10 @@ pub(crate) fn point(field: &str, value: &Bound<'_, PyAny>) -> PyResult<Point2> {
     }
 }
 
-/// A resolution: finite and in [0.0001, 1000] m, as a map file's must be.
+/// A resolution, checked as a map file's cell side is.
 pub(crate) fn resolution(value: Real) -> PyResult<Real> {
-    if (1e-4..=1e3).contains(&value) {
-        Ok(value)
-    } else {
-        Err(invalid("resolution", &format!("{value:?}"), "must be finite and in [0.0001, 1000] m per cell"))
-    }
+    check_cell_side("resolution", value).map_err(|e| scenario_error(&e))?;
+    Ok(value)
 }
 
 /// Checks that a `rows × columns` map fits the field (each side at most

@@ -107,11 +107,9 @@ pub(crate) fn field(
     check_size(rows, columns, MAX_GRID_CELLS)?;
     let spec = GridSpec::new(origin, resolution, columns, rows)
         .map_err(|e| invalid("occupancy", &format!("{rows} x {columns} cells"), &e.to_string()))?;
-    let unknown = match unknown_space {
-        "Blocked" => UnknownSpace::Blocked,
-        "Free" => UnknownSpace::Free,
-        other => return Err(invalid("unknown_space", &format!("{other:?}"), "must be \"Blocked\" or \"Free\"")),
-    };
+    // Its variants' names, as the RON `planner` section spells them.
+    let unknown: UnknownSpace = serde_json::from_value(unknown_space.into())
+        .map_err(|e| crate::errors::ScenarioError::new_err(format!("unknown_space: {e}")))?;
     let grid = occupancy.to_grid(py, spec, unknown);
     let built = py
         .detach(|| VoronoiField::build(&grid, &config))

@@ -14,8 +14,8 @@ use crate::scenario::Scenario;
 use crate::settings::{planner_settings, to_py};
 use crate::vehicle::Vehicle;
 use kinopath::grid::GridSpec;
-use kinopath::vehicle_model::{Point2, Pose2, Real};
-use kinopath::{MapSource, PlannerSettings, World, pipeline};
+use kinopath::vehicle_model::{Pose2, Real};
+use kinopath::{PlannerSettings, World, pipeline};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::sync::{PoisonError, RwLock};
@@ -41,11 +41,7 @@ enum UpdateError {
 impl Planner {
     fn build(py: Python<'_>, world: World) -> PyResult<Self> {
         let grid = *world.map.grid.spec();
-        let origin = match world.scenario.map {
-            MapSource::Grid { origin, .. } => Point2::new(origin[0], origin[1]),
-            _ => world.map.frame.point_to_input(grid.origin()),
-        };
-        let spec = GridSpec::new(origin, grid.resolution_m(), grid.width(), grid.height())
+        let spec = GridSpec::new(world.input_origin(), grid.resolution_m(), grid.width(), grid.height())
             .map_err(|e| PlanningError::new_err(format!("the map's geometry: {e}")))?;
         let (vehicle, settings) = (Vehicle::of(&world.vehicle), world.scenario.planner.clone());
         let planner = py.detach(|| pipeline::Planner::owned(world)).map_err(|e| pipeline_error(&e))?;
@@ -75,7 +71,7 @@ impl Planner {
         let resolution = crate::arrays::resolution(resolution)?;
         let origin = origin.filter(|o| !o.is_none()).map(|o| point("origin", o)).transpose()?.unwrap_or_default();
         let vehicle = Vehicle::from_arg(vehicle)?;
-        let settings = planner_settings(settings, planner)?;
+        let settings = planner_settings(py, settings, planner)?;
         let (rows, columns) = occupancy.shape();
         check_size(rows, columns, settings.max_grid_cells)?;
         let spec = GridSpec::new(origin, resolution, columns, rows)

@@ -58,7 +58,7 @@ impl Scenario {
     /// Lower-left corner of cell (0, 0), in the input's frame.
     #[getter]
     fn origin(&self) -> (Real, Real) {
-        let o = self.world.map.frame.point_to_input(self.world.map.grid.spec().origin());
+        let o = self.world.input_origin();
         (o.x, o.y)
     }
 

@@ -87,11 +87,10 @@ pub(crate) fn to_py<'py>(py: Python<'py>, value: &impl Serialize) -> PyResult<Bo
 /// The planner settings from a dict and keyword arguments (a keyword wins),
 /// validated as a scenario's are.
 pub(crate) fn planner_settings(
+    py: Python<'_>,
     settings: Option<&Bound<'_, PyAny>>,
     keywords: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PlannerSettings> {
-    let py = keywords.map_or_else(|| settings.map(Bound::py), |k| Some(k.py()));
-    let Some(py) = py else { return Ok(PlannerSettings::default()) };
     let merged = PyDict::new(py);
     if let Some(settings) = settings.filter(|s| !s.is_none()) {
         let mapping = settings

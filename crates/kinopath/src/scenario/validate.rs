@@ -40,6 +40,12 @@ pub(crate) fn positive(field: &str, v: Real) -> Result<(), ScenarioError> {
     named(field, check::positive("", v))
 }
 
+/// Checks the side of a map's cells named `field`: finite and in
+/// [0.0001, 1000] m, for every map whose cells are given rather than made.
+pub fn check_cell_side(field: &str, v: Real) -> Result<(), ScenarioError> {
+    named(field, check::within("", v, 1e-4, 1e3, "must be finite and in [0.0001, 1000] m"))
+}
+
 /// Checks a pose named `field` (`start`, `goal`, a query's): finite, its
 /// position within ±1e10 m of 0; the error names `field.x`, `field.y` or
 /// `field.theta`.
@@ -114,20 +120,12 @@ impl MapSource {
     /// Checks the map's own fields (a ROS map's file is checked when read),
     /// with at most `max_grid_cells` cells.
     pub fn validate(&self, max_grid_cells: usize) -> Result<(), ScenarioError> {
-        if let MapSource::MovingAi { cell_m, .. } = self
-            && !(1e-4..=1e3).contains(cell_m)
-        {
-            return Err(invalid("map.cell_m", &format!("{cell_m:?}"), "must be finite and in [0.0001, 1000] m"));
+        if let MapSource::MovingAi { cell_m, .. } = self {
+            check_cell_side("map.cell_m", *cell_m)?;
         }
         if let MapSource::Grid { origin, resolution_m, width, height } = *self {
             finite_point("map.origin", origin)?;
-            if !(1e-4..=1e3).contains(&resolution_m) {
-                return Err(invalid(
-                    "map.resolution_m",
-                    &format!("{resolution_m:?}"),
-                    "must be finite and in [0.0001, 1000] m",
-                ));
-            }
+            check_cell_side("map.resolution_m", resolution_m)?;
             for (name, side) in [("map.width", width), ("map.height", height)] {
                 if !(1..=VoronoiField::MAX_SIDE).contains(&side) {
                     return Err(invalid(name, &side, &format!("must be in 1..={} cells", VoronoiField::MAX_SIDE)));

@@ -24,8 +24,7 @@ fn warehouse() -> (World, OccupancyGrid) {
         .with_goal(goal())
         .with_vehicle(VehicleChoice::Preset("tpcap".into()));
     let world = kinopath::load_world(&fixture("ros/warehouse.yaml"), &options).unwrap();
-    let origin = world.map.frame.point_to_input(world.map.grid.spec().origin());
-    let grid = world.map.grid.clone().with_origin(origin).unwrap();
+    let grid = world.map.grid.clone().with_origin(world.input_origin()).unwrap();
     (world, grid)
 }
 
